@@ -1,0 +1,75 @@
+# unwrapflow: the u-Unwrap3D cell-surface pipeline as a declarative, cached workflow engine.
+cmake_minimum_required(VERSION 3.25)
+project(unwrapflow VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(UF_WERROR "treat warnings as errors (CI)" OFF)
+option(UF_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(UF_FUZZ "build the libFuzzer targets under tests/fuzz (needs clang)" OFF)
+
+add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+set(UF_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
+if(UF_WERROR)
+  list(APPEND UF_WARNINGS -Werror)
+endif()
+if(UF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- dependencies (Debian packages; scripts/install-deps.sh installs what is missing) ----
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(CRYPTO REQUIRED IMPORTED_TARGET libcrypto)
+pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+find_library(MATH_LIBRARY m)
+
+# ---- sources: each area lists its own files in cmake/<area>.cmake ----
+set(UF_SOURCES "")          # everything that goes into libufcore
+set(UF_TEST_SUPPORT "")     # sources linked into every test (test-only stages, helpers)
+include(cmake/functions.cmake)
+include(cmake/engine.cmake)
+include(cmake/mesh.cmake)
+include(cmake/io.cmake)
+include(cmake/volume.cmake)
+include(cmake/marching_cubes.cmake)
+include(cmake/stages.cmake)
+
+# Schemas are embedded in the binary at build time; schemas/ stays the one source.
+file(GLOB UF_SCHEMA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/schemas/*.json)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
+          -DSCHEMA_DIR=${CMAKE_SOURCE_DIR}/schemas -P ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
+  DEPENDS ${UF_SCHEMA_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
+  COMMENT "embedding schemas/*.json")
+
+add_library(ufcore STATIC ${UF_SOURCES} ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c)
+target_include_directories(ufcore PUBLIC ${CMAKE_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR})
+target_compile_options(ufcore PRIVATE ${UF_WARNINGS})
+target_compile_definitions(ufcore PUBLIC UF_VERSION="${PROJECT_VERSION}")
+target_link_libraries(ufcore PUBLIC PkgConfig::YAML PkgConfig::CJSON PkgConfig::CRYPTO
+  PkgConfig::TIFF PkgConfig::MATIO ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY}
+  ${SUITESPARSECONFIG_LIBRARY} ${MATH_LIBRARY})
+
+add_executable(unwrapflow engine/main.c)
+target_compile_options(unwrapflow PRIVATE ${UF_WARNINGS})
+target_link_libraries(unwrapflow PRIVATE ufcore)
+
+enable_testing()
+include(cmake/tests.cmake)
+if(UF_FUZZ)
+  include(cmake/fuzz.cmake)
+endif()

@@ -1,0 +1,1 @@
+# cmake/fuzz.cmake: libFuzzer targets (clang, -DUF_FUZZ=ON)

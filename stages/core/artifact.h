@@ -1,0 +1,30 @@
+/* stages/core/artifact.h: reading and writing artifacts in their canonical bytes, and
+ * converting them to the formats publish writes.  The bridge between a stage (which works
+ * on geo_mesh / geo_volume / geo_record) and the engine (which moves files by hash).
+ *
+ * Canonical bytes are deterministic: the same value gives the same file, whatever the
+ * machine, locale or time.  mesh → PLY binary little-endian; volume → TIFF (pages along
+ * the first index); record → MAT v5 with a fixed header text.
+ */
+#ifndef UF_CORE_ARTIFACT_H
+#define UF_CORE_ARTIFACT_H
+
+#include "engine/registry.h"
+#include "engine/stage.h"
+#include "stages/core/mesh.h"
+#include "stages/core/record.h"
+#include "stages/core/volume.h"
+
+/* Stage-side helpers: read input `port` / write output `port` of the running stage.
+ * On read, out is filled (caller frees); a missing optional input is UF_EINVAL. */
+int uf_read_mesh_input(uf_stage_ctx *sc, const char *port, geo_mesh *out, uf_error *err);
+int uf_write_mesh_output(uf_stage_ctx *sc, const char *port, const geo_mesh *m, uf_error *err);
+int uf_read_volume_input(uf_stage_ctx *sc, const char *port, geo_volume *out, uf_error *err);
+int uf_write_volume_output(uf_stage_ctx *sc, const char *port, const geo_volume *v, uf_error *err);
+geo_record *uf_read_record_input(uf_stage_ctx *sc, const char *port, uf_error *err);
+int uf_write_record_output(uf_stage_ctx *sc, const char *port, const geo_record *r, uf_error *err);
+
+/* The formats table for the registry: mesh, volume, record, image, plot (n in *n). */
+const uf_format *uf_artifact_formats(size_t *n);
+
+#endif
