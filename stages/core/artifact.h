@@ -24,6 +24,13 @@ int uf_write_volume_output(uf_stage_ctx *sc, const char *port, const geo_volume 
 geo_record *uf_read_record_input(uf_stage_ctx *sc, const char *port, uf_error *err);
 int uf_write_record_output(uf_stage_ctx *sc, const char *port, const geo_record *r, uf_error *err);
 
+/* Publish converters (uf_format.convert) from the canonical file `src` to `dst` in the
+ * format of extension `ext`: mesh → obj/off (stages/core/artifact_mesh.c); volume → tif
+ * written per publish options; record → json (stages/core/artifact_record.c). */
+int uf_convert_mesh(const char *src, const char *dst, const char *ext, uf_error *err);
+int uf_convert_volume(const char *src, const char *dst, const char *ext, uf_error *err);
+int uf_convert_record(const char *src, const char *dst, const char *ext, uf_error *err);
+
 /* The formats table for the registry: mesh, volume, record, image, plot (n in *n). */
 const uf_format *uf_artifact_formats(size_t *n);
 
