@@ -36,9 +36,14 @@ find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 find_library(MATH_LIBRARY m)
 
-# ---- sources: each area lists its own files in cmake/<area>.cmake ----
-set(UF_SOURCES "")          # everything that goes into libufcore
-set(UF_TEST_SUPPORT "")     # sources linked into every test (test-only stages, helpers)
+# ---- libraries: each area defines its own in cmake/<area>.cmake, so that a broken file in
+# one area does not stop another from building and testing.  Dependencies are acyclic:
+#   uf_engine  engine/ (knows nothing of geometry)
+#   uf_mesh    stages/core mesh type, mesh io, topology           -> uf_engine
+#   uf_io      stages/core record, MAT, TIFF, colormaps           -> uf_engine
+#   uf_volume  stages/core volume kernels (EDT, filters, morph.)  -> uf_engine
+#   uf_mc      stages/core marching cubes                         -> uf_volume uf_mesh
+#   uf_stages  artifacts, stages/*.c, registry, embedded schemas  -> all of the above
 include(cmake/functions.cmake)
 include(cmake/engine.cmake)
 include(cmake/mesh.cmake)
@@ -47,26 +52,9 @@ include(cmake/volume.cmake)
 include(cmake/marching_cubes.cmake)
 include(cmake/stages.cmake)
 
-# Schemas are embedded in the binary at build time; schemas/ stays the one source.
-file(GLOB UF_SCHEMA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/schemas/*.json)
-add_custom_command(
-  OUTPUT ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
-  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
-          -DSCHEMA_DIR=${CMAKE_SOURCE_DIR}/schemas -P ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
-  DEPENDS ${UF_SCHEMA_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
-  COMMENT "embedding schemas/*.json")
-
-add_library(ufcore STATIC ${UF_SOURCES} ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c)
-target_include_directories(ufcore PUBLIC ${CMAKE_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR})
-target_compile_options(ufcore PRIVATE ${UF_WARNINGS})
-target_compile_definitions(ufcore PUBLIC UF_VERSION="${PROJECT_VERSION}")
-target_link_libraries(ufcore PUBLIC PkgConfig::YAML PkgConfig::CJSON PkgConfig::CRYPTO
-  PkgConfig::TIFF PkgConfig::MATIO ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY}
-  ${SUITESPARSECONFIG_LIBRARY} ${MATH_LIBRARY})
-
 add_executable(unwrapflow engine/main.c)
 target_compile_options(unwrapflow PRIVATE ${UF_WARNINGS})
-target_link_libraries(unwrapflow PRIVATE ufcore)
+target_link_libraries(unwrapflow PRIVATE uf_stages uf_engine)
 
 enable_testing()
 include(cmake/tests.cmake)

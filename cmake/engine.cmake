@@ -1,5 +1,7 @@
 # cmake/engine.cmake: the workflow engine (engine/), its tests and test-only stages.
-list(APPEND UF_SOURCES
-  engine/error.c
-  engine/registry.c
-)
+uf_add_library(uf_engine
+  SOURCES
+    engine/error.c
+    engine/registry.c
+  DEPS PkgConfig::YAML PkgConfig::CJSON PkgConfig::CRYPTO)
+target_compile_definitions(uf_engine PUBLIC UF_VERSION="${PROJECT_VERSION}")

@@ -1,1 +1,4 @@
-# cmake/io.cmake: sources and tests of this area (list(APPEND UF_SOURCES ...), uf_add_test(...))
+# cmake/io.cmake: records, MAT and TIFF io, colormaps (stages/core/).
+uf_add_library(uf_io
+  SOURCES
+  DEPS uf_engine PkgConfig::TIFF PkgConfig::MATIO)

@@ -1,1 +1,4 @@
-# cmake/marching_cubes.cmake: sources and tests of this area (list(APPEND UF_SOURCES ...), uf_add_test(...))
+# cmake/marching_cubes.cmake: marching cubes (stages/core/marching_cubes.c).
+uf_add_library(uf_mc
+  SOURCES
+  DEPS uf_volume uf_mesh)

@@ -1,4 +1,4 @@
-# cmake/mesh.cmake: the mesh type, mesh readers/writers, artifacts (stages/core/).
-list(APPEND UF_SOURCES
-  stages/core/artifact.c
-)
+# cmake/mesh.cmake: the mesh type, mesh io and topology (stages/core/mesh*.c).
+uf_add_library(uf_mesh
+  SOURCES
+  DEPS uf_engine)

@@ -1,1 +1,5 @@
-# cmake/volume.cmake: sources and tests of this area (list(APPEND UF_SOURCES ...), uf_add_test(...))
+# cmake/volume.cmake: the volume type and kernels (EDT, Gaussian, gradient, morphology,
+# interpolation) in stages/core/.
+uf_add_library(uf_volume
+  SOURCES
+  DEPS uf_engine)
