@@ -16,3 +16,6 @@ uf_add_library(uf_stages
     # stage files, sorted:
   DEPS uf_mc uf_volume uf_io uf_mesh uf_engine
        ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+
+# ---- stage tests ----
+uf_add_test(registry_test SOURCES tests/stages/registry_test.c LIBS uf_stages uf_engine)
