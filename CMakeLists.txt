@@ -50,6 +50,8 @@ include(cmake/mesh.cmake)
 include(cmake/io.cmake)
 include(cmake/volume.cmake)
 include(cmake/marching_cubes.cmake)
+include(cmake/cmcf.cmake)
+include(cmake/binary.cmake)
 include(cmake/stages.cmake)
 
 add_executable(unwrapflow engine/main.c)

@@ -35,7 +35,7 @@ test-asan: deps
 # Each libFuzzer target for a few seconds (60 s in all at most).
 fuzz-smoke: deps
 	@CC=clang cmake -S . -B $(BUILD)-fuzz -DCMAKE_BUILD_TYPE=Debug -DUF_FUZZ=ON $(CMAKE_FLAGS) >/dev/null
-	@cmake --build $(BUILD)-fuzz -j $(JOBS)
+	@cmake --build $(BUILD)-fuzz -j $(JOBS) --target fuzz
 	@scripts/fuzz-smoke.sh $(BUILD)-fuzz
 
 bench: build

@@ -1,7 +1,59 @@
 # cmake/engine.cmake: the workflow engine (engine/), its tests and test-only stages.
 uf_add_library(uf_engine
   SOURCES
+    engine/cache.c
+    engine/cache_gc.c
+    engine/cli.c
     engine/error.c
+    engine/exec.c
+    engine/exec_child.c
+    engine/fs.c
+    engine/graph.c
+    engine/hash.c
+    engine/lexpath.c
+    engine/memo.c
+    engine/plan.c
+    engine/progress.c
+    engine/provenance.c
+    engine/publish.c
     engine/registry.c
+    engine/run.c
+    engine/schema.c
+    engine/spell.c
+    engine/stagectx.c
+    engine/strmap.c
+    engine/vars.c
+    engine/versions.c
+    engine/wf_stage.c
+    engine/workflow.c
+    engine/yaml_doc.c
   DEPS PkgConfig::YAML PkgConfig::CJSON PkgConfig::CRYPTO)
 target_compile_definitions(uf_engine PUBLIC UF_VERSION="${PROJECT_VERSION}")
+# the git commit for --version and the provenance (as of configure time; "unknown" outside git)
+execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short=12 HEAD
+                OUTPUT_VARIABLE UF_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT UF_GIT_COMMIT)
+  set(UF_GIT_COMMIT unknown)
+endif()
+set_source_files_properties(engine/versions.c PROPERTIES COMPILE_DEFINITIONS "UF_GIT_COMMIT=\"${UF_GIT_COMMIT}\"")
+uf_add_test(hash_test SOURCES tests/engine/hash_test.c LIBS uf_engine)
+uf_add_test(fs_test SOURCES tests/engine/fs_test.c LIBS uf_engine)
+uf_add_test(spell_test SOURCES tests/engine/spell_test.c LIBS uf_engine)
+uf_add_test(schema_test SOURCES tests/engine/schema_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
+uf_add_test(graph_test SOURCES tests/engine/graph_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
+uf_add_test(workflow_test SOURCES tests/engine/workflow_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
+uf_add_test(cache_test SOURCES tests/engine/cache_test.c tests/engine/cache_fixture.c LIBS uf_engine)
+uf_add_test(cache_gc_test SOURCES tests/engine/cache_gc_test.c tests/engine/cache_fixture.c LIBS uf_engine)
+# benchmarks (bench/, `--target bench`); included here until CMakeLists.txt includes it
+include(${CMAKE_SOURCE_DIR}/cmake/bench.cmake)
+# engine run tests (helper "run"): the test-only registry, a CLI binary on it, and the tests
+add_library(uf_test_stages STATIC tests/engine/test_stages.c tests/engine/run_helpers.c)
+target_include_directories(uf_test_stages PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(uf_test_stages PRIVATE ${UF_WARNINGS})
+target_link_libraries(uf_test_stages PUBLIC uf_engine)
+add_executable(uf_test_cli tests/engine/uf_test_cli.c)
+target_compile_options(uf_test_cli PRIVATE ${UF_WARNINGS})
+target_link_libraries(uf_test_cli PRIVATE uf_test_stages)
+uf_add_test(run_test SOURCES tests/engine/run_test.c LIBS uf_test_stages LABELS slow)
+uf_add_test(cli_test SOURCES tests/engine/cli_test.c LIBS uf_test_stages LABELS slow)
+add_dependencies(cli_test uf_test_cli)

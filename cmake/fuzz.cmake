@@ -1,1 +1,21 @@
-# cmake/fuzz.cmake: libFuzzer targets (clang, -DUF_FUZZ=ON)
+# cmake/fuzz.cmake: libFuzzer targets for the mesh readers (tests/fuzz), built with clang
+# when configured with -DUF_FUZZ=ON; scripts/fuzz-smoke.sh runs them (`make fuzz-smoke`).
+# The mesh sources are compiled once more with coverage instrumentation into uf_mesh_fuzz
+# so that libFuzzer sees inside the parsers; the rest links as usual.
+if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "UF_FUZZ=ON needs clang (configure with CC=clang)")
+endif()
+set(UF_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+get_target_property(UF_MESH_SOURCES uf_mesh SOURCES)
+add_library(uf_mesh_fuzz STATIC ${UF_MESH_SOURCES})
+target_include_directories(uf_mesh_fuzz PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(uf_mesh_fuzz PRIVATE ${UF_WARNINGS} ${UF_FUZZ_FLAGS})
+target_link_libraries(uf_mesh_fuzz PUBLIC uf_engine ${MATH_LIBRARY})
+foreach(fmt obj off ply)
+  add_executable(fuzz_${fmt} ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_${fmt}.c)
+  target_include_directories(fuzz_${fmt} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_compile_options(fuzz_${fmt} PRIVATE ${UF_WARNINGS} -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_${fmt} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_${fmt} PRIVATE uf_mesh_fuzz)
+endforeach()
+add_custom_target(fuzz DEPENDS fuzz_obj fuzz_off fuzz_ply)

@@ -13,9 +13,30 @@ uf_add_library(uf_stages
     stages/core/artifact.c
     stages/registry.c
     ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
+    stages/core/binary_curvature_io.c
     # stage files, sorted:
-  DEPS uf_mc uf_volume uf_io uf_mesh uf_engine
+    stages/compute_mean_curvature_from_binary.c
+    stages/conformalized_mean_curvature_flow.c
+    stages/find_all_curvature_cutoff_index.c
+    stages/get_colors.c
+    stages/mean_curvature_binary.c
+    stages/measure_props_trimesh.c
+    stages/read_mesh.c
+    stages/savemat.c
+    stages/select_cmcf_reference.c
+    stages/synthetic_cell.c
+    stages/voxelize_image_mesh_pts.c
+  DEPS uf_cmcf uf_binary uf_mc uf_volume uf_io uf_mesh uf_engine
        ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
 # ---- stage tests ----
 uf_add_test(registry_test SOURCES tests/stages/registry_test.c LIBS uf_stages uf_engine)
+uf_add_test(voxelize_image_mesh_pts_test
+  SOURCES tests/stages/voxelize_image_mesh_pts_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
+uf_add_test(compute_mean_curvature_from_binary_test
+  SOURCES tests/stages/compute_mean_curvature_from_binary_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
+uf_add_test(mean_curvature_binary_test
+  SOURCES tests/stages/mean_curvature_binary_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
+uf_add_test(savemat_test SOURCES tests/stages/savemat_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
+uf_add_test(synthetic_cell_test
+  SOURCES tests/stages/synthetic_cell_test.c LIBS uf_stages uf_engine)

@@ -1,1 +1,3 @@
-# cmake/tests.cmake: tests that span areas (tests/e2e) live here.
+# cmake/tests.cmake: tests that span areas (tests/e2e).
+uf_add_test(oracle_step0_test
+  SOURCES tests/e2e/oracle_step0_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)

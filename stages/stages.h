@@ -11,5 +11,16 @@
     int name##_run(uf_stage_ctx *sc, uf_error *err)
 
 /* keep sorted */
+UF_DECLARE_STAGE(compute_mean_curvature_from_binary);
+UF_DECLARE_STAGE(conformalized_mean_curvature_flow);
+UF_DECLARE_STAGE(find_all_curvature_cutoff_index);
+UF_DECLARE_STAGE(get_colors);
+UF_DECLARE_STAGE(mean_curvature_binary);
+UF_DECLARE_STAGE(measure_props_trimesh);
+UF_DECLARE_STAGE(read_mesh);
+UF_DECLARE_STAGE(savemat);
+UF_DECLARE_STAGE(select_cmcf_reference);
+UF_DECLARE_STAGE(synthetic_cell);
+UF_DECLARE_STAGE(voxelize_image_mesh_pts);
 
 #endif

@@ -36,7 +36,9 @@ void geo_mesh_free(geo_mesh *m);
 int geo_mesh_alloc(geo_mesh *m, int nv, int nf, uf_error *err);
 /* Deep copy of src into dst (dst is freed first). */
 int geo_mesh_copy(geo_mesh *dst, const geo_mesh *src, uf_error *err);
-/* Adds (or replaces) a named per-vertex scalar array, copying `values` (nv). */
+/* Adds (or replaces) a named per-vertex scalar array, copying `values` (nv).  The name must
+ * be an identifier (a letter or '_', then letters, digits, '_'; ≤ 64 bytes) so that it can
+ * be a PLY property name; UF_EINVAL otherwise. */
 int geo_mesh_set_scalar(geo_mesh *m, const char *name, const double *values, uf_error *err);
 /* Returns the named scalar array or NULL (borrowed). */
 const double *geo_mesh_scalar(const geo_mesh *m, const char *name);

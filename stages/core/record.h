@@ -45,8 +45,11 @@ geo_record *geo_record_new(void);
 void geo_record_free(geo_record *r);
 size_t geo_class_size(geo_class c);
 
-/* Adds a field, copying `data` (count = product of dims elements of cls).  Names must be
- * valid MATLAB identifiers and unique; a second add of a name replaces the first. */
+/* Adds a field, copying `data` (count = product of dims elements of cls; may be NULL when
+ * a dim is 0).  Names must be valid MATLAB identifiers (a letter, then letters, digits or
+ * '_', at most 63); a second add of a name replaces the first in place (same position).
+ * cls must be a numeric class or LOGICAL: strings and structs have their own adders.
+ * On failure the record is unchanged, except that a replaced field may be gone. */
 int geo_record_add(geo_record *r, const char *name, geo_class cls, int rank, const size_t *dims,
                    const void *data, uf_error *err);
 /* Conveniences: a 1×1 double, a 1×1 logical, a 1×1 int64, a string, a 1×n double row. */
@@ -59,5 +62,7 @@ int geo_record_add_row(geo_record *r, const char *name, const double *v, size_t 
 int geo_record_add_struct(geo_record *r, const char *name, geo_record *sub, uf_error *err);
 /* The field named `name`, or NULL (borrowed). */
 const geo_field *geo_record_get(const geo_record *r, const char *name);
+/* *count = product of f's dims (1 for a struct; strlen for a string); UF_ENOMEM on overflow. */
+int geo_field_count(const geo_field *f, size_t *count, uf_error *err);
 
 #endif

@@ -1,0 +1,34 @@
+# cmake/bench.cmake: benchmarks under bench/ (figures, not pass/fail; not in ctest).
+# They are built with everything else so that they keep compiling (-DUF_BENCH=OFF skips
+# them); `cmake --build BUILD --target bench` builds and runs them all, one after another.
+#   uf_add_bench(NAME SOURCES src... [LIBS lib...] [ARGS arg...])
+option(UF_BENCH "build the benchmarks under bench/" ON)
+if(UF_BENCH)
+  add_custom_target(bench)
+endif()
+
+function(uf_add_bench name)
+  if(NOT UF_BENCH)
+    return()
+  endif()
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS;ARGS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${UF_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} ${MATH_LIBRARY})
+  add_custom_target(run_${name} COMMAND ${name} ${B_ARGS} DEPENDS ${name} USES_TERMINAL
+                    COMMENT "benchmark ${name}")
+  add_dependencies(bench run_${name})
+endfunction()
+
+# ---- benchmarks, sorted ----
+uf_add_bench(cmcf_bench SOURCES bench/cmcf_bench.c LIBS uf_cmcf uf_mesh uf_engine
+             ARGS ${CMAKE_SOURCE_DIR}/../shared --cell ${CMAKE_SOURCE_DIR}/data/bleb_cell.obj)
+uf_add_bench(hash_bench SOURCES bench/hash_bench.c LIBS uf_engine)
+uf_add_bench(marching_cubes_bench SOURCES bench/marching_cubes_bench.c LIBS uf_mc uf_engine ARGS 200 256)
+uf_add_bench(volume_bench SOURCES bench/volume_bench.c LIBS uf_volume uf_engine ARGS 200 256)
+# the engine around the stages (helper "run"): no-op reruns, overhead per executed stage
+if(UF_BENCH)
+  uf_add_bench(engine_bench SOURCES bench/engine_bench.c ARGS $<TARGET_FILE:uf_test_cli> 15)
+  add_dependencies(engine_bench uf_test_cli)
+endif()

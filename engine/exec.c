@@ -1,0 +1,490 @@
+/* engine/exec.c: the local executor (see exec.h).
+ *
+ * One loop, no threads: signals (SIGCHLD, SIGINT, SIGTERM) arrive on a signalfd, so the
+ * engine keeps no global flag; children's progress arrives on pipes; poll(2) waits on
+ * both with a timeout set by the nearest stage deadline.  Each pass over the topological
+ * order decides every stage whose inputs are known, so the number of passes is bounded by
+ * the number of completions, and a no-op rerun is a single pass. */
+#include "engine/exec.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/signalfd.h>
+#include <sys/stat.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cjson/cJSON.h>
+
+#include "engine/exec_child.h"
+#include "engine/plan.h"
+#include "engine/stagectx.h"
+
+static const struct { int sig; const char *name; } kSignals[] = {
+    {SIGHUP, "SIGHUP"},   {SIGINT, "SIGINT"},   {SIGQUIT, "SIGQUIT"}, {SIGILL, "SIGILL"},
+    {SIGTRAP, "SIGTRAP"}, {SIGABRT, "SIGABRT"}, {SIGBUS, "SIGBUS"},   {SIGFPE, "SIGFPE"},
+    {SIGKILL, "SIGKILL"}, {SIGUSR1, "SIGUSR1"}, {SIGSEGV, "SIGSEGV"}, {SIGUSR2, "SIGUSR2"},
+    {SIGPIPE, "SIGPIPE"}, {SIGALRM, "SIGALRM"}, {SIGTERM, "SIGTERM"}, {SIGXCPU, "SIGXCPU"},
+    {SIGXFSZ, "SIGXFSZ"}, {SIGSYS, "SIGSYS"},
+};
+
+const char *uf_signal_name(int sig, char *buf, size_t n) {
+    for (size_t i = 0; i < sizeof kSignals / sizeof kSignals[0]; i++)
+        if (kSignals[i].sig == sig) return kSignals[i].name;
+    snprintf(buf, n, "signal %d", sig);
+    return buf;
+}
+
+/* ---- results ---- */
+
+uf_stage_result *uf_exec_results_new(const uf_workflow *wf) {
+    /* one block for all the per-stage arrays: hashes first (alignment), then flags */
+    size_t n = wf->n_stages, n_hash = 0, n_out = 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t no = uf_port_count(wf->stages[i].def->outputs);
+        n_hash += wf->stages[i].n_inputs + wf->stages[i].n_file_params + no;
+        n_out += no;
+    }
+    uf_stage_result *res = calloc(n ? n : 1, sizeof *res);
+    uf_hash *hashes = calloc(n_hash + 1, sizeof *hashes);
+    char **pub = calloc(n_out + 1, sizeof *pub);
+    unsigned char *present = calloc(n_out + 1, 1);
+    if (!res || !hashes || !pub || !present) {
+        free(res);
+        free(hashes);
+        free(pub);
+        free(present);
+        return NULL;
+    }
+    for (size_t i = 0; i < n; i++) {
+        const uf_wf_stage *st = &wf->stages[i];
+        uf_stage_result *r = &res[i];
+        r->needed = 1;
+        r->n_outputs = uf_port_count(st->def->outputs);
+        r->in_hashes = hashes;
+        r->file_hashes = hashes + st->n_inputs;
+        r->out_hashes = hashes + st->n_inputs + st->n_file_params;
+        hashes += st->n_inputs + st->n_file_params + r->n_outputs;
+        r->out_present = present;
+        present += r->n_outputs;
+        r->published = pub;
+        pub += r->n_outputs;
+    }
+    /* res[0] (or the empty result when n == 0) holds the blocks' starts for the free */
+    if (n == 0) {
+        res[0].in_hashes = hashes;
+        res[0].out_present = present;
+        res[0].published = pub;
+    }
+    return res;
+}
+
+void uf_exec_results_free(uf_stage_result *res, size_t n) {
+    if (!res) return;
+    for (size_t i = 0; i < n; i++) {
+        uf_stage_result *r = &res[i];
+        for (size_t k = 0; k < r->n_outputs; k++) free(r->published[k]);
+        cJSON_Delete(r->metrics);
+        cJSON_Delete(r->warnings);
+    }
+    free(res[0].in_hashes);
+    free(res[0].out_present);
+    free(res[0].published);
+    free(res);
+}
+
+static long find_or_hint(const uf_workflow *wf, const char *id, const char *what, uf_error *err) {
+    long i = uf_workflow_find(wf, id);
+    if (i >= 0) return i;
+    UF_ERR(err, UF_EINVAL, NULL, "unknown stage id '%s' for %s", id, what);
+    if (wf->n_stages) {
+        /* the closest id by common prefix length, then file order */
+        size_t best = 0, best_len = 0;
+        for (size_t k = 0; k < wf->n_stages; k++) {
+            size_t l = 0;
+            while (id[l] && id[l] == wf->stages[k].id[l]) l++;
+            if (l > best_len) { best = k; best_len = l; }
+        }
+        uf_error_hint(err, "the workflow's stages are '%s'%s; did you mean '%s'?", wf->stages[0].id,
+                      wf->n_stages > 1 ? ", ..." : "", wf->stages[best].id);
+    }
+    return -1;
+}
+
+int uf_exec_select(const uf_workflow *wf, uf_stage_result *res, const char *const *targets,
+                   size_t n_targets, const char *const *forces, size_t n_forces, int force_all,
+                   uf_error *err) {
+    for (size_t i = 0; i < wf->n_stages; i++) {
+        res[i].needed = n_targets == 0;
+        res[i].forced = force_all;
+    }
+    for (size_t t = 0; t < n_targets; t++) {
+        long i = find_or_hint(wf, targets[t], "--target", err);
+        if (i < 0) return UF_EINVAL;
+        res[i].needed = 1;
+    }
+    /* close over ancestors: reverse topological order sees every consumer first */
+    for (size_t k = wf->n_stages; k-- > 0;) {
+        size_t i = wf->order[k];
+        if (!res[i].needed) continue;
+        for (size_t e = 0; e < wf->stages[i].n_inputs; e++) res[wf->stages[i].inputs[e].from_index].needed = 1;
+    }
+    for (size_t f = 0; f < n_forces; f++) {
+        long i = find_or_hint(wf, forces[f], "--force", err);
+        if (i < 0) return UF_EINVAL;
+        res[i].forced = 1;
+    }
+    return 0;
+}
+
+/* ---- deciding a stage ---- */
+
+enum { UP_READY, UP_WAIT, UP_FAILED, UP_MAYBE };
+
+/* Collects the input hashes of stage i from its upstream results. */
+static int upstream(const uf_workflow *wf, uf_stage_result *res, size_t i, const char **culprit) {
+    const uf_wf_stage *st = &wf->stages[i];
+    int state = UP_READY;
+    for (size_t e = 0; e < st->n_inputs; e++) {
+        const uf_wf_input *in = &st->inputs[e];
+        const uf_stage_result *u = &res[in->from_index];
+        if (u->outcome == UF_OUT_FAILED || u->outcome == UF_OUT_SKIPPED) {
+            *culprit = in->from_stage;
+            return UP_FAILED;
+        }
+        if (u->outcome == UF_OUT_WOULD_RUN || u->outcome == UF_OUT_WOULD_MAYBE) {
+            *culprit = in->from_stage;
+            state = UP_MAYBE;
+            continue;
+        }
+        if (u->outcome != UF_OUT_CACHED && u->outcome != UF_OUT_RAN) {
+            if (state == UP_READY) state = UP_WAIT;
+            continue;
+        }
+        long k = uf_port_index(wf->stages[in->from_index].def->outputs, in->from_port);
+        if (k >= 0 && u->out_present[k]) res[i].in_hashes[e] = u->out_hashes[k];
+        else memset(&res[i].in_hashes[e], 0, sizeof res[i].in_hashes[e]);
+    }
+    return state;
+}
+
+static void restore_hit(const uf_wf_stage *st, uf_stage_result *r, cJSON *action) {
+    r->outcome = UF_OUT_CACHED;
+    for (size_t k = 0; k < r->n_outputs; k++)
+        r->out_present[k] = uf_plan_action_output(action, st->def->outputs[k].name, &r->out_hashes[k]) == 0;
+    cJSON_Delete(r->metrics);
+    cJSON_Delete(r->warnings);
+    r->metrics = cJSON_DetachItemFromObjectCaseSensitive(action, "metrics");
+    r->warnings = cJSON_DetachItemFromObjectCaseSensitive(action, "warnings");
+    if (!r->metrics) r->metrics = cJSON_CreateObject();
+    if (!r->warnings) r->warnings = cJSON_CreateArray();
+    const cJSON *s = cJSON_GetObjectItemCaseSensitive(action, "start");
+    snprintf(r->start, sizeof r->start, "%s", cJSON_IsString(s) ? s->valuestring : "");
+    const cJSON *w = cJSON_GetObjectItemCaseSensitive(action, "wall_s");
+    const cJSON *u = cJSON_GetObjectItemCaseSensitive(action, "cpu_s");
+    const cJSON *m = cJSON_GetObjectItemCaseSensitive(action, "peak_rss_kb");
+    r->wall_s = cJSON_IsNumber(w) ? w->valuedouble : 0;
+    r->cpu_s = cJSON_IsNumber(u) ? u->valuedouble : 0;
+    r->peak_rss_kb = cJSON_IsNumber(m) ? (long)m->valuedouble : 0;
+    cJSON_Delete(action);
+}
+
+/* ---- the loop ---- */
+
+static const cJSON *prev_entry(const uf_exec_opts *o, const char *id) {
+    return uf_json_index_get(o->prev_state, id);
+}
+
+/* Computes the key and looks it up; returns 1 when decided (hit, or key failure), 0 when
+ * the stage must run (reason filled), negative on an engine error. */
+static int decide(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size_t i,
+                  const uf_exec_opts *o, uf_error *err) {
+    const uf_wf_stage *st = &wf->stages[i];
+    uf_stage_result *r = &res[i];
+    uf_error ke;
+    uf_error_clear(&ke);
+    if (uf_plan_key(c, st, r->in_hashes, r->file_hashes, &r->key, &ke) != 0) {
+        r->outcome = UF_OUT_FAILED;
+        uf_error_one_line(&ke, r->failure, sizeof r->failure);
+        if (o->progress) uf_progress_failed(o->progress, st->id, r->failure);
+        return 1;
+    }
+    r->key_known = 1;
+    int missing = 0;
+    if (!r->forced) {
+        cJSON *a = NULL;
+        int hit = uf_plan_lookup(c, st->def, &r->key, &a, &missing, err);
+        if (hit < 0) return hit;
+        if (hit) {
+            restore_hit(st, r, a);
+            if (o->progress && !o->dry_run) uf_progress_cached(o->progress, st->id, st->def->name);
+            return 1;
+        }
+    }
+    uf_plan_reason(st, prev_entry(o, st->id), r->file_hashes, r->in_hashes, r->forced, missing,
+                   r->reason, sizeof r->reason);
+    if (o->explain && o->progress) uf_progress_explain(o->progress, st->id, r->reason);
+    return 0;
+}
+
+static int dry_run(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, const uf_exec_opts *o,
+                   uf_error *err) {
+    int failed = 0;
+    for (size_t k = 0; k < wf->n_stages; k++) {
+        size_t i = wf->order[k];
+        uf_stage_result *r = &res[i];
+        if (!r->needed) continue;
+        const char *culprit = NULL;
+        int up = upstream(wf, res, i, &culprit);
+        if (up == UP_FAILED) {
+            r->outcome = UF_OUT_SKIPPED;
+            snprintf(r->failure, sizeof r->failure, "upstream '%s' failed", culprit);
+            continue;
+        }
+        if (up != UP_READY) {
+            r->outcome = UF_OUT_WOULD_MAYBE;
+            snprintf(r->reason, sizeof r->reason,
+                     "after '%s' runs (its key needs that stage's outputs; it may then be a hit)",
+                     culprit ? culprit : "upstream");
+            continue;
+        }
+        int d = decide(c, wf, res, i, o, err);
+        if (d < 0) return d;
+        if (d == 0) r->outcome = UF_OUT_WOULD_RUN;
+        if (r->outcome == UF_OUT_FAILED) failed = 1;
+    }
+    return failed ? UF_ESTAGE : 0;
+}
+
+/* The scheduler's queues: a stage enters `ready` once every stage it reads from is
+ * decided, `runq` when it missed and waits for a free job slot, `lockq` when another
+ * process holds its key's lock.  Consumers are kept in CSR form, so each completion costs
+ * only its out-degree and a whole run is linear in stages + edges. */
+typedef struct sched {
+    size_t *waiting;             /* per stage: inputs not yet decided */
+    size_t *cons_start, *cons;   /* consumers of stage i: cons[cons_start[i] .. cons_start[i+1]) */
+    size_t *ready, r_head, r_tail;
+    size_t *runq, q_head, q_tail;
+    size_t *lockq, n_lock;
+} sched;
+
+static void sched_free(sched *s) {
+    free(s->waiting);
+    free(s->cons_start);
+    free(s->cons);
+    free(s->ready);
+    free(s->runq);
+    free(s->lockq);
+}
+
+static int sched_init(sched *s, const uf_workflow *wf, const uf_stage_result *res) {
+    size_t n = wf->n_stages, ne = 0;
+    memset(s, 0, sizeof *s);
+    for (size_t i = 0; i < n; i++) ne += wf->stages[i].n_inputs;
+    s->waiting = calloc(n + 1, sizeof *s->waiting);
+    s->cons_start = calloc(n + 2, sizeof *s->cons_start);
+    s->cons = calloc(ne + 1, sizeof *s->cons);
+    s->ready = calloc(n + 1, sizeof *s->ready);
+    s->runq = calloc(n + 1, sizeof *s->runq);
+    s->lockq = calloc(n + 1, sizeof *s->lockq);
+    if (!s->waiting || !s->cons_start || !s->cons || !s->ready || !s->runq || !s->lockq) return UF_ENOMEM;
+    for (size_t i = 0; i < n; i++)
+        for (size_t e = 0; e < wf->stages[i].n_inputs; e++) s->cons_start[wf->stages[i].inputs[e].from_index + 1]++;
+    for (size_t i = 0; i < n; i++) s->cons_start[i + 1] += s->cons_start[i];
+    size_t *fill = calloc(n + 1, sizeof *fill);
+    if (!fill) return UF_ENOMEM;
+    for (size_t i = 0; i < n; i++)
+        for (size_t e = 0; e < wf->stages[i].n_inputs; e++) {
+            size_t u = (size_t)wf->stages[i].inputs[e].from_index;
+            s->cons[s->cons_start[u] + fill[u]++] = i;
+        }
+    free(fill);
+    for (size_t k = 0; k < n; k++) {
+        size_t i = wf->order[k];
+        s->waiting[i] = wf->stages[i].n_inputs;
+        if (res[i].needed && s->waiting[i] == 0) s->ready[s->r_tail++] = i;
+    }
+    return 0;
+}
+
+/* Stage u is decided (hit, ran, failed or skipped): its consumers may become ready. */
+static void sched_done(sched *s, const uf_stage_result *res, size_t u) {
+    for (size_t k = s->cons_start[u]; k < s->cons_start[u + 1]; k++) {
+        size_t j = s->cons[k];
+        if (res[j].needed && --s->waiting[j] == 0) s->ready[s->r_tail++] = j;
+    }
+}
+
+/* Takes the lock of stage i's key and starts it; 1 when started or resolved (a hit found
+ * after the lock), 0 when the lock is held elsewhere, negative on error. */
+static int launch(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size_t i, const uf_exec_opts *o,
+                  uf_child *slot, int sfd, const sigset_t *mask, sched *s, uf_error *err) {
+    uf_stage_result *r = &res[i];
+    const uf_wf_stage *st = &wf->stages[i];
+    int lfd = -1, got = uf_cache_trylock(c, &r->key, &lfd, err);
+    if (got <= 0) return got;
+    if (!r->forced) { /* another run may have computed it while we waited */
+        cJSON *a = NULL;
+        int missing = 0, hit = uf_plan_lookup(c, st->def, &r->key, &a, &missing, err);
+        if (hit != 0) {
+            uf_cache_unlock(c, lfd);
+            if (hit < 0) return hit;
+            restore_hit(st, r, a);
+            if (o->progress) uf_progress_cached(o->progress, st->id, st->def->name);
+            sched_done(s, res, i);
+            return 1;
+        }
+    }
+    slot->lock_fd = lfd;
+    int rc = uf_child_start(c, wf, res, i, o, slot, sfd, mask, err);
+    if (rc) {
+        uf_cache_unlock(c, lfd);
+        uf_child_free(slot, r->n_outputs);
+        return rc;
+    }
+    return 1;
+}
+
+int uf_exec_run(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, const uf_exec_opts *o,
+                uf_error *err) {
+    if (o->dry_run) return dry_run(c, wf, res, o, err);
+    int jobs = o->jobs > 0 ? o->jobs : 1;
+    double grace = o->cancel_grace > 0 ? o->cancel_grace : 2.0;
+    sigset_t mask, old;
+    sigemptyset(&mask);
+    sigaddset(&mask, SIGCHLD);
+    sigaddset(&mask, SIGINT);
+    sigaddset(&mask, SIGTERM);
+    sigprocmask(SIG_BLOCK, &mask, &old);
+    int sfd = signalfd(-1, &mask, SFD_CLOEXEC | SFD_NONBLOCK);
+    uf_child *kids = calloc((size_t)jobs, sizeof *kids);
+    struct pollfd *pfds = calloc((size_t)jobs + 1, sizeof *pfds);
+    sched s;
+    int rc = sched_init(&s, wf, res), failed = 0, cancelling = 0, running = 0;
+    double kill_at = 0;
+    if (rc || sfd < 0 || !kids || !pfds) {
+        rc = UF_ERR(err, sfd < 0 ? UF_EIO : UF_ENOMEM, NULL, "cannot set up the executor: %s", strerror(errno));
+        goto out;
+    }
+    for (int j = 0; j < jobs; j++) kids[j].pipe_fd = kids[j].lock_fd = -1;
+    for (;;) {
+        /* decide every ready stage: hits and failures cascade at once, misses queue up */
+        while (!cancelling && !rc && s.r_head < s.r_tail) {
+            size_t i = s.ready[s.r_head++];
+            uf_stage_result *r = &res[i];
+            const char *culprit = NULL;
+            if (upstream(wf, res, i, &culprit) == UP_FAILED) {
+                r->outcome = UF_OUT_SKIPPED;
+                snprintf(r->failure, sizeof r->failure, "upstream '%s' failed", culprit);
+                if (o->progress) uf_progress_skipped(o->progress, wf->stages[i].id, r->failure);
+                sched_done(&s, res, i);
+                continue;
+            }
+            int d = decide(c, wf, res, i, o, err);
+            if (d < 0) { rc = d; break; }
+            if (d) {
+                failed |= r->outcome == UF_OUT_FAILED;
+                sched_done(&s, res, i);
+            } else {
+                s.runq[s.q_tail++] = i;
+            }
+        }
+        /* fill free slots: first the stages whose lock was busy, then the queue in order */
+        size_t n_lock = s.n_lock;
+        s.n_lock = 0;
+        size_t total = n_lock + (s.q_tail - s.q_head);
+        for (size_t k = 0; k < total; k++) {
+            int from_lockq = k < n_lock;
+            if (!from_lockq && (cancelling || rc || running >= jobs)) break;
+            size_t i = from_lockq ? s.lockq[k] : s.runq[s.q_head++];
+            if (cancelling || rc || running >= jobs) {
+                s.lockq[s.n_lock++] = i;
+                continue;
+            }
+            uf_child *slot = NULL;
+            for (int j = 0; j < jobs && !slot; j++)
+                if (kids[j].pid == 0) slot = &kids[j];
+            int l = launch(c, wf, res, i, o, slot, sfd, &mask, &s, err);
+            if (l < 0) rc = l;
+            else if (l == 0) s.lockq[s.n_lock++] = i;
+            else if (slot->pid > 0) running++;
+        }
+        if (s.r_head < s.r_tail && !cancelling && !rc) continue; /* hits after a lock */
+        if (running == 0 && (s.n_lock == 0 || cancelling || rc)) break;
+        /* wait for a signal, a progress tick, a deadline, or the next lock retry */
+        double now = uf_mono_now(), wake = s.n_lock ? now + 0.05 : 0;
+        nfds_t np = 0;
+        pfds[np].fd = sfd;
+        pfds[np++].events = POLLIN;
+        for (int j = 0; j < jobs; j++) {
+            if (kids[j].pid <= 0) continue;
+            if (kids[j].deadline > 0 && !kids[j].timed_out && (wake == 0 || kids[j].deadline < wake)) wake = kids[j].deadline;
+            if (kids[j].pipe_fd >= 0) {
+                pfds[np].fd = kids[j].pipe_fd;
+                pfds[np++].events = POLLIN;
+            }
+        }
+        if (cancelling && kill_at > 0 && (wake == 0 || kill_at < wake)) wake = kill_at;
+        int timeout = wake == 0 ? -1 : (int)ceil(fmax(0.0, wake - now) * 1000.0);
+        if (poll(pfds, np, timeout) < 0 && errno != EINTR) {
+            rc = UF_ERR(err, UF_EIO, NULL, "poll: %s", strerror(errno));
+            break;
+        }
+        struct signalfd_siginfo si;
+        while (read(sfd, &si, sizeof si) == (ssize_t)sizeof si) {
+            if ((si.ssi_signo == SIGINT || si.ssi_signo == SIGTERM) && !cancelling) {
+                cancelling = 1;
+                kill_at = uf_mono_now() + grace;
+                for (int j = 0; j < jobs; j++)
+                    if (kids[j].pid > 0) kill(kids[j].pid, SIGTERM);
+            }
+        }
+        for (int j = 0; j < jobs; j++)
+            if (kids[j].pid > 0 && kids[j].pipe_fd >= 0) uf_child_read_progress(wf, &kids[j], o);
+        now = uf_mono_now();
+        for (int j = 0; j < jobs; j++) {
+            uf_child *ch = &kids[j];
+            if (ch->pid <= 0) continue;
+            if (ch->deadline > 0 && !ch->timed_out && now >= ch->deadline) {
+                ch->timed_out = 1;
+                kill(ch->pid, SIGKILL);
+            }
+            if (cancelling && kill_at > 0 && now >= kill_at) kill(ch->pid, SIGKILL);
+            int status;
+            struct rusage ru;
+            if (wait4(ch->pid, &status, WNOHANG, &ru) != ch->pid) continue;
+            if (ch->pipe_fd >= 0) uf_child_read_progress(wf, ch, o);
+            size_t i = ch->stage;
+            int frc = uf_child_finish(c, wf, res, ch, status, &ru, cancelling, o, err);
+            running--;
+            if (frc && !rc) rc = frc;
+            failed |= res[i].outcome == UF_OUT_FAILED;
+            sched_done(&s, res, i);
+        }
+    }
+out:
+    for (size_t i = 0; i < wf->n_stages; i++)
+        if (res[i].needed && res[i].outcome == UF_OUT_PENDING && (cancelling || rc)) {
+            res[i].outcome = UF_OUT_SKIPPED;
+            snprintf(res[i].failure, sizeof res[i].failure, "%s", cancelling ? "cancelled" : "not run");
+        }
+    if (o->progress) uf_progress_end(o->progress);
+    if (sfd >= 0) close(sfd);
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    sched_free(&s);
+    free(kids);
+    free(pfds);
+    if (rc) return rc;
+    if (cancelling) return UF_ERR(err, UF_ECANCEL, NULL, "cancelled");
+    return failed ? UF_ESTAGE : 0;
+}

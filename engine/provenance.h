@@ -1,0 +1,49 @@
+/* engine/provenance.h: <results>/provenance.json, the record of one run.
+ *
+ * Keys in a fixed order (cJSON keeps insertion order), so two runs differ only where
+ * they really differ:
+ *   {"format": "unwrapflow-provenance/1",
+ *    "engine": {"name", "version", "commit"},
+ *    "libraries": {"libyaml", "cJSON", "OpenSSL", ...stage libraries},
+ *    "host": {"hostname", "os", "cpu", "cores"},
+ *    "command_line": [...], "cwd",
+ *    "started", "finished" (UTC ISO 8601), "status" ("ok" | "failed" | "cancelled"),
+ *    "workflow": {"name", "description", "path", "files": [{"path", "sha256"}],
+ *                 "vars", "overrides", "results", "cache"},
+ *    "stages": [{"id", "stage", "version", "key", "cache" ("hit"|"miss"|"failed"|"skipped"),
+ *                "reason", "failure", "params", "input_files": {param: {"path", "sha256"}},
+ *                "inputs": {port: {"from", "sha256"}}, "outputs": {port: {"sha256", "published"}},
+ *                "start", "wall_s", "cpu_s", "peak_rss_kb", "metrics", "warnings"}]}
+ * Stages appear in the workflow's topological order; stages outside --target are left out.
+ * On a hit, start, wall, cpu and memory are those of the run that computed the outputs.
+ */
+#ifndef UF_ENGINE_PROVENANCE_H
+#define UF_ENGINE_PROVENANCE_H
+
+#include "engine/error.h"
+#include "engine/exec.h"
+#include "engine/versions.h"
+#include "engine/workflow.h"
+
+struct cJSON;
+
+typedef struct uf_prov_info {
+    int argc;
+    char **argv;                     /* borrowed */
+    const char *cache_dir;
+    const char *started, *finished;  /* UTC ISO 8601 */
+    const char *status;
+    const uf_lib_versions *libs;     /* may be NULL */
+} uf_prov_info;
+
+/* The provenance document (caller frees with cJSON_Delete); NULL when out of memory. */
+struct cJSON *uf_provenance_build(const uf_workflow *wf, const uf_stage_result *res,
+                                  const uf_prov_info *info);
+/* Builds it and writes <results>/provenance.json (through publish's checks, atomically). */
+int uf_provenance_write(const uf_workflow *wf, const uf_stage_result *res, const uf_prov_info *info,
+                        uf_error *err);
+
+/* Host description for provenance and --version: {"hostname", "os", "cpu", "cores"}. */
+struct cJSON *uf_provenance_host(void);
+
+#endif

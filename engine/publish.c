@@ -1,0 +1,285 @@
+/* engine/publish.c: the results folder (see publish.h).
+ *
+ * The walk from the results folder to a file's folder goes one component at a time with
+ * openat(O_DIRECTORY|O_NOFOLLOW), creating what is missing; a component that is a symlink
+ * is resolved and followed only when it stays inside the results folder.  The final write
+ * is to a fresh temporary name in that folder (O_EXCL|O_NOFOLLOW), then renameat. */
+#include "engine/publish.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <linux/fs.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cjson/cJSON.h>
+
+#include "engine/fs.h"
+#include "engine/plan.h"
+#include "engine/stagectx.h"
+
+typedef struct dest {
+    char root[PATH_MAX]; /* realpath of the results folder */
+    char dir[PATH_MAX];  /* the file's folder (real path) */
+    int dirfd;
+    const char *base;    /* last component of rel (borrowed) */
+} dest;
+
+static int inside(const char *root, const char *p) {
+    size_t n = strlen(root);
+    return strncmp(root, p, n) == 0 && (p[n] == '\0' || p[n] == '/' || (n == 1 && root[0] == '/'));
+}
+
+static int refuse(const char *rel, const char *what, uf_error *err) {
+    return UF_ERR(err, UF_EINVAL, NULL,
+                  "refusing to publish '%s': '%s' is a symlink that points out of the results folder", rel, what);
+}
+
+/* Opens the folder rel's file goes into (creating folders), with every check. */
+static int open_dest(const char *results_dir, const char *rel, dest *d, uf_error *err) {
+    d->dirfd = -1;
+    if (!rel[0] || rel[0] == '/')
+        return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': not a path inside the results folder", rel);
+    int rc = uf_fs_mkdir_p(results_dir, 0777, err);
+    if (rc) return rc;
+    if (!realpath(results_dir, d->root))
+        return UF_ERR(err, UF_EIO, NULL, "cannot resolve '%s': %s", results_dir, strerror(errno));
+    snprintf(d->dir, sizeof d->dir, "%s", d->root);
+    int fd = open(d->root, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", d->root, strerror(errno));
+    const char *s = rel;
+    for (;;) {
+        const char *slash = strchr(s, '/');
+        if (!slash) break;
+        char comp[NAME_MAX + 1];
+        size_t len = (size_t)(slash - s);
+        if (len > NAME_MAX) { close(fd); return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' has a name too long", rel); }
+        memcpy(comp, s, len);
+        comp[len] = '\0';
+        s = slash + 1;
+        if (len == 0 || strcmp(comp, ".") == 0) continue;
+        if (strcmp(comp, "..") == 0) {
+            close(fd);
+            return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': '..' would leave the results folder", rel);
+        }
+        int next = openat(fd, comp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        if (next < 0 && errno == ENOENT) {
+            if (mkdirat(fd, comp, 0777) != 0 && errno != EEXIST) {
+                int e = errno;
+                close(fd);
+                return UF_ERR(err, uf_fs_status_of_errno(e), NULL, "cannot create '%s/%s': %s", d->dir, comp, strerror(e));
+            }
+            next = openat(fd, comp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        }
+        char path[PATH_MAX];
+        if (snprintf(path, sizeof path, "%s/%s", d->dir, comp) >= (int)sizeof path) {
+            close(fd);
+            return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' is too long", rel);
+        }
+        if (next < 0 && (errno == ELOOP || errno == ENOTDIR)) {
+            struct stat sb;
+            char real[PATH_MAX];
+            if (fstatat(fd, comp, &sb, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(sb.st_mode)) {
+                if (!realpath(path, real) || !inside(d->root, real)) { close(fd); return refuse(rel, path, err); }
+                next = open(real, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+                snprintf(path, sizeof path, "%s", real);
+            } else {
+                close(fd);
+                return UF_ERR(err, UF_EINVAL, NULL, "cannot publish '%s': '%s' is not a folder", rel, path);
+            }
+        }
+        if (next < 0) {
+            int e = errno;
+            close(fd);
+            return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", path, strerror(e));
+        }
+        close(fd);
+        fd = next;
+        snprintf(d->dir, sizeof d->dir, "%s", path);
+    }
+    if (!s[0] || strcmp(s, ".") == 0 || strcmp(s, "..") == 0) {
+        close(fd);
+        return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': not a file name", rel);
+    }
+    struct stat sb;
+    if (fstatat(fd, s, &sb, AT_SYMLINK_NOFOLLOW) == 0) {
+        char path[PATH_MAX], real[PATH_MAX];
+        if (snprintf(path, sizeof path, "%s/%s", d->dir, s) >= (int)sizeof path) {
+            close(fd);
+            return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' is too long", rel);
+        }
+        if (S_ISLNK(sb.st_mode) && (!realpath(path, real) || !inside(d->root, real))) {
+            close(fd);
+            return refuse(rel, path, err);
+        }
+        if (S_ISDIR(sb.st_mode)) {
+            close(fd);
+            return UF_ERR(err, UF_EINVAL, NULL, "cannot publish '%s': '%s' is a folder", rel, path);
+        }
+    }
+    d->dirfd = fd;
+    d->base = s;
+    return 0;
+}
+
+static int open_tmp(dest *d, char *name, size_t n, uf_error *err) {
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    unsigned long x = (unsigned long)ts.tv_nsec ^ ((unsigned long)getpid() << 16);
+    for (int attempt = 0; attempt < 100; attempt++) {
+        x = x * 6364136223846793005ul + 1442695040888963407ul;
+        snprintf(name, n, ".%.200s.uf-%08lx", d->base, (x >> 20) & 0xfffffffful);
+        int fd = openat(d->dirfd, name, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+        if (fd >= 0) return fd;
+        if (errno != EEXIST)
+            return UF_ERR(err, uf_fs_status_of_errno(errno), NULL, "cannot create a file in '%s': %s", d->dir,
+                          strerror(errno));
+    }
+    return UF_ERR(err, UF_EIO, NULL, "cannot create a temporary file in '%s'", d->dir);
+}
+
+static int copy_fd(const char *src, int out, const char *dst_name, uf_error *err) {
+    int in = open(src, O_RDONLY | O_CLOEXEC);
+    if (in < 0) return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", src, strerror(errno));
+    int rc = 0;
+#ifdef FICLONE
+    if (ioctl(out, FICLONE, in) == 0) {
+        close(in);
+        return 0;
+    }
+#endif
+    char buf[1 << 16];
+    for (;;) {
+        ssize_t k = read(in, buf, sizeof buf);
+        if (k < 0 && errno == EINTR) continue;
+        if (k < 0) { rc = UF_ERR(err, UF_EIO, NULL, "cannot read '%s': %s", src, strerror(errno)); break; }
+        if (k == 0) break;
+        if ((rc = uf_fs_write_all(out, buf, (size_t)k, dst_name, err)) != 0) break;
+    }
+    close(in);
+    return rc;
+}
+
+static const char *ext_of(const char *base) {
+    const char *dot = strrchr(base, '.');
+    return dot && dot != base ? dot + 1 : "";
+}
+
+/* Writes either a copy/conversion of src or the bytes (src NULL) to rel. */
+static int publish(const char *results_dir, const char *rel, const char *src, const uf_format *fmt,
+                   const void *data, size_t n, uf_error *err) {
+    dest d;
+    int rc = open_dest(results_dir, rel, &d, err);
+    if (rc) return rc;
+    const char *ext = ext_of(d.base);
+    int convert = 0;
+    if (src && fmt && strcmp(ext, fmt->canonical_ext) != 0) {
+        int known = 0;
+        for (const char *const *e = fmt->publish_exts; e && *e; e++) known |= strcmp(*e, ext) == 0;
+        if (!known || !fmt->convert) {
+            char list[256] = "";
+            size_t k = 0;
+            for (const char *const *e = fmt->publish_exts; e && *e && k < sizeof list; e++)
+                k += (size_t)snprintf(list + k, sizeof list - k, "%s.%s", k ? ", " : "", *e);
+            close(d.dirfd);
+            return UF_ERR(err, UF_EINVAL, NULL, "cannot publish a %s as '%s': known extensions are %s", fmt->type, rel,
+                          list[0] ? list : "none");
+        }
+        convert = 1;
+    }
+    char tmp[300], tmp_path[PATH_MAX + 310];
+    int fd = open_tmp(&d, tmp, sizeof tmp, err);
+    if (fd < 0) { close(d.dirfd); return fd; }
+    snprintf(tmp_path, sizeof tmp_path, "%s/%s", d.dir, tmp);
+    if (!src) rc = uf_fs_write_all(fd, data, n, tmp_path, err);
+    else if (!convert) rc = copy_fd(src, fd, tmp_path, err);
+    if (close(fd) != 0 && !rc) rc = UF_ERR(err, UF_EIO, NULL, "cannot write '%s': %s", tmp_path, strerror(errno));
+    if (!rc && convert) rc = fmt->convert(src, tmp_path, ext, err);
+    if (!rc && renameat(d.dirfd, tmp, d.dirfd, d.base) != 0)
+        rc = UF_ERR(err, UF_EIO, NULL, "cannot publish '%s/%s': %s", d.dir, d.base, strerror(errno));
+    if (rc) unlinkat(d.dirfd, tmp, 0);
+    close(d.dirfd);
+    if (rc) uf_error_context(err, "while publishing '%s'", rel);
+    return rc;
+}
+
+int uf_publish_file(const char *results_dir, const char *rel, const char *src, const uf_format *fmt,
+                    uf_error *err) {
+    return publish(results_dir, rel, src, fmt, NULL, 0, err);
+}
+
+int uf_publish_bytes(const char *results_dir, const char *rel, const void *data, size_t n, uf_error *err) {
+    return publish(results_dir, rel, NULL, NULL, data, n, err);
+}
+
+/* ---- every output ---- */
+
+static void stamp(const struct stat *sb, const char *hex, char *out, size_t n) {
+    snprintf(out, n, "%s %llu:%llu:%lld:%lld", hex, (unsigned long long)sb->st_dev, (unsigned long long)sb->st_ino,
+             (long long)sb->st_size, (long long)sb->st_mtim.tv_sec * 1000000000LL + sb->st_mtim.tv_nsec);
+}
+
+static int publish_one(const uf_workflow *wf, const uf_format *fmt, uf_cache *c, const char *rel,
+                       const uf_hash *h, const uf_json_index *memo_prev, cJSON *memo_new, uf_error *err) {
+    char hex[65], full[PATH_MAX + 512], st_now[200];
+    uf_hash_hex(h, hex);
+    snprintf(full, sizeof full, "%s/%s", wf->results_dir, rel);
+    struct stat sb;
+    const cJSON *old = uf_json_index_get(memo_prev, rel);
+    if (cJSON_IsString(old) && lstat(full, &sb) == 0 && S_ISREG(sb.st_mode)) {
+        stamp(&sb, hex, st_now, sizeof st_now);
+        if (strcmp(st_now, old->valuestring) == 0) {
+            cJSON_AddStringToObject(memo_new, rel, st_now);
+            return 0;
+        }
+    }
+    char src[PATH_MAX];
+    uf_cache_object_path(c, h, src, sizeof src);
+    int rc = uf_publish_file(wf->results_dir, rel, src, fmt, err);
+    if (rc) return rc;
+    if (lstat(full, &sb) == 0 && S_ISREG(sb.st_mode)) {
+        stamp(&sb, hex, st_now, sizeof st_now);
+        cJSON_AddStringToObject(memo_new, rel, st_now);
+    }
+    return 0;
+}
+
+int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, uf_stage_result *res,
+                   const uf_json_index *memo_prev, cJSON *memo_new, uf_error *err) {
+    int first = 0;
+    for (size_t i = 0; i < wf->n_stages; i++) {
+        const uf_wf_stage *st = &wf->stages[i];
+        uf_stage_result *r = &res[i];
+        if (!r->needed || (r->outcome != UF_OUT_CACHED && r->outcome != UF_OUT_RAN)) continue;
+        for (size_t k = 0; k < r->n_outputs; k++) {
+            if (!r->out_present[k]) continue;
+            const uf_port *port = &st->def->outputs[k];
+            const uf_format *fmt = uf_registry_format(reg, port->type);
+            char rel[PATH_MAX];
+            rel[0] = '\0';
+            for (size_t p = 0; p < st->n_publish; p++)
+                if (strcmp(st->publish[p].port, port->name) == 0) snprintf(rel, sizeof rel, "%s", st->publish[p].path);
+            if (!rel[0]) snprintf(rel, sizeof rel, "%s/%s.%s", st->id, port->name, fmt ? fmt->canonical_ext : "bin");
+            uf_error e;
+            uf_error_clear(&e);
+            int rc = publish_one(wf, fmt, c, rel, &r->out_hashes[k], memo_prev, memo_new, &e);
+            if (rc) {
+                if (!first) {
+                    *err = e;
+                    if (e.where.file) err->where.file = err->file;
+                    first = rc;
+                }
+                continue;
+            }
+            free(r->published[k]);
+            r->published[k] = strdup(rel);
+        }
+    }
+    return first;
+}

@@ -1,0 +1,47 @@
+/* engine/run.h: one `unwrapflow run` (or `status`) from start to end:
+ * load → plan → execute → publish → provenance → state for the next explanation.
+ *
+ * The registry is handed in (the CLI passes the built-in one, tests their own); nothing
+ * here is global.  Lines per stage go to `log` (stderr in the CLI); the plan of a dry run
+ * and the answer of `status` go to `out` (stdout):
+ *     "  up to date  surface (read_mesh)"
+ *     "  would run   cmcf (conformalized_mean_curvature_flow): param 'delta' changed 1e-4 → 5e-4"
+ *     "  may run     uv (uv_map): after 'cmcf' runs (its key needs that stage's outputs; ...)"
+ */
+#ifndef UF_ENGINE_RUN_H
+#define UF_ENGINE_RUN_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "engine/error.h"
+#include "engine/registry.h"
+#include "engine/versions.h"
+
+typedef struct uf_run_opts {
+    const char *workflow;                               /* path of the workflow file */
+    const char *const *sets;    size_t n_sets;          /* "STAGE.PARAM=VALUE" */
+    const char *const *vars;    size_t n_vars;          /* "NAME=VALUE" */
+    const char *const *targets; size_t n_targets;       /* stage ids; none = all */
+    const char *const *forces;  size_t n_forces;        /* stage ids */
+    int force_all;
+    int jobs;                                           /* ≤ 0: 1 */
+    int dry_run;                                        /* print the plan, run nothing */
+    int status;                                         /* `status`: like dry_run, other words */
+    int explain;                                        /* print why each stage runs */
+    const char *cache_dir;     /* NULL: $UNWRAPFLOW_CACHE, else .unwrapflow next to the workflow */
+    const char *results_dir;   /* NULL: the workflow's `results:` */
+    int argc; char **argv;     /* the command line, for the provenance (borrowed) */
+    FILE *out;                 /* plan and status lines; may be NULL */
+    FILE *log;                 /* per-stage lines; may be NULL */
+    int log_tty;               /* live bars on log: 1, 0, or -1 to ask isatty */
+    const uf_lib_versions *libs; /* libraries of the stages, for the provenance; may be NULL */
+    double cancel_grace;       /* seconds from SIGTERM to SIGKILL of children (0: 2 s) */
+} uf_run_opts;
+
+/* Returns 0 when every stage succeeded (or would be up to date), UF_ESTAGE when a stage
+ * failed (err says which), UF_ECANCEL on SIGINT/SIGTERM, another negative status for a
+ * workflow or engine error (err filled, with the file location for workflow errors). */
+int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err);
+
+#endif

@@ -1,0 +1,33 @@
+/* engine/versions.h: versions of the libraries a run used, asked at run time.
+ *
+ * The engine asks libyaml, cJSON and libcrypto itself.  Libraries only stages link
+ * (CHOLMOD, CGAL, libtiff, matio) are asked through a table the caller hands in — the
+ * stages side fills it (stages/ knows those libraries; the engine must not link them) and
+ * the CLI passes it to uf_main_with_versions.  Each entry writes its version text into a
+ * buffer; the table is static const and each getter pure, so no state is shared. */
+#ifndef UF_ENGINE_VERSIONS_H
+#define UF_ENGINE_VERSIONS_H
+
+#include <stddef.h>
+
+struct cJSON;
+
+typedef struct uf_lib_version {
+    const char *name;                      /* "CHOLMOD", "CGAL", "libtiff", "matio" */
+    void (*get)(char *buf, size_t n);      /* writes e.g. "5.12.0"; always NUL-terminates */
+} uf_lib_version;
+
+typedef struct uf_lib_versions {
+    const uf_lib_version *libs;            /* borrowed; n entries */
+    size_t n;
+} uf_lib_versions;
+
+/* The engine's version ("0.1.0") and git commit ("abc1234…" or "unknown"). */
+const char *uf_engine_version(void);
+const char *uf_engine_commit(void);
+
+/* An object {name: version} of libyaml, cJSON, OpenSSL and then every entry of `extra`
+ * (may be NULL), in that order; caller frees with cJSON_Delete. */
+struct cJSON *uf_versions_json(const uf_lib_versions *extra);
+
+#endif

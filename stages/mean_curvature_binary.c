@@ -1,0 +1,53 @@
+/* stages/mean_curvature_binary.c: stage — the mean curvature volume of a binary's surface.
+ *
+ * u-Unwrap3D: segmentation.mean_curvature_binary(binary, smooth, mask, smooth_gradient, eps)
+ * → (H, normals, sdf); the kernel is stages/core/binary_curvature.h.  The seed's Step 6 calls
+ * it with smooth=3, smooth_gradient=None on the topographic binary.
+ */
+#include <stdlib.h>
+
+#include "stages/core/artifact.h"
+#include "stages/core/binary_curvature.h"
+#include "stages/core/binary_curvature_io.h"
+#include "stages/stages.h"
+
+const uf_port mean_curvature_binary_inputs[] = {
+    {"binary", "volume", 0, "the solid, > 0 inside"},
+    {NULL, NULL, 0, NULL},
+};
+const uf_port mean_curvature_binary_outputs[] = {
+    {"H", "volume", 0, "mean curvature (float64, 1/voxel, > 0 convex); NaN off the surface shell with mask"},
+    {"normals", "record", 0, "normals: (3, n0, n1, n2) unit inward normal field"},
+    {"sdf", "volume", 0, "the signed distance (float64, > 0 inside)"},
+    {NULL, NULL, 0, NULL},
+};
+
+int mean_curvature_binary_run(uf_stage_ctx *sc, uf_error *err) {
+    /* ---- inputs ---- */
+    geo_binary_curvature_opts o;
+    o.smooth = uf_param_is_null(sc, "smooth") ? 0 : uf_param_number(sc, "smooth");
+    o.mask = uf_param_bool(sc, "mask");
+    o.smooth_gradient = uf_param_is_null(sc, "smooth_gradient") ? 0 : uf_param_number(sc, "smooth_gradient");
+    o.eps = uf_param_number(sc, "eps");
+    uint8_t *mask = NULL;
+    size_t dims[3];
+    int rc = uf_read_mask_input(sc, "binary", &mask, dims, err);
+    if (rc) return rc;
+
+    /* ---- compute ---- */
+    size_t n = dims[0] * dims[1] * dims[2];
+    double *H = malloc(n * sizeof *H), *normals = malloc(3 * n * sizeof *normals), *sdf = malloc(n * sizeof *sdf);
+    if (!H || !normals || !sdf)
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu×%zu×%zu curvature volume", dims[0], dims[1], dims[2]);
+    if (!rc) rc = geo_mean_curvature_binary(mask, dims, &o, H, normals, sdf, err);
+
+    /* ---- outputs ---- */
+    if (!rc && !(rc = uf_write_f64_volume_output(sc, "H", H, dims, err)) &&
+        !(rc = uf_write_normals_output(sc, "normals", normals, dims, err)))
+        rc = uf_write_f64_volume_output(sc, "sdf", sdf, dims, err);
+    free(H);
+    free(normals);
+    free(sdf);
+    free(mask);
+    return rc;
+}

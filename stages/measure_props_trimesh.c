@@ -1,0 +1,76 @@
+/* stages/measure_props_trimesh.c: meshtools.measure_props_trimesh — is the surface a
+ * closed, orientable volume, and of which genus.
+ *
+ * As the reference: with `clean`, the mesh is rebuilt as Trimesh(process=True,
+ * validate=True) (mesh_repair.h); then the properties of mesh_topology.h are measured.
+ * `main_component` is documented by u-Unwrap3D as "measure the largest component" but
+ * ignored there (it always splits); here true measures the component with the most
+ * vertices (after trimesh's split, holes of 3 and 4 edges refilled) and false the whole
+ * mesh as it is (docs/COMPATIBILITY.md).
+ *
+ * Output `props`: a record with, in this order, convex, volume, watertight, orientability
+ * (logical), euler_number (int64) and genus (double); the same six as metrics.
+ */
+#include "stages/core/artifact.h"
+#include "stages/core/mesh_repair.h"
+#include "stages/core/mesh_topology.h"
+#include "stages/stages.h"
+
+const uf_port measure_props_trimesh_inputs[] = {
+    {"mesh", "mesh", 0, "the surface to measure"},
+    {NULL, NULL, 0, NULL},
+};
+const uf_port measure_props_trimesh_outputs[] = {
+    {"props", "record", 0, "convex, volume, watertight, orientability, euler_number, genus"},
+    {NULL, NULL, 0, NULL},
+};
+
+static geo_record *props_record(const geo_mesh_props *p, uf_error *err) {
+    geo_record *r = geo_record_new();
+    if (!r) {
+        UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the props record");
+        return NULL;
+    }
+    int rc = geo_record_add_logical(r, "convex", p->convex, err);
+    if (!rc) rc = geo_record_add_logical(r, "volume", p->volume, err);
+    if (!rc) rc = geo_record_add_logical(r, "watertight", p->watertight, err);
+    if (!rc) rc = geo_record_add_logical(r, "orientability", p->orientability, err);
+    if (!rc) rc = geo_record_add_int64(r, "euler_number", p->euler_number, err);
+    if (!rc) rc = geo_record_add_double(r, "genus", p->genus, err);
+    if (rc) {
+        geo_record_free(r);
+        return NULL;
+    }
+    return r;
+}
+
+int measure_props_trimesh_run(uf_stage_ctx *sc, uf_error *err) {
+    /* ---- inputs ---- */
+    int main_component = uf_param_bool(sc, "main_component"), clean = uf_param_bool(sc, "clean");
+    geo_mesh m, main;
+    geo_mesh_init(&m);
+    geo_mesh_init(&main);
+    int rc = uf_read_mesh_input(sc, "mesh", &m, err);
+    /* ---- compute ---- */
+    if (!rc && clean) rc = geo_mesh_clean(&m, 1, 1, err);
+    if (!rc && m.nf == 0) rc = UF_ERR(err, UF_EINVAL, NULL, "the mesh has no faces to measure");
+    if (!rc && main_component) rc = geo_mesh_largest_component(&m, &main, NULL, err);
+    geo_mesh_props p;
+    if (!rc) rc = geo_mesh_props_measure(main_component ? &main : &m, &p, err);
+    /* ---- outputs ---- */
+    geo_record *r = rc ? NULL : props_record(&p, err);
+    if (!rc && !r) rc = err->code ? err->code : UF_ENOMEM;
+    if (!rc) rc = uf_write_record_output(sc, "props", r, err);
+    if (!rc) {
+        uf_metric_bool(sc, "convex", p.convex);
+        uf_metric_bool(sc, "volume", p.volume);
+        uf_metric_bool(sc, "watertight", p.watertight);
+        uf_metric_bool(sc, "orientability", p.orientability);
+        uf_metric_number(sc, "euler_number", (double)p.euler_number);
+        uf_metric_number(sc, "genus", p.genus);
+    }
+    geo_record_free(r);
+    geo_mesh_free(&m);
+    geo_mesh_free(&main);
+    return rc;
+}
