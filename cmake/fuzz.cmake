@@ -19,3 +19,19 @@ foreach(fmt obj off ply)
   target_link_libraries(fuzz_${fmt} PRIVATE uf_mesh_fuzz)
 endforeach()
 add_custom_target(fuzz DEPENDS fuzz_obj fuzz_off fuzz_ply)
+
+# The workflow loader: engine sources instrumented the same way, on the engine tests'
+# fake-stage registry (tests/engine/workflow_fixture.c).
+get_target_property(UF_ENGINE_SOURCES uf_engine SOURCES)
+add_library(uf_engine_fuzz STATIC ${UF_ENGINE_SOURCES})
+target_include_directories(uf_engine_fuzz PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(uf_engine_fuzz PRIVATE ${UF_WARNINGS} ${UF_FUZZ_FLAGS})
+target_compile_definitions(uf_engine_fuzz PUBLIC UF_VERSION="${PROJECT_VERSION}")
+target_link_libraries(uf_engine_fuzz PUBLIC PkgConfig::YAML PkgConfig::CJSON PkgConfig::CRYPTO ${MATH_LIBRARY})
+add_executable(fuzz_workflow ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_workflow.c
+  ${CMAKE_SOURCE_DIR}/tests/engine/workflow_fixture.c ${CMAKE_SOURCE_DIR}/tests/test.c)
+target_include_directories(fuzz_workflow PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_options(fuzz_workflow PRIVATE ${UF_WARNINGS} -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_workflow PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_workflow PRIVATE uf_engine_fuzz)
+add_dependencies(fuzz fuzz_workflow)

@@ -12,6 +12,7 @@ uf_add_library(uf_stages
   SOURCES
     stages/core/artifact.c
     stages/registry.c
+    stages/versions.c
     ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
     stages/core/binary_curvature_io.c
     # stage files, sorted:
@@ -26,7 +27,7 @@ uf_add_library(uf_stages
     stages/select_cmcf_reference.c
     stages/synthetic_cell.c
     stages/voxelize_image_mesh_pts.c
-  DEPS uf_cmcf uf_binary uf_mc uf_volume uf_io uf_mesh uf_engine
+  DEPS PkgConfig::TIFF PkgConfig::MATIO PkgConfig::CAIRO uf_cmcf uf_binary uf_mc uf_volume uf_io uf_mesh uf_engine
        ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
 # ---- stage tests ----

@@ -1,20 +1,20 @@
 #!/bin/sh
-# scripts/fuzz-smoke.sh BUILD_DIR: runs each mesh-reader fuzz target (built with
+# scripts/fuzz-smoke.sh BUILD_DIR: runs each fuzz target (the mesh readers and the workflow loader) (built with
 # -DUF_FUZZ=ON) for a few seconds on its seeds: tests/fuzz/corpus/<fmt> and the meshes of
 # that format in tests/data.  The seed folders are never written; new inputs go to a
 # temporary corpus.  Fails on the first crash, leak, timeout or sanitizer report and keeps
 # the input that caused it in BUILD_DIR/fuzz-artifacts.  All three together take at most
-# about 50 s (UF_FUZZ_SECONDS per target, default 14).
+# about 50 s (UF_FUZZ_SECONDS per target, default 12).
 set -eu
 build=${1:?usage: scripts/fuzz-smoke.sh BUILD_DIR}
 src=$(cd "$(dirname "$0")/.." && pwd)
-secs=${UF_FUZZ_SECONDS:-14}
+secs=${UF_FUZZ_SECONDS:-12}
 art="$build/fuzz-artifacts"
 mkdir -p "$art"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 status=0
-for fmt in obj off ply; do
+for fmt in obj off ply workflow; do
     bin="$build/fuzz_$fmt"
     if [ ! -x "$bin" ]; then
         echo "fuzz-smoke: $bin is missing (configure with CC=clang -DUF_FUZZ=ON)" >&2
@@ -22,7 +22,9 @@ for fmt in obj off ply; do
     fi
     seeds="$work/seeds-$fmt"
     mkdir -p "$seeds" "$work/new-$fmt"
-    cp "$src/tests/fuzz/corpus/$fmt/"* "$seeds/" 2>/dev/null || true
+    corpus=$fmt
+    [ "$fmt" = workflow ] && corpus=yaml
+    cp "$src/tests/fuzz/corpus/$corpus/"* "$seeds/" 2>/dev/null || true
     for f in "$src"/tests/data/*."$fmt"; do
         [ -f "$f" ] && cp "$f" "$seeds/"
     done

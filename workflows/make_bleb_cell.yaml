@@ -1,8 +1,8 @@
 # workflows/make_bleb_cell.yaml: makes data/bleb_cell.obj, the bundled example cell.
-#   unwrapflow run workflows/make_bleb_cell.yaml --results /tmp/bleb_cell
+#   build/unwrapflow run workflows/make_bleb_cell.yaml --results /tmp/bleb_cell --cache /tmp/bleb_cell_cache
 #   cp /tmp/bleb_cell/bleb_cell.obj data/bleb_cell.obj
-# A genus-2 cell (two tunnels, Euler number -2, as the seed's cell) of about 10 µm at
-# 0.16 µm voxels with 12 blebs, docs/data.md describes it.
+# A genus-2 cell (two tunnels, Euler number -2, as the seed's cell), 16-19 µm across at
+# 0.16 µm voxels, with 12 blebs; docs/data.md describes it.
 name: make_bleb_cell
 description: the bundled synthetic bleb cell (data/bleb_cell.obj)
 results: results/make_bleb_cell

@@ -155,8 +155,9 @@ static void pass_axis0(const plan *p, const double *src, double *dst, const doub
 #endif
     for (size_t i1 = 0; i1 < n1; i1++)
         for (size_t i0 = 0; i0 < n0 && ok; i0++) {
+            const int inside = i0 >= (size_t)r && i0 + (size_t)r < n0; /* no boundary rows */
             for (int t = 0; t <= 2 * r; t++) {
-                ptrdiff_t q = geo_boundary_index(p->mode, (ptrdiff_t)i0 - r + t, n0);
+                ptrdiff_t q = inside ? (ptrdiff_t)i0 - r + t : geo_boundary_index(p->mode, (ptrdiff_t)i0 - r + t, n0);
                 rows[t] = q < 0 ? p->crow : src + ((size_t)q * n1 + i1) * n2;
             }
             conv_rows(rows, p->ax[0].w, r, n2, dst + (i0 * n1 + i1) * n2);
@@ -170,8 +171,9 @@ static void slab_pass(const plan *p, double *slab, double *tmp, double *ext, con
     if (p->ax[1].active) {
         const int r = p->ax[1].r;
         for (size_t i1 = 0; i1 < n1; i1++) {
+            const int inside = i1 >= (size_t)r && i1 + (size_t)r < n1;
             for (int t = 0; t <= 2 * r; t++) {
-                ptrdiff_t q = geo_boundary_index(p->mode, (ptrdiff_t)i1 - r + t, n1);
+                ptrdiff_t q = inside ? (ptrdiff_t)i1 - r + t : geo_boundary_index(p->mode, (ptrdiff_t)i1 - r + t, n1);
                 rows[t] = q < 0 ? p->crow : slab + (size_t)q * n2;
             }
             conv_rows(rows, p->ax[1].w, r, n2, tmp + i1 * n2);
@@ -183,9 +185,12 @@ static void slab_pass(const plan *p, double *slab, double *tmp, double *ext, con
         const double cval = p->crow[0];
         for (size_t i1 = 0; i1 < n1; i1++) {
             const double *line = cur + i1 * n2;
-            for (ptrdiff_t t = 0; t < (ptrdiff_t)n2 + 2 * r; t++) {
-                ptrdiff_t q = t >= r && t < (ptrdiff_t)n2 + r ? t - r : geo_boundary_index(p->mode, t - r, n2);
+            memcpy(ext + r, line, n2 * sizeof(double));
+            for (ptrdiff_t t = 0; t < r; t++) { /* the r boundary values on each side */
+                ptrdiff_t q = geo_boundary_index(p->mode, t - r, n2), u = (ptrdiff_t)n2 + r + t;
+                ptrdiff_t qu = geo_boundary_index(p->mode, (ptrdiff_t)n2 + t, n2);
                 ext[t] = q < 0 ? cval : line[q];
+                ext[u] = qu < 0 ? cval : line[qu];
             }
             for (int t = 0; t <= 2 * r; t++) rows[t] = ext + t;
             conv_rows(rows, p->ax[2].w, r, n2, slab + i1 * n2);

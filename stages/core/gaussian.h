@@ -9,8 +9,10 @@
  *
  * with x extended beyond [0, n−1] by the boundary mode.  The sum runs as scipy's symmetric
  * correlate1d does it, y[i] = w[0]x[i] + Σ_{j=r…1} (x[i−j] + x[i+j])·w[j], and the kernel sum is
- * numpy's pairwise sum, so results agree with scipy to the last bits (they can differ by an
- * ulp where numpy's vectorised exp and the C library's exp round differently).
+ * numpy's pairwise sum: given the same weights the result is bit-identical to scipy's (tested).
+ * The weights themselves can differ by an ulp where numpy's vectorised exp and the C library's
+ * exp round differently, which moves outputs by ~1e-16 (measured ≤ 2.2e-16 on values in
+ * [−0.5, 1.5]).
  * skimage.filters.gaussian(..., mode='nearest', preserve_range=True) is the same filter with
  * GEO_BOUNDARY_NEAREST.  Axes with sigma ≤ 1e-15 are skipped, as in scipy.
  *
