@@ -54,6 +54,8 @@ include(cmake/volume.cmake)
 include(cmake/marching_cubes.cmake)
 include(cmake/cmcf.cmake)
 include(cmake/binary.cmake)
+include(cmake/cgal.cmake)
+include(cmake/sphere.cmake)
 include(cmake/stages.cmake)
 
 add_executable(unwrapflow engine/main.c)

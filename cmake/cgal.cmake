@@ -16,3 +16,9 @@ target_compile_options(uf_cgal PRIVATE -O2 -Wall -Wno-deprecated-declarations)
 target_link_libraries(uf_cgal PRIVATE CGAL::CGAL PUBLIC uf_engine stdc++ ${MATH_LIBRARY})
 
 uf_add_test(core_cgal_shim_test SOURCES tests/core/cgal_shim_test.c LIBS uf_cgal uf_mesh uf_engine)
+
+uf_add_library(uf_geom
+  SOURCES
+    stages/core/acvd.c
+    stages/core/upsample.c
+  DEPS uf_engine)

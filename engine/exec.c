@@ -178,14 +178,22 @@ static int upstream(const uf_workflow *wf, uf_stage_result *res, size_t i, const
     return state;
 }
 
-static void restore_hit(const uf_wf_stage *st, uf_stage_result *r, cJSON *action) {
+/* Fills a hit's outputs, metrics and timings from an action (or a plan state entry, which
+ * mirrors its action); `take` detaches metrics and warnings from src instead of copying. */
+static void restore_from(const uf_wf_stage *st, uf_stage_result *r, cJSON *src, int take) {
     r->outcome = UF_OUT_CACHED;
     for (size_t k = 0; k < r->n_outputs; k++)
-        r->out_present[k] = uf_plan_action_output(action, st->def->outputs[k].name, &r->out_hashes[k]) == 0;
+        r->out_present[k] = uf_plan_action_output(src, st->def->outputs[k].name, &r->out_hashes[k]) == 0;
     cJSON_Delete(r->metrics);
     cJSON_Delete(r->warnings);
-    r->metrics = cJSON_DetachItemFromObjectCaseSensitive(action, "metrics");
-    r->warnings = cJSON_DetachItemFromObjectCaseSensitive(action, "warnings");
+    if (take) {
+        r->metrics = cJSON_DetachItemFromObjectCaseSensitive(src, "metrics");
+        r->warnings = cJSON_DetachItemFromObjectCaseSensitive(src, "warnings");
+    } else {
+        r->metrics = cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(src, "metrics"), 1);
+        r->warnings = cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(src, "warnings"), 1);
+    }
+    const cJSON *action = src;
     if (!r->metrics) r->metrics = cJSON_CreateObject();
     if (!r->warnings) r->warnings = cJSON_CreateArray();
     const cJSON *s = cJSON_GetObjectItemCaseSensitive(action, "start");
@@ -196,7 +204,28 @@ static void restore_hit(const uf_wf_stage *st, uf_stage_result *r, cJSON *action
     r->wall_s = cJSON_IsNumber(w) ? w->valuedouble : 0;
     r->cpu_s = cJSON_IsNumber(u) ? u->valuedouble : 0;
     r->peak_rss_kb = cJSON_IsNumber(m) ? (long)m->valuedouble : 0;
+}
+
+static void restore_hit(const uf_wf_stage *st, uf_stage_result *r, cJSON *action) {
+    restore_from(st, r, action, 1);
     cJSON_Delete(action);
+}
+
+/* The previous run's entry for this stage id, when it recorded the same key and its outputs
+ * are all still in the store: a hit without reading the action (actions load lazily). */
+static int state_hit(uf_cache *c, const uf_wf_stage *st, const uf_hash *key, const cJSON *pe) {
+    const cJSON *pk = cJSON_GetObjectItemCaseSensitive(pe, "key");
+    uf_hash h;
+    if (!cJSON_IsString(pk) || uf_hash_from_hex(pk->valuestring, &h) != 0 || !uf_hash_equal(&h, key)) return 0;
+    if (!cJSON_IsObject(cJSON_GetObjectItemCaseSensitive(pe, "outputs"))) return 0;
+    for (size_t k = 0; st->def->outputs && st->def->outputs[k].name; k++) {
+        if (uf_plan_action_output(pe, st->def->outputs[k].name, &h) != 0) {
+            if (st->def->outputs[k].flags & UF_PORT_OPTIONAL) continue;
+            return 0;
+        }
+        if (!uf_cache_has_object(c, &h)) return 0;
+    }
+    return 1;
 }
 
 /* ---- the loop ---- */
@@ -221,6 +250,12 @@ static int decide(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
     }
     r->key_known = 1;
     int missing = 0;
+    const cJSON *pe = prev_entry(o, st->id);
+    if (!r->forced && state_hit(c, st, &r->key, pe)) {
+        restore_from(st, r, (cJSON *)pe, 0);
+        if (o->progress && !o->dry_run) uf_progress_cached(o->progress, st->id, st->def->name);
+        return 1;
+    }
     if (!r->forced) {
         cJSON *a = NULL;
         int hit = uf_plan_lookup(c, st->def, &r->key, &a, &missing, err);
@@ -231,7 +266,7 @@ static int decide(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
             return 1;
         }
     }
-    uf_plan_reason(st, prev_entry(o, st->id), r->file_hashes, r->in_hashes, r->forced, missing,
+    uf_plan_reason(st, pe, r->file_hashes, r->in_hashes, r->forced, missing,
                    r->reason, sizeof r->reason);
     if (o->explain && o->progress) uf_progress_explain(o->progress, st->id, r->reason);
     return 0;

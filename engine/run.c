@@ -50,6 +50,29 @@ static void print_plan(FILE *out, const uf_workflow *wf, const uf_stage_result *
     fputc('\n', out);
 }
 
+/* A state entry for stage i: the plan's fields plus a mirror of its action (outputs,
+ * metrics, warnings, timings), so the next no-op run need not read the action. */
+static cJSON *entry_for(const uf_workflow *wf, const uf_stage_result *res, size_t i) {
+    const uf_wf_stage *st = &wf->stages[i];
+    const uf_stage_result *r = &res[i];
+    cJSON *e = uf_plan_state_entry(st, &r->key, r->file_hashes, r->in_hashes);
+    if (!e) return NULL;
+    cJSON *outs = cJSON_AddObjectToObject(e, "outputs");
+    for (size_t k = 0; k < r->n_outputs; k++) {
+        if (!r->out_present[k]) continue;
+        char hex[65];
+        uf_hash_hex(&r->out_hashes[k], hex);
+        cJSON_AddStringToObject(outs, st->def->outputs[k].name, hex);
+    }
+    cJSON_AddItemToObject(e, "metrics", r->metrics ? cJSON_Duplicate(r->metrics, 1) : cJSON_CreateObject());
+    cJSON_AddItemToObject(e, "warnings", r->warnings ? cJSON_Duplicate(r->warnings, 1) : cJSON_CreateArray());
+    cJSON_AddStringToObject(e, "start", r->start);
+    cJSON_AddNumberToObject(e, "wall_s", r->wall_s);
+    cJSON_AddNumberToObject(e, "cpu_s", r->cpu_s);
+    cJSON_AddNumberToObject(e, "peak_rss_kb", (double)r->peak_rss_kb);
+    return e;
+}
+
 /* The new plan state, moving entries out of `prev` (which is left empty): the previous
  * entries in their order, those of every stage that hit or ran replaced, new ones
  * appended; *dirty when anything differs.  Linear in the number of entries. */
@@ -79,10 +102,11 @@ static cJSON *next_state(const uf_workflow *wf, const uf_stage_result *res, cJSO
             char hex[65];
             uf_hash_hex(&r->key, hex);
             added[i] = 1;
-            if (!cJSON_IsString(okey) || strcmp(okey->valuestring, hex) != 0 ||
+            if (!cJSON_IsString(okey) || strcmp(okey->valuestring, hex) != 0 || r->outcome == UF_OUT_RAN ||
+                !cJSON_IsObject(cJSON_GetObjectItemCaseSensitive(e, "outputs")) ||
                 !cJSON_Compare(cJSON_GetObjectItemCaseSensitive(e, "params"), st->params, 1)) {
                 cJSON_Delete(e);
-                e = uf_plan_state_entry(st, &r->key, r->file_hashes, r->in_hashes);
+                e = entry_for(wf, res, (size_t)i);
                 *dirty = 1;
             }
         }
@@ -91,7 +115,7 @@ static cJSON *next_state(const uf_workflow *wf, const uf_stage_result *res, cJSO
     for (size_t i = 0; i < wf->n_stages; i++) {
         const uf_stage_result *r = &res[i];
         if (added[i] || !r->needed || (r->outcome != UF_OUT_CACHED && r->outcome != UF_OUT_RAN)) continue;
-        cJSON *e = uf_plan_state_entry(&wf->stages[i], &r->key, r->file_hashes, r->in_hashes);
+        cJSON *e = entry_for(wf, res, i);
         if (e) cJSON_AddItemToObject(stages, wf->stages[i].id, e);
         *dirty = 1;
     }

@@ -40,3 +40,24 @@ stages:
     inputs: {a: curvature.surf_H, b: curvature_colors.colors}
     params: {names: [voxel_size], values: ["${voxel_size}"], rename: ["colors=surf_H_colors"]}
     publish: {record: Step0_input_surface_S/curvature_stats.mat}
+
+  # ---- 1. run cMCF to get reference shape ----------------------------------------------
+  cmcf:                              # a slower flow than the standard workflow, to catch the transition
+    run: conformalized_mean_curvature_flow
+    inputs: {mesh: curvature_colors.mesh}
+    params: {max_iter: 50, rescale_output: true, delta: 1.0e-4, conformalize: true,
+             robust_L: false, mollify_factor: 1.0e-5, solver: pardiso}
+    publish: {iterations: "Step1_cMCF_reference/MCF_iterations_${basefname}.mat"}
+
+  cutoff:                            # the change point of the Gaussian curvature curve
+    run: find_all_curvature_cutoff_index
+    inputs: {measures: cmcf.measures}
+    params: {avg_fnc: nanmean, absval: true, winsize: 15, min_peak_height: 1.0e-7, min_peak_distance: 5}
+
+  cmcf_reference:                    # cMCF_mesh_S = Usteps[..., inds[0]] (or 0), with S's colours
+    run: select_cmcf_reference
+    inputs: {mesh: curvature_colors.mesh, iterations: cmcf.iterations, measures: cmcf.measures, inds: cutoff.inds}
+    publish:
+      mesh: Step1_cMCF_reference/cMCF_mesh_S.obj
+      measures: "Step1_cMCF_reference/MCF_convergence_measures_${basefname}.mat"
+      plot: "Step1_cMCF_reference/MCF_iterations_${basefname}.png"   # the seed's file is a .png (see docs/COMPATIBILITY.md)

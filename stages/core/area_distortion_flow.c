@@ -183,11 +183,11 @@ static void vertex_normals(work *w) {
                 size_t i = 3 * (size_t)w->F[3 * f + k] + d;
                 w->nu[i] += w->fn[3 * f + d], w->na[i] += w->dblA[f] * w->fn[3 * f + d];
             }
-    for (int i = 0; i < w->nv; i++)
-        for (double *n = w->nu + 3 * (size_t)i; n; n = n == w->nu + 3 * (size_t)i ? w->na + 3 * (size_t)i : NULL) {
-            double s = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-            if (s > 0) n[0] /= s, n[1] /= s, n[2] /= s;
-        }
+    for (size_t i = 0; i < 2 * (size_t)w->nv; i++) {
+        double *n = i < (size_t)w->nv ? w->nu + 3 * i : w->na + 3 * (i - (size_t)w->nv);
+        double s = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (s > 0) n[0] /= s, n[1] /= s, n[2] /= s;
+    }
 }
 
 /* The mean edge length over the face edges (libigl avg_edge_length). */
@@ -209,8 +209,11 @@ static int advection(work *w, const double *V, int smooth_iters) {
     for (int s = 0; s < smooth_iters; s++) attribute_smoothing(w);
     for (int i = 0; i < w->nv; i++) sv[i] = -log(w->dv[i]);
     for (int f = 0; f < w->nf; f++) face_gradient(V, w->F + 3 * f, sv, w->g + 3 * f, w->gmag + f);
-    double med = nanmedian(w->gmag, w->nf), sigma = avg_edge_length(V, w->F, w->nf) / med;
-    if (med == 0) sigma = 0; /* uniform already: no advection (the reference: inf·0 = NaN) */
+    double h = avg_edge_length(V, w->F, w->nf), med = nanmedian(w->gmag, w->nf), sigma = h / med;
+    /* uniform already (log d varies by < 1e-10 across a typical edge, i.e. rounding): no
+     * advection — the reference divides by a zero or round-off median (inf·0 = NaN, or
+     * rounding noise blown up to a full edge-length step) */
+    if (med * h < 1e-10) sigma = 0;
     if (!isfinite(sigma)) return 1;
     for (size_t k = 0; k < 3 * (size_t)w->nf; k++) w->g[k] *= sigma;
     average_onto_vertices(w, w->g, 3, w->a);

@@ -4,6 +4,9 @@
  * reads and writes each artifact type's canonical bytes. */
 #include "stages/core/artifact.h"
 
+#include <string.h>
+
+#include "stages/core/curve_plot.h"
 #include "stages/core/mat_io.h"
 #include "stages/core/mesh_io.h"
 #include "stages/core/tiff_io.h"
@@ -17,10 +20,16 @@ static const char *const kPlotExts[] = {"svg", "png", NULL};
 static const uf_format kFormats[] = {
     {"image", "tif", kImageExts, uf_convert_volume},
     {"mesh", "ply", kMeshExts, uf_convert_mesh},
-    {"plot", "svg", kPlotExts, NULL},
+    {"plot", "svg", kPlotExts, uf_convert_plot},
     {"record", "mat", kRecordExts, uf_convert_record},
     {"volume", "tif", kVolumeExts, uf_convert_volume},
 };
+
+/* A plot is drawn once; its SVG carries the numbers, so .png is a re-render at 2 px/pt. */
+int uf_convert_plot(const char *src, const char *dst, const char *ext, uf_error *err) {
+    if (strcmp(ext, "png") != 0) return UF_ERR(err, UF_EINVAL, NULL, "a plot cannot be written as '.%s'", ext);
+    return geo_curve_plot_svg_to_png(src, dst, 2.0, err);
+}
 
 const uf_format *uf_artifact_formats(size_t *n) {
     *n = sizeof kFormats / sizeof kFormats[0];

@@ -30,6 +30,8 @@ int uf_write_record_output(uf_stage_ctx *sc, const char *port, const geo_record 
 int uf_convert_mesh(const char *src, const char *dst, const char *ext, uf_error *err);
 int uf_convert_volume(const char *src, const char *dst, const char *ext, uf_error *err);
 int uf_convert_record(const char *src, const char *dst, const char *ext, uf_error *err);
+/* plot → png (a re-render of the SVG's drawing, stages/core/curve_plot.h). */
+int uf_convert_plot(const char *src, const char *dst, const char *ext, uf_error *err);
 
 /* The formats table for the registry: mesh, volume, record, image, plot (n in *n). */
 const uf_format *uf_artifact_formats(size_t *n);
