@@ -56,6 +56,7 @@ include(cmake/cmcf.cmake)
 include(cmake/binary.cmake)
 include(cmake/cgal.cmake)
 include(cmake/sphere.cmake)
+include(cmake/uv.cmake)
 include(cmake/stages.cmake)
 
 add_executable(unwrapflow engine/main.c)

@@ -2,15 +2,21 @@
  * and the curvature measures, for each solver path and ordering, on the oracle meshes and on
  * a ≥ 100k-vertex mesh (blobby_vox midpoint-subdivided three times: 129,602 vertices).
  *
- *   cmcf_bench [SHARED_DIR] [--cell OBJ] [--dump DIR] [--small]
- * --cell adds the bundled cell (data/bleb_cell.obj, 50 steps); --small skips the big mesh.
- * --dump writes the big mesh's first-step system (A = M − δL, B = M·U) as Matrix Market
- * files for bench/cmcf_bench_scipy.py, which times scipy's spsolve (the reference's solver)
- * on it.  Figures, not pass/fail. */
+ *   cmcf_bench [SHARED_DIR] [--cell OBJ] [--dump DIR] [--small] [--quick]
+ * --cell adds the bundled cell (data/bleb_cell.obj, 50 steps); --small skips the big mesh;
+ * --quick runs only the path the stage picks for 'pardiso' (direct below 20k vertices, CG
+ * above).  CPU seconds are per thread doing each part (OMP_NUM_THREADS=1 for the serial
+ * figures); 'wall' is wall seconds per step, where the measures overlap the solves when
+ * there are two threads.
+ * --dump DIR writes each mesh's first-step system (A = M − δL, B = M·U) as Matrix Market
+ * files DIR/<mesh>/{A,B}.mtx for bench/cmcf_bench_scipy.py DIR/<mesh>, which times scipy's
+ * spsolve (the reference's solver) on it: run on the same machine and day, it relates the
+ * oracle's timings to today's load.  Figures, not pass/fail. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "stages/core/cmcf.h"
 #include "stages/core/laplacian.h"
@@ -67,14 +73,18 @@ static void run(const char *label, const geo_mesh *m, int iters, geo_cmcf_solver
     if (ref)
         for (size_t q = 0; q < 3 * (size_t)m->nv * (size_t)(r.n_iter + 1); q++)
             dev = fmax(dev, fabs(r.Usteps[q] - ref->Usteps[q]) / (fabs(ref->Usteps[q]) + 1e-300 + 1.0));
-    printf("%-10s %6d %-6s %-7s %7.3f  %8.5f %8.5f %8.5f %8.5f | %8.5f %8.5f  %4d %5d  %.1e\n", label, m->nv,
+    printf("%-10s %6d %-6s %-7s %7.3f  %8.5f %8.5f %8.5f %8.5f | %8.5f %8.5f %8.5f  %4d %5d  %.1e\n", label, m->nv,
            s == GEO_CMCF_PCG ? "pcg" : super ? "super" : "direct", geo_ordering_name(o), r.t_setup, r.t_assembly / k, r.t_factor / k,
-           r.t_solve / k, r.t_measures / k, (tot - r.t_measures) / k, tot / k, r.refactorisations,
+           r.t_solve / k, r.t_measures / k, (tot - r.t_measures) / k, tot / k, r.t_wall / k, r.refactorisations,
            r.cg_iterations, dev);
     geo_cmcf_result_free(&r);
 }
 
-static void bench_mesh(const char *label, const geo_mesh *m, int iters) {
+static void bench_mesh(const char *label, const geo_mesh *m, int iters, int quick) {
+    if (quick) {
+        run(label, m, iters, m->nv >= 20000 ? GEO_CMCF_PCG : GEO_CMCF_CHOLMOD, GEO_ORDER_NESDIS, 0, NULL);
+        return;
+    }
     geo_cmcf_opts op = geo_cmcf_defaults();
     op.max_iter = iters, op.delta = 1e-4;
     geo_cmcf_result ref;
@@ -91,7 +101,10 @@ static void bench_mesh(const char *label, const geo_mesh *m, int iters) {
     geo_cmcf_result_free(&ref);
 }
 
-static void dump(const geo_mesh *m, const char *dir) {
+static void dump(const geo_mesh *m, const char *root, const char *label) {
+    char dir[2048];
+    snprintf(dir, sizeof dir, "%.1000s/%.64s", root, label);
+    mkdir(dir, 0777);
     geo_csc L = {0};
     uf_error err;
     uf_error_clear(&err);
@@ -121,17 +134,18 @@ static void dump(const geo_mesh *m, const char *dir) {
 int main(int argc, char **argv) {
     const char *shared = argc > 1 && strncmp(argv[1], "--", 2) ? argv[1] : "../shared";
     const char *dumpdir = NULL, *cell = NULL;
-    int small = 0;
+    int small = 0, quick = 0;
     for (int k = 1; k < argc; k++) {
         if (!strcmp(argv[k], "--dump") && k + 1 < argc) dumpdir = argv[k + 1];
         if (!strcmp(argv[k], "--cell") && k + 1 < argc) cell = argv[k + 1];
         small |= !strcmp(argv[k], "--small");
+        quick |= !strcmp(argv[k], "--quick");
     }
     printf("CPU seconds per iteration (δ = 1e-4); setup (once: L, rings, analysis) in seconds; 'core' =\n"
            "assembly + factor + solve, 'total' adds the measures;\n"
            "refac = factorisations, cg = CG iterations in all, dev = max |X − X_direct,nesdis| / (|X| + 1)\n");
-    printf("%-10s %6s %-6s %-7s %7s  %8s %8s %8s %8s | %8s %8s  %4s %5s  %s\n", "mesh", "nv", "path", "order",
-           "setup", "assembly", "factor", "solve", "measures", "core", "total", "refac", "cg", "dev");
+    printf("%-10s %6s %-6s %-7s %7s  %8s %8s %8s %8s | %8s %8s %8s  %4s %5s  %s\n", "mesh", "nv", "path", "order",
+           "setup", "assembly", "factor", "solve", "measures", "core", "total", "wall", "refac", "cg", "dev");
     const char *names[] = {"blobby_vox", "knot_vox"};
     geo_mesh big;
     geo_mesh_init(&big);
@@ -146,7 +160,8 @@ int main(int argc, char **argv) {
             printf("%s: %s\n", path, err.msg);
             continue;
         }
-        bench_mesh(names[t], &m, 50);
+        if (dumpdir) dump(&m, dumpdir, names[t]);
+        bench_mesh(names[t], &m, 50, quick);
         if (t == 0) geo_mesh_copy(&big, &m, &err);
         geo_mesh_free(&m);
     }
@@ -156,13 +171,16 @@ int main(int argc, char **argv) {
         geo_mesh m;
         geo_mesh_init(&m);
         if (geo_mesh_read(cell, &m, &err)) printf("%s: %s\n", cell, err.msg);
-        else bench_mesh("bleb_cell", &m, 50);
+        else {
+            if (dumpdir) dump(&m, dumpdir, "bleb_cell");
+            bench_mesh("bleb_cell", &m, 50, quick);
+        }
         geo_mesh_free(&m);
     }
     if (big.nv && !small) {
         for (int s = 0; s < 3; s++) subdivide(&big, &err);
-        if (dumpdir) dump(&big, dumpdir);
-        bench_mesh("blobby×64", &big, 10);
+        if (dumpdir) dump(&big, dumpdir, "blobby_x64");
+        bench_mesh("blobby×64", &big, 10, quick);
     }
     geo_mesh_free(&big);
     return 0;

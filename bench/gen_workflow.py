@@ -27,6 +27,9 @@ def main():
     ap.add_argument("--pair", default="t_pair", help="stage type joining two inputs a, b")
     ap.add_argument("--pair-params", default="{counter: c.txt}")
     ap.add_argument("--no-pair", action="store_true", help="a plain chain, no joins")
+    ap.add_argument("--pairs", action="store_true",
+                    help="add the joins (off by default: t_count and t_pair outputs grow with their "
+                         "inputs, so joined chains of thousands of stages write tens of GB)")
     ap.add_argument("--fan", type=int, default=10, help="every FAN-th stage joins two inputs")
     a = ap.parse_args()
 
@@ -34,7 +37,7 @@ def main():
     w(f"name: synthetic_{a.n}\nstages:\n")
     w(f"  s0:\n    run: {a.root}\n    params: {a.root_params}\n")
     for i in range(1, a.n):
-        if not a.no_pair and i % a.fan == 0 and i >= a.fan:
+        if a.pairs and not a.no_pair and i % a.fan == 0 and i >= a.fan:
             w(f"  s{i}:\n    run: {a.pair}\n    inputs: {{a: s{i - 1}.{a.out}, b: s{i - a.fan}.{a.out}}}\n"
               f"    params: {a.pair_params}\n")
         else:

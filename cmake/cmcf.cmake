@@ -11,6 +11,15 @@ uf_add_library(uf_cmcf
     stages/core/robust_laplacian.c
     stages/core/sparse.c
   DEPS uf_engine ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} PkgConfig::CAIRO)
+# The per-vertex curvature measures run in parallel when OpenMP is there (each vertex by one
+# thread: bit-identical results for any thread count); no FMA contraction, so results do not
+# depend on the CPU the build runs on.
+target_compile_options(uf_cmcf PRIVATE -ffp-contract=off)
+set_source_files_properties(stages/core/curvature_measures.c stages/core/cmcf.c PROPERTIES COMPILE_OPTIONS -O3)
+find_package(OpenMP COMPONENTS C)
+if(OpenMP_C_FOUND)
+  target_link_libraries(uf_cmcf PUBLIC OpenMP::OpenMP_C)
+endif()
 
 # ---- kernel tests ----
 uf_add_test(laplacian_test SOURCES tests/core/laplacian_test.c LIBS uf_cmcf uf_engine)

@@ -19,9 +19,3 @@ uf_add_test(record_test SOURCES tests/core/record_test.c LIBS uf_io)
 uf_add_test(mat_io_test SOURCES tests/core/mat_io_test.c LIBS uf_io)
 uf_add_test(tiff_io_test SOURCES tests/core/tiff_io_test.c LIBS uf_io)
 uf_add_test(colormap_test SOURCES tests/core/colormap_test.c LIBS uf_io)
-
-# The get_colors stage's own test links the stage file directly, so it builds and runs
-# whatever state the other stages are in (the stage is also in uf_stages, cmake/stages.cmake).
-uf_add_test(get_colors_test
-  SOURCES tests/stages/get_colors_test.c stages/get_colors.c stages/core/artifact.c
-  LIBS uf_io uf_mesh uf_engine)

@@ -15,19 +15,33 @@ uf_add_library(uf_stages
     stages/versions.c
     ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
     stages/core/binary_curvature_io.c
+    stages/core/distortion_flow_stage.c
+    stages/core/uv_map_stage.c
     # stage files, sorted:
+    stages/apply_optimized_sphere_rotation_from_weights.c
+    stages/area_distortion_flow_relax_sphere.c
+    stages/compute_mean_curvature.c
     stages/compute_mean_curvature_from_binary.c
     stages/conformalized_mean_curvature_flow.c
+    stages/curvature_weights.c
     stages/find_all_curvature_cutoff_index.c
     stages/get_colors.c
+    stages/incremental_isotropic_remesh.c
+    stages/iterative_tutte_spherical_map.c
+    stages/marching_cubes_mesh_binary.c
     stages/mean_curvature_binary.c
+    stages/measure_parameterization_distortion.c
     stages/measure_props_trimesh.c
+    stages/optimize_sphere_rotation_from_weights.c
     stages/read_mesh.c
     stages/savemat.c
     stages/select_cmcf_reference.c
     stages/synthetic_cell.c
+    stages/transfer_mesh_measurements.c
+    stages/uniform_distortion_flow_relax_sphere.c
+    stages/uv_map_sphere_surface_parameterization.c
     stages/voxelize_image_mesh_pts.c
-  DEPS PkgConfig::TIFF PkgConfig::MATIO PkgConfig::CAIRO uf_cmcf uf_binary uf_mc uf_volume uf_io uf_mesh uf_engine
+  DEPS PkgConfig::TIFF PkgConfig::MATIO PkgConfig::CAIRO uf_uv uf_geom uf_cgal uf_sphere uf_cmcf uf_binary uf_mc uf_volume uf_io uf_mesh uf_engine
        ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
 # ---- stage tests ----
@@ -41,3 +55,4 @@ uf_add_test(mean_curvature_binary_test
 uf_add_test(savemat_test SOURCES tests/stages/savemat_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
 uf_add_test(synthetic_cell_test
   SOURCES tests/stages/synthetic_cell_test.c LIBS uf_stages uf_engine)
+uf_add_test(get_colors_test SOURCES tests/stages/get_colors_test.c LIBS uf_stages uf_engine)

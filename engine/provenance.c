@@ -93,12 +93,15 @@ static cJSON *stage_json(const uf_workflow *wf, const uf_wf_stage *st, const uf_
         if (!r->out_present[k]) continue;
         cJSON *o = cJSON_AddObjectToObject(outs, st->def->outputs[k].name);
         add_hash(o, "sha256", &r->out_hashes[k]);
-        if (r->published[k]) {
+        /* every published copy, as absolute paths (empty when not published) */
+        cJSON *pub = cJSON_AddArrayToObject(o, "published");
+        for (const char *p = r->published[k]; p && *p;) {
+            const char *nl = strchr(p, '\n');
+            size_t len = nl ? (size_t)(nl - p) : strlen(p);
             char full[PATH_MAX + 512];
-            snprintf(full, sizeof full, "%s/%s", wf->results_dir, r->published[k]);
-            cJSON_AddStringToObject(o, "published", full);
-        } else {
-            cJSON_AddNullToObject(o, "published");
+            snprintf(full, sizeof full, "%s/%.*s", wf->results_dir, (int)len, p);
+            cJSON_AddItemToArray(pub, cJSON_CreateString(full));
+            p = nl ? nl + 1 : p + len;
         }
     }
     int computed = r->outcome == UF_OUT_CACHED || r->outcome == UF_OUT_RAN || r->outcome == UF_OUT_FAILED;

@@ -261,24 +261,41 @@ int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, u
             if (!r->out_present[k]) continue;
             const uf_port *port = &st->def->outputs[k];
             const uf_format *fmt = uf_registry_format(reg, port->type);
-            char rel[PATH_MAX];
-            rel[0] = '\0';
-            for (size_t p = 0; p < st->n_publish; p++)
-                if (strcmp(st->publish[p].port, port->name) == 0) snprintf(rel, sizeof rel, "%s", st->publish[p].path);
-            if (!rel[0]) snprintf(rel, sizeof rel, "%s/%s.%s", st->id, port->name, fmt ? fmt->canonical_ext : "bin");
-            uf_error e;
-            uf_error_clear(&e);
-            int rc = publish_one(wf, fmt, c, rel, &r->out_hashes[k], memo_prev, memo_new, &e);
-            if (rc) {
-                if (!first) {
-                    *err = e;
-                    if (e.where.file) err->where.file = err->file;
-                    first = rc;
-                }
-                continue;
-            }
+            /* every publish entry of this port (one output may be written in several
+             * formats), or the default <stage id>/<port>.<ext> */
+            size_t n_paths = 0;
             free(r->published[k]);
-            r->published[k] = strdup(rel);
+            r->published[k] = NULL;
+            for (size_t p = 0; p <= st->n_publish; p++) {
+                char rel[PATH_MAX];
+                if (p < st->n_publish) {
+                    if (strcmp(st->publish[p].port, port->name) != 0) continue;
+                    snprintf(rel, sizeof rel, "%s", st->publish[p].path);
+                } else if (n_paths == 0) {
+                    snprintf(rel, sizeof rel, "%s/%s.%s", st->id, port->name, fmt ? fmt->canonical_ext : "bin");
+                } else {
+                    break;
+                }
+                n_paths++;
+                uf_error e;
+                uf_error_clear(&e);
+                int rc = publish_one(wf, fmt, c, rel, &r->out_hashes[k], memo_prev, memo_new, &e);
+                if (rc) {
+                    if (!first) {
+                        *err = e;
+                        if (e.where.file) err->where.file = err->file;
+                        first = rc;
+                    }
+                    continue;
+                }
+                /* published[k]: the paths, '\n'-separated (provenance lists them) */
+                size_t old = r->published[k] ? strlen(r->published[k]) : 0;
+                char *joined = realloc(r->published[k], old + strlen(rel) + 2);
+                if (!joined) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
+                if (old) joined[old++] = '\n';
+                strcpy(joined + old, rel);
+                r->published[k] = joined;
+            }
         }
     }
     return first;

@@ -187,40 +187,60 @@ static int check_publish_path(uf_stage_builder *b, const uf_port *port, const uf
                          port->type, v->text);
 }
 
+/* One publish entry: output `k` to the path in scalar `v`. */
+static int add_publish(uf_stage_builder *b, uf_wf_stage *st, size_t index, const uf_ynode *k, const uf_port *port,
+                       const uf_ynode *v, uf_error *err) {
+    int rc = string_of(v, k->text, err);
+    if (rc) return rc;
+    char *norm = NULL;
+    int r = uf_path_relative(v->text, &norm);
+    if (r < 0) return oom(err);
+    if (r > 0) {
+        if (v->text[0] == '/')
+            return uf_ynode_fail(err, v, "publish path '%s' for '%s' must be relative to the results folder",
+                                 v->text, k->text);
+        return uf_ynode_fail(err, v, "publish path '%s' for '%s' leaves the results folder", v->text, k->text);
+    }
+    rc = check_publish_path(b, port, v, norm, err);
+    uf_wf_publish *p = &st->publish[st->n_publish++];
+    p->port = uf_arena_strdup(b->arena, k->text);
+    p->path = rc ? NULL : uf_arena_strdup(b->arena, norm);
+    p->loc = v->loc;
+    free(norm);
+    if (rc) return rc;
+    if (!p->port || !p->path) return oom(err);
+    size_t other;
+    int put = uf_strmap_put(&b->published, p->path, index, &other);
+    if (put < 0) return oom(err);
+    if (put == 0)
+        return uf_ynode_fail(err, v, "publish path '%s' is already used by stage '%s'", p->path,
+                             b->wf->stages[other].id);
+    return 0;
+}
+
+/* publish: {port: path} or {port: [path, path, ...]} (one output in several formats). */
 static int build_publish(uf_stage_builder *b, uf_wf_stage *st, size_t index, const uf_ynode *node, uf_error *err) {
     const uf_ynode *pub;
     int rc = mapping_of(node, "publish", &pub, err);
     if (rc || !pub) return rc;
-    st->publish = uf_arena_alloc(b->arena, pub->n * sizeof *st->publish);
+    size_t total = 0;
+    for (size_t i = 0; i < pub->n; i++) {
+        const uf_ynode *v = pub->pairs[i].value;
+        total += v->kind == UF_YSEQ ? v->n : 1;
+    }
+    st->publish = uf_arena_alloc(b->arena, (total ? total : 1) * sizeof *st->publish);
     if (!st->publish) return oom(err);
     for (size_t i = 0; i < pub->n; i++) {
         const uf_ynode *k = pub->pairs[i].key, *v = pub->pairs[i].value;
         const uf_port *port = find_port(st->def->outputs, k->text);
         if (!port) return no_port(err, k, 0, st->def, "output", st->def->outputs, k->text);
-        if ((rc = string_of(v, k->text, err))) return rc;
-        char *norm = NULL;
-        int r = uf_path_relative(v->text, &norm);
-        if (r < 0) return oom(err);
-        if (r > 0) {
-            if (v->text[0] == '/')
-                return uf_ynode_fail(err, v, "publish path '%s' for '%s' must be relative to the results folder",
-                                     v->text, k->text);
-            return uf_ynode_fail(err, v, "publish path '%s' for '%s' leaves the results folder", v->text, k->text);
+        if (v->kind == UF_YSEQ) {
+            if (v->n == 0) return uf_ynode_fail(err, v, "publish list for '%s' is empty", k->text);
+            for (size_t j = 0; j < v->n; j++)
+                if ((rc = add_publish(b, st, index, k, port, v->items[j], err))) return rc;
+        } else if ((rc = add_publish(b, st, index, k, port, v, err))) {
+            return rc;
         }
-        rc = check_publish_path(b, port, v, norm, err);
-        uf_wf_publish *p = &st->publish[st->n_publish++];
-        p->port = uf_arena_strdup(b->arena, k->text);
-        p->path = rc ? NULL : uf_arena_strdup(b->arena, norm);
-        p->loc = v->loc;
-        free(norm);
-        if (rc) return rc;
-        if (!p->port || !p->path) return oom(err);
-        size_t other;
-        int put = uf_strmap_put(&b->published, p->path, index, &other);
-        if (put < 0) return oom(err);
-        if (put == 0)
-            return uf_ynode_fail(err, v, "publish path '%s' is already used by stage '%s'", p->path,
-                                 b->wf->stages[other].id);
     }
     return 0;
 }

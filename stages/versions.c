@@ -9,6 +9,8 @@
 #include <stdio.h>
 #include <tiffio.h>
 
+#include "stages/cgal/cgal_shim.h"
+
 
 static void cholmod_v(char *buf, size_t n) {
     int v[3] = {0, 0, 0};
@@ -39,9 +41,11 @@ static void matio_v(char *buf, size_t n) {
 
 static void cairo_v(char *buf, size_t n) { snprintf(buf, n, "%s", cairo_version_string()); }
 
+static void cgal_v(char *buf, size_t n) { snprintf(buf, n, "%s", geo_cgal_version()); }
+
 static const uf_lib_version kLibs[] = {
-    {"SuiteSparse", suitesparse_v}, {"CHOLMOD", cholmod_v}, {"libtiff", tiff_v},
-    {"matio", matio_v},             {"cairo", cairo_v},
+    {"SuiteSparse", suitesparse_v}, {"CHOLMOD", cholmod_v}, {"CGAL", cgal_v},
+    {"libtiff", tiff_v},            {"matio", matio_v},     {"cairo", cairo_v},
 };
 
 void uf_stage_lib_versions(uf_lib_versions *out) {

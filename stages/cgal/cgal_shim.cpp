@@ -17,6 +17,7 @@
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
@@ -67,11 +68,22 @@ int guard(const char *what, uf_error *err, Fn f) {
     }
 }
 
+/* Coordinates beyond this crash CGAL's exact fallbacks (SIGFPE in the multiprecision code on
+ * squared lengths near the double range), so they are refused up front. */
+const double kMaxCoord = 1e100;
+
+int check_points(const double *P, int n, const char *what, uf_error *err) {
+    for (long long i = 0; i < 3LL * n; i++)
+        if (!(std::fabs(P[i]) <= kMaxCoord))
+            return UF_ERR(err, UF_EINVAL, NULL, "%s %lld has coordinate '%g' (non-finite or beyond 1e100)", what, i / 3,
+                          P[i]);
+    return 0;
+}
+
 int check_arrays(const double *V, int nv, const int32_t *F, int nf, uf_error *err) {
     if (nv < 0 || nf < 0 || (nv && !V) || (nf && !F))
         return UF_ERR(err, UF_EINVAL, NULL, "invalid mesh arrays (%d vertices, %d faces)", nv, nf);
-    for (long long i = 0; i < 3LL * nv; i++)
-        if (!std::isfinite(V[i])) return UF_ERR(err, UF_EINVAL, NULL, "vertex %lld has a non-finite coordinate", i / 3);
+    if (check_points(V, nv, "vertex", err)) return err->code;
     for (long long i = 0; i < 3LL * nf; i++)
         if (F[i] < 0 || F[i] >= nv)
             return UF_ERR(err, UF_EINVAL, NULL, "face %lld has vertex index %d out of range [0, %d)", i / 3, (int)F[i], nv);
@@ -185,6 +197,14 @@ int geo_cgal_isotropic_remesh(const double *V, int nv, const int32_t *F, int nf,
         Mesh m;
         int rc = load_mesh(V, nv, F, nf, m, err);
         if (rc) return rc;
+        /* a closed mesh of edge L has about A/(0.433 L²) faces: refuse what would not fit (a
+         * tiny L would otherwise split for ever) */
+        double area = 0;
+        for (FI f : m.faces()) area += PMP::face_area(f, m);
+        if (area / (0.433 * L * L) > 0x3fffffff / 4)
+            return UF_ERR(err, UF_EINVAL, NULL,
+                          "target edge length '%g' is too small for a surface of area %g (about %.3g faces)", L, area,
+                          area / (0.433 * L * L));
         if (m.number_of_faces() > 0)
             PMP::isotropic_remeshing(m.faces(), L, m, CGAL::parameters::number_of_iterations((unsigned)n_iters));
         return unload_mesh(m, Vo, nvo, Fo, nfo, err);
@@ -197,8 +217,7 @@ int geo_cgal_alpha_wrap_points(const double *P, int n, double alpha, double offs
     if (!(alpha > 0) || !std::isfinite(alpha) || !(offset > 0) || !std::isfinite(offset))
         return UF_ERR(err, UF_EINVAL, NULL, "alpha '%g' and offset '%g' must be positive and finite", alpha, offset);
     if (n <= 0 || !P) return UF_ERR(err, UF_EINVAL, NULL, "alpha wrap needs at least one point (got %d)", n);
-    for (long long i = 0; i < 3LL * n; i++)
-        if (!std::isfinite(P[i])) return UF_ERR(err, UF_EINVAL, NULL, "point %lld is not finite", i / 3);
+    if (check_points(P, n, "point", err)) return err->code;
     return guard("alpha wrap", err, [&]() -> int {
         std::vector<Point> pts;
         pts.reserve((size_t)n);
@@ -314,8 +333,7 @@ void geo_cgal_aabb_free(geo_cgal_aabb *t) { delete t; }
 int geo_cgal_aabb_closest(const geo_cgal_aabb *t, const double *Q, int nq, double *closest, int32_t *face,
                           double *sqdist, uf_error *err) {
     if (!t) return UF_ERR(err, UF_EINVAL, NULL, "no aabb tree");
-    for (long long i = 0; i < 3LL * nq; i++)
-        if (!std::isfinite(Q[i])) return UF_ERR(err, UF_EINVAL, NULL, "query point %lld is not finite", i / 3);
+    if (check_points(Q, nq, "query point", err)) return err->code;
     return guard("closest-point query", err, [&]() -> int {
         for (int i = 0; i < nq; i++) {
             Point q(Q[3 * i], Q[3 * i + 1], Q[3 * i + 2]);

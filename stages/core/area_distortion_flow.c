@@ -5,7 +5,8 @@
  * Everything per iteration is a pass over the faces (areas, normals, gradients, averages);
  * no sparse gradient operator is built.  The cotangent system keeps the pattern of the
  * vertex adjacency plus the diagonal, so CHOLMOD analyses it once and refactorises it
- * numerically each iteration; with conformalize it is factorised once.
+ * numerically each iteration (or, on large meshes, solves by CG preconditioned with an
+ * earlier factor: stages/core/sphere_solve.h); with conformalize it is factorised once.
  */
 #include "stages/core/area_distortion_flow.h"
 
@@ -16,7 +17,7 @@
 
 #include "stages/core/laplacian.h"
 #include "stages/core/robust_laplacian.h"
-#include "stages/core/sparse.h"
+#include "stages/core/sphere_solve.h"
 #include "stages/core/tutte_sphere.h"
 
 static double now(void) {
@@ -225,36 +226,83 @@ static int advection(work *w, const double *V, int smooth_iters) {
     return 0;
 }
 
+/* Position of entry (r, c) in the CSC pattern L (binary search in column c). */
+static int locate(const geo_csc *L, int r, int c) {
+    int lo = L->p[c], hi = L->p[c + 1] - 1;
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (L->i[mid] < r) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo;
+}
+
+/* For every face and edge e (opposite corner e) the four CSC slots (s,d), (d,s), (s,s),
+ * (d,d) the cotangent weight goes to: 12 per face, computed once (the pattern is fixed). */
+static int *cot_slots(const geo_csc *L, const int32_t *F, int nf) {
+    int *slot = malloc(sizeof *slot * 12 * (size_t)nf);
+    for (int f = 0; slot && f < nf; f++)
+        for (int e = 0; e < 3; e++) {
+            int sv = F[3 * f + (e + 1) % 3], dv = F[3 * f + (e + 2) % 3], *q = slot + 12 * (size_t)f + 4 * e;
+            q[0] = locate(L, sv, dv), q[1] = locate(L, dv, sv), q[2] = locate(L, sv, sv), q[3] = locate(L, dv, dv);
+        }
+    return slot;
+}
+
+/* libigl cotmatrix values and barycentric mass in one pass, with the arithmetic (and order)
+ * of geo_cotmatrix_values and geo_massmatrix_barycentric: C = (l_a² + l_b² − l_e²)/(4·A2),
+ * A2 Kahan's Heron on the three lengths; m_i = Σ A2/6. */
+static void cot_and_mass(const double *V, const int32_t *F, int nf, const int *slot, geo_csc *L, double *m, int nv) {
+    memset(L->x, 0, sizeof *L->x * (size_t)L->p[L->n]);
+    memset(m, 0, sizeof *m * (size_t)nv);
+    for (int f = 0; f < nf; f++) {
+        const int32_t *t = F + 3 * f;
+        double l2[3];
+        for (int e = 0; e < 3; e++) {
+            const double *p = V + 3 * (size_t)t[(e + 1) % 3], *q = V + 3 * (size_t)t[(e + 2) % 3];
+            double d0 = p[0] - q[0], d1 = p[1] - q[1], d2 = p[2] - q[2];
+            l2[e] = d0 * d0 + d1 * d1 + d2 * d2;
+        }
+        double A2 = geo_doublearea_heron(sqrt(l2[0]), sqrt(l2[1]), sqrt(l2[2]));
+        const int *q = slot + 12 * (size_t)f;
+        for (int e = 0; e < 3; e++) {
+            double C = (l2[(e + 1) % 3] + l2[(e + 2) % 3] - l2[e]) / (4.0 * A2);
+            L->x[q[4 * e]] += C, L->x[q[4 * e + 1]] += C, L->x[q[4 * e + 2]] -= C, L->x[q[4 * e + 3]] -= C;
+        }
+        for (int c = 0; c < 3; c++) m[t[c]] += A2 / 6.0;
+    }
+}
+
 typedef struct solver {
-    geo_csc L;      /* cotangent (or robust) Laplacian of the current state */
-    geo_spd *s;
-    int fixed;      /* conformalize: L, m and the factor are those of the start */
+    geo_csc L;              /* cotangent (or robust) Laplacian of the current state */
+    geo_sphere_solver ss;
+    int fixed;              /* conformalize: L, m and the factor are those of the start */
+    double *X;              /* nv×3 column-major solution (in: the PCG guess) */
+    int *slot;              /* cot_slots of L (cotangent path) */
 } solver;
 
-/* L and m at v into sv->L, w->m, and a factor of m − δL; 0, 1 on a failed solve setup
- * (non-finite L), or an error code. */
-static int assemble(solver *sv, work *w, const double *V, const geo_adf_opts *o, int first, int *lu, uf_error *err) {
-    if (sv->fixed && !first) return 0;
+/* L and m at v into sv->L, w->m; 0, 1 when L is not finite (a degenerate face), or an
+ * error code. */
+static int assemble(solver *sv, work *w, const double *V, const geo_adf_opts *o, int first, uf_error *err) {
     int rc = 0;
-    if (o->robust_L) {
+    if (o->robust_L) { /* the pattern follows the flips: a new analysis every time */
         rc = geo_robust_laplacian(V, w->nv, w->F, w->nf, o->mollify_factor, &sv->L, w->m, err);
-        geo_spd_free(sv->s), sv->s = NULL;
-    } else if (first) {
-        rc = geo_cotmatrix(V, w->nv, w->F, w->nf, &sv->L, err);
+        geo_spd_free(sv->ss.s), sv->ss.s = NULL, sv->ss.have_factor = 0;
     } else {
-        geo_cotmatrix_values(V, w->F, w->nf, &sv->L);
+        if (first) rc = geo_laplacian_pattern(w->nv, w->F, w->nf, &sv->L, err);
+        if (!rc && first && !(sv->slot = cot_slots(&sv->L, w->F, w->nf)))
+            rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d faces", w->nf);
+        if (!rc) cot_and_mass(V, w->F, w->nf, sv->slot, &sv->L, w->m, w->nv);
     }
     if (rc) return rc;
-    if (!o->robust_L) geo_massmatrix_barycentric(V, w->nv, w->F, w->nf, w->m);
     if (!geo_csc_finite(&sv->L)) return 1;
-    if (!sv->s) {
-        geo_spd_opts so = {GEO_ORDER_AMD, 0};
-        sv->s = geo_spd_new(&sv->L, &so, err);
-        if (!sv->s) return err->code ? err->code : UF_ENOMEM;
+    if (!sv->ss.s) {
+        int big = w->nv >= GEO_SPHERE_PCG_MIN_VERTICES;
+        geo_spd_opts so = {big ? GEO_ORDER_NESDIS : GEO_ORDER_AMD, 0}; /* simplicial: cheaper CG solves */
+        sv->ss.s = geo_spd_new(&sv->L, &so, err);
+        sv->ss.pcg = big && !o->robust_L;
+        if (!sv->ss.s) return err->code ? err->code : UF_ENOMEM;
     }
-    geo_spd_set(sv->s, w->m, -o->delta, &sv->L);
-    uf_error e2 = {0};
-    *lu = geo_spd_factor(sv->s, &e2) != 0;
     return 0;
 }
 
@@ -263,21 +311,24 @@ static int assemble(solver *sv, work *w, const double *V, const geo_adf_opts *o,
 static int update(solver *sv, work *w, double *V, const geo_adf_opts *o, int first, geo_adf_result *r, uf_error *err) {
     double t0 = now();
     if (advection(w, V, o->smooth_iters)) return 1;
-    int lu = 0, rc = assemble(sv, w, V, o, first, &lu, err);
+    int keep_factor = sv->fixed && !first && sv->ss.have_factor;
+    int rc = keep_factor ? 0 : assemble(sv, w, V, o, first, err);
     double t1 = now();
     if (rc) return rc;
     for (int i = 0; i < w->nv; i++)
         for (int d = 0; d < 3; d++) {
             size_t k = 3 * (size_t)i + d;
-            w->B[(size_t)d * w->nv + i] = w->m[i] * (V[k] + o->stepsize * w->a[k] + o->stepsize_N * w->na[k]);
+            double x = V[k] + o->stepsize * w->a[k] + o->stepsize_N * w->na[k];
+            w->B[(size_t)d * w->nv + i] = w->m[i] * x;
+            sv->X[(size_t)d * w->nv + i] = x; /* the PCG guess: the advected positions */
         }
     uf_error e2 = {0};
-    int src = lu ? geo_spd_solve_lu(sv->s, w->B, 3, w->B, &e2) : geo_spd_solve(sv->s, w->B, 3, w->B, &e2);
-    r->lu_solves += lu;
+    int src = keep_factor ? geo_spd_solve(sv->ss.s, w->B, 3, sv->X, &e2)
+                          : geo_sphere_solve(&sv->ss, w->m, -o->delta, &sv->L, w->B, sv->X, &e2);
     double t2 = now();
     if (src) return 2;
     for (int i = 0; i < w->nv; i++)
-        for (int d = 0; d < 3; d++) V[3 * (size_t)i + d] = w->B[(size_t)d * w->nv + i];
+        for (int d = 0; d < 3; d++) V[3 * (size_t)i + d] = sv->X[(size_t)d * w->nv + i];
     geo_sphere_project(V, w->nv, w->F, w->nf, o->scale, 0.0, 1);
     for (size_t k = 0; k < 3 * (size_t)w->nv; k++) if (!isfinite(V[k])) return 1;
     r->t_assembly += t1 - t0, r->t_solve += t2 - t1, r->t_other += now() - t2;
@@ -317,7 +368,7 @@ int geo_distortion_flow(const double *V0, int nv, const int32_t *F, int nf, cons
     if (rc) return rc;
     double t0 = now();
     work w;
-    solver sv = {{0}, NULL, o->conformalize};
+    solver sv = {{0}, {0}, o->conformalize, NULL, NULL};
     size_t n3 = 3 * (size_t)nv;
     r->nv = nv, r->nf = nf, r->pick = -1, r->first_nonfinite = -1, r->stop = GEO_ADF_STOP_MAX_ITER;
     r->curve = malloc(sizeof(double) * (size_t)(o->max_iter + 1));
@@ -325,7 +376,8 @@ int geo_distortion_flow(const double *V0, int nv, const int32_t *F, int nf, cons
     r->V_pick = malloc(sizeof(double) * n3), r->V_last = malloc(sizeof(double) * n3);
     r->d_pick = malloc(sizeof(double) * (size_t)nf);
     double *prev = malloc(sizeof(double) * n3), *dprev = malloc(sizeof(double) * (size_t)nf);
-    if (work_alloc(&w, nv, F, nf) || !r->curve || !r->iter_seconds || !r->V_pick || !r->V_last || !r->d_pick || !prev || !dprev)
+    sv.X = malloc(sizeof(double) * n3);
+    if (work_alloc(&w, nv, F, nf) || !r->curve || !r->iter_seconds || !r->V_pick || !r->V_last || !r->d_pick || !prev || !dprev || !sv.X)
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d vertices", nv);
     double *V = r->V_last;
     if (!rc) memcpy(V, V0, sizeof(double) * n3);
@@ -371,8 +423,10 @@ int geo_distortion_flow(const double *V0, int nv, const int32_t *F, int nf, cons
         }
     }
     if (rc) uf_error_context(err, "in the distortion flow");
+    r->lu_solves = sv.ss.lu_solves, r->factorisations = sv.ss.factorisations, r->cg_iterations = sv.ss.cg_iterations;
     geo_csc_free(&sv.L);
-    geo_spd_free(sv.s);
+    geo_spd_free(sv.ss.s);
+    free(sv.X), free(sv.slot);
     work_free(&w);
     free(prev), free(dprev);
     if (rc) geo_adf_result_free(r);

@@ -23,7 +23,8 @@
  * factor or iterate ends the run (stop reason set) where the reference would continue with
  * NaN to max_iter; a zero median gradient (an already-uniform sphere) gives zero advection
  * (the reference gets inf·0 = NaN).  A system CHOLMOD finds not positive definite is solved
- * by UMFPACK LU (counted), as pardiso/SuperLU would solve it.
+ * by UMFPACK LU (counted), as pardiso/SuperLU would solve it.  From 20,000 vertices on the
+ * systems are solved by factor-preconditioned CG to a relative residual of 1e-13.
  *
  * Arrays: V nv×3 double row-major; F nf×3 int32 0-based.  Results own their arrays;
  * geo_adf_result_free accepts NULL.
@@ -72,6 +73,7 @@ typedef struct geo_adf_result {
     geo_adf_stop stop;
     int first_nonfinite;    /* the iteration that would have produced NaN, or −1 */
     int lu_solves;          /* systems solved by the LU fallback */
+    int factorisations, cg_iterations; /* of the solver (stages/core/sphere_solve.h) */
     double *iter_seconds;   /* n_updates wall seconds per iteration */
     double t_setup, t_assembly, t_factor, t_solve, t_other; /* wall seconds, summed */
 } geo_adf_result;

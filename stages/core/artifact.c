@@ -18,7 +18,7 @@ static const char *const kImageExts[] = {"tif", "png", NULL};
 static const char *const kPlotExts[] = {"svg", "png", NULL};
 
 static const uf_format kFormats[] = {
-    {"image", "tif", kImageExts, uf_convert_volume},
+    {"image", "tif", kImageExts, uf_convert_image},
     {"mesh", "ply", kMeshExts, uf_convert_mesh},
     {"plot", "svg", kPlotExts, uf_convert_plot},
     {"record", "mat", kRecordExts, uf_convert_record},

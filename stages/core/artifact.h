@@ -33,6 +33,16 @@ int uf_convert_record(const char *src, const char *dst, const char *ext, uf_erro
 /* plot → png (a re-render of the SVG's drawing, stages/core/curve_plot.h). */
 int uf_convert_plot(const char *src, const char *dst, const char *ext, uf_error *err);
 
+/* image → png (stages/core/artifact_image.c; .tif/.tiff are copies).  An image is a uint8
+ * geo_volume of dims (rows, columns, channels), channels 1, 3 or 4, stored as an 8-bit TIFF
+ * with interleaved samples (what skimage.io.imsave writes for an (H, W, C) uint8 array).
+ * uf_write_image_output writes output `port` of the running stage; geo_image_write_tiff /
+ * geo_image_read_tiff are the canonical file itself (read: out freed first, caller frees). */
+int uf_convert_image(const char *src, const char *dst, const char *ext, uf_error *err);
+int uf_write_image_output(uf_stage_ctx *sc, const char *port, const geo_volume *img, uf_error *err);
+int geo_image_write_tiff(const char *path, const geo_volume *img, uf_error *err);
+int geo_image_read_tiff(const char *path, geo_volume *out, uf_error *err);
+
 /* The formats table for the registry: mesh, volume, record, image, plot (n in *n). */
 const uf_format *uf_artifact_formats(size_t *n);
 

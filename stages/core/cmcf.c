@@ -10,6 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "stages/core/curvature_measures.h"
 #include "stages/core/robust_laplacian.h"
@@ -38,9 +41,17 @@ void geo_cmcf_result_free(geo_cmcf_result *r) {
     memset(r, 0, sizeof *r);
 }
 
+/* CPU time of the calling thread (robust to a loaded machine; the measures may run on another
+ * thread than the solve), and wall time */
 static double now(void) {
     struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t); /* CPU time: robust to a loaded machine */
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static double wall(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
@@ -59,8 +70,18 @@ static int laplacian_of(const double *X, int nv, const int32_t *F, int nf, const
     return rc;
 }
 
+/* One step's measures in flight: a copy of U_k and the per-vertex scratch.  busy is set by
+ * the loop and cleared by the task (seq_cst atomics, so rc/err are visible after). */
+enum { MEASURE_SLOTS = 4 };
+typedef struct mslot {
+    double *U, *h, *K, t; /* t: CPU seconds of the tasks run in this slot */
+    int busy, rc;
+    uf_error err;
+} mslot;
+
 typedef struct work {
-    double *U, *Uprev, *W, *B, *X, *M, *A2, *K, *h; /* row-major nv×3 or nv, nf */
+    double *U, *Uprev, *W, *B, *X, *M, *A2; /* row-major nv×3 or nv, nf */
+    mslot ms[MEASURE_SLOTS];
     geo_csc L, Lnext, adj; /* adj: mesh neighbours, for the k-rings */
     geo_krings rings;
     geo_spd *s;
@@ -68,7 +89,8 @@ typedef struct work {
 
 static void work_free(work *w) {
     free(w->U), free(w->Uprev), free(w->W), free(w->B), free(w->X), free(w->M);
-    free(w->A2), free(w->K), free(w->h);
+    free(w->A2);
+    for (int q = 0; q < MEASURE_SLOTS; q++) free(w->ms[q].U), free(w->ms[q].h), free(w->ms[q].K);
     geo_csc_free(&w->L), geo_csc_free(&w->Lnext), geo_csc_free(&w->adj);
     geo_krings_free(&w->rings);
     geo_spd_free(w->s);
@@ -135,6 +157,160 @@ static int solve_step(work *w, int k, int nv, const geo_cmcf_opts *o, geo_cmcf_r
     return rc;
 }
 
+/* The curvature measures of one step, from m->U, into slot j of out: mean and max |h| of
+ * the quadric fits (when o->measures) and mean |K| of the angle defects. */
+static int measure_step(mslot *m, const work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, int j,
+                        geo_cmcf_result *out) {
+    double t0 = now();
+    int nv = out->nv;
+    if (o->measures) {
+        int rc = geo_mean_curvature_quadric(m->U, nv, F, nf, &w->adj, &w->rings, m->h, &m->err);
+        if (rc) return rc;
+        out->mean_curvature_iter[j] = geo_nanmean_abs(m->h, nv);
+        out->max_curvature_iter[j] = geo_nanmax_abs(m->h, nv);
+    } else {
+        out->mean_curvature_iter[j] = out->max_curvature_iter[j] = NAN;
+    }
+    geo_gaussian_curvature(m->U, nv, F, nf, m->K);
+    out->gauss_curvature_iter[j] = geo_nanmean_abs(m->K, nv);
+    m->t += now() - t0;
+    return 0;
+}
+
+/* Starts the measures of step j+1 on a copy of U: a task that runs alongside the next
+ * steps, in one of MEASURE_SLOTS slots (waiting only when all are in flight).  Returns an
+ * earlier task's error, if any. */
+static int launch_measures(work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, int j,
+                           geo_cmcf_result *out, uf_error *err) {
+    mslot *m = &w->ms[j % MEASURE_SLOTS];
+    int busy;
+#ifdef _OPENMP
+#pragma omp atomic read seq_cst
+#endif
+    busy = m->busy;
+    if (busy) {
+#ifdef _OPENMP
+#pragma omp taskwait
+#endif
+    }
+    if (m->rc) return *err = m->err, m->rc;
+    memcpy(m->U, w->U, sizeof(double) * 3 * (size_t)out->nv);
+#ifdef _OPENMP
+#pragma omp atomic write seq_cst
+#endif
+    m->busy = 1;
+#ifdef _OPENMP
+#pragma omp task default(none) firstprivate(m, w, F, nf, o, j, out)
+#endif
+    {
+        m->rc = measure_step(m, w, F, nf, o, j, out);
+#ifdef _OPENMP
+#pragma omp atomic write seq_cst
+#endif
+        m->busy = 0;
+    }
+    return 0;
+}
+
+/* Steps 1..max_iter.  Returns 0 (also when stopped on NaN) or the first error; every
+ * measures task has finished on return. */
+static int flow_loop(work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, const geo_spd_opts *so,
+                     geo_cmcf_result *out, uf_error *err) {
+    int nv = out->nv, rc = 0;
+    size_t n3 = 3 * (size_t)nv;
+    double t0;
+    double c_acc[3] = {0, 0, 0}, s_acc = 1.0;
+    int need_factor = 1;
+    for (int k = 1; k <= o->max_iter; k++) {
+        if (o->cancelled && o->cancelled(o->user)) {
+            rc = UF_ERR(err, UF_ECANCEL, NULL, "cancelled at step %d", k);
+            break;
+        }
+        t0 = now();
+        memcpy(w->Uprev, w->U, sizeof(double) * n3);
+        if (!o->conformalize && k > 1) {
+            if (o->robust_L) {
+                if ((rc = geo_robust_laplacian(w->U, nv, F, nf, o->mollify_factor, &w->Lnext, w->M, err))) break;
+                if (!same_pattern(&w->L, &w->Lnext)) {
+                    geo_spd_free(w->s);
+                    if (!(w->s = geo_spd_new(&w->Lnext, so, err))) {
+                        rc = err->code;
+                        break;
+                    }
+                    need_factor = 1;
+                }
+                geo_csc t = w->L;
+                w->L = w->Lnext, w->Lnext = t;
+            } else {
+                geo_cotmatrix_values(w->U, F, nf, &w->L);
+                geo_massmatrix_barycentric(w->U, nv, F, nf, w->M);
+            }
+        } else if (o->robust_L) {
+            if ((rc = geo_robust_laplacian(w->U, nv, F, nf, o->mollify_factor, &w->Lnext, w->M, err))) break;
+        } else {
+            geo_massmatrix_barycentric(w->U, nv, F, nf, w->M);
+        }
+        geo_spd_set(w->s, w->M, -o->delta, &w->L);
+        for (int i = 0; i < nv; i++)
+            for (int d = 0; d < 3; d++) w->B[(size_t)d * nv + i] = w->M[i] * w->U[3 * i + d];
+        out->t_assembly += now() - t0;
+        if ((rc = solve_step(w, k, nv, o, out, &need_factor, err))) break;
+        int has_nan = 0;
+        for (int i = 0; i < nv; i++) has_nan |= isnan(w->W[i]); /* column 0 only, as the reference */
+        if (has_nan) {
+            if (k == 1) {
+                rc = UF_ERR(err, UF_ENUMERIC, NULL, "the first flow step gave NaN; try a smaller 'delta' "
+                            "or 'robust_L: true'");
+                break;
+            }
+            out->stopped_on_nan = 1;
+            break;
+        }
+        t0 = now();
+        for (int i = 0; i < nv; i++)
+            for (int d = 0; d < 3; d++) w->X[3 * i + d] = w->W[(size_t)d * nv + i];
+        geo_doublearea(w->X, F, nf, w->A2);
+        double area = 0, c[3] = {0, 0, 0};
+        for (int f = 0; f < nf; f++) area += 0.5 * w->A2[f];
+        for (int f = 0; f < nf; f++) {
+            double wt = 0.5 * w->A2[f] / area;
+            for (int d = 0; d < 3; d++) {
+                double bc = (w->X[3 * F[3 * f] + d] + w->X[3 * F[3 * f + 1] + d] + w->X[3 * F[3 * f + 2] + d]) / 3.0;
+                c[d] += wt * bc;
+            }
+        }
+        double sq = sqrt(area), g[3] = {0, 0, 0};
+        for (int i = 0; i < nv; i++)
+            for (int d = 0; d < 3; d++) {
+                w->U[3 * i + d] = (w->X[3 * i + d] - c[d]) / sq;
+                double e = w->U[3 * i + d] - w->Uprev[3 * i + d];
+                g[d] += e * w->M[i] * e;
+            }
+        int j = k - 1;
+        out->flow_d_all[j] = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+        for (int d = 0; d < 3; d++) out->canonical_c_all[3 * j + d] = c[d];
+        out->canonical_area_all[j] = area;
+        out->t_assembly += now() - t0;
+        if ((rc = launch_measures(w, F, nf, o, j, out, err))) break;
+        for (int d = 0; d < 3; d++) c_acc[d] += c[d];
+        s_acc *= sq;
+        double *slice = out->Usteps + n3 * (size_t)k;
+        for (int i = 0; i < nv; i++)
+            for (int d = 0; d < 3; d++)
+                slice[(size_t)d * nv + i] = o->rescale_output ? w->U[3 * i + d] * s_acc + c_acc[d] : w->U[3 * i + d];
+        out->n_iter = k;
+        if (o->progress) o->progress(o->user, (double)k / o->max_iter);
+    }
+#ifdef _OPENMP
+#pragma omp taskwait
+#endif
+    for (int q = 0; q < MEASURE_SLOTS; q++) {
+        out->t_measures += w->ms[q].t;
+        if (!rc && w->ms[q].rc) rc = w->ms[q].rc, *err = w->ms[q].err;
+    }
+    return rc;
+}
+
 int geo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_cmcf_opts *o,
              geo_cmcf_result *out, uf_error *err) {
     memset(out, 0, sizeof *out);
@@ -146,10 +322,15 @@ int geo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_cmcf_o
     w.U = malloc(sizeof(double) * n3), w.Uprev = malloc(sizeof(double) * n3);
     w.W = malloc(sizeof(double) * n3), w.B = malloc(sizeof(double) * n3);
     w.X = malloc(sizeof(double) * n3), w.M = malloc(sizeof(double) * (size_t)nv);
-    w.A2 = malloc(sizeof(double) * (size_t)nf), w.K = malloc(sizeof(double) * (size_t)nv);
-    w.h = malloc(sizeof(double) * (size_t)nv);
-    int rc = 0;
-    if (!w.U || !w.Uprev || !w.W || !w.B || !w.X || !w.M || !w.A2 || !w.K || !w.h ||
+    w.A2 = malloc(sizeof(double) * (size_t)nf);
+    int rc = 0, slots_ok = 1;
+    for (int q = 0; q < MEASURE_SLOTS; q++) {
+        mslot *m = &w.ms[q];
+        m->U = malloc(sizeof(double) * n3), m->h = malloc(sizeof(double) * (size_t)nv);
+        m->K = malloc(sizeof(double) * (size_t)nv);
+        slots_ok &= m->U && m->h && m->K;
+    }
+    if (!w.U || !w.Uprev || !w.W || !w.B || !w.X || !w.M || !w.A2 || !slots_ok ||
         !alloc_result(out, nv, o->max_iter)) {
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the flow of %d vertices", nv);
         goto fail;
@@ -188,98 +369,16 @@ int geo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_cmcf_o
     out->t_setup = now() - t0;
     for (int i = 0; i < nv; i++)
         for (int d = 0; d < 3; d++) out->Usteps[(size_t)d * nv + i] = w.U[3 * i + d];
-    double c_acc[3] = {0, 0, 0}, s_acc = 1.0;
-    int need_factor = 1;
-    for (int k = 1; k <= o->max_iter; k++) {
-        if (o->cancelled && o->cancelled(o->user)) {
-            rc = UF_ERR(err, UF_ECANCEL, NULL, "cancelled at step %d", k);
-            goto fail;
-        }
-        t0 = now();
-        memcpy(w.Uprev, w.U, sizeof(double) * n3);
-        if (!o->conformalize && k > 1) {
-            if (o->robust_L) {
-                if ((rc = geo_robust_laplacian(w.U, nv, F, nf, o->mollify_factor, &w.Lnext, w.M, err))) goto fail;
-                if (!same_pattern(&w.L, &w.Lnext)) {
-                    geo_spd_free(w.s);
-                    if (!(w.s = geo_spd_new(&w.Lnext, &so, err))) {
-                        rc = err->code;
-                        goto fail;
-                    }
-                    need_factor = 1;
-                }
-                geo_csc t = w.L;
-                w.L = w.Lnext, w.Lnext = t;
-            } else {
-                geo_cotmatrix_values(w.U, F, nf, &w.L);
-                geo_massmatrix_barycentric(w.U, nv, F, nf, w.M);
-            }
-        } else if (o->robust_L) {
-            if ((rc = geo_robust_laplacian(w.U, nv, F, nf, o->mollify_factor, &w.Lnext, w.M, err))) goto fail;
-        } else {
-            geo_massmatrix_barycentric(w.U, nv, F, nf, w.M);
-        }
-        geo_spd_set(w.s, w.M, -o->delta, &w.L);
-        for (int i = 0; i < nv; i++)
-            for (int d = 0; d < 3; d++) w.B[(size_t)d * nv + i] = w.M[i] * w.U[3 * i + d];
-        out->t_assembly += now() - t0;
-        if ((rc = solve_step(&w, k, nv, o, out, &need_factor, err))) goto fail;
-        int has_nan = 0;
-        for (int i = 0; i < nv; i++) has_nan |= isnan(w.W[i]); /* column 0 only, as the reference */
-        if (has_nan) {
-            if (k == 1) {
-                rc = UF_ERR(err, UF_ENUMERIC, NULL, "the first flow step gave NaN; try a smaller 'delta' "
-                            "or 'robust_L: true'");
-                goto fail;
-            }
-            out->stopped_on_nan = 1;
-            break;
-        }
-        t0 = now();
-        for (int i = 0; i < nv; i++)
-            for (int d = 0; d < 3; d++) w.X[3 * i + d] = w.W[(size_t)d * nv + i];
-        geo_doublearea(w.X, F, nf, w.A2);
-        double area = 0, c[3] = {0, 0, 0};
-        for (int f = 0; f < nf; f++) area += 0.5 * w.A2[f];
-        for (int f = 0; f < nf; f++) {
-            double wt = 0.5 * w.A2[f] / area;
-            for (int d = 0; d < 3; d++) {
-                double bc = (w.X[3 * F[3 * f] + d] + w.X[3 * F[3 * f + 1] + d] + w.X[3 * F[3 * f + 2] + d]) / 3.0;
-                c[d] += wt * bc;
-            }
-        }
-        double sq = sqrt(area), g[3] = {0, 0, 0};
-        for (int i = 0; i < nv; i++)
-            for (int d = 0; d < 3; d++) {
-                w.U[3 * i + d] = (w.X[3 * i + d] - c[d]) / sq;
-                double e = w.U[3 * i + d] - w.Uprev[3 * i + d];
-                g[d] += e * w.M[i] * e;
-            }
-        int j = k - 1;
-        out->flow_d_all[j] = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-        for (int d = 0; d < 3; d++) out->canonical_c_all[3 * j + d] = c[d];
-        out->canonical_area_all[j] = area;
-        out->t_assembly += now() - t0;
-        t0 = now();
-        if (o->measures) {
-            if ((rc = geo_mean_curvature_quadric(w.U, nv, F, nf, &w.adj, &w.rings, w.h, err))) goto fail;
-            out->mean_curvature_iter[j] = geo_nanmean_abs(w.h, nv);
-            out->max_curvature_iter[j] = geo_nanmax_abs(w.h, nv);
-        } else {
-            out->mean_curvature_iter[j] = out->max_curvature_iter[j] = NAN;
-        }
-        geo_gaussian_curvature(w.U, nv, F, nf, w.K);
-        out->gauss_curvature_iter[j] = geo_nanmean_abs(w.K, nv);
-        out->t_measures += now() - t0;
-        for (int d = 0; d < 3; d++) c_acc[d] += c[d];
-        s_acc *= sq;
-        double *slice = out->Usteps + n3 * (size_t)k;
-        for (int i = 0; i < nv; i++)
-            for (int d = 0; d < 3; d++)
-                slice[(size_t)d * nv + i] = o->rescale_output ? w.U[3 * i + d] * s_acc + c_acc[d] : w.U[3 * i + d];
-        out->n_iter = k;
-        if (o->progress) o->progress(o->user, (double)k / o->max_iter);
-    }
+    double tw = wall();
+    /* two threads when there are: the solve of step k+1 and the measures of step k at once */
+#ifdef _OPENMP
+    int nt = omp_get_max_threads() > 1 ? 2 : 1;
+#pragma omp parallel num_threads(nt)
+#pragma omp master
+#endif
+    rc = flow_loop(&w, F, nf, o, &so, out, err);
+    out->t_wall = wall() - tw;
+    if (rc) goto fail;
     if (!o->rescale_output && out->n_iter > 0) {
         double s1 = sqrt(out->canonical_area_all[0]);
         for (int k = 1; k <= out->n_iter; k++)

@@ -10,6 +10,10 @@
  * formula X_k = V0_max·(U_k·Π_{j≤k}√area_j + Σ_{j≤k} c_j); without it, by the first
  * step's area and centroid only.
  *
+ * With OpenMP and ≥ 2 threads (OMP_NUM_THREADS), the curvature measures of step k run on a
+ * second thread while step k+1 is solved; every result is bit-identical for any number of
+ * threads.
+ *
  * Usteps is nv × 3 × (n_iter+1) in MATLAB order (column-major): element (i, d, k) at
  * i + nv·d + 3·nv·k, the layout the seed's MCF_iterations_<name>.mat 'v' has.
  * The result owns its arrays; geo_cmcf_result_free accepts NULL.
@@ -59,7 +63,8 @@ typedef struct geo_cmcf_result {
     int lu_steps;               /* steps solved by the UMFPACK fallback */
     int refactorisations, cg_iterations;
     double t_setup;             /* CPU seconds: L₀, pattern, rings and the symbolic analysis */
-    double t_assembly, t_factor, t_solve, t_measures; /* CPU seconds, summed over steps */
+    double t_assembly, t_factor, t_solve, t_measures; /* CPU seconds of the thread doing each, summed over steps */
+    double t_wall;              /* wall seconds of all steps (the measures overlap the solves) */
 } geo_cmcf_result;
 
 void geo_cmcf_result_free(geo_cmcf_result *r);

@@ -41,7 +41,10 @@ int geo_krings_build(const geo_csc *adj, int k, geo_krings *out, uf_error *err);
 void geo_krings_free(geo_krings *r);
 
 /* Mean curvature h[nv] by quadric fitting on the rings (libigl's default radius is 5).
- * adj gives the lowest-index neighbour for the tangent frame. */
+ * adj gives the lowest-index neighbour for the tangent frame.  The normal equations are
+ * summed four rows at a time (lane j takes the rows ≡ j mod 4), so h differs from a plain
+ * sequential sum by round-off only; it is bit-identical for any OpenMP thread count.
+ * Fails only on out of memory. */
 int geo_mean_curvature_quadric(const double *V, int nv, const int32_t *F, int nf,
                                const geo_csc *adj, const geo_krings *rings, double *h,
                                uf_error *err);

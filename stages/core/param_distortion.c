@@ -3,8 +3,8 @@
  *
  * J in closed form: with the flat edge matrices E = [[a_x, b_x], [0, b_y]] of the two
  * triangles (columns: the flat p1−p0 and p2−p0), J = E2·E1⁻¹, the linear block of the
- * reference's homogeneous solve T = P2·P1⁻¹.  The eigenvalues of the symmetric 2×2 JᵀJ are
- * t/2 ± √((t/2)² − det²) with t = tr(JᵀJ) = ‖J‖²_F and det = det J, so σ1 = √λ₊, σ2 = √λ₋.
+ * reference's homogeneous solve T = P2·P1⁻¹.  Its singular values (√ of the eigenvalues
+ * of JᵀJ, which the reference takes with eigh) in the closed form for a 2×2 matrix.
  */
 #include "stages/core/param_distortion.h"
 
@@ -35,10 +35,10 @@ static void singular_values(const double e1[3], const double e2[3], double *s1, 
     /* E1⁻¹ = [[1/ax, −bx/(ax·by)], [0, 1/by]] */
     double i00 = 1 / e1[0], i01 = -e1[1] / (e1[0] * e1[2]), i11 = 1 / e1[2];
     double j00 = e2[0] * i00, j01 = e2[0] * i01 + e2[1] * i11, j10 = 0, j11 = e2[2] * i11;
-    double t = j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11, det = j00 * j11 - j01 * j10;
-    double h = 0.5 * t, r = sqrt(fmax(h * h - det * det, 0.0));
-    *s1 = sqrt(h + r), *s2 = sqrt(fmax(h - r, 0.0)); /* NaN inputs stay NaN */
-    if (isnan(h)) *s2 = NAN;
+    /* σ1,2 = (√((j00+j11)² + (j01−j10)²) ± √((j00−j11)² + (j01+j10)²))/2: no cancellation
+     * when σ1 ≈ σ2, unlike the eigenvalues of JᵀJ from its trace and determinant */
+    double e = hypot(j00 + j11, j01 - j10), f = hypot(j00 - j11, j01 + j10);
+    *s1 = 0.5 * (e + f), *s2 = 0.5 * fabs(e - f);
 }
 
 static double total_area(const double *V, const int32_t *F, int nf) {

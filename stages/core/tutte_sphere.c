@@ -1,10 +1,13 @@
 /* stages/core/tutte_sphere.c: the iterative Tutte spherical map of u-Unwrap3D and the
  * sphere primitives (centroid, reprojection, inverted-face count) Steps 2 and 3 share.
  *
- * Per iteration the robust lumped mass of the current sphere (stages/core/robust_laplacian.h,
- * its L discarded as the reference does) is the only thing that changes: the system
+ * Per iteration the robust lumped mass of the current sphere is the only thing that changes
+ * (for a closed oriented manifold the single-sheet intrinsic Delaunay mass of
+ * stages/core/intrinsic_mass.h, equal to robust_laplacian's M to rounding; otherwise
+ * robust_laplacian.h's tufted cover, its L discarded as the reference does): the system
  * M + deltaL·(D − A) keeps the pattern of the vertex adjacency plus the diagonal, so CHOLMOD
- * analyses it once and refactorises numerically each iteration (stages/core/sparse.h).
+ * analyses it once and refactorises numerically each iteration, or, on large meshes, solves
+ * by CG preconditioned with an earlier factor (stages/core/sphere_solve.h).
  */
 #include "stages/core/tutte_sphere.h"
 
@@ -13,10 +16,11 @@
 #include <string.h>
 #include <time.h>
 
+#include "stages/core/intrinsic_mass.h"
 #include "stages/core/laplacian.h"
 #include "stages/core/mesh_topology.h"
 #include "stages/core/robust_laplacian.h"
-#include "stages/core/sparse.h"
+#include "stages/core/sphere_solve.h"
 
 static double now(void) {
     struct timespec t;
@@ -119,35 +123,44 @@ static void graph_laplacian_values(geo_csc *L) {
     }
 }
 
-/* One iteration: M = M_rob(U); solve (M − deltaL·L_u)·W = M·U; U ← reprojected W; count. */
-static int iterate(double *U, int nv, const int32_t *F, int nf, const geo_tutte_opts *o, geo_spd *s,
-                   const geo_csc *Lu, double *M, double *B, geo_tutte_result *r, uf_error *err) {
-    double t0 = now();
+/* M_rob(U): the single-sheet intrinsic Delaunay mass when the mesh is a closed oriented
+ * manifold (g), else the tufted-cover construction of robust_laplacian.h. */
+static int robust_mass(geo_intrinsic *g, const double *U, int nv, const int32_t *F, int nf, double mollify,
+                       double *M, long *flips, uf_error *err) {
+    if (g) return geo_intrinsic_delaunay_mass(g, U, mollify, M, flips, err);
     geo_csc Lr = {0};
     geo_robust_stats st = {0};
-    int rc = geo_robust_laplacian_stats(U, nv, F, nf, o->mollify_factor, &Lr, M, &st, err);
+    int rc = geo_robust_laplacian_stats(U, nv, F, nf, mollify, &Lr, M, &st, err);
     geo_csc_free(&Lr);
+    *flips = st.flips;
+    return rc;
+}
+
+/* One iteration: M = M_rob(U); solve (M − deltaL·L_u)·W = M·U; U ← reprojected W; count. */
+static int iterate(double *U, int nv, const int32_t *F, int nf, const geo_tutte_opts *o, geo_sphere_solver *ss,
+                   geo_intrinsic *g, const geo_csc *Lu, double *M, double *B, double *X, geo_tutte_result *r,
+                   uf_error *err) {
+    double t0 = now();
+    int rc = robust_mass(g, U, nv, F, nf, o->mollify_factor, M, &r->n_flips[r->n_iter], err);
     if (rc) return rc;
-    r->n_flips[r->n_iter] = st.flips;
     double t1 = now();
-    geo_spd_set(s, M, -o->deltaL, Lu);
-    rc = geo_spd_factor(s, err);
+    for (int i = 0; i < nv; i++)
+        for (int d = 0; d < 3; d++) {
+            B[(size_t)d * nv + i] = M[i] * U[3 * (size_t)i + d];
+            X[(size_t)d * nv + i] = U[3 * (size_t)i + d]; /* the PCG guess */
+        }
+    rc = geo_sphere_solve(ss, M, -o->deltaL, Lu, B, X, err);
     double t2 = now();
     if (rc) return rc;
     for (int i = 0; i < nv; i++)
-        for (int d = 0; d < 3; d++) B[(size_t)d * nv + i] = M[i] * U[3 * (size_t)i + d];
-    rc = geo_spd_solve(s, B, 3, B, err);
-    double t3 = now();
-    if (rc) return rc;
-    for (int i = 0; i < nv; i++)
-        for (int d = 0; d < 3; d++) U[3 * (size_t)i + d] = B[(size_t)d * nv + i];
+        for (int d = 0; d < 3; d++) U[3 * (size_t)i + d] = X[(size_t)d * nv + i];
     geo_sphere_project(U, nv, F, nf, o->scale, 1e-12, 1);
     for (size_t k = 0; k < 3 * (size_t)nv; k++)
         if (!isfinite(U[k])) return UF_ERR(err, UF_ENUMERIC, NULL, "the sphere became non-finite at iteration %d", r->n_iter);
     r->n_inverted[r->n_iter] = geo_count_inverted_faces(U, F, nf, r->input_inverted);
-    double t4 = now();
-    r->t_mass += t1 - t0, r->t_factor += t2 - t1, r->t_solve += t3 - t2, r->t_other += t4 - t3;
-    r->iter_seconds[r->n_iter] = t4 - t0;
+    double t3 = now();
+    r->t_mass += t1 - t0, r->t_solve += t2 - t1, r->t_other += t3 - t2;
+    r->iter_seconds[r->n_iter] = t3 - t0;
     r->n_iter++;
     return 0;
 }
@@ -163,10 +176,11 @@ int geo_tutte_sphere(const double *V, int nv, const int32_t *F, int nf, const ge
     out->n_inverted = calloc((size_t)o->max_iter, sizeof *out->n_inverted);
     out->iter_seconds = calloc((size_t)o->max_iter, sizeof *out->iter_seconds);
     out->n_flips = calloc((size_t)o->max_iter, sizeof *out->n_flips);
-    double *M = malloc(sizeof *M * (size_t)nv), *B = malloc(sizeof *B * 3 * (size_t)nv);
+    double *M = malloc(sizeof *M * (size_t)nv), *B = malloc(sizeof *B * 3 * (size_t)nv), *X = malloc(sizeof *X * 3 * (size_t)nv);
     geo_csc Lu = {0};
-    geo_spd *s = NULL;
-    if (!out->U || !out->n_inverted || !out->iter_seconds || !out->n_flips || !M || !B)
+    geo_sphere_solver ss = {0};
+    geo_intrinsic *g = NULL;
+    if (!out->U || !out->n_inverted || !out->iter_seconds || !out->n_flips || !M || !B || !X)
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d vertices", nv);
     /* steps 1–3: orientation, radial projection about the input's centroid, L_u */
     if (!rc) {
@@ -177,22 +191,31 @@ int geo_tutte_sphere(const double *V, int nv, const int32_t *F, int nf, const ge
     }
     if (!rc) {
         graph_laplacian_values(&Lu);
-        geo_spd_opts so = {GEO_ORDER_AMD, 0};
-        s = geo_spd_new(&Lu, &so, err);
-        if (!s) rc = err->code ? err->code : UF_ENOMEM;
+        int big = nv >= GEO_SPHERE_PCG_MIN_VERTICES;
+        geo_spd_opts so = {big ? GEO_ORDER_NESDIS : GEO_ORDER_AMD, 0}; /* simplicial: cheaper CG solves */
+        ss.s = geo_spd_new(&Lu, &so, err);
+        ss.pcg = nv >= GEO_SPHERE_PCG_MIN_VERTICES;
+        if (!ss.s) rc = err->code ? err->code : UF_ENOMEM;
+    }
+    if (!rc) { /* not a closed oriented manifold: the tufted cover handles it */
+        uf_error e2 = {0};
+        g = geo_intrinsic_new(F, nf, nv, &e2);
+        out->tufted_cover = g == NULL;
     }
     out->t_setup = now() - t0;
     /* step 4: iterate until count 0 after min_iter, or max_iter */
     for (int ii = 0; !rc && ii < o->max_iter; ii++) {
         if (o->cancelled && o->cancelled(o->user)) rc = UF_ERR(err, UF_ECANCEL, NULL, "cancelled at iteration %d", ii);
-        if (!rc) rc = iterate(out->U, nv, F, nf, o, s, &Lu, M, B, out, err);
+        if (!rc) rc = iterate(out->U, nv, F, nf, o, &ss, g, &Lu, M, B, X, out, err);
         if (!rc && o->progress) o->progress(o->user, (double)(ii + 1) / o->max_iter);
         if (!rc && out->n_inverted[ii] == 0 && ii >= o->min_iter) break;
     }
     if (rc) uf_error_context(err, "in the Tutte spherical map");
-    geo_spd_free(s);
+    out->factorisations = ss.factorisations, out->cg_iterations = ss.cg_iterations, out->lu_solves = ss.lu_solves;
+    geo_spd_free(ss.s);
+    geo_intrinsic_free(g);
     geo_csc_free(&Lu);
-    free(M), free(B);
+    free(M), free(B), free(X);
     if (rc) geo_tutte_result_free(out);
     return rc;
 }

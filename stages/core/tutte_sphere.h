@@ -54,16 +54,19 @@ typedef struct geo_tutte_result {
     int *n_inverted;       /* n_iter counts */
     double *iter_seconds;  /* n_iter wall seconds per iteration */
     long *n_flips;         /* n_iter intrinsic Delaunay flips of the mass each iteration */
+    int tufted_cover;      /* 1 when the mesh is not a closed oriented manifold: the mass came
+                              from the tufted cover (flips counted on both sheets) */
     int input_inverted;    /* 1 when the input's signed volume is negative */
-    double t_setup, t_mass, t_factor, t_solve, t_other; /* wall seconds, summed */
+    int factorisations, cg_iterations, lu_solves; /* of the solver (stages/core/sphere_solve.h) */
+    double t_setup, t_mass, t_solve, t_other; /* wall seconds, summed (t_solve: factor + solve) */
 } geo_tutte_result;
 
 void geo_tutte_result_free(geo_tutte_result *r);
 
 /* Runs the map.  UF_EINVAL on bad options, indices out of range or unreferenced vertices;
- * UF_ENUMERIC when a system is not positive definite or the iterate is not
- * finite; UF_ECANCEL when cancelled.  A last count > 0 is NOT an error here (the stage
- * decides). */
+ * UF_ENUMERIC when a system is singular (a not positive definite one is solved
+ * by LU and counted) or the iterate is not finite; UF_ECANCEL when cancelled.  A last
+ * count > 0 is NOT an error here (the stage decides). */
 int geo_tutte_sphere(const double *V, int nv, const int32_t *F, int nf, const geo_tutte_opts *o,
                      geo_tutte_result *out, uf_error *err);
 

@@ -6,6 +6,7 @@
  * vertices). */
 #include "stages/core/area_distortion_flow.h"
 
+#include "stages/core/mesh_io.h"
 #include "stages/core/tutte_sphere.h"
 #include "stages/core/uniform_distortion_flow.h"
 #include "tests/core/sphere_fixtures.h"
@@ -165,12 +166,91 @@ static void agrees_with_the_reference_on_blobby_vox(void) {
     free(S), free(E), free(curve), free(dmin), free(pick), free(V), free(F);
 }
 
+/* every option of the reference changes the run and keeps it sane: robust_L (equal to the
+ * cotangent path where the sphere is intrinsically Delaunay, so close), conformalize,
+ * smooth_iters, stepsize_N, scale (the sphere's radius) */
+static void every_option_runs_and_relaxes(void) {
+    double *V, *S; int32_t *F; int nv, nf;
+    sf_ellipsoid(3, 2, 1, 1, &V, &nv, &F, &nf);
+    start_sphere(V, nv, F, nf, &S);
+    geo_adf_opts base = geo_adf_defaults();
+    base.max_iter = 60, base.stepsize = 1;
+    geo_adf_result r0, r;
+    uf_error err = {0};
+    CHECK_OK(geo_area_distortion_flow(S, V, nv, F, nf, &base, &r0, &err), &err);
+    for (int q = 0; q < 5; q++) {
+        geo_adf_opts o = base;
+        double *S2 = S, *Sc = NULL;
+        if (q == 0) o.robust_L = 1;
+        if (q == 1) o.conformalize = 1;
+        if (q == 2) o.smooth_iters = 2;
+        if (q == 3) o.stepsize_N = 0.5;
+        if (q == 4) {
+            o.scale = 3, o.delta = 9 * base.delta; /* m grows with scale², L does not */
+            Sc = malloc(sizeof *Sc * 3 * nv);
+            for (int k = 0; k < 3 * nv; k++) Sc[k] = 3 * S[k];
+            S2 = Sc;
+        }
+        CHECK_OK(geo_area_distortion_flow(S2, V, nv, F, nf, &o, &r, &err), &err);
+        CHECK(r.n_curve >= 2 && r.curve[1] < r.curve[0]);
+        CHECK_NEAR(r.curve[0], r0.curve[0], 1e-12);
+        double R = 0;
+        for (int k = 0; k < 3; k++) R += r.V_pick[k] * r.V_pick[k];
+        CHECK_NEAR(sqrt(R), o.scale, 1e-11);
+        if (q == 0) CHECK(fabs(r.curve[1] - r0.curve[1]) < 1e-3);
+        /* conformalize first differs at v_2 (v_1 uses the start's L, m either way); scale is
+         * scale-equivariant only with δ ∝ scale², as in the reference */
+        if (q == 4) /* with δ·scale² the run is the unit one scaled: the same curve */
+            for (int k = 0; k < r.n_curve && k < r0.n_curve; k++) CHECK_NEAR(r.curve[k], r0.curve[k], 1e-9);
+        if (q != 1 && q != 4) CHECK(r.curve[1] != r0.curve[1]);
+        if (q == 1) CHECK(r.curve[1] == r0.curve[1] && r.curve[2] != r0.curve[2]);
+        printf("  option %d: pick %d (%.5f)\n", q, r.pick, r.pick >= 0 ? r.curve[r.pick] : NAN);
+        geo_adf_result_free(&r);
+        free(Sc);
+    }
+    geo_adf_result_free(&r0);
+    free(S), free(V), free(F);
+}
+
+/* the shared genus-0 meshes, Steps 2 and 3 with the seed's parameters: no inverted face
+ * after the Tutte map or at the pick, the pick is the curve's first rise, and the mean
+ * distortion there is close to 1 (blobby 0.9993, sphere966 1.0054) */
+static void shared_genus0_meshes_map_and_relax_without_inversions(void) {
+    const char *names[2] = {"sphere966.off", "blobby.off"};
+    const double tol[2] = {1e-2, 1e-3};
+    for (int q = 0; q < 2; q++) {
+        char p[1024];
+        snprintf(p, sizeof p, "%s/data/meshes/%s", uf_test_shared_dir(), names[q]);
+        geo_mesh m;
+        geo_mesh_init(&m);
+        uf_error err = {0};
+        if (geo_mesh_read(p, &m, &err)) { uf_test_skip("shared meshes absent"); return; }
+        geo_tutte_opts to = geo_tutte_defaults();
+        to.min_iter = 5;
+        geo_tutte_result t;
+        CHECK_OK(geo_tutte_sphere(m.V, m.nv, m.F, m.nf, &to, &t, &err), &err);
+        CHECK_INT(t.n_inverted[t.n_iter - 1], 0);
+        geo_adf_opts o = geo_adf_defaults();
+        o.max_iter = 500, o.stepsize = 1;
+        geo_adf_result r;
+        CHECK_OK(geo_area_distortion_flow(t.U, m.V, m.nv, m.F, m.nf, &o, &r, &err), &err);
+        CHECK(r.pick >= 0 && r.pick == geo_first_rise(r.curve, r.n_curve));
+        if (r.pick >= 0) CHECK(fabs(r.curve[r.pick] - 1) < tol[q]);
+        CHECK_INT(geo_count_inverted_faces(r.V_pick, m.F, m.nf, t.input_inverted), 0);
+        geo_adf_result_free(&r);
+        geo_tutte_result_free(&t);
+        geo_mesh_free(&m);
+    }
+}
+
 int main(void) {
     UF_RUN(first_rise_is_the_first_strict_increase);
     UF_RUN(ellipsoid_relaxes_monotonically_to_an_equiareal_minimum);
     UF_RUN(too_few_iterations_pick_the_last_measured_state);
     UF_RUN(uniform_flow_on_the_icosahedron_stays_put_without_nan);
     UF_RUN(uniform_flow_equalises_sphere_face_areas);
+    UF_RUN(every_option_runs_and_relaxes);
+    UF_RUN(shared_genus0_meshes_map_and_relax_without_inversions);
     UF_RUN(agrees_with_the_reference_on_blobby_vox);
     return uf_test_done();
 }

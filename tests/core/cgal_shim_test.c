@@ -239,13 +239,27 @@ static void aabb_closest_should_match_brute_force(void) {
 }
 
 static void degenerate_input_should_become_an_error_not_an_abort(void) {
-    /* all points equal: CGAL's alpha wrap has no bounding box to start from */
-    double P[12] = {1, 2, 3, 1, 2, 3, 1, 2, 3, 1, 2, 3};
-    tmesh out = {0};
+    /* alpha 1e300 (its square overflows) and 1e-170 (its square underflows): CGAL's alpha
+     * wrap fails a precondition and throws; the shim must return the error */
+    const double P[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    const double alphas[2] = {1e300, 1e-170};
+    for (int i = 0; i < 2; i++) {
+        tmesh out = {0};
+        uf_error err = {0};
+        int rc = geo_cgal_alpha_wrap_points(P, 4, alphas[i], alphas[i], &out.V, &out.nv, &out.F, &out.nf, &err);
+        CHECK_INT(rc, UF_ENUMERIC);
+        CHECK(strstr(err.msg, "cgal failed in alpha wrap") != NULL);
+        CHECK(out.V == NULL && out.F == NULL && out.nv == 0 && out.nf == 0);
+    }
+    /* what would crash or hang CGAL is refused before: huge coordinates, a tiny target edge */
     uf_error err = {0};
-    int rc = geo_cgal_alpha_wrap_points(P, 4, 0.5, 0.1, &out.V, &out.nv, &out.F, &out.nf, &err);
-    printf("alpha wrap of coincident points: rc %d nv %d '%s'\n", rc, out.nv, err.msg);
-    tfree(&out);
+    tmesh out = {0};
+    const double Pbig[6] = {0, 0, 0, 1e200, 0, 0};
+    CHECK_INT(geo_cgal_alpha_wrap_points(Pbig, 2, 1, 1, &out.V, &out.nv, &out.F, &out.nf, &err), UF_EINVAL);
+    const double Vq[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+    const int32_t Fq[] = {0, 1, 2, 2, 1, 3};
+    uf_error_clear(&err);
+    CHECK_INT(geo_cgal_isotropic_remesh(Vq, 4, Fq, 2, 1e-300, 1, &out.V, &out.nv, &out.F, &out.nf, &err), UF_EINVAL);
     /* a mesh of only degenerate faces has no tree */
     const double V[] = {0, 0, 0, 1, 0, 0, 2, 0, 0};
     const int32_t F[] = {0, 1, 2};

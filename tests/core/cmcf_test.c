@@ -2,10 +2,15 @@
  * oracle meshes (positions 1e-6 relative, every measure, the change point exactly) for the
  * direct and the CG path; a sphere stays a centred sphere whose radius follows the
  * reference's numbers; area never increases; zero iterations return the input; the
- * documented failures. */
+ * documented failures; the same bytes with one thread and with two (measures overlapping
+ * the solves). */
 #include "stages/core/cmcf.h"
 
 #include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "stages/core/find_peaks.h"
 #include "tests/core/cmcf_fixtures.h"
@@ -203,6 +208,50 @@ static void factor_preconditioned_cg_agrees_with_the_reference_too(void) {
     check_oracle("knot_vox", GEO_CMCF_PCG);
 }
 
+#ifdef _OPENMP
+/* every output array, byte for byte */
+static int same_result(const geo_cmcf_result *a, const geo_cmcf_result *b) {
+    size_t K = (size_t)a->n_iter, n = 3 * (size_t)a->nv * (K + 1);
+    return a->n_iter == b->n_iter && a->V0_max == b->V0_max && !memcmp(a->Usteps, b->Usteps, n * sizeof(double)) &&
+           !memcmp(a->gauss_curvature_iter, b->gauss_curvature_iter, K * sizeof(double)) &&
+           !memcmp(a->mean_curvature_iter, b->mean_curvature_iter, K * sizeof(double)) &&
+           !memcmp(a->max_curvature_iter, b->max_curvature_iter, K * sizeof(double)) &&
+           !memcmp(a->canonical_c_all, b->canonical_c_all, 3 * K * sizeof(double)) &&
+           !memcmp(a->canonical_area_all, b->canonical_area_all, K * sizeof(double)) &&
+           !memcmp(a->flow_d_all, b->flow_d_all, K * sizeof(double));
+}
+#endif
+
+static void one_and_two_threads_give_the_same_bytes(void) {
+#ifndef _OPENMP
+    uf_test_skip("built without OpenMP");
+#else
+    double c[3] = {50, 60, 70};
+    fx_mesh m = fx_icosphere(4, 30, c); /* 2562 vertices, made lumpy so that every measure varies */
+    for (int i = 0; i < m.nv; i++)
+        for (int d = 0; d < 3; d++) m.V[3 * i + d] += 3.0 * sin(0.7 * m.V[3 * i + (d + 1) % 3]);
+    geo_cmcf_opts o = geo_cmcf_defaults();
+    o.max_iter = 12;
+    geo_cmcf_result r1, r2;
+    uf_error err;
+    uf_error_clear(&err);
+    int saved = omp_get_max_threads();
+    for (int s = 0; s < 2; s++) {
+        o.solver = s ? GEO_CMCF_PCG : GEO_CMCF_CHOLMOD;
+        omp_set_num_threads(1);
+        CHECK_OK(geo_cmcf(m.V, m.nv, m.F, m.nf, &o, &r1, &err), &err);
+        omp_set_num_threads(2);
+        CHECK_OK(geo_cmcf(m.V, m.nv, m.F, m.nf, &o, &r2, &err), &err);
+        CHECK_INT(r1.n_iter, 12);
+        CHECK(same_result(&r1, &r2));
+        CHECK(isfinite(r1.mean_curvature_iter[11]) && r1.mean_curvature_iter[11] != r1.mean_curvature_iter[0]);
+        geo_cmcf_result_free(&r1), geo_cmcf_result_free(&r2);
+    }
+    omp_set_num_threads(saved);
+    fx_free(&m);
+#endif
+}
+
 int main(void) {
     UF_RUN(sphere_stays_a_centred_sphere_with_the_reference_radii);
     UF_RUN(zero_iterations_return_the_input);
@@ -210,5 +259,6 @@ int main(void) {
     UF_RUN(degenerate_faces_fail_with_a_hint_and_run_with_robust_L);
     UF_RUN(flow_agrees_with_the_reference_on_the_oracle_meshes);
     UF_RUN(factor_preconditioned_cg_agrees_with_the_reference_too);
+    UF_RUN(one_and_two_threads_give_the_same_bytes);
     return uf_test_done();
 }

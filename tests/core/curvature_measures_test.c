@@ -1,9 +1,15 @@
 /* tests/core/curvature_measures_test.c: angle defects sum to 2πχ (spheres, tori, the shared
  * meshes), the quadric fit is exact on a quadric graph and ≈ 1/r on a sphere, outward
- * normals, and the NaN-aware summaries. */
+ * normals, the same bytes for any thread count, and the
+ * NaN-aware summaries. */
 #include "stages/core/curvature_measures.h"
 
+#include <math.h>
 #include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "tests/core/cmcf_fixtures.h"
 #include "tests/test.h"
@@ -113,6 +119,43 @@ static void mean_curvature_of_a_sphere_is_the_inverse_radius_with_outward_normal
     fx_free(&m);
 }
 
+/* h and K of a lumpy sphere with 1 and with 2 threads (parallel over vertices and faces) */
+static void one_and_two_threads_give_the_same_bytes(void) {
+#ifndef _OPENMP
+    uf_test_skip("built without OpenMP");
+#else
+    double c[3] = {0, 0, 0};
+    fx_mesh m = fx_icosphere(4, 10, c); /* 2562 vertices, 5120 faces: both loops run in parallel */
+    for (int i = 0; i < m.nv; i++)
+        for (int d = 0; d < 3; d++) m.V[3 * i + d] *= 1.0 + 0.2 * sin(1.3 * m.V[3 * i + (d + 2) % 3]);
+    geo_csc adj = {0};
+    geo_krings r = {0};
+    size_t n = (size_t)m.nv;
+    double *h1 = malloc(sizeof(double) * n), *h2 = malloc(sizeof(double) * n);
+    double *K1 = malloc(sizeof(double) * n), *K2 = malloc(sizeof(double) * n);
+    uf_error err;
+    uf_error_clear(&err);
+    CHECK_OK(geo_laplacian_pattern(m.nv, m.F, m.nf, &adj, &err), &err);
+    CHECK_OK(geo_krings_build(&adj, 5, &r, &err), &err);
+    int saved = omp_get_max_threads();
+    omp_set_num_threads(1);
+    CHECK_OK(geo_mean_curvature_quadric(m.V, m.nv, m.F, m.nf, &adj, &r, h1, &err), &err);
+    geo_gaussian_curvature(m.V, m.nv, m.F, m.nf, K1);
+    omp_set_num_threads(2);
+    CHECK_OK(geo_mean_curvature_quadric(m.V, m.nv, m.F, m.nf, &adj, &r, h2, &err), &err);
+    geo_gaussian_curvature(m.V, m.nv, m.F, m.nf, K2);
+    omp_set_num_threads(saved);
+    CHECK(!memcmp(h1, h2, sizeof(double) * n));
+    CHECK(!memcmp(K1, K2, sizeof(double) * n));
+    double spread = 0;
+    for (size_t i = 0; i < n; i++) spread = fmax(spread, fabs(h1[i] - h1[0]));
+    CHECK(spread > 0.01); /* not a constant field */
+    free(h1), free(h2), free(K1), free(K2);
+    geo_csc_free(&adj), geo_krings_free(&r);
+    fx_free(&m);
+#endif
+}
+
 static void nan_summaries_skip_nans(void) {
     double x[] = {NAN, -3, 1, NAN};
     CHECK_NEAR(geo_nanmean_abs(x, 4), 2.0, 0);
@@ -126,6 +169,7 @@ int main(void) {
     UF_RUN(right_angle_corner_has_defect_pi_over_two);
     UF_RUN(quadric_fit_is_exact_on_a_quadric_graph);
     UF_RUN(mean_curvature_of_a_sphere_is_the_inverse_radius_with_outward_normals);
+    UF_RUN(one_and_two_threads_give_the_same_bytes);
     UF_RUN(nan_summaries_skip_nans);
     return uf_test_done();
 }

@@ -18,7 +18,9 @@ int pycheck_available(const char *what) {
         uf_test_skip(msg);
         return 0;
     }
-    int rc = system(PYTHON " -c 'import numpy, scipy.ndimage, scipy.interpolate, skimage.morphology' 2>/dev/null");
+    /* find_spec looks the packages up without importing them (importing costs ~1 s) */
+    int rc = system(PYTHON " -c 'import importlib.util as u, sys; "
+                    "sys.exit(0 if all(u.find_spec(m) for m in (\"numpy\", \"scipy\", \"skimage\")) else 1)' 2>/dev/null");
     if (rc != 0) {
         char msg[256];
         snprintf(msg, sizeof msg, "%s: %s lacks numpy/scipy/skimage, no cross-check", what, PYTHON);

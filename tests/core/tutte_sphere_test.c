@@ -4,7 +4,9 @@
  * rule, and agreement with u-Unwrap3D's own output on blobby_vox's S_ref. */
 #include "stages/core/tutte_sphere.h"
 
+#include "stages/core/intrinsic_mass.h"
 #include "stages/core/mesh_topology.h"
+#include "stages/core/robust_laplacian.h"
 #include "tests/core/sphere_fixtures.h"
 
 static void regular_icosahedron_is_a_fixed_point_with_six_clean_iterations(void) {
@@ -139,12 +141,51 @@ static void agrees_with_the_reference_on_blobby_vox(void) {
     free(U), free(cnt), free(V), free(F);
 }
 
+/* the single-sheet intrinsic Delaunay mass equals the tufted-cover robust mass on closed
+ * manifolds: blobby_vox's radially projected S_ref (hundreds of flips) and an ellipsoid,
+ * also with a mollification that is active */
+static void intrinsic_mass_equals_the_robust_laplacians_mass(void) {
+    double *V; int32_t *F; int nv, nf;
+    int have = sf_load_sref(&V, &nv, &F, &nf);
+    if (!have) sf_ellipsoid(3, 3, 1, 1, &V, &nv, &F, &nf);
+    for (int pass = 0; pass < 2; pass++) {
+        double *U = malloc(sizeof *U * 3 * nv), *M1 = malloc(sizeof *M1 * nv), *M2 = malloc(sizeof *M2 * nv);
+        memcpy(U, V, sizeof *U * 3 * nv);
+        if (pass == 0) geo_sphere_project(U, nv, F, nf, 1.0, 1e-20, 1);
+        uf_error err = {0};
+        geo_intrinsic *g = geo_intrinsic_new(F, nf, nv, &err);
+        CHECK(g != NULL);
+        for (int q = 0; q < 2 && g; q++) {
+            double mf = q ? 0.5 : 1e-5; /* 0.5: ε > 0, every length grows */
+            long fl = 0;
+            geo_csc L = {0};
+            geo_robust_stats st;
+            CHECK_OK(geo_intrinsic_delaunay_mass(g, U, mf, M1, &fl, &err), &err);
+            CHECK_OK(geo_robust_laplacian_stats(U, nv, F, nf, mf, &L, M2, &st, &err), &err);
+            double d = 0, mx = 0;
+            for (int i = 0; i < nv; i++) d = fmax(d, fabs(M1[i] - M2[i])), mx = fmax(mx, M2[i]);
+            CHECK(d <= 1e-12 * mx);
+            if (pass == 0 && q == 0) CHECK(fl > 50);
+            if (q == 1) CHECK(st.epsilon > 0);
+            geo_csc_free(&L);
+        }
+        geo_intrinsic_free(g);
+        free(U), free(M1), free(M2);
+    }
+    /* a mesh with a boundary is refused (the Tutte map then uses the tufted cover) */
+    uf_error err = {0};
+    CHECK(geo_intrinsic_new(F, nf - 1, nv, &err) == NULL);
+    CHECK_INT(err.code, UF_EINVAL);
+    free(V), free(F);
+}
+
 int main(void) {
     UF_RUN(regular_icosahedron_is_a_fixed_point_with_six_clean_iterations);
     UF_RUN(ellipsoid_maps_to_the_centred_sphere_without_inversions);
     UF_RUN(inverted_count_sees_a_planted_fold_and_the_orientation_flag);
     UF_RUN(flipping_the_faces_gives_the_same_sphere_and_counts);
     UF_RUN(stop_rule_runs_min_iter_plus_one_and_max_iter_caps);
+    UF_RUN(intrinsic_mass_equals_the_robust_laplacians_mass);
     UF_RUN(agrees_with_the_reference_on_blobby_vox);
     return uf_test_done();
 }

@@ -300,7 +300,9 @@ static const char kCrash[] =
     "  after:\n    run: t_pair\n    inputs: {a: up.out, b: seg.out}\n    params: {counter: %1$s/count, tag: after}\n"
     "  fail:\n    run: t_fail\n    params: {counter: %1$s/count, tag: fail}\n"
     "  other:\n    run: t_count\n    inputs: {in: up.out}\n    params: {counter: %1$s/count, tag: other}\n"
-    "  slow:\n    run: t_sleep\n    timeout: 0.3\n    params: {counter: %1$s/count, tag: slow, seconds: 20}\n";
+    "  slow:\n    run: t_sleep\n    timeout: 0.3\n    params: {counter: %1$s/count, tag: slow, seconds: 20}\n"
+    "  abrt:\n    run: t_signal\n    params: {counter: %1$s/count, tag: abrt, signal: 6}\n"
+    "  oom:\n    run: t_signal\n    params: {counter: %1$s/count, tag: oom, signal: 9}\n";
 
 static void crashing_failing_and_timed_out_stages_fail_alone(void) {
     fx f;
@@ -316,7 +318,9 @@ static void crashing_failing_and_timed_out_stages_fail_alone(void) {
     CHECK(contains(r.log, "  FAILED  slow: timed out after 0.3 s (killed)\n"));
     CHECK(contains(r.log, "  skipped after: upstream 'seg' failed\n"));
     CHECK(contains(r.log, "  ran     other (t_count) in "));
-    CHECK(contains(r.err, "3 stages failed: 'seg', 'fail', 'slow'"));
+    CHECK(contains(r.log, "  FAILED  abrt: killed by signal 6 (SIGABRT)\n"));
+    CHECK(contains(r.log, "  FAILED  oom: killed by signal 9 (SIGKILL); out of memory?\n"));
+    CHECK(contains(r.err, "5 stages failed: 'seg', 'fail', 'slow', 'abrt', 'oom'"));
     CHECK(t1.tv_sec - t0.tv_sec < 5);
     CHECK_INT(th_count(f.counter, "after"), 0);
     th_run_free(&r);
@@ -488,7 +492,7 @@ static void provenance_records_every_field(void) {
     const cJSON *aout = GET(GET(a, "outputs"), "out");
     uf_hash ph;
     char phex[65];
-    CHECK_OK(uf_hash_file(cJSON_GetStringValue(GET(aout, "published")), &ph, &e), &e);
+    CHECK_OK(uf_hash_file(cJSON_GetStringValue(cJSON_GetArrayItem(GET(aout, "published"), 0)), &ph, &e), &e);
     uf_hash_hex(&ph, phex);
     CHECK_STR(cJSON_GetStringValue(GET(aout, "sha256")), phex);
     CHECK_STR(cJSON_GetStringValue(GET(GET(GET(b, "inputs"), "in"), "sha256")), phex);

@@ -91,6 +91,14 @@ static int t_segv_run(uf_stage_ctx *sc, uf_error *err) {
     return 0;
 }
 
+static int t_signal_run(uf_stage_ctx *sc, uf_error *err) {
+    count_run(sc, err);
+    int sig = (int)uf_param_int(sc, "signal");
+    signal(sig, SIG_DFL);
+    raise(sig); /* SIGABRT as abort() does, SIGKILL as the OOM killer does */
+    return 0;
+}
+
 static int t_sleep_run(uf_stage_ctx *sc, uf_error *err) {
     int rc = count_run(sc, err);
     if (rc) return rc;
@@ -137,6 +145,9 @@ static const char kPlainSchema[] = "{\"type\": \"object\", \"properties\": {" CO
 static const char kReadSchema[] = "{\"type\": \"object\", \"properties\": {" COUNTER ", "
     "\"file\": {\"type\": \"string\", \"format\": \"input-file\", \"description\": \"file to read\"}}, "
     "\"required\": [\"counter\", \"file\"]}";
+static const char kSignalSchema[] = "{\"type\": \"object\", \"properties\": {" COUNTER ", "
+    "\"signal\": {\"type\": \"integer\", \"minimum\": 1, \"maximum\": 31, \"description\": \"signal number\"}}, "
+    "\"required\": [\"counter\", \"signal\"]}";
 static const char kSleepSchema[] = "{\"type\": \"object\", \"properties\": {" COUNTER ", "
     "\"seconds\": {\"type\": \"number\", \"default\": 1, \"minimum\": 0, \"description\": \"how long\"}}, "
     "\"required\": [\"counter\"]}";
@@ -148,6 +159,7 @@ static const char kSleepSchema[] = "{\"type\": \"object\", \"properties\": {" CO
     {"t_pair", 1, "concatenates two inputs", kPairIn, kOut, t_pair_run},                       \
     {"t_read", 1, "reads an input file", NULL, kOut, t_read_run},                              \
     {"t_segv", 1, "segfaults", NULL, kOut, t_segv_run},                                        \
+    {"t_signal", 1, "dies of a signal", NULL, kOut, t_signal_run},                             \
     {"t_sleep", 1, "sleeps", NULL, kOut, t_sleep_run}
 
 static const uf_stage kStagesV1[] = {STAGES(1)};
@@ -155,7 +167,8 @@ static const uf_stage kStagesV2[] = {STAGES(2)};
 
 static const uf_schema_src kSchemas[] = {
     {"t_const", kPlainSchema}, {"t_count", kCountSchema}, {"t_fail", kPlainSchema}, {"t_pair", kPlainSchema},
-    {"t_read", kReadSchema},   {"t_segv", kPlainSchema},  {"t_sleep", kSleepSchema},
+    {"t_read", kReadSchema},   {"t_segv", kPlainSchema},  {"t_signal", kSignalSchema},
+    {"t_sleep", kSleepSchema},
 };
 
 static int upper(const char *src, const char *dst, const char *ext, uf_error *err) {

@@ -8,6 +8,7 @@
  *     t_read   file: input-file     -> out: text   out = the file's bytes
  *     t_fail                        -> out         returns an error "deliberate failure of '<tag>'"
  *     t_segv                        -> out         raise(SIGSEGV)
+ *     t_signal signal               -> out         raise(signal): SIGABRT (abort), SIGKILL (OOM kill)
  *     t_sleep  seconds              -> out: text   sleeps, checking uf_cancelled
  *     t_pair   a, b: text           -> out: text   out = a + b
  * `version` selects the table: 1, or 2 where t_count has version 2 (for "stage version 1 → 2").

@@ -151,6 +151,31 @@ static void var_modifiers_should_give_the_file_name_and_stem(void) {
     free(path);
 }
 
+static void publish_should_take_a_list_of_paths(void) {
+    uf_error err;
+    char *path;
+    uf_workflow *wf = wf_load_text("stages:\n"
+                                   "  surface:\n"
+                                   "    run: read_mesh\n"
+                                   "    params: {meshfile: cell.obj}\n"
+                                   "    publish: {mesh: [out/a.obj, out/a.ply]}\n",
+                                   NULL, &err, &path);
+    CHECK_OK(wf ? 0 : -1, &err);
+    if (wf) {
+        CHECK_INT(wf->stages[0].n_publish, 2);
+        CHECK_STR(wf->stages[0].publish[0].path, "out/a.obj");
+        CHECK_STR(wf->stages[0].publish[1].path, "out/a.ply");
+        CHECK_STR(wf->stages[0].publish[1].port, "mesh");
+        uf_workflow_free(wf);
+    }
+    free(path);
+    wf = wf_load_text("stages:\n  surface:\n    run: read_mesh\n    params: {meshfile: cell.obj}\n"
+                      "    publish: {mesh: [a.obj, a.tif]}\n", NULL, &err, &path);
+    CHECK(wf == NULL);
+    CHECK(strstr(err.msg, "expected a path ending in") != NULL);
+    free(path);
+}
+
 static const char kTwoStages[] = "vars:\n"
                                  "  meshfile: cell.obj\n"
                                  "stages:\n"
@@ -680,6 +705,7 @@ int main(void) {
     UF_RUN(load_should_fill_defaults_in_schema_order_and_resolve_files);
     UF_RUN(vars_should_nest_keep_types_and_reach_paths);
     UF_RUN(var_modifiers_should_give_the_file_name_and_stem);
+    UF_RUN(publish_should_take_a_list_of_paths);
     UF_RUN(overrides_should_replace_params_and_vars_and_be_recorded);
     UF_RUN(override_errors_should_name_the_override);
     UF_RUN(vars_errors_should_point_into_the_string);

@@ -1,0 +1,40 @@
+/* stages/uniform_distortion_flow_relax_sphere.c: meshtools.uniform_distortion_flow_relax_sphere
+ * (u-Unwrap3D, 2025) — relax a sphere towards uniform triangle areas, the alternative to
+ * the area-distortion flow that needs no reference surface.
+ *
+ * The kernel is stages/core/uniform_distortion_flow.h (the area flow's iteration with the
+ * mean face area as every face's target); stop rule, pick, outputs and metrics as
+ * area_distortion_flow_relax_sphere (stages/core/distortion_flow_stage.h).
+ */
+#include <string.h>
+
+#include "stages/core/artifact.h"
+#include "stages/core/distortion_flow_stage.h"
+#include "stages/core/uniform_distortion_flow.h"
+#include "stages/stages.h"
+
+const uf_port uniform_distortion_flow_relax_sphere_inputs[] = {
+    {"mesh", "mesh", 0, "the start sphere (the conformal sphere of Step 2)"},
+    {NULL, NULL, 0, NULL},
+};
+const uf_port uniform_distortion_flow_relax_sphere_outputs[] = {
+    {"mesh", "mesh", 0, "the relaxed sphere at the picked iteration"},
+    {"record", "record", 0, "area_distortion_iter_curve, min_area_distort, area_distortion_at_min, stop_reason"},
+    {"plot", "plot", 0, "log mean distortion per iteration, the pick dashed"},
+    {NULL, NULL, 0, NULL},
+};
+
+int uniform_distortion_flow_relax_sphere_run(uf_stage_ctx *sc, uf_error *err) {
+    geo_adf_opts o;
+    geo_mesh s;
+    geo_mesh_init(&s);
+    geo_adf_result r;
+    memset(&r, 0, sizeof r);
+    int rc = uf_distortion_flow_params(sc, &o, err);
+    if (!rc) rc = uf_read_mesh_input(sc, "mesh", &s, err);
+    if (!rc) rc = geo_uniform_distortion_flow(s.V, s.nv, s.F, s.nf, &o, &r, err);
+    if (!rc) rc = uf_distortion_flow_outputs(sc, &s, &r, &o, err);
+    geo_adf_result_free(&r);
+    geo_mesh_free(&s);
+    return rc;
+}

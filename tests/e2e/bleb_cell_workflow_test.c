@@ -1,0 +1,108 @@
+/* tests/e2e/bleb_cell_workflow_test.c: the seed workflow (workflows/bleb_cell.yaml) run by the
+ * real CLI on the oracle's blobby_vox mesh: every published file of Steps 0–1 under the seed's
+ * names, their contents against u-Unwrap3D's own outputs, the provenance, and a rerun that
+ * computes nothing. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "stages/core/mat_io.h"
+#include "tests/test.h"
+
+static char g_tmp[4096], g_results[4200], g_cache[4200], g_mesh[4096];
+
+static int run_cli(const char *extra, char *out, size_t n) {
+    char cmd[16384];
+    snprintf(cmd, sizeof cmd, "'%s/unwrapflow' run '%s/workflows/bleb_cell.yaml' --var meshfile='%s' --results '%s' --cache '%s' %s 2>&1",
+             getenv("UF_BINARY_DIR") ? getenv("UF_BINARY_DIR") : ".", uf_test_source_dir(), g_mesh, g_results, g_cache, extra);
+    FILE *p = popen(cmd, "r");
+    if (!p) return -1;
+    size_t k = fread(out, 1, n - 1, p);
+    out[k] = '\0';
+    return pclose(p);
+}
+
+static int exists(const char *rel) {
+    char p[8192];
+    struct stat st;
+    snprintf(p, sizeof p, "%s/%s", g_results, rel);
+    return stat(p, &st) == 0 && st.st_size > 0;
+}
+
+static geo_record *read_result(const char *rel) {
+    char p[8192];
+    uf_error err = {0};
+    snprintf(p, sizeof p, "%s/%s", g_results, rel);
+    geo_record *r = geo_record_read_mat(p, &err);
+    if (!r) uf_test_fail_(__FILE__, __LINE__, "%s: %s", rel, err.msg);
+    return r;
+}
+
+static geo_record *read_oracle(const char *rel) {
+    char p[8192];
+    uf_error err = {0};
+    snprintf(p, sizeof p, "%s/reference/oracle/blobby_vox/%s", uf_test_shared_dir(), rel);
+    return geo_record_read_mat(p, &err);
+}
+
+static void seed_workflow_should_publish_steps_0_and_1_as_the_reference(void) {
+    char out[65536];
+    int rc = run_cli("", out, sizeof out);
+    if (rc != 0) fprintf(stderr, "%s\n", out);
+    CHECK_INT(rc, 0);
+    static const char *const kFiles[] = {
+        "Step0_input_surface_S/mesh_S_binary.tif", "Step0_input_surface_S/input_mesh_S.obj",
+        "Step0_input_surface_S/curvature_stats.mat", "Step1_cMCF_reference/MCF_iterations_blobby_vox.mat",
+        "Step1_cMCF_reference/MCF_convergence_measures_blobby_vox.mat", "Step1_cMCF_reference/cMCF_mesh_S.obj",
+        "Step1_cMCF_reference/MCF_iterations_blobby_vox.png", "provenance.json"};
+    for (size_t i = 0; i < sizeof kFiles / sizeof kFiles[0]; i++)
+        if (!exists(kFiles[i])) uf_test_fail_(__FILE__, __LINE__, "missing %s", kFiles[i]);
+
+    /* curvature_stats: the seed's three keys; surf_H as the reference's */
+    geo_record *cs = read_result("Step0_input_surface_S/curvature_stats.mat"), *oh = read_oracle("step0_surf_H.mat");
+    const geo_field *h = cs ? geo_record_get(cs, "surf_H") : NULL, *rh = oh ? geo_record_get(oh, "surf_H") : NULL;
+    CHECK(cs && geo_record_get(cs, "voxel_size") && geo_record_get(cs, "surf_H_colors"));
+    if (h && rh && h->dims[1] == rh->dims[1]) {
+        double d = 0;
+        for (size_t i = 0; i < h->dims[1]; i++) d = fmax(d, fabs(((double *)h->data)[i] - ((double *)rh->data)[i]));
+        CHECK(d < 1e-12);
+    } else {
+        CHECK(!"surf_H missing");
+    }
+    /* the change points and the chosen index, exactly */
+    geo_record *m = read_result("Step1_cMCF_reference/MCF_convergence_measures_blobby_vox.mat"),
+               *om = read_oracle("MCF_convergence_measures.mat");
+    const geo_field *inds = m ? geo_record_get(m, "inds") : NULL, *oinds = om ? geo_record_get(om, "inds") : NULL;
+    CHECK(inds && oinds && inds->dims[1] == oinds->dims[1]);
+    if (inds && oinds && inds->dims[1] == oinds->dims[1] && inds->cls == GEO_CLASS_INT64)
+        for (size_t i = 0; i < inds->dims[1]; i++) CHECK_INT(((int64_t *)inds->data)[i], ((int64_t *)oinds->data)[i]);
+    geo_record_free(cs); geo_record_free(oh); geo_record_free(m); geo_record_free(om);
+
+    /* a rerun computes nothing */
+    rc = run_cli("", out, sizeof out);
+    CHECK_INT(rc, 0);
+    if (strstr(out, "ran ")) fprintf(stderr, "second run:\n%s\n", out);
+    CHECK(strstr(out, "ran ") == NULL);
+    CHECK(strstr(out, "cached  cmcf_reference") != NULL);
+}
+
+int main(void) {
+    char *t = uf_test_tmpdir();
+    snprintf(g_tmp, sizeof g_tmp, "%s", t);
+    free(t);
+    snprintf(g_results, sizeof g_results, "%s/results", g_tmp);
+    snprintf(g_cache, sizeof g_cache, "%s/cache", g_tmp);
+    snprintf(g_mesh, sizeof g_mesh, "%s/reference/oracle/blobby_vox/blobby_vox.obj", uf_test_shared_dir());
+    struct stat st;
+    if (stat(g_mesh, &st) != 0) {
+        uf_test_skip("the oracle mesh is not there (shared/reference/oracle)");
+        return uf_test_done();
+    }
+    UF_RUN(seed_workflow_should_publish_steps_0_and_1_as_the_reference);
+    char cmd[8300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
+    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", g_tmp);
+    return uf_test_done();
+}
