@@ -34,7 +34,7 @@ test: build
 
 # The suite once more under AddressSanitizer + UndefinedBehaviorSanitizer.
 test-asan: deps
-	@cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=Debug -DUF_SANITIZE=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=Debug -DUF_SANITIZE=ON -DUF_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD)-asan -j $(JOBS)
 	cd $(BUILD)-asan && ctest --output-on-failure -j $(JOBS) -LE nosan
 
@@ -44,7 +44,8 @@ fuzz-smoke: deps
 	@cmake --build $(BUILD)-fuzz -j $(JOBS) --target fuzz
 	@scripts/fuzz-smoke.sh $(BUILD)-fuzz
 
-bench: build
+bench: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUF_BENCH=ON $(CMAKE_FLAGS) >/dev/null
 	@bench/run.sh $(BUILD)
 
 clean:

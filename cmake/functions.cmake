@@ -25,7 +25,7 @@ function(uf_add_test name)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-    ENVIRONMENT "UF_SOURCE_DIR=${CMAKE_SOURCE_DIR};UF_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared;UF_BINARY_DIR=${CMAKE_BINARY_DIR}")
+    ENVIRONMENT "UF_SOURCE_DIR=${CMAKE_SOURCE_DIR};UF_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared;UF_BINARY_DIR=${CMAKE_BINARY_DIR};LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
   if(T_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
   endif()

@@ -94,12 +94,13 @@ int select_cmcf_reference_run(uf_stage_ctx *sc, uf_error *err) {
     long long chi = 0;
     if (!rc) rc = geo_euler_number(m.F, m.nf, m.nv, &chi, err);
     /* ---- outputs ---- */
+    /* the plot first: g points into ms, whose fields move when ind and inds are added */
     size_t dims[2] = {1, ni};
+    if (!rc) rc = draw(sc, g, fi, err);
     if (!rc) rc = geo_record_add_int64(ms, "ind", ind, err);
     if (!rc) rc = geo_record_add(ms, "inds", GEO_CLASS_INT64, 2, dims, fi->data, err);
     if (!rc) rc = uf_write_mesh_output(sc, "mesh", &m, err);
     if (!rc) rc = uf_write_record_output(sc, "measures", ms, err);
-    if (!rc) rc = draw(sc, g, fi, err);
     if (!rc) {
         uf_metric_number(sc, "ind", (double)ind);
         uf_metric_number(sc, "n_candidates", (double)ni);

@@ -19,8 +19,8 @@
 #include "stages/core/area_distortion_flow.h"
 #include "stages/core/mesh.h"
 
-/* Reads the shared parameters into *o (hooks set to the stage's progress/cancel);
- * UF_EINVAL for lloyd_relax_bool (not implemented). */
+/* Reads the shared parameters into *o (hooks set to the stage's progress/cancel); the
+ * schema has already checked every value, so this returns 0. */
 int uf_distortion_flow_params(uf_stage_ctx *sc, geo_adf_opts *o, uf_error *err);
 
 /* Writes mesh, record and plot and reports metrics and warnings for result r run from the

@@ -54,9 +54,10 @@ static void seed_parameters_pick_the_reference_iteration_and_sphere(void) {
 }
 
 static void too_few_iterations_warn_and_keep_the_last_state(void) {
-    double *V, *S; int32_t *F; int nv, nf;
+    double *V, *S; int32_t *F, *F2; int nv, nf;
     sf_ellipsoid(2, 2, 1, 1, &V, &nv, &F, &nf);
-    sf_ellipsoid(2, 1, 1, 1, &S, &nv, &F, &nf); /* the icosphere itself as the start */
+    sf_ellipsoid(2, 1, 1, 1, &S, &nv, &F2, &nf); /* the icosphere itself as the start */
+    free(F2); /* the same faces */
     geo_mesh ms = ss_mesh(S, nv, F, nf), mr = ss_mesh(V, nv, F, nf);
     const geo_mesh *ins[] = {&ms, &mr, NULL};
     ss_run R = ss_go(&kStage, "{\"max_iter\": 1, \"stepsize\": 1}", ins);

@@ -168,6 +168,7 @@ static void pyacvd_should_keep_about_remesh_samples_squared_of_the_vertices(void
     check_surface(&m, 2);
     CHECK(m.nv > 0.2 * 1868 && m.nv <= 0.25 * 1868 + 1);
     geo_mesh_free(&m);
+    uf_harness_free(&h); /* the harness is reused below */
     CHECK_OK(run(g_ball, "{\"remesh\": true, \"remesh_samples\": 0.5, \"predecimate\": true, \"min_mesh_size\": 600, "
                          "\"upsamplemethod\": \"loop\"}", &m, &h), &h.err);
     check_surface(&m, 2);
@@ -182,15 +183,18 @@ static void components_should_be_filtered_as_asked(void) {
     CHECK_OK(run(g_two, "{\"min_mesh_size\": null}", &m, &h), &h.err);
     check_surface(&m, 2); /* the larger ball only */
     geo_mesh_free(&m);
+    uf_harness_free(&h); /* the harness is reused below */
     CHECK_OK(run(g_two, "{\"min_mesh_size\": null, \"keep_largest_only\": false}", &m, &h), &h.err);
     check_surface(&m, 4);
     geo_mesh_free(&m);
+    uf_harness_free(&h); /* the harness is reused below */
     /* min_mesh_size met by the largest component: returned as it is, both balls */
     CHECK_OK(run(g_two, "{\"min_mesh_size\": 100, \"keep_largest_only\": false, \"upsamplemethod\": \"barycenter\"}", &m, &h),
              &h.err);
     check_surface(&m, 4);
     CHECK_INT(uf_harness_metric(&h, "upsample_rounds"), 0);
     geo_mesh_free(&m);
+    uf_harness_free(&h); /* the harness is reused below */
     /* not met: the largest only, subdivided (barycenter: V + F per round) */
     CHECK_OK(run(g_two, "{\"min_mesh_size\": 5000, \"keep_largest_only\": false, \"upsamplemethod\": \"barycenter\"}", &m, &h),
              &h.err);
@@ -209,6 +213,7 @@ static void object_at_the_border_should_be_closed_unless_asked_not_to(void) {
     for (int i = 0; i < m.nv; i++) lo = fmin(lo, m.V[3 * i]);
     CHECK(lo >= -1.0 && lo < 0.5); /* closed just outside the first voxel layer */
     geo_mesh_free(&m);
+    uf_harness_free(&h); /* the harness is reused below */
     CHECK_OK(run(g_cut, "{\"min_mesh_size\": null, \"close_at_border\": false}", &m, &h), &h.err);
     geo_edge_stats s;
     uf_error err = {0};
