@@ -104,6 +104,7 @@ static void bench_mesh(const char *label, const geo_mesh *m, int iters, int quic
 static void dump(const geo_mesh *m, const char *root, const char *label) {
     char dir[2048];
     snprintf(dir, sizeof dir, "%.1000s/%.64s", root, label);
+    mkdir(root, 0777); /* the folder and its per-mesh subfolder; either may exist */
     mkdir(dir, 0777);
     geo_csc L = {0};
     uf_error err;
@@ -116,6 +117,11 @@ static void dump(const geo_mesh *m, const char *root, const char *label) {
     char p[4096];
     snprintf(p, sizeof p, "%s/A.mtx", dir);
     FILE *f = fopen(p, "w");
+    if (!f) {
+        fprintf(stderr, "cmcf_bench: cannot write %s\n", p);
+        free(M), free(U), geo_csc_free(&L);
+        return;
+    }
     fprintf(f, "%%%%MatrixMarket matrix coordinate real general\n%d %d %d\n", L.n, L.n, L.p[L.n]);
     for (int j = 0; j < L.n; j++)
         for (int k = L.p[j]; k < L.p[j + 1]; k++)
@@ -123,6 +129,11 @@ static void dump(const geo_mesh *m, const char *root, const char *label) {
     fclose(f);
     snprintf(p, sizeof p, "%s/B.mtx", dir);
     f = fopen(p, "w");
+    if (!f) {
+        fprintf(stderr, "cmcf_bench: cannot write %s\n", p);
+        free(M), free(U), geo_csc_free(&L);
+        return;
+    }
     fprintf(f, "%%%%MatrixMarket matrix array real general\n%d 3\n", m->nv);
     for (int d = 0; d < 3; d++)
         for (int i = 0; i < m->nv; i++) fprintf(f, "%.17g\n", M[i] * U[3 * i + d]);
