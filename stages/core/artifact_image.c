@@ -18,42 +18,15 @@
 #include <unistd.h>
 
 #include "stages/core/artifact.h"
-
-typedef struct tiff_msg { char text[256]; } tiff_msg;
-
-static int on_error(TIFF *t, void *ud, const char *module, const char *fmt, va_list ap) {
-    (void)t;
-    tiff_msg *m = ud;
-    if (!m->text[0]) {
-        char buf[200];
-        vsnprintf(buf, sizeof buf, fmt, ap);
-        snprintf(m->text, sizeof m->text, "%s: %s", module ? module : "libtiff", buf);
-    }
-    return 1;
-}
-
-static int on_warning(TIFF *t, void *ud, const char *module, const char *fmt, va_list ap) {
-    (void)t, (void)ud, (void)module, (void)fmt, (void)ap;
-    return 1;
-}
-
-static TIFF *open_tiff(const char *path, const char *mode, tiff_msg *m) {
-    TIFFOpenOptions *o = TIFFOpenOptionsAlloc();
-    if (!o) return NULL;
-    TIFFOpenOptionsSetErrorHandlerExtR(o, on_error, m);
-    TIFFOpenOptionsSetWarningHandlerExtR(o, on_warning, m);
-    TIFF *t = TIFFOpenExt(path, mode, o);
-    TIFFOpenOptionsFree(o);
-    return t;
-}
+#include "stages/core/tiff_io.h"
 
 int geo_image_write_tiff(const char *path, const geo_volume *img, uf_error *err) {
     size_t H = img->dims[0], W = img->dims[1], C = img->dims[2];
     if (img->dtype != GEO_U8 || !(C == 1 || C == 3 || C == 4) || H == 0 || W == 0 || H > 0xffffff || W > 0xffffff)
         return UF_ERR(err, UF_EINVAL, NULL, "an image must be uint8 rows x columns x 1, 3 or 4 channels, got %zux%zux%zu %s",
                       H, W, C, geo_dtype_name(img->dtype));
-    tiff_msg m = {{0}};
-    TIFF *t = open_tiff(path, "wl", &m);
+    geo_tiff_msg m = {{0}};
+    TIFF *t = geo_tiff_open(path, "wl", &m);
     if (!t) return UF_ERR(err, UF_EIO, NULL, "cannot create '%s': %s", path, m.text[0] ? m.text : strerror(errno));
     int ok = TIFFSetField(t, TIFFTAG_IMAGEWIDTH, (uint32_t)W) && TIFFSetField(t, TIFFTAG_IMAGELENGTH, (uint32_t)H) &&
              TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, (uint16_t)8) &&
@@ -79,8 +52,8 @@ int geo_image_write_tiff(const char *path, const geo_volume *img, uf_error *err)
 
 int geo_image_read_tiff(const char *path, geo_volume *out, uf_error *err) {
     geo_volume_free(out);
-    tiff_msg m = {{0}};
-    TIFF *t = open_tiff(path, "r", &m);
+    geo_tiff_msg m = {{0}};
+    TIFF *t = geo_tiff_open(path, "r", &m);
     if (!t) return UF_ERR(err, UF_EIO, NULL, "cannot open the image '%s': %s", path, m.text[0] ? m.text : strerror(errno));
     uint32_t W = 0, H = 0;
     uint16_t spp = 1, bps = 8, planar = PLANARCONFIG_CONTIG;

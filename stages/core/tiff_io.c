@@ -34,13 +34,9 @@
 
 #define BIGTIFF_THRESHOLD ((uint64_t)0xFFFFFFFFu - (16u << 20))
 
-typedef struct tiff_msg {
-    char text[256];
-} tiff_msg;
-
 static int on_error(TIFF *t, void *ud, const char *module, const char *fmt, va_list ap) {
     (void)t;
-    tiff_msg *m = ud;
+    geo_tiff_msg *m = ud;
     if (!m->text[0]) {
         char buf[200];
         vsnprintf(buf, sizeof buf, fmt, ap);
@@ -54,7 +50,7 @@ static int on_warning(TIFF *t, void *ud, const char *module, const char *fmt, va
     return 1;
 }
 
-static TIFF *open_tiff(const char *path, const char *mode, tiff_msg *m) {
+TIFF *geo_tiff_open(const char *path, const char *mode, geo_tiff_msg *m) {
     TIFFOpenOptions *o = TIFFOpenOptionsAlloc();
     if (!o) return NULL;
     TIFFOpenOptionsSetErrorHandlerExtR(o, on_error, m);
@@ -104,7 +100,7 @@ static int write_directory(TIFF *t, const geo_volume *v, size_t i0, const char *
  * page's offset, so the layout is: header, every directory, then the pages in order.
  * Pass 1 writes the directories with deferred strip offsets; pass 2 walks them once to
  * learn their offsets, then appends each page's strip and patches its directory in place. */
-static int write_pages(TIFF *t, const geo_volume *v, tiff_msg *m, const char *path, uf_error *err) {
+static int write_pages(TIFF *t, const geo_volume *v, geo_tiff_msg *m, const char *path, uf_error *err) {
     const size_t n0 = v->dims[0], page = v->dims[1] * v->dims[2] * geo_dtype_size(v->dtype);
     char desc[512];
     description(v, desc, sizeof desc);
@@ -147,8 +143,8 @@ int geo_volume_write_tiff_opts(const char *path, const geo_volume *v, const geo_
         if (!(v->spacing[k] > 0) || v->spacing[k] > 1e300)
             return UF_ERR(err, UF_EINVAL, NULL, "volume spacing %d is not a positive number", k);
     const int big = (o && o->force_bigtiff) || (uint64_t)bytes > BIGTIFF_THRESHOLD;
-    tiff_msg m = {{0}};
-    TIFF *t = open_tiff(path, big ? "w8l" : "wl", &m);
+    geo_tiff_msg m = {{0}};
+    TIFF *t = geo_tiff_open(path, big ? "w8l" : "wl", &m);
     if (!t)
         return UF_ERR(err, UF_EIO, NULL, "cannot create '%s': %s", path,
                       m.text[0] ? m.text : strerror(errno));
@@ -276,7 +272,7 @@ static int read_imagej_block(TIFF *t, const char *path, size_t nimg, geo_volume 
     return 0;
 }
 
-static int read_pages(TIFF *t, const char *path, geo_volume *out, tiff_msg *m, uf_error *err) {
+static int read_pages(TIFF *t, const char *path, geo_volume *out, geo_tiff_msg *m, uf_error *err) {
     uint32_t w = 0, h = 0;
     tdir_t n = TIFFNumberOfDirectories(t);
     int dt = page_dtype(t, &w, &h, path, 0, err);
@@ -316,8 +312,8 @@ int geo_volume_read_tiff(const char *path, geo_volume *out, uf_error *err) {
     geo_volume_free(out);
     if (access(path, R_OK) != 0)
         return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", path, strerror(errno));
-    tiff_msg m = {{0}};
-    TIFF *t = open_tiff(path, "r", &m);
+    geo_tiff_msg m = {{0}};
+    TIFF *t = geo_tiff_open(path, "r", &m);
     if (!t)
         return UF_ERR(err, UF_EINVAL, NULL, "'%s' is not a TIFF file libtiff can read: %s", path,
                       m.text[0] ? m.text : "unknown error");

@@ -11,6 +11,17 @@
 
 #include "stages/core/volume.h"
 
+struct tiff; /* libtiff's TIFF */
+
+/* The first libtiff error of a call, collected instead of printed (warnings are dropped). */
+typedef struct geo_tiff_msg {
+    char text[256];
+} geo_tiff_msg;
+
+/* TIFFOpen with its error and warning handlers routed into m (set m->text[0] = 0 first);
+ * NULL on failure, with the reason in m->text.  Shared by the TIFF readers and writers. */
+struct tiff *geo_tiff_open(const char *path, const char *mode, geo_tiff_msg *m);
+
 /* Reads every page of a striped, one-sample TIFF (any compression libtiff decodes) into
  * out (freed first; caller frees with geo_volume_free): dims (pages, rows, columns), dtype
  * from the samples, spacing from ImageJ metadata when present, else (1,1,1).  Pages of
