@@ -4,7 +4,9 @@
  * the shared scanner in mesh_scan.c.
  */
 #include "stages/core/mesh_io.h"
+#include "stages/core/mesh_scan.h"
 
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
@@ -22,3 +24,19 @@ int geo_mesh_read(const char *path, geo_mesh *out, uf_error *err) {
     uf_error_hint(err, "use a .obj, .off or .ply file");
     return UF_EINVAL;
 }
+
+/* The whole file in memory, then the format's parser (one error path for all formats). */
+static int read_with(const char *path, int (*parse)(const char *, size_t, const char *, geo_mesh *, uf_error *),
+                     geo_mesh *out, uf_error *err) {
+    char *buf;
+    size_t len;
+    int rc = geo_scan_file(path, &buf, &len, err);
+    if (rc) return rc;
+    rc = parse(buf, len, path, out, err);
+    free(buf);
+    return rc;
+}
+
+int geo_mesh_read_obj(const char *path, geo_mesh *out, uf_error *err) { return read_with(path, geo_mesh_parse_obj, out, err); }
+int geo_mesh_read_off(const char *path, geo_mesh *out, uf_error *err) { return read_with(path, geo_mesh_parse_off, out, err); }
+int geo_mesh_read_ply(const char *path, geo_mesh *out, uf_error *err) { return read_with(path, geo_mesh_parse_ply, out, err); }

@@ -205,16 +205,6 @@ int geo_mesh_parse_off(const char *buf, size_t len, const char *name, geo_mesh *
     return rc;
 }
 
-int geo_mesh_read_off(const char *path, geo_mesh *out, uf_error *err) {
-    char *buf;
-    size_t len;
-    int rc = geo_scan_file(path, &buf, &len, err);
-    if (rc) return rc;
-    rc = geo_mesh_parse_off(buf, len, path, out, err);
-    free(buf);
-    return rc;
-}
-
 int geo_mesh_write_off(const char *path, const geo_mesh *m, uf_error *err) {
     uf_loc loc = {path, 0, 0};
     FILE *f = fopen(path, "wb");

@@ -304,16 +304,6 @@ int geo_mesh_parse_ply(const char *buf, size_t len, const char *name, geo_mesh *
     return rc;
 }
 
-int geo_mesh_read_ply(const char *path, geo_mesh *out, uf_error *err) {
-    char *buf;
-    size_t len;
-    int rc = geo_scan_file(path, &buf, &len, err);
-    if (rc) return rc;
-    rc = geo_mesh_parse_ply(buf, len, path, out, err);
-    free(buf);
-    return rc;
-}
-
 /* ---- canonical writer ---------------------------------------------------------------------- */
 
 static void put_le(unsigned char *p, uint64_t u, int n) {
