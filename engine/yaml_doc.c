@@ -316,7 +316,7 @@ static const uf_ynode *first_duplicate(uf_ypair *pairs, size_t n) {
 static int close_container(builder *b) {
     frame *f = &b->stack[--b->depth];
     uf_ynode *node = f->node;
-    void **kids = b->kids + f->first;
+    void **kids = b->kids ? b->kids + f->first : NULL; /* none yet: no offset on NULL */
     size_t n_kids = b->n_kids - f->first;
     b->n_kids = f->first;
     int rc = 0;
