@@ -23,10 +23,9 @@ build: deps
 # genus-0 example cell through Steps 0-4; ends with the one picture to open first.
 demo: build
 	$(BUILD)/unwrapflow run workflows/bleb_cell.yaml
-	$(BUILD)/unwrapflow run workflows/genus0_cell.yaml
 	@echo
-	@echo "results:  workflows/example_results/bleb_cell/  and  workflows/example_results/bleb_cell_genus0/"
-	@echo "open first: workflows/example_results/bleb_cell_genus0/Step4_uv_map/uv_H_color.png"
+	@echo "results:  workflows/example_results/bleb_cell/"
+	@echo "open first: workflows/example_results/bleb_cell/Step4_uv_map/uv_H_color.png"
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

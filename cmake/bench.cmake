@@ -28,6 +28,8 @@ uf_add_bench(cmcf_bench SOURCES bench/cmcf_bench.c LIBS uf_cmcf uf_mesh uf_engin
              ARGS ${CMAKE_SOURCE_DIR}/../shared --cell ${CMAKE_SOURCE_DIR}/data/bleb_cell.obj)
 uf_add_bench(hash_bench SOURCES bench/hash_bench.c LIBS uf_engine)
 uf_add_bench(marching_cubes_bench SOURCES bench/marching_cubes_bench.c LIBS uf_mc uf_engine ARGS 200 256)
+uf_add_bench(shrinkwrap_bench SOURCES bench/shrinkwrap_bench.c LIBS uf_shrinkwrap uf_mesh uf_engine
+             ARGS ${CMAKE_SOURCE_DIR}/data/bleb_cell.obj)
 uf_add_bench(sphere_bench SOURCES bench/sphere_bench.c LIBS uf_sphere uf_cmcf uf_io uf_mesh uf_engine
              ARGS ${CMAKE_SOURCE_DIR}/../shared --cell ${CMAKE_SOURCE_DIR}/data/bleb_cell.obj)
 uf_add_bench(uv_bench SOURCES bench/uv_bench.c LIBS uf_uv uf_engine PkgConfig::MATIO ARGS ${CMAKE_SOURCE_DIR}/../shared)

@@ -17,9 +17,11 @@ uf_add_library(uf_stages
     stages/core/binary_curvature_io.c
     stages/core/distortion_flow_stage.c
     stages/core/uv_map_stage.c
+    stages/core/shrinkwrap_stage.c
     # stage files, sorted:
     stages/apply_optimized_sphere_rotation_from_weights.c
     stages/area_distortion_flow_relax_sphere.c
+    stages/attract_surface_mesh.c
     stages/compute_mean_curvature.c
     stages/compute_mean_curvature_from_binary.c
     stages/conformalized_mean_curvature_flow.c
@@ -34,14 +36,17 @@ uf_add_library(uf_stages
     stages/measure_props_trimesh.c
     stages/optimize_sphere_rotation_from_weights.c
     stages/read_mesh.c
+    stages/remove_nonshrinkwrap_triangles.c
     stages/savemat.c
     stages/select_cmcf_reference.c
+    stages/select_genus0_reference.c
+    stages/shrinkwrap_genus0_basic.c
     stages/synthetic_cell.c
     stages/transfer_mesh_measurements.c
     stages/uniform_distortion_flow_relax_sphere.c
     stages/uv_map_sphere_surface_parameterization.c
     stages/voxelize_image_mesh_pts.c
-  DEPS PkgConfig::TIFF PkgConfig::MATIO PkgConfig::CAIRO uf_uv uf_geom uf_cgal uf_sphere uf_cmcf uf_binary uf_mc uf_volume uf_io uf_mesh uf_engine
+  DEPS PkgConfig::TIFF PkgConfig::MATIO PkgConfig::CAIRO uf_shrinkwrap uf_punchout uf_contour uf_uv uf_geom uf_cgal uf_sphere uf_cmcf uf_binary uf_mc uf_volume uf_io uf_mesh uf_engine
        ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
 # ---- stage tests ----
@@ -56,3 +61,13 @@ uf_add_test(savemat_test SOURCES tests/stages/savemat_test.c tests/stages/stage_
 uf_add_test(synthetic_cell_test
   SOURCES tests/stages/synthetic_cell_test.c LIBS uf_stages uf_engine)
 uf_add_test(get_colors_test SOURCES tests/stages/get_colors_test.c LIBS uf_stages uf_engine)
+uf_add_test(remove_nonshrinkwrap_triangles_test
+  SOURCES tests/stages/remove_nonshrinkwrap_triangles_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
+uf_add_test(shrinkwrap_genus0_basic_test
+  SOURCES tests/stages/shrinkwrap_genus0_basic_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine
+  LABELS slow)
+uf_add_test(attract_surface_mesh_test
+  SOURCES tests/stages/attract_surface_mesh_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine
+  LABELS slow)
+uf_add_test(select_genus0_reference_test
+  SOURCES tests/stages/select_genus0_reference_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)

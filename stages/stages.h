@@ -13,6 +13,7 @@
 /* keep sorted */
 UF_DECLARE_STAGE(apply_optimized_sphere_rotation_from_weights);
 UF_DECLARE_STAGE(area_distortion_flow_relax_sphere);
+UF_DECLARE_STAGE(attract_surface_mesh);
 UF_DECLARE_STAGE(compute_mean_curvature);
 UF_DECLARE_STAGE(compute_mean_curvature_from_binary);
 UF_DECLARE_STAGE(conformalized_mean_curvature_flow);
@@ -27,8 +28,11 @@ UF_DECLARE_STAGE(measure_parameterization_distortion);
 UF_DECLARE_STAGE(measure_props_trimesh);
 UF_DECLARE_STAGE(optimize_sphere_rotation_from_weights);
 UF_DECLARE_STAGE(read_mesh);
+UF_DECLARE_STAGE(remove_nonshrinkwrap_triangles);
 UF_DECLARE_STAGE(savemat);
 UF_DECLARE_STAGE(select_cmcf_reference);
+UF_DECLARE_STAGE(select_genus0_reference);
+UF_DECLARE_STAGE(shrinkwrap_genus0_basic);
 UF_DECLARE_STAGE(synthetic_cell);
 UF_DECLARE_STAGE(transfer_mesh_measurements);
 UF_DECLARE_STAGE(uniform_distortion_flow_relax_sphere);

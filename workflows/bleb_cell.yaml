@@ -61,3 +61,122 @@ stages:
       mesh: Step1_cMCF_reference/cMCF_mesh_S.obj
       measures: "Step1_cMCF_reference/MCF_convergence_measures_${basefname}.mat"
       plot: "Step1_cMCF_reference/MCF_iterations_${basefname}.png"   # the seed's file is a .png (see docs/COMPATIBILITY.md)
+
+  # ---- 1 (continued). Genus-0 shrinkwrap, when cMCF_mesh_S is not genus 0 ----------------
+  shrinkwrap:                        # skipped (only `iterations` written) when the Euler number is 2
+    run: shrinkwrap_genus0_basic
+    inputs: {mesh: cmcf_reference.mesh}
+    params: {use_GVF: true, GVF_mu: 0.01, GVF_iterations: 15, voxelize_padsize: 50,
+             voxelize_dilate_ksize: 3, voxelize_erode_ksize: 2, extra_pad: 25,
+             genus0_alpha_frac: 0.15, genus0_alpha_auto: true, genus0_tol: 1.0e-3,
+             total_shrinkwrap_iters: 100, decay_rate: 0.75, remesh_iters: 10, conformalize: false,
+             min_size: 40.0e+3, upsample: 1, min_lr: 0.24, deltaL: 5.0e-4, alpha: 0.1, beta: 0.5,
+             solver: pardiso, curvature_weighting: false, debugviz: true}
+    publish:
+      mesh: ["Step1_cMCF_reference/shrinkwrap_${basefname}_cMCF-Sref.obj",
+             "Step1_cMCF_reference/shrinkwrap_final-iter_${basefname}_cMCF-Sref.obj"]
+      watertight_in: "Step1_cMCF_reference/input_Sref_to_shrinkwrapping_${basefname}.obj"
+      genus0: "Step1_cMCF_reference/initial_genus0_shrinkwrap_Sref_${basefname}.obj"
+
+  # n_punchout_refinements = 0 in the seed.  A round is two stages; for n rounds, repeat them
+  # with the previous round's attract.mesh / attract.iterations as mesh_in / history:
+  #   punchout_1:  {run: remove_nonshrinkwrap_triangles, inputs: {mesh_in: shrinkwrap.mesh,
+  #                 mesh_ref: cmcf_reference.mesh}, params: {q_thresh: 0.1, max_dist_cutoff: 1.25,
+  #                 sigma_dist_cutoff: 2, sigma_area_cutoff: 2, nearest_k: 1, dilate_voxels: 3,
+  #                 erode_voxels: 1, minsize: 10}}
+  #   attract_1:   {run: attract_surface_mesh, inputs: {mesh_in: punchout_1.mesh,
+  #                 mesh_ref: cmcf_reference.mesh, history: shrinkwrap.iterations},
+  #                 params: {use_GVF: true, GVF_mu: 0.01, GVF_iterations: 15, voxelize_padsize: 50,
+  #                 voxelize_dilate_ksize: 2, voxelize_erode_ksize: 2, extra_pad: 25,
+  #                 total_shrinkwrap_iters: 100, decay_rate: 1.0, remesh_iters: 10,
+  #                 min_size: 80000, min_lr: 0.24, alpha: 0.1, beta: 0.5},
+  #                 publish: {mesh: "Step1_cMCF_reference/shrinkwrap_final-iter_${basefname}_cMCF-Sref.obj"}}
+  # and give the last round's iterations to genus0_reference below.
+  genus0_reference:                  # argmin chamfer (genus 0 checked), isotropic remesh
+    run: select_genus0_reference
+    inputs: {iterations: shrinkwrap.iterations}
+    params: {remesh: true, n_iters: 5}
+    publish: {mesh: "Step1_cMCF_reference/final_shrinkwrap_${basefname}_cMCF_Sref.obj"}
+
+  # ---- The genus-0 reference S_ref, re-extracted as the seed does ---------------------------
+  sref_binary:                       # voxelize the reference with mesh_S_binary's shape
+    run: voxelize_image_mesh_pts
+    inputs: {mesh: genus0_reference.mesh, like: binary.binary}
+    params: {dilate_ksize: 3, erode_ksize: 1}
+
+  sref:                              # marching cubes + CGAL isotropic remesh
+    run: marching_cubes_mesh_binary
+    inputs: {binary: sref_binary.binary}
+    params: {presmooth: 1.0, contourlevel: 0.5, remesh: true, remesh_method: CGAL,
+             remesh_samples: 0.25, predecimate: false, min_mesh_size: 10000}
+
+  sref_props:                        # the seed prints these: genus 0 is required from here on
+    run: measure_props_trimesh
+    inputs: {mesh: sref.mesh}
+    params: {main_component: true, clean: true}
+
+  sref_curvature:                    # transfer surf_H from cMCF_mesh_S onto S_ref
+    run: transfer_mesh_measurements
+    inputs: {source: cmcf_reference.mesh, target: sref.mesh}
+    params: {scalars: [H]}
+
+  sref_colors:
+    run: get_colors
+    inputs: {mesh: sref_curvature.mesh}
+    params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${voxel_size}"}
+    publish: {mesh: Step1_cMCF_reference/unwrap_cMCF_Sref_mesh.obj}
+
+  sref_stats:
+    run: savemat
+    inputs: {a: curvature.surf_H, b: sref_curvature.target_scalars}
+    params: {rename: ["H=surf_H_remapped"]}
+    publish: {record: Step1_cMCF_reference/curvature_stats_genus0_Sref.mat}
+
+  # ---- 2. Conformal spherical parameterization ------------------------------------------
+  conformal:
+    run: iterative_tutte_spherical_map
+    inputs: {mesh: sref_colors.mesh}
+    params: {deltaL: 5.0e-3, min_iter: 5, max_iter: 25, mollify_factor: 1.0e-5, scale: 1.0}
+    publish: {mesh: "Step2_conformal_sphere/conformal_sphere_param_Sref_${basefname}.obj"}
+
+  # ---- 3. Equiareal spherical parameterization ------------------------------------------
+  equiareal:
+    run: area_distortion_flow_relax_sphere
+    inputs: {mesh: conformal.mesh, mesh_orig: sref_colors.mesh}
+    params: {max_iter: 500, delta: 0.1, stepsize: 1, debugviz: false}
+    publish:
+      mesh: "Step3_equiareal_sphere/equiareal_sphere_param_Sref_${basefname}.obj"
+      plot: "Step3_equiareal_sphere/area-distortion_relax_iterations_${basefname}.svg"
+
+  # ---- 4. UV map ----------------------------------------------------------------------------
+  sref_H:                            # H_Sref = compute_mean_curvature(S_ref, radius=5)
+    run: compute_mean_curvature
+    inputs: {mesh: sref_colors.mesh}
+    params: {radius: 5, scalar: H_mean}
+
+  weights:                           # 0.5·[H_Sref > c] + 0.5·[H_S > c], c = curvature_cutoff_voxels
+    run: curvature_weights
+    inputs: {mesh: sref_H.mesh}
+    params: {curvature_cutoff_voxels: 0.01, H_Sref: H_mean, H_S: H}
+
+  rotation:                          # weighted eigendecomposition for the optimal rotation
+    run: optimize_sphere_rotation_from_weights
+    inputs: {sphere_mesh: equiareal.mesh, weights: weights.weights}
+    params: {weights: weights, signed_weights_to_orient: weights_proj}
+
+  rotated:
+    run: apply_optimized_sphere_rotation_from_weights
+    inputs: {sphere_mesh: equiareal.mesh, rotation: rotation.rotation}
+    params: {additional_rotation_angle_degrees: 0}
+
+  uv:                                # uv map, and the curvature colours of S_ref mapped onto it
+    run: uv_map_sphere_surface_parameterization
+    inputs: {sphere_mesh: rotated.mesh, surface_mesh: sref_colors.mesh}
+    params: {uv_grid_size: 256, optimize_aspect_ratio: true, aspect_ratio_method: length_ratio,
+             length_ratio_avg_fn: nanmedian, h_opt: null, surface_measurements_scalars: [rgb]}
+    publish: {image: [Step4_uv_map/uv_H_color.tif, Step4_uv_map/uv_H_color.png]}
+
+  uv_params:
+    run: savemat
+    inputs: {a: uv.match, b: rotation.rotation, c: weights.weights}
+    publish: {record: Step4_uv_map/uv_mapping_params.mat}

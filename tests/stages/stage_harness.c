@@ -61,6 +61,7 @@ const char *uf_harness_output(const uf_harness *h, const char *port) {
 
 double uf_harness_metric(const uf_harness *h, const char *name) {
     const cJSON *v = h->have_ctx ? cJSON_GetObjectItemCaseSensitive(h->sc.metrics, name) : NULL;
+    if (cJSON_IsBool(v)) return cJSON_IsTrue(v) ? 1.0 : 0.0;
     return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 

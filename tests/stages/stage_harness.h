@@ -26,7 +26,7 @@ typedef struct uf_harness {
 int uf_harness_run(uf_harness *h, const char *stage, const char *params_json, const char *const *inputs);
 /* Path of output `port` if the stage wrote it, else NULL. */
 const char *uf_harness_output(const uf_harness *h, const char *port);
-/* A numeric metric the stage reported, or NAN. */
+/* A numeric metric the stage reported (a boolean one as 1 or 0), or NAN. */
 double uf_harness_metric(const uf_harness *h, const char *name);
 /* A path in the harness's temporary folder (static buffer per call site is the caller's). */
 void uf_harness_path(const uf_harness *h, const char *name, char *out, size_t n);

@@ -1,0 +1,112 @@
+/* tests/stages/attract_surface_mesh_test.c: the refinement half of a punch-out round — a
+ * sphere wrap larger than a reference sphere is pulled onto it (the chamfer distance drops),
+ * the input and reference are returned as given, and a `history` record gets this round's
+ * iterates appended under the next round number, the concatenation the seed intends. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stages/core/shrinkwrap_stage.h"
+#include "tests/stages/shrinkwrap_fixtures.h"
+
+static char g_ref[4096], g_in[4096];
+static const double kC[3] = {45, 46, 47};
+static const char *kParams =
+    "{\"use_GVF\": true, \"GVF_iterations\": 5, \"voxelize_padsize\": 10, \"voxelize_dilate_ksize\": 2,"
+    " \"voxelize_erode_ksize\": 2, \"total_shrinkwrap_iters\": 20, \"remesh_iters\": 10, \"min_size\": 2000,"
+    " \"decay_rate\": 1.0, \"alpha\": 0.1, \"beta\": 0.5}";
+
+static double mean_radius(const geo_mesh *m) {
+    double s = 0;
+    for (int i = 0; i < m->nv; i++) {
+        double d2 = 0;
+        for (int d = 0; d < 3; d++) d2 += (m->V[3 * i + d] - kC[d]) * (m->V[3 * i + d] - kC[d]);
+        s += sqrt(d2);
+    }
+    return s / m->nv;
+}
+
+static void a_larger_sphere_should_be_pulled_onto_the_reference(void) {
+    uf_harness h;
+    CHECK_INT(uf_harness_run(&h, "attract_surface_mesh", kParams,
+                             (const char *const[]){"mesh_in", g_in, "mesh_ref", g_ref, NULL}), 0);
+    if (h.rc) { printf("  stage error: %s\n", h.err.msg); uf_harness_free(&h); return; }
+    geo_record *r = sw_read_record(uf_harness_output(&h, "iterations"));
+    uf_sw_iters it;
+    uf_error err = {0};
+    CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
+    CHECK_INT(it.n, 3);
+    for (size_t k = 0; k < it.n; k++) CHECK_INT(it.round[k], 1);
+    double best = it.chamfer[0];
+    for (size_t k = 1; k < it.n; k++) best = fmin(best, it.chamfer[k]);
+    CHECK(best < it.chamfer[0]);
+    /* the attractor is the binary's boundary, ~0.6 voxel outside the R = 20 reference
+     * (dilate 2 / erode 2, spec §4.1), and the vertices oscillate by ±lr/2 about it */
+    geo_mesh last, in, ref, ini;
+    sw_read(uf_harness_output(&h, "mesh"), &last);
+    sw_check_closed(&last, 2);
+    CHECK(fabs(mean_radius(&last) - 20.6) < 1.0);
+    sw_read(g_in, &in), sw_read(uf_harness_output(&h, "mesh_initial"), &ini);
+    CHECK_INT(in.nv, ini.nv);
+    if (in.nv == ini.nv) CHECK(memcmp(in.V, ini.V, sizeof *in.V * 3 * (size_t)in.nv) == 0);
+    sw_read(uf_harness_output(&h, "mesh_ref"), &ref);
+    CHECK_INT(ref.nv, 2562);
+    /* a second round appends to the first */
+    uf_harness h2;
+    CHECK_INT(uf_harness_run(&h2, "attract_surface_mesh", kParams,
+                             (const char *const[]){"mesh_in", uf_harness_output(&h, "mesh"), "mesh_ref", g_ref,
+                                                   "history", uf_harness_output(&h, "iterations"), NULL}), 0);
+    geo_record *r2 = sw_read_record(uf_harness_output(&h2, "iterations"));
+    uf_sw_iters it2;
+    CHECK_OK(uf_sw_iters_view(r2, &it2, &err), &err);
+    CHECK_INT(it2.n, 6);
+    CHECK_NEAR(uf_harness_metric(&h2, "round"), 2, 0);
+    for (size_t k = 0; k < it2.n && it2.n == 6; k++) {
+        CHECK_INT(it2.round[k], k < 3 ? 1 : 2);
+        if (k < 3) {
+            CHECK(it2.chamfer[k] == it.chamfer[k]);
+            geo_mesh a, b;
+            geo_mesh_init(&a), geo_mesh_init(&b);
+            CHECK_OK(uf_sw_iters_mesh(&it, k, &a, &err), &err);
+            CHECK_OK(uf_sw_iters_mesh(&it2, k, &b, &err), &err);
+            CHECK(a.nv == b.nv && memcmp(a.V, b.V, sizeof *a.V * 3 * (size_t)a.nv) == 0);
+            CHECK(a.nf == b.nf && memcmp(a.F, b.F, sizeof *a.F * 3 * (size_t)a.nf) == 0);
+            geo_mesh_free(&a), geo_mesh_free(&b);
+        }
+    }
+    /* the pick over both rounds is genus 0 */
+    uf_harness s;
+    CHECK_INT(uf_harness_run(&s, "select_genus0_reference", "{}",
+                             (const char *const[]){"iterations", uf_harness_output(&h2, "iterations"), NULL}), 0);
+    geo_mesh fin;
+    sw_read(uf_harness_output(&s, "mesh"), &fin);
+    sw_check_closed(&fin, 2);
+    geo_mesh_free(&fin), geo_mesh_free(&last), geo_mesh_free(&in), geo_mesh_free(&ref), geo_mesh_free(&ini);
+    geo_record_free(r), geo_record_free(r2);
+    uf_harness_free(&s), uf_harness_free(&h2), uf_harness_free(&h);
+}
+
+static void an_unrelated_record_as_history_should_fail_clearly(void) {
+    /* a mesh file where a record is expected is caught by the artifact reader; a record
+     * without the fields, by the view */
+    geo_record *r = geo_record_new();
+    uf_error err = {0};
+    CHECK_OK(geo_record_add_double(r, "chamfer", 1.0, &err), &err);
+    uf_sw_iters it;
+    CHECK(uf_sw_iters_view(r, &it, &err) != 0);
+    CHECK(strstr(err.msg, "euler_number") != NULL);
+    geo_record_free(r);
+}
+
+int main(void) {
+    char *dir = uf_test_tmpdir();
+    snprintf(g_ref, sizeof g_ref, "%s/ref.ply", dir);
+    snprintf(g_in, sizeof g_in, "%s/in.ply", dir);
+    free(dir);
+    sw_write_sphere(g_ref, 4, 20, kC);
+    sw_write_sphere(g_in, 3, 23, kC);
+    UF_RUN(a_larger_sphere_should_be_pulled_onto_the_reference);
+    UF_RUN(an_unrelated_record_as_history_should_fail_clearly);
+    return uf_test_done();
+}

@@ -1,0 +1,127 @@
+/* tests/stages/remove_nonshrinkwrap_triangles_test.c: the stage punches a membrane that
+ * spans a dent of the reference out of a sphere wrap and returns a closed, outward,
+ * genus-0 surface below the membrane; a wrap already on its reference keeps every face;
+ * empty inputs are clear errors. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stages/core/mesh_io.h"
+#include "stages/core/mesh_topology.h"
+#include "tests/core/icosphere.h"
+#include "tests/stages/stage_harness.h"
+#include "tests/test.h"
+
+static char g_wrap[4096], g_ref[4096], g_sphere[4096], g_empty[4096];
+static const double kC[3] = {40, 41, 42}, kR = 20, kH = 12;
+
+static void write(const char *path, const geo_mesh *m) {
+    uf_error err = {0};
+    CHECK_OK(geo_mesh_write_ply(path, m, &err), &err);
+}
+
+/* the reference: a turned sphere with the cap above z = c + kH mirrored below the plane;
+ * the wrap: the same sphere with the cap flattened onto the plane */
+static void setup(void) {
+    char *dir = uf_test_tmpdir();
+    snprintf(g_wrap, sizeof g_wrap, "%s/wrap.ply", dir);
+    snprintf(g_ref, sizeof g_ref, "%s/ref.ply", dir);
+    snprintf(g_sphere, sizeof g_sphere, "%s/sphere.ply", dir);
+    snprintf(g_empty, sizeof g_empty, "%s/empty.ply", dir);
+    free(dir);
+    geo_mesh m;
+    geo_mesh_init(&m);
+    make_icosphere(4, kR, kC, &m.V, &m.nv, &m.F, &m.nf);
+    double ca = cos(0.3), sa = sin(0.3), cb = cos(0.7), sb = sin(0.7);
+    for (int i = 0; i < m.nv; i++) {
+        double *p = m.V + 3 * i, x = p[0] - kC[0], y = p[1] - kC[1], z = p[2] - kC[2];
+        double x1 = ca * x - sa * y, y1 = sa * x + ca * y, y2 = cb * y1 - sb * z, z2 = sb * y1 + cb * z;
+        p[0] = x1 + kC[0], p[1] = y2 + kC[1], p[2] = z2 + kC[2];
+    }
+    write(g_sphere, &m);
+    double *z0 = malloc(sizeof *z0 * m.nv), plane = kC[2] + kH;
+    for (int i = 0; i < m.nv; i++) z0[i] = m.V[3 * i + 2];
+    for (int i = 0; i < m.nv; i++)
+        if (z0[i] > plane) m.V[3 * i + 2] = plane;
+    write(g_wrap, &m);
+    for (int i = 0; i < m.nv; i++)
+        if (z0[i] > plane) m.V[3 * i + 2] = 2 * plane - z0[i];
+    write(g_ref, &m);
+    free(z0);
+    geo_mesh_free(&m);
+    write(g_empty, &m);
+}
+
+static int run(const char *wrap, const char *ref, geo_mesh *out, uf_harness *h) {
+    const char *in[] = {"mesh_in", wrap, "mesh_ref", ref, NULL};
+    uf_harness_run(h, "remove_nonshrinkwrap_triangles", "{}", in);
+    geo_mesh_init(out);
+    if (h->rc == 0) {
+        uf_error err = {0};
+        CHECK_OK(geo_mesh_read_ply(uf_harness_output(h, "mesh"), out, &err), &err);
+    }
+    return h->rc;
+}
+
+static void check_closed_genus0(const geo_mesh *m) {
+    geo_edge_stats s;
+    long long chi = 0;
+    uf_error err = {0};
+    CHECK_OK(geo_edge_stats_compute(m->F, m->nf, &s, &err), &err);
+    CHECK(s.watertight && s.winding_consistent);
+    CHECK_OK(geo_euler_number(m->F, m->nf, m->nv, &chi, &err), &err);
+    CHECK_INT(chi, 2);
+    CHECK(geo_signed_volume(m->V, m->F, m->nf) > 0);
+}
+
+static void membrane_over_a_dent_should_be_punched_out_and_patched(void) {
+    geo_mesh out;
+    uf_harness h;
+    CHECK_OK(run(g_wrap, g_ref, &out, &h), &h.err);
+    check_closed_genus0(&out);
+    CHECK(uf_harness_metric(&h, "n_flagged") > 50);
+    CHECK(uf_harness_metric(&h, "faces_removed") > 100);
+    CHECK(uf_harness_metric(&h, "holes_patched") >= 1);
+    CHECK_NEAR(uf_harness_metric(&h, "euler_number"), 2, 0);
+    CHECK_NEAR(uf_harness_metric(&h, "n_vertices"), out.nv, 0);
+    double zmax = -INFINITY;
+    for (int i = 0; i < out.nv; i++) zmax = fmax(zmax, out.V[3 * i + 2] - kC[2]);
+    CHECK(zmax <= kH + 1e-9);
+    geo_mesh_free(&out);
+    uf_harness_free(&h);
+}
+
+static void wrap_on_its_reference_should_keep_every_face(void) {
+    geo_mesh in, out;
+    geo_mesh_init(&in);
+    uf_error err = {0};
+    CHECK_OK(geo_mesh_read_ply(g_sphere, &in, &err), &err);
+    uf_harness h;
+    CHECK_OK(run(g_sphere, g_sphere, &out, &h), &h.err);
+    CHECK_NEAR(uf_harness_metric(&h, "n_flagged"), 0, 0);
+    CHECK_NEAR(uf_harness_metric(&h, "holes_patched"), 0, 0);
+    CHECK_INT(out.nf, in.nf);
+    check_closed_genus0(&out);
+    geo_mesh_free(&in);
+    geo_mesh_free(&out);
+    uf_harness_free(&h);
+}
+
+static void empty_inputs_should_be_clear_errors(void) {
+    geo_mesh out;
+    uf_harness h;
+    CHECK(run(g_empty, g_ref, &out, &h) == UF_EINVAL);
+    CHECK(strstr(h.err.msg, "mesh_in is empty") != NULL);
+    uf_harness_free(&h);
+    CHECK(run(g_wrap, g_empty, &out, &h) == UF_EINVAL);
+    CHECK(strstr(h.err.msg, "mesh_ref has no vertices") != NULL);
+    uf_harness_free(&h);
+}
+
+int main(void) {
+    setup();
+    UF_RUN(membrane_over_a_dent_should_be_punched_out_and_patched);
+    UF_RUN(wrap_on_its_reference_should_keep_every_face);
+    UF_RUN(empty_inputs_should_be_clear_errors);
+    return uf_test_done();
+}

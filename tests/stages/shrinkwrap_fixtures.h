@@ -1,0 +1,67 @@
+/* tests/stages/shrinkwrap_fixtures.h: inputs for the shrinkwrap stage tests — a genus-0
+ * sphere, the genus-1 knot (tests/data/knot.off) scaled into voxel units, and readers for the
+ * stages' outputs.  Static functions, included by each shrinkwrap stage test. */
+#ifndef UF_TESTS_SHRINKWRAP_FIXTURES_H
+#define UF_TESTS_SHRINKWRAP_FIXTURES_H
+
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "stages/core/mat_io.h"
+#include "stages/core/mesh_io.h"
+#include "stages/core/mesh_topology.h"
+#include "tests/core/icosphere.h"
+#include "tests/stages/stage_harness.h"
+#include "tests/test.h"
+
+/* Writes an icosphere (levels, radius R, centre c) as PLY to path. */
+static inline void sw_write_sphere(const char *path, int levels, double R, const double c[3]) {
+    geo_mesh m;
+    geo_mesh_init(&m);
+    make_icosphere(levels, R, c, &m.V, &m.nv, &m.F, &m.nf);
+    uf_error err = {0};
+    CHECK_OK(geo_mesh_write_ply(path, &m, &err), &err);
+    geo_mesh_free(&m);
+}
+
+/* The knot (genus 1, unit size) scaled by s and moved by t, as PLY to path. */
+static inline void sw_write_knot(const char *path, double s, double t) {
+    char off[4096];
+    snprintf(off, sizeof off, "%s/tests/data/knot.off", uf_test_source_dir());
+    geo_mesh m;
+    geo_mesh_init(&m);
+    uf_error err = {0};
+    CHECK_OK(geo_mesh_read(off, &m, &err), &err);
+    for (int i = 0; i < 3 * m.nv; i++) m.V[i] = s * m.V[i] + t;
+    CHECK_OK(geo_mesh_write_ply(path, &m, &err), &err);
+    geo_mesh_free(&m);
+}
+
+static inline void sw_read(const char *path, geo_mesh *m) {
+    geo_mesh_init(m);
+    uf_error err = {0};
+    CHECK(path != NULL);
+    if (path) CHECK_OK(geo_mesh_read_ply(path, m, &err), &err);
+}
+
+/* Closed, consistently oriented, outward (volume > 0), with Euler number chi. */
+static inline void sw_check_closed(const geo_mesh *m, long long chi) {
+    geo_edge_stats s;
+    long long e = 0;
+    uf_error err = {0};
+    CHECK_OK(geo_edge_stats_compute(m->F, m->nf, &s, &err), &err);
+    CHECK(s.watertight && s.winding_consistent);
+    CHECK_OK(geo_euler_number(m->F, m->nf, m->nv, &e, &err), &err);
+    CHECK_INT(e, chi);
+    CHECK(geo_signed_volume(m->V, m->F, m->nf) > 0);
+}
+
+static inline geo_record *sw_read_record(const char *path) {
+    uf_error err = {0};
+    CHECK(path != NULL);
+    geo_record *r = path ? geo_record_read_mat(path, &err) : NULL;
+    if (path && !r) uf_test_fail_(__FILE__, __LINE__, "cannot read %s: %s", path, err.msg);
+    return r;
+}
+
+#endif

@@ -1,0 +1,153 @@
+/* tests/stages/shrinkwrap_genus0_basic_test.c: the genus-0 shrinkwrap stage — a genus-0
+ * input passes through untouched (the seed's `if`), a genus-1 knot becomes a closed genus-0
+ * surface close to it with the seed's bookkeeping (11-style lists, the subdivided wrap as
+ * entry 0), the iterations record carries what select_genus0_reference needs, and
+ * impossible parameters fail with a message naming them. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stages/core/shrinkwrap_stage.h"
+#include "tests/stages/shrinkwrap_fixtures.h"
+
+static char g_sphere[4096], g_knot[4096];
+static const double kC[3] = {40, 41, 42};
+
+/* Small but complete settings: the seed's values except sizes and epoch counts. */
+static const char *kParams =
+    "{\"use_GVF\": true, \"GVF_mu\": 0.01, \"GVF_iterations\": 5, \"voxelize_padsize\": 10,"
+    " \"voxelize_dilate_ksize\": 3, \"voxelize_erode_ksize\": 2, \"extra_pad\": 25,"
+    " \"genus0_alpha_frac\": 0.15, \"genus0_alpha_auto\": true, \"genus0_tol\": 0.01,"
+    " \"total_shrinkwrap_iters\": 20, \"decay_rate\": 0.75, \"remesh_iters\": 10, \"min_size\": 3000,"
+    " \"min_lr\": 0.24, \"alpha\": 0.1, \"beta\": 0.5}";
+
+static void a_genus0_input_should_pass_through_untouched(void) {
+    uf_harness h;
+    CHECK_INT(uf_harness_run(&h, "shrinkwrap_genus0_basic", "{}", (const char *const[]){"mesh", g_sphere, NULL}), 0);
+    CHECK(uf_harness_output(&h, "mesh") == NULL);
+    CHECK(uf_harness_output(&h, "genus0") == NULL);
+    CHECK(uf_harness_output(&h, "watertight_in") == NULL);
+    CHECK_NEAR(uf_harness_metric(&h, "skipped"), 1, 0);
+    geo_record *r = sw_read_record(uf_harness_output(&h, "iterations"));
+    uf_sw_iters it;
+    uf_error err = {0};
+    CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
+    CHECK(it.skipped);
+    CHECK_INT(it.n, 1);
+    CHECK_INT(it.euler[0], 2);
+    /* and the pick passes it through bit for bit, unremeshed */
+    uf_harness s;
+    CHECK_INT(uf_harness_run(&s, "select_genus0_reference", "{}",
+                             (const char *const[]){"iterations", uf_harness_output(&h, "iterations"), NULL}), 0);
+    geo_mesh a, b;
+    sw_read(g_sphere, &a);
+    sw_read(uf_harness_output(&s, "mesh"), &b);
+    CHECK_INT(a.nv, b.nv);
+    CHECK_INT(a.nf, b.nf);
+    if (a.nv == b.nv && a.nf == b.nf) {
+        CHECK(memcmp(a.V, b.V, sizeof *a.V * 3 * (size_t)a.nv) == 0);
+        CHECK(memcmp(a.F, b.F, sizeof *a.F * 3 * (size_t)a.nf) == 0);
+    }
+    geo_mesh_free(&a), geo_mesh_free(&b);
+    geo_record_free(r);
+    uf_harness_free(&s);
+    uf_harness_free(&h);
+}
+
+static void a_genus1_knot_should_become_a_close_genus0_surface(void) {
+    uf_harness h;
+    CHECK_INT(uf_harness_run(&h, "shrinkwrap_genus0_basic", kParams, (const char *const[]){"mesh", g_knot, NULL}), 0);
+    if (h.rc) { printf("  stage error: %s\n", h.err.msg); uf_harness_free(&h); return; }
+    CHECK_NEAR(uf_harness_metric(&h, "euler_number_in"), 0, 0);
+    CHECK_NEAR(uf_harness_metric(&h, "genus0_reached"), 1, 0);
+    geo_mesh g0, last, in;
+    sw_read(uf_harness_output(&h, "genus0"), &g0);
+    sw_read(uf_harness_output(&h, "mesh"), &last);
+    sw_read(uf_harness_output(&h, "watertight_in"), &in);
+    sw_check_closed(&g0, 2);
+    geo_record *r = sw_read_record(uf_harness_output(&h, "iterations"));
+    uf_sw_iters it;
+    uf_error err = {0};
+    CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
+    CHECK(!it.skipped);
+    CHECK_INT(it.n, 20 / 10 + 1);
+    /* entry 0: the wrap subdivided until ≥ min_size, V → 4V − 6 per round for genus 0 */
+    long long nv = g0.nv;
+    while (nv < 3000) nv = 4 * nv - 6;
+    CHECK_INT(it.nv[0], nv);
+    double alpha = uf_harness_metric(&h, "alpha_used"), lo = uf_harness_metric(&h, "alpha_lo"),
+           hi = uf_harness_metric(&h, "alpha_hi");
+    CHECK(hi - lo <= 0.01 + 1e-12);
+    CHECK(alpha >= hi - 1e-12 && alpha <= hi + 0.01 + 1e-12);
+    size_t best = 0;
+    for (size_t k = 0; k < it.n; k++) {
+        CHECK_INT(it.round[k], 0);
+        if (it.chamfer[k] < it.chamfer[best]) best = k;
+        if (it.euler[k] == 2) {
+            geo_mesh m;
+            geo_mesh_init(&m);
+            CHECK_OK(uf_sw_iters_mesh(&it, k, &m, &err), &err);
+            sw_check_closed(&m, 2);
+            geo_mesh_free(&m);
+        }
+    }
+    /* the last iterate is the `mesh` output */
+    CHECK_INT(it.nv[it.n - 1], last.nv);
+    /* The wrap's vertices lie on facets carved by balls narrower than alpha around points at
+     * distance offset (0.1) from the input, so every wrap vertex (midpoints included) is within
+     * alpha + offset of an input vertex and every input vertex within about alpha of the wrap:
+     * the chamfer (two means) of the best iterate is below 2·(alpha + offset) + 1 voxel of
+     * slack for the attraction field's outward bias (~1.5 voxels, spec §4.1). */
+    CHECK(it.chamfer[best] < 2 * (alpha + 0.1) + 1);
+    /* the pick: genus 0, closed, remeshed */
+    uf_harness s;
+    CHECK_INT(uf_harness_run(&s, "select_genus0_reference", "{}",
+                             (const char *const[]){"iterations", uf_harness_output(&h, "iterations"), NULL}), 0);
+    geo_mesh fin;
+    sw_read(uf_harness_output(&s, "mesh"), &fin);
+    sw_check_closed(&fin, 2);
+    CHECK_NEAR(uf_harness_metric(&s, "picked_iterate"), (double)best, 0);
+    CHECK_NEAR(uf_harness_metric(&s, "fallback"), 0, 0);
+    geo_mesh_free(&fin), geo_mesh_free(&g0), geo_mesh_free(&last), geo_mesh_free(&in);
+    geo_record_free(r);
+    uf_harness_free(&s);
+    uf_harness_free(&h);
+}
+
+static void a_sphere_should_be_wrapped_when_skip_is_off(void) {
+    uf_harness h;
+    char p[2048];
+    snprintf(p, sizeof p, "%.*s, \"skip_if_genus0\": false}", (int)strlen(kParams) - 1, kParams);
+    CHECK_INT(uf_harness_run(&h, "shrinkwrap_genus0_basic", p, (const char *const[]){"mesh", g_sphere, NULL}), 0);
+    CHECK_NEAR(uf_harness_metric(&h, "skipped"), 0, 0);
+    geo_mesh m;
+    sw_read(uf_harness_output(&h, "mesh"), &m);
+    sw_check_closed(&m, 2);
+    geo_mesh_free(&m);
+    uf_harness_free(&h);
+}
+
+static void fewer_total_iterations_than_one_epoch_should_fail_naming_them(void) {
+    uf_harness h;
+    int rc = uf_harness_run(&h, "shrinkwrap_genus0_basic",
+                            "{\"total_shrinkwrap_iters\": 5, \"remesh_iters\": 10, \"genus0_alpha_auto\": true}",
+                            (const char *const[]){"mesh", g_knot, NULL});
+    CHECK(rc != 0);
+    CHECK(strstr(h.err.msg, "total_shrinkwrap_iters") != NULL);
+    uf_harness_free(&h);
+}
+
+int main(void) {
+    char *dir = uf_test_tmpdir();
+    snprintf(g_sphere, sizeof g_sphere, "%s/sphere.ply", dir);
+    snprintf(g_knot, sizeof g_knot, "%s/knot.ply", dir);
+    free(dir);
+    sw_write_sphere(g_sphere, 3, 20, kC);
+    sw_write_knot(g_knot, 80, 50);
+    UF_RUN(a_genus0_input_should_pass_through_untouched);
+    UF_RUN(a_genus1_knot_should_become_a_close_genus0_surface);
+    UF_RUN(a_sphere_should_be_wrapped_when_skip_is_off);
+    UF_RUN(fewer_total_iterations_than_one_epoch_should_fail_naming_them);
+    return uf_test_done();
+}
