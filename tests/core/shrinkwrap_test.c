@@ -463,9 +463,10 @@ static void shrinkwrap_should_reject_unsupported_options(void) {
     uf_error_clear(&err);
     CHECK(geo_shrinkwrap_genus0_basic(&in, &o, &r, &err) == UF_EINVAL);
     test_opts(&o);
-    o.curvature_weighting = 1;
+    o.decay_rate = 0;
     uf_error_clear(&err);
     CHECK(geo_attract_surface_mesh(&in, &in, &o, &r, &err) == UF_EINVAL);
+    CHECK(strstr(err.msg, "'decay_rate'") != NULL);
     geo_mesh empty;
     geo_mesh_init(&empty);
     test_opts(&o);

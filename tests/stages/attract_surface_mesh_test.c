@@ -1,7 +1,9 @@
 /* tests/stages/attract_surface_mesh_test.c: the refinement half of a punch-out round — a
  * sphere wrap larger than a reference sphere is pulled onto it (the chamfer distance drops),
  * the input and reference are returned as given, and a `history` record gets this round's
- * iterates appended under the next round number, the concatenation the seed intends. */
+ * iterates appended under the next round number, the concatenation the seed intends; and a
+ * whole punch-out round after a shrinkwrap (the seed's loop with n_punchout_refinements = 1,
+ * which crashes in the reference) gives a genus-0 pick over both lists. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,7 +12,7 @@
 #include "stages/core/shrinkwrap_stage.h"
 #include "tests/stages/shrinkwrap_fixtures.h"
 
-static char g_ref[4096], g_in[4096];
+static char g_ref[4096], g_in[4096], g_knot[4096];
 static const double kC[3] = {45, 46, 47};
 static const char *kParams =
     "{\"use_GVF\": true, \"GVF_iterations\": 5, \"voxelize_padsize\": 10, \"voxelize_dilate_ksize\": 2,"
@@ -33,9 +35,9 @@ static void a_larger_sphere_should_be_pulled_onto_the_reference(void) {
                              (const char *const[]){"mesh_in", g_in, "mesh_ref", g_ref, NULL}), 0);
     if (h.rc) { printf("  stage error: %s\n", h.err.msg); uf_harness_free(&h); return; }
     geo_record *r = sw_read_record(uf_harness_output(&h, "iterations"));
-    uf_sw_iters it;
+    uf_sw_iters it = {0};
     uf_error err = {0};
-    CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
+    if (r) CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
     CHECK_INT(it.n, 3);
     for (size_t k = 0; k < it.n; k++) CHECK_INT(it.round[k], 1);
     double best = it.chamfer[0];
@@ -58,8 +60,8 @@ static void a_larger_sphere_should_be_pulled_onto_the_reference(void) {
                              (const char *const[]){"mesh_in", uf_harness_output(&h, "mesh"), "mesh_ref", g_ref,
                                                    "history", uf_harness_output(&h, "iterations"), NULL}), 0);
     geo_record *r2 = sw_read_record(uf_harness_output(&h2, "iterations"));
-    uf_sw_iters it2;
-    CHECK_OK(uf_sw_iters_view(r2, &it2, &err), &err);
+    uf_sw_iters it2 = {0};
+    if (r2) CHECK_OK(uf_sw_iters_view(r2, &it2, &err), &err);
     CHECK_INT(it2.n, 6);
     CHECK_NEAR(uf_harness_metric(&h2, "round"), 2, 0);
     for (size_t k = 0; k < it2.n && it2.n == 6; k++) {
@@ -87,6 +89,20 @@ static void a_larger_sphere_should_be_pulled_onto_the_reference(void) {
     uf_harness_free(&s), uf_harness_free(&h2), uf_harness_free(&h);
 }
 
+static void curvature_weighting_should_still_pull_the_sphere_in(void) {
+    char p[1024];
+    snprintf(p, sizeof p, "%.*s, \"curvature_weighting\": true}", (int)strlen(kParams) - 1, kParams);
+    uf_harness h;
+    CHECK_INT(uf_harness_run(&h, "attract_surface_mesh", p,
+                             (const char *const[]){"mesh_in", g_in, "mesh_ref", g_ref, NULL}), 0);
+    CHECK(uf_harness_metric(&h, "chamfer_best") < uf_harness_metric(&h, "chamfer_first"));
+    geo_mesh last;
+    sw_read(uf_harness_output(&h, "mesh"), &last);
+    sw_check_closed(&last, 2);
+    geo_mesh_free(&last);
+    uf_harness_free(&h);
+}
+
 static void an_unrelated_record_as_history_should_fail_clearly(void) {
     /* a mesh file where a record is expected is caught by the artifact reader; a record
      * without the fields, by the view */
@@ -99,14 +115,52 @@ static void an_unrelated_record_as_history_should_fail_clearly(void) {
     geo_record_free(r);
 }
 
+
+static void a_punch_out_round_should_chain_after_the_shrinkwrap(void) {
+    uf_harness sw, pu, at, se;
+    CHECK_INT(uf_harness_run(&sw, "shrinkwrap_genus0_basic",
+                             "{\"genus0_alpha_auto\": true, \"genus0_alpha_frac\": 0.15, \"genus0_tol\": 0.01,"
+                             " \"GVF_iterations\": 5, \"voxelize_padsize\": 10, \"voxelize_erode_ksize\": 2,"
+                             " \"total_shrinkwrap_iters\": 20, \"decay_rate\": 0.75, \"min_size\": 3000, \"alpha\": 0.1}",
+                             (const char *const[]){"mesh", g_knot, NULL}), 0);
+    CHECK_INT(uf_harness_run(&pu, "remove_nonshrinkwrap_triangles", "{}",
+                             (const char *const[]){"mesh_in", uf_harness_output(&sw, "mesh"), "mesh_ref", g_knot, NULL}),
+              0);
+    if (pu.rc) printf("  stage error: %s\n", pu.err.msg);
+    geo_mesh p;
+    sw_read(uf_harness_output(&pu, "mesh"), &p);
+    sw_check_closed(&p, 2);
+    CHECK_INT(uf_harness_run(&at, "attract_surface_mesh", kParams,
+                             (const char *const[]){"mesh_in", uf_harness_output(&pu, "mesh"), "mesh_ref", g_knot,
+                                                   "history", uf_harness_output(&sw, "iterations"), NULL}), 0);
+    geo_record *r = sw_read_record(uf_harness_output(&at, "iterations"));
+    uf_sw_iters it = {0};
+    uf_error err = {0};
+    if (r) CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
+    CHECK_INT(it.n, 6);
+    if (it.n == 6) CHECK(it.round[2] == 0 && it.round[3] == 1);
+    CHECK_INT(uf_harness_run(&se, "select_genus0_reference", "{}",
+                             (const char *const[]){"iterations", uf_harness_output(&at, "iterations"), NULL}), 0);
+    geo_mesh fin;
+    sw_read(uf_harness_output(&se, "mesh"), &fin);
+    sw_check_closed(&fin, 2);
+    geo_mesh_free(&p), geo_mesh_free(&fin);
+    geo_record_free(r);
+    uf_harness_free(&se), uf_harness_free(&at), uf_harness_free(&pu), uf_harness_free(&sw);
+}
+
 int main(void) {
     char *dir = uf_test_tmpdir();
     snprintf(g_ref, sizeof g_ref, "%s/ref.ply", dir);
     snprintf(g_in, sizeof g_in, "%s/in.ply", dir);
+    snprintf(g_knot, sizeof g_knot, "%s/knot.ply", dir);
     free(dir);
     sw_write_sphere(g_ref, 4, 20, kC);
     sw_write_sphere(g_in, 3, 23, kC);
+    sw_write_knot(g_knot, 80, 50);
     UF_RUN(a_larger_sphere_should_be_pulled_onto_the_reference);
+    UF_RUN(curvature_weighting_should_still_pull_the_sphere_in);
     UF_RUN(an_unrelated_record_as_history_should_fail_clearly);
+    UF_RUN(a_punch_out_round_should_chain_after_the_shrinkwrap);
     return uf_test_done();
 }

@@ -30,9 +30,9 @@ static void a_genus0_input_should_pass_through_untouched(void) {
     CHECK(uf_harness_output(&h, "watertight_in") == NULL);
     CHECK_NEAR(uf_harness_metric(&h, "skipped"), 1, 0);
     geo_record *r = sw_read_record(uf_harness_output(&h, "iterations"));
-    uf_sw_iters it;
+    uf_sw_iters it = {0};
     uf_error err = {0};
-    CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
+    if (r) CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
     CHECK(it.skipped);
     CHECK_INT(it.n, 1);
     CHECK_INT(it.euler[0], 2);
@@ -67,9 +67,9 @@ static void a_genus1_knot_should_become_a_close_genus0_surface(void) {
     sw_read(uf_harness_output(&h, "watertight_in"), &in);
     sw_check_closed(&g0, 2);
     geo_record *r = sw_read_record(uf_harness_output(&h, "iterations"));
-    uf_sw_iters it;
+    uf_sw_iters it = {0};
     uf_error err = {0};
-    CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
+    if (r) CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
     CHECK(!it.skipped);
     CHECK_INT(it.n, 20 / 10 + 1);
     /* entry 0: the wrap subdivided until ≥ min_size, V → 4V − 6 per round for genus 0 */
