@@ -18,9 +18,11 @@
  *
  * Shapes and units: in and out are n0×n1×n2 doubles in C order (last index fastest); sigma is
  * in voxels per axis; dims entries ≥ 1.  out may alias in (then a temporary copy of the
- * volume is made).  The filter is computed slab by slab (axis 0 on whole rows, axes 1 and 2
- * inside a cached slab), split over OpenMP threads with every output element computed by one
- * thread, so results do not depend on the thread count.
+ * volume is made).  Axis 0 is one pass over the volume into out, axes 1 and 2 follow slab by
+ * slab in out; work is split over OpenMP threads (static schedule) with every output element
+ * computed by one thread with the operations above in that order, so results do not depend on
+ * the thread count or the CPU's SIMD width.  Per thread the filter allocates O((2r+2)·n2)
+ * doubles of buffers.
  */
 #ifndef UF_CORE_GAUSSIAN_H
 #define UF_CORE_GAUSSIAN_H

@@ -1,4 +1,4 @@
-/* tests/core/gaussian_test.c: the separable Gaussian against a direct 3-D sum and scipy. */
+/* tests/core/gaussian_test.c: the separable Gaussian against a direct 3-D sum, plain passes and scipy. */
 #include <stdlib.h>
 #include <string.h>
 #ifdef _OPENMP
@@ -49,6 +49,36 @@ static void direct(const double *in, const size_t dims[3], const double sigma[3]
                 out[(i0 * dims[1] + i1) * dims[2] + i2] = acc;
             }
     for (int d = 0; d < 3; d++) free(w[d]);
+}
+
+/* Plain reference of the filter's arithmetic: three full passes of scipy's symmetric
+ * correlate1d, y[i] = w0·x[i] + Σ_{j=r…1} (x̃[i−j] + x̃[i+j])·w[j], with the boundary map per
+ * tap.  The filter's ring/band/interleaved-lane paths must give exactly these bits. */
+static void plain_passes(const double *in, const size_t dims[3], const double sigma[3], geo_boundary mode, double cval,
+                         double *out) {
+    const size_t n = dims[0] * dims[1] * dims[2];
+    double *x = malloc(n * sizeof *x);
+    memcpy(out, in, n * sizeof *out);
+    for (int d = 0; d < 3; d++) {
+        if (!(sigma[d] > 1e-15)) continue;
+        const int r = geo_gaussian_radius(sigma[d], 4.0);
+        double *k = malloc((2 * (size_t)r + 1) * sizeof *k), *w = k + r;
+        geo_gaussian_kernel(sigma[d], r, k);
+        memcpy(x, out, n * sizeof *x);
+        const size_t stride = d == 0 ? dims[1] * dims[2] : d == 1 ? dims[2] : 1, len = dims[d];
+        for (size_t e = 0; e < n; e++) {
+            const size_t i = e / stride % len;
+            const double *line = x + (e - i * stride);
+            double acc = line[i * stride] * w[0];
+            for (int j = r; j >= 1; j--) {
+                ptrdiff_t a = geo_boundary_index(mode, (ptrdiff_t)i - j, len), b = geo_boundary_index(mode, (ptrdiff_t)i + j, len);
+                acc += ((a < 0 ? cval : line[(size_t)a * stride]) + (b < 0 ? cval : line[(size_t)b * stride])) * w[j];
+            }
+            out[e] = acc;
+        }
+        free(k);
+    }
+    free(x);
 }
 
 static void boundary_index_should_extend_lines_as_scipy_documents(void) {
@@ -137,6 +167,41 @@ static void filter_should_give_the_same_bits_in_place_and_for_any_thread_count(v
     free(b);
 }
 
+/* Shapes and sigmas that reach every path: rows longer than a chunk with a ragged tail
+ * (300 = 128 + 128 + 44), a last band of 5 rows and an odd row count for the paired outputs,
+ * radii larger than the volume, radius 0, skipped axes (axis 2 alone on 8-line groups, axis
+ * 1 alone), in place, one thread and all threads. */
+static void filter_should_give_the_bits_of_plain_correlate1d_passes_on_every_path(void) {
+    static const size_t shapes[][3] = {{9, 21, 300}, {4, 3, 5}, {17, 16, 64}, {6, 13, 7}, {10, 10, 10}, {3, 40, 41}};
+    static const double sigmas[][3] = {{3.0, 3.0, 3.0}, {3.0, 2.0, 3.0}, {1.0, 0.0, 2.0}, {0.0, 2.0, 0.0},
+                                       {0.1, 0.1, 0.1}, {0.8, 1.7, 0.3}};
+    pyc_rng r = {23};
+    uf_error err = {0};
+    for (size_t s = 0; s < sizeof shapes / sizeof shapes[0]; s++)
+        for (int m = 0; m < 5; m++) {
+            const size_t *dims = shapes[s], n = dims[0] * dims[1] * dims[2];
+            double *in = random_volume(&r, n), *out = malloc(n * sizeof *out), *ref = malloc(n * sizeof *ref);
+            plain_passes(in, dims, sigmas[s], (geo_boundary)m, 0.75, ref);
+            CHECK_OK(geo_gaussian_filter(in, dims, sigmas[s], (geo_boundary)m, 0.75, 4.0, out, &err), &err);
+            int same = memcmp(out, ref, n * sizeof *out) == 0;
+            if (!same) fprintf(stderr, "shape %zu mode %s differs from the plain passes\n", s, mode_names[m]);
+            CHECK(same);
+#ifdef _OPENMP
+            int saved = omp_get_max_threads();
+            omp_set_num_threads(1);
+#endif
+            memcpy(out, in, n * sizeof *out); /* in place, one thread */
+            CHECK_OK(geo_gaussian_filter(out, dims, sigmas[s], (geo_boundary)m, 0.75, 4.0, out, &err), &err);
+#ifdef _OPENMP
+            omp_set_num_threads(saved);
+#endif
+            CHECK(memcmp(out, ref, n * sizeof *out) == 0);
+            free(in);
+            free(out);
+            free(ref);
+        }
+}
+
 static void filter_should_reject_bad_sigma_mode_and_dims(void) {
     double v[8] = {0}, o[8];
     uf_error err = {0};
@@ -221,6 +286,7 @@ int main(void) {
     UF_RUN(filter_should_equal_a_direct_3d_sum_for_every_mode);
     UF_RUN(filter_should_keep_a_constant_volume_constant);
     UF_RUN(filter_should_give_the_same_bits_in_place_and_for_any_thread_count);
+    UF_RUN(filter_should_give_the_bits_of_plain_correlate1d_passes_on_every_path);
     UF_RUN(filter_should_reject_bad_sigma_mode_and_dims);
     UF_RUN(filter_should_equal_scipy_gaussian_filter_for_every_mode);
     return uf_test_done();
