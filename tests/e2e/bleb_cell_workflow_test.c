@@ -1,6 +1,7 @@
 /* tests/e2e/bleb_cell_workflow_test.c: the seed workflow (workflows/bleb_cell.yaml) run by the
- * real CLI on the oracle's blobby_vox mesh: every published file of Steps 0–1 under the seed's
- * names, their contents against u-Unwrap3D's own outputs, the provenance, and a rerun that
+ * real CLI on the oracle's blobby_vox mesh: every published file of Steps 0–4 under the seed's
+ * names (none of the shrinkwrap's: blobby's cMCF reference is genus 0, so the seed skips it),
+ * the Step 0–1 contents against u-Unwrap3D's own outputs, the provenance, and a rerun that
  * computes nothing. */
 #include <math.h>
 #include <stdio.h>
@@ -56,9 +57,22 @@ static void seed_workflow_should_publish_steps_0_and_1_as_the_reference(void) {
         "Step0_input_surface_S/mesh_S_binary.tif", "Step0_input_surface_S/input_mesh_S.obj",
         "Step0_input_surface_S/curvature_stats.mat", "Step1_cMCF_reference/MCF_iterations_blobby_vox.mat",
         "Step1_cMCF_reference/MCF_convergence_measures_blobby_vox.mat", "Step1_cMCF_reference/cMCF_mesh_S.obj",
-        "Step1_cMCF_reference/MCF_iterations_blobby_vox.png", "provenance.json"};
+        "Step1_cMCF_reference/MCF_iterations_blobby_vox.png", "Step1_cMCF_reference/unwrap_cMCF_Sref_mesh.obj",
+        "Step1_cMCF_reference/curvature_stats_genus0_Sref.mat",
+        "Step2_conformal_sphere/conformal_sphere_param_Sref_blobby_vox.obj",
+        "Step3_equiareal_sphere/equiareal_sphere_param_Sref_blobby_vox.obj",
+        "Step3_equiareal_sphere/area-distortion_relax_iterations_blobby_vox.svg", "Step4_uv_map/uv_H_color.tif",
+        "Step4_uv_map/uv_H_color.png", "Step4_uv_map/uv_mapping_params.mat", "provenance.json"};
     for (size_t i = 0; i < sizeof kFiles / sizeof kFiles[0]; i++)
         if (!exists(kFiles[i])) uf_test_fail_(__FILE__, __LINE__, "missing %s", kFiles[i]);
+    /* blobby's cMCF reference is genus 0: the seed skips the shrinkwrap, and exports none of it */
+    static const char *const kAbsent[] = {
+        "Step1_cMCF_reference/shrinkwrap_blobby_vox_cMCF-Sref.obj",
+        "Step1_cMCF_reference/input_Sref_to_shrinkwrapping_blobby_vox.obj",
+        "Step1_cMCF_reference/initial_genus0_shrinkwrap_Sref_blobby_vox.obj",
+        "Step1_cMCF_reference/shrinkwrap_final-iter_blobby_vox_cMCF-Sref.obj"};
+    for (size_t i = 0; i < sizeof kAbsent / sizeof kAbsent[0]; i++)
+        if (exists(kAbsent[i])) uf_test_fail_(__FILE__, __LINE__, "%s published for a genus-0 input", kAbsent[i]);
 
     /* curvature_stats: the seed's three keys; surf_H as the reference's */
     geo_record *cs = read_result("Step0_input_surface_S/curvature_stats.mat"), *oh = read_oracle("step0_surf_H.mat");
