@@ -8,12 +8,15 @@
  *    durable cache (fdatasync + folder fsync per object and action) and without;
  * 4. for scale: a bare fork + _exit + wait of this process, and exec of /bin/true.
  * Each figure: the minimum and the median of several runs (wall), and the CPU time
- * (user + system, of the process and its children) of the median run.
+ * (user + system, of the process and its children) and minor page faults of the median run.
+ * Faults are the steadiest figure on a shared machine, and a large part of the time on this
+ * VM: a fault costs 25-45 us here (the "for scale" lines measure one).
  * Usage: engine_bench PATH/uf_test_cli [runs]   (default 15)
  */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -30,8 +33,9 @@ static double cpu_of(const struct rusage *ru) {
            1e-6 * (double)ru->ru_stime.tv_usec;
 }
 
-/* Runs argv with stdout/stderr to /dev/null; wall seconds, CPU seconds in *cpu. */
-static double run(char *const argv[], const char *durable, double *cpu) {
+/* Runs argv with stdout/stderr to /dev/null; wall seconds, CPU seconds in *cpu, minor page
+ * faults in *faults. */
+static double run(char *const argv[], const char *durable, double *cpu, long *faults) {
     fflush(stdout); /* or the child's freopen would write our buffer again */
     double t0 = now();
     pid_t pid = fork();
@@ -46,6 +50,7 @@ static double run(char *const argv[], const char *durable, double *cpu) {
     wait4(pid, &status, 0, &ru);
     double t = now() - t0;
     if (cpu) *cpu = cpu_of(&ru);
+    if (faults) *faults = ru.ru_minflt;
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) fprintf(stderr, "engine_bench: %s failed\n", argv[0]);
     return t;
 }
@@ -55,17 +60,19 @@ static int cmp(const void *a, const void *b) {
     return x < y ? -1 : x > y;
 }
 
-typedef struct fig { double min, median, cpu; } fig;
+typedef struct fig { double min, median, cpu; long faults; } fig;
 
 static fig repeat(char *const argv[], const char *durable, int n) {
     double *t = calloc((size_t)n, sizeof *t), *c = calloc((size_t)n, sizeof *c);
-    for (int i = 0; i < n; i++) t[i] = run(argv, durable, &c[i]);
+    long *pf = calloc((size_t)n, sizeof *pf);
+    for (int i = 0; i < n; i++) t[i] = run(argv, durable, &c[i], &pf[i]);
     double *s = calloc((size_t)n, sizeof *s);
     memcpy(s, t, (size_t)n * sizeof *s);
     qsort(s, (size_t)n, sizeof *s, cmp);
-    fig f = {s[0], s[n / 2], 0};
+    fig f = {s[0], s[n / 2], 0, 0};
     for (int i = 0; i < n; i++)
-        if (t[i] == s[n / 2]) f.cpu = c[i];
+        if (t[i] == s[n / 2]) f.cpu = c[i], f.faults = pf[i];
+    free(pf);
     free(t);
     free(c);
     free(s);
@@ -106,21 +113,21 @@ int main(int argc, char **argv) {
     char *cli = argv[1];
 
     char *r20[] = {cli, "run", w20, NULL};
-    run(r20, "0", NULL);
+    run(r20, "0", NULL, NULL);
     fig a = repeat(r20, NULL, runs);
-    printf("no-op rerun, 20 stages cached:    min %7.1f ms  median %7.1f ms  cpu %6.1f ms   (target <= 10 ms)\n",
-           a.min * 1e3, a.median * 1e3, a.cpu * 1e3);
+    printf("no-op rerun, 20 stages cached:    min %7.1f ms  median %7.1f ms  cpu %6.1f ms  faults %5ld   (target <= 10 ms)\n",
+           a.min * 1e3, a.median * 1e3, a.cpu * 1e3, a.faults);
 
     char *r5000[] = {cli, "run", w5000, NULL};
-    double t = run(r5000, "0", NULL);
+    double t = run(r5000, "0", NULL, NULL);
     printf("(first run of 5000 stages, not durable: %.1f s, %.2f ms per stage)\n", t, t / 5000 * 1e3);
     fig b = repeat(r5000, NULL, runs < 7 ? runs : 7);
-    printf("no-op rerun, 5000 stages cached:  min %7.1f ms  median %7.1f ms  cpu %6.1f ms   (target <= 100 ms)\n",
-           b.min * 1e3, b.median * 1e3, b.cpu * 1e3);
+    printf("no-op rerun, 5000 stages cached:  min %7.1f ms  median %7.1f ms  cpu %6.1f ms  faults %5ld   (target <= 100 ms)\n",
+           b.min * 1e3, b.median * 1e3, b.cpu * 1e3, b.faults);
 
     char *r100[] = {cli, "run", w100, NULL};
     char *f100[] = {cli, "run", w100, "--force-all", NULL};
-    run(r100, "0", NULL);
+    run(r100, "0", NULL, NULL);
     fig base = repeat(r100, NULL, runs);
     for (int durable = 1; durable >= 0; durable--) {
         fig forced = repeat(f100, durable ? "1" : "0", runs < 7 ? runs : 7);
@@ -145,7 +152,17 @@ int main(int argc, char **argv) {
            (cpu_of(&ru1) - cpu_of(&ru0)) / 200 * 1e3);
     char *tr[] = {"/bin/true", NULL};
     fig tf = repeat(tr, NULL, runs);
-    printf("for scale: exec /bin/true       min %.2f ms  median %.2f ms\n", tf.min * 1e3, tf.median * 1e3);
+    printf("for scale: exec /bin/true       min %.2f ms  median %.2f ms  faults %ld\n", tf.min * 1e3, tf.median * 1e3,
+           tf.faults);
+    /* and one page fault: first touches of fresh anonymous memory */
+    enum { PAGES = 2000 };
+    char *mem = mmap(NULL, (size_t)PAGES * 4096, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (mem != MAP_FAILED) {
+        t0 = now();
+        for (size_t i = 0; i < PAGES; i++) mem[i * 4096] = 1;
+        printf("for scale: a page fault         %.1f us\n", (now() - t0) / PAGES * 1e6);
+        munmap(mem, (size_t)PAGES * 4096);
+    }
 
     char cmd[300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);

@@ -13,6 +13,7 @@ uf_add_library(uf_engine
     engine/lexpath.c
     engine/memo.c
     engine/plan.c
+    engine/planstate.c
     engine/progress.c
     engine/provenance.c
     engine/publish.c
@@ -27,6 +28,7 @@ uf_add_library(uf_engine
     engine/wf_stage.c
     engine/workflow.c
     engine/yaml_doc.c
+    engine/yaml_memo.c
   DEPS PkgConfig::YAML PkgConfig::CJSON PkgConfig::CRYPTO)
 target_compile_definitions(uf_engine PUBLIC UF_VERSION="${PROJECT_VERSION}")
 # the git commit for --version and the provenance (as of configure time; "unknown" outside git)
@@ -56,4 +58,6 @@ target_compile_options(uf_test_cli PRIVATE ${UF_WARNINGS})
 target_link_libraries(uf_test_cli PRIVATE uf_test_stages)
 uf_add_test(run_test SOURCES tests/engine/run_test.c LIBS uf_test_stages LABELS slow)
 uf_add_test(cli_test SOURCES tests/engine/cli_test.c LIBS uf_test_stages LABELS slow)
+uf_add_test(planstate_test SOURCES tests/engine/planstate_test.c LIBS uf_test_stages)
+uf_add_test(yaml_memo_test SOURCES tests/engine/yaml_memo_test.c LIBS uf_test_stages)
 add_dependencies(cli_test uf_test_cli)

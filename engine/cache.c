@@ -127,7 +127,7 @@ uf_cache *uf_cache_open(const char *dir, uf_error *err) {
         UF_ERR(err, UF_ENOMEM, NULL, "out of memory opening cache '%s'", dir);
         return NULL;
     }
-    c->lock_fd = -1;
+    c->lock_fd = c->objects_fd = -1;
     c->flags = UF_FS_DURABLE;
     size_t n = strlen(c->dir);
     while (n > 1 && c->dir[n - 1] == '/') c->dir[--n] = '\0';
@@ -145,12 +145,15 @@ uf_cache *uf_cache_open(const char *dir, uf_error *err) {
         rc = r < 0 ? r : 0;
     }
     if (rc) { uf_cache_close(c); return NULL; }
+    if (!uf_cache_path_(c, path, "objects/sha256", NULL)) /* optional: look-ups fall back to full paths */
+        c->objects_fd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     return c;
 }
 
 void uf_cache_close(uf_cache *c) {
     if (!c) return;
     if (c->lock_fd >= 0) close(c->lock_fd);
+    if (c->objects_fd >= 0) close(c->objects_fd);
     free(c->memo);
     free(c->dir);
     free(c);
@@ -170,6 +173,13 @@ void uf_cache_object_path(const uf_cache *c, const uf_hash *h, char *out, size_t
 
 int uf_cache_has_object(const uf_cache *c, const uf_hash *h) {
     char path[UF_CACHE_PATH];
+    if (c->objects_fd >= 0) { /* "ab/cdef...": two path components instead of the full walk */
+        char hex[66];
+        uf_hash_hex(h, hex);
+        memmove(hex + 3, hex + 2, 63); /* with its NUL */
+        hex[2] = '/';
+        return faccessat(c->objects_fd, hex, F_OK, 0) == 0;
+    }
     uf_cache_object_path(c, h, path, sizeof path);
     return access(path, F_OK) == 0;
 }
@@ -349,4 +359,28 @@ int uf_cache_write_state(uf_cache *c, const char *name, const cJSON *v, uf_error
     *slash = '/';
     if (rc) return rc;
     return write_json(c, path, v, err);
+}
+
+int uf_cache_write_state_text(uf_cache *c, const char *name, const char *text, size_t n, uf_error *err) {
+    char rel[UF_CACHE_PATH], path[UF_CACHE_PATH], tmpdir[UF_CACHE_PATH];
+    int rc = check_state_name(name, err);
+    if (rc) return rc;
+    snprintf(rel, sizeof rel, "state/%s", name);
+    if ((rc = uf_cache_path_(c, path, rel, err)) || (rc = uf_cache_path_(c, tmpdir, "tmp", err))) return rc;
+    char *slash = strrchr(path, '/');
+    *slash = '\0';
+    rc = uf_fs_mkdir_p(path, 0777, err);
+    *slash = '/';
+    if (rc) return rc;
+    return uf_fs_write_atomic(path, tmpdir, text, n, 0644, c->flags, err);
+}
+
+int uf_cache_remove_state(uf_cache *c, const char *name, uf_error *err) {
+    char rel[UF_CACHE_PATH], path[UF_CACHE_PATH];
+    int rc = check_state_name(name, err);
+    if (rc) return rc;
+    snprintf(rel, sizeof rel, "state/%s", name);
+    if ((rc = uf_cache_path_(c, path, rel, err))) return rc;
+    if (unlink(path) != 0 && errno != ENOENT) return io_fail(err, "remove", path);
+    return 0;
 }

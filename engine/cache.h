@@ -5,8 +5,10 @@
  *     objects/sha256/ab/cdef...   immutable blobs, read-only (0444), named by their SHA-256
  *     actions/<key>.json          stage key -> output hashes, metrics, timings (a cJSON object)
  *     locks/<key>.lock            flock(2)ed while a key computes (cache.lock: see open/gc)
- *     state/...                   small JSON files the planner keeps (last run of a workflow;
- *                                 runs/<wf_id>.json: the keys of its newest run, for gc)
+ *     state/runs/<wf_id>.json     the keys of a workflow's newest run (gc's roots)
+ *     state/plan/<wf_id>.tsv      what that run decided, one line per stage (planstate.h):
+ *                                 a hit on the same key needs no action file
+ *     state/yaml/<path id>.ydoc   each workflow file's parsed tree, by content (yaml_memo.h)
  *     memo                        (dev, inode, size, mtime_ns) -> SHA-256 of input files
  *     tmp/                        files being written; never referenced by name elsewhere
  *
@@ -24,9 +26,12 @@
  * crash can only leave unreferenced files in tmp/, which gc sweeps.  Names are hashes, so
  * two writers of the same object or action write the same bytes and either rename wins.
  * Locks are flock(2), which the kernel releases when a process dies: no stale lock files
- * to break by hand.  The memo is the only read-once/write-once index (its loss costs one
- * re-hash, never a wrong result).  gc is mark and sweep from the newest run of each
- * workflow plus everything used within keep_days (cache_gc.c).  Measured here (ext4 on
+ * to break by hand.  Three files are read once per run and rewritten whole only when they
+ * change, as ninja's logs are: the memo, a workflow's plan state and its parsed-YAML memo.
+ * Each only saves work: its loss costs a re-hash, one action read per stage or one parse,
+ * never a wrong result, because every decision still rests on the key and actions/.  gc is
+ * mark and sweep from the newest run of each workflow plus everything used within
+ * keep_days (cache_gc.c).  Measured here (ext4 on
  * virtio): a durable object + action write costs about 1.4 ms, 0.3 ms without the syncs;
  * a memo hit about 3 us per file; uf_hash_file about 1.4 GB/s.
  */
@@ -94,6 +99,10 @@ void uf_cache_unlock(uf_cache *c, int fd); /* fd < 0 is ignored */
  * with cJSON_Delete.  Write is atomic, creating the folders it needs. */
 struct cJSON *uf_cache_read_state(uf_cache *c, const char *name, uf_error *err);
 int uf_cache_write_state(uf_cache *c, const char *name, const struct cJSON *v, uf_error *err);
+/* The same for text (the reader maps state files itself, see planstate.c). */
+int uf_cache_write_state_text(uf_cache *c, const char *name, const char *text, size_t n, uf_error *err);
+/* Removes a state file if it exists (err only for errors other than ENOENT). */
+int uf_cache_remove_state(uf_cache *c, const char *name, uf_error *err);
 
 /* ---- input files: content hash memoised by (dev, inode, size, mtime_ns) ---- */
 /* SHA-256 of the file's content (symlinks followed), from the memo when the file's identity,

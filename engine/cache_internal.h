@@ -24,6 +24,7 @@ typedef struct uf_memo_entry {
 struct uf_cache {
     char *dir;
     int lock_fd;  /* locks/cache.lock: LOCK_SH while open, LOCK_EX during gc */
+    int objects_fd; /* objects/sha256, for short look-ups relative to it; -1 if not open */
     int flags;    /* UF_FS_DURABLE or 0 */
     /* memo: open-addressing table keyed by (dev, ino), loaded on first use */
     int memo_loaded, memo_dirty;

@@ -214,7 +214,7 @@ static int cmd_run(int argc, char **argv, const uf_registry *reg, const uf_lib_v
 }
 
 static uf_workflow *load(const opts *o, const uf_registry *reg, uf_error *err) {
-    uf_load_opts lo = {o->sets, o->n_sets, o->vars, o->n_vars, NULL};
+    uf_load_opts lo = {o->sets, o->n_sets, o->vars, o->n_vars, NULL, NULL};
     return uf_workflow_load(o->positional, &lo, reg, err);
 }
 

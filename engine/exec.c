@@ -28,6 +28,7 @@
 
 #include "engine/exec_child.h"
 #include "engine/plan.h"
+#include "engine/planstate.h"
 #include "engine/stagectx.h"
 
 static const struct { int sig; const char *name; } kSignals[] = {
@@ -59,13 +60,18 @@ uf_stage_result *uf_exec_results_new(const uf_workflow *wf) {
     uf_hash *hashes = calloc(n_hash + 1, sizeof *hashes);
     char **pub = calloc(n_out + 1, sizeof *pub);
     unsigned char *present = calloc(n_out + 1, 1);
-    if (!res || !hashes || !pub || !present) {
+    char *reasons = calloc(n ? n : 1, UF_REASON_MAX), *failures = calloc(n ? n : 1, UF_FAILURE_MAX);
+    if (!res || !hashes || !pub || !present || !reasons || !failures) {
         free(res);
         free(hashes);
         free(pub);
         free(present);
+        free(reasons);
+        free(failures);
         return NULL;
     }
+    res[0].reason = reasons; /* also when n == 0: res[0] holds every block's start */
+    res[0].failure = failures;
     for (size_t i = 0; i < n; i++) {
         const uf_wf_stage *st = &wf->stages[i];
         uf_stage_result *r = &res[i];
@@ -79,6 +85,8 @@ uf_stage_result *uf_exec_results_new(const uf_workflow *wf) {
         present += r->n_outputs;
         r->published = pub;
         pub += r->n_outputs;
+        r->reason = reasons + i * UF_REASON_MAX;
+        r->failure = failures + i * UF_FAILURE_MAX;
     }
     /* res[0] (or the empty result when n == 0) holds the blocks' starts for the free */
     if (n == 0) {
@@ -100,6 +108,8 @@ void uf_exec_results_free(uf_stage_result *res, size_t n) {
     free(res[0].in_hashes);
     free(res[0].out_present);
     free(res[0].published);
+    free(res[0].reason);
+    free(res[0].failure);
     free(res);
 }
 
@@ -178,21 +188,16 @@ static int upstream(const uf_workflow *wf, uf_stage_result *res, size_t i, const
     return state;
 }
 
-/* Fills a hit's outputs, metrics and timings from an action (or a plan state entry, which
- * mirrors its action); `take` detaches metrics and warnings from src instead of copying. */
-static void restore_from(const uf_wf_stage *st, uf_stage_result *r, cJSON *src, int take) {
+/* Fills a hit's outputs, metrics and timings from its action, taking (detaching) the
+ * action's metrics and warnings. */
+static void restore_from(const uf_wf_stage *st, uf_stage_result *r, cJSON *src) {
     r->outcome = UF_OUT_CACHED;
     for (size_t k = 0; k < r->n_outputs; k++)
         r->out_present[k] = uf_plan_action_output(src, st->def->outputs[k].name, &r->out_hashes[k]) == 0;
     cJSON_Delete(r->metrics);
     cJSON_Delete(r->warnings);
-    if (take) {
-        r->metrics = cJSON_DetachItemFromObjectCaseSensitive(src, "metrics");
-        r->warnings = cJSON_DetachItemFromObjectCaseSensitive(src, "warnings");
-    } else {
-        r->metrics = cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(src, "metrics"), 1);
-        r->warnings = cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(src, "warnings"), 1);
-    }
+    r->metrics = cJSON_DetachItemFromObjectCaseSensitive(src, "metrics");
+    r->warnings = cJSON_DetachItemFromObjectCaseSensitive(src, "warnings");
     const cJSON *action = src;
     if (!r->metrics) r->metrics = cJSON_CreateObject();
     if (!r->warnings) r->warnings = cJSON_CreateArray();
@@ -207,19 +212,17 @@ static void restore_from(const uf_wf_stage *st, uf_stage_result *r, cJSON *src, 
 }
 
 static void restore_hit(const uf_wf_stage *st, uf_stage_result *r, cJSON *action) {
-    restore_from(st, r, action, 1);
+    restore_from(st, r, action);
     cJSON_Delete(action);
 }
 
 /* The previous run's entry for this stage id, when it recorded the same key and its outputs
  * are all still in the store: a hit without reading the action (actions load lazily). */
-static int state_hit(uf_cache *c, const uf_wf_stage *st, const uf_hash *key, const cJSON *pe) {
-    const cJSON *pk = cJSON_GetObjectItemCaseSensitive(pe, "key");
+static int state_hit(uf_cache *c, const uf_wf_stage *st, const uf_hash *key, const uf_pstate_entry *pe) {
     uf_hash h;
-    if (!cJSON_IsString(pk) || uf_hash_from_hex(pk->valuestring, &h) != 0 || !uf_hash_equal(&h, key)) return 0;
-    if (!cJSON_IsObject(cJSON_GetObjectItemCaseSensitive(pe, "outputs"))) return 0;
+    if (!pe || !uf_hash_equal(&pe->key, key)) return 0;
     for (size_t k = 0; st->def->outputs && st->def->outputs[k].name; k++) {
-        if (uf_plan_action_output(pe, st->def->outputs[k].name, &h) != 0) {
+        if (uf_pstate_output(pe, st->def->outputs[k].name, &h) != 0) {
             if (st->def->outputs[k].flags & UF_PORT_OPTIONAL) continue;
             return 0;
         }
@@ -228,11 +231,24 @@ static int state_hit(uf_cache *c, const uf_wf_stage *st, const uf_hash *key, con
     return 1;
 }
 
-/* ---- the loop ---- */
-
-static const cJSON *prev_entry(const uf_exec_opts *o, const char *id) {
-    return uf_json_index_get(o->prev_state, id);
+/* Fills a hit's outputs, metrics and timings from the previous run's plan state entry
+ * (metrics and warnings stay text there, see uf_stage_result). */
+static void restore_from_state(const uf_wf_stage *st, uf_stage_result *r, const uf_pstate_entry *pe) {
+    r->outcome = UF_OUT_CACHED;
+    for (size_t k = 0; k < r->n_outputs; k++)
+        r->out_present[k] = uf_pstate_output(pe, st->def->outputs[k].name, &r->out_hashes[k]) == 0;
+    cJSON_Delete(r->metrics);
+    cJSON_Delete(r->warnings);
+    r->metrics = r->warnings = NULL;
+    r->metrics_json = pe->metrics.p, r->metrics_len = pe->metrics.n;
+    r->warnings_json = pe->warnings.p, r->warnings_len = pe->warnings.n;
+    snprintf(r->start, sizeof r->start, "%.*s", (int)pe->start.n, pe->start.p ? pe->start.p : "");
+    r->wall_s = pe->wall_s;
+    r->cpu_s = pe->cpu_s;
+    r->peak_rss_kb = pe->peak_rss_kb;
 }
+
+/* ---- the loop ---- */
 
 /* Computes the key and looks it up; returns 1 when decided (hit, or key failure), 0 when
  * the stage must run (reason filled), negative on an engine error. */
@@ -244,15 +260,15 @@ static int decide(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
     uf_error_clear(&ke);
     if (uf_plan_key(c, st, r->in_hashes, r->file_hashes, &r->key, &ke) != 0) {
         r->outcome = UF_OUT_FAILED;
-        uf_error_one_line(&ke, r->failure, sizeof r->failure);
+        uf_error_one_line(&ke, r->failure, UF_FAILURE_MAX);
         if (o->progress) uf_progress_failed(o->progress, st->id, r->failure);
         return 1;
     }
     r->key_known = 1;
     int missing = 0;
-    const cJSON *pe = prev_entry(o, st->id);
+    const uf_pstate_entry *pe = uf_pstate_find(o->prev_state, st->id);
     if (!r->forced && state_hit(c, st, &r->key, pe)) {
-        restore_from(st, r, (cJSON *)pe, 0);
+        restore_from_state(st, r, pe);
         if (o->progress && !o->dry_run) uf_progress_cached(o->progress, st->id, st->def->name);
         return 1;
     }
@@ -266,8 +282,9 @@ static int decide(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
             return 1;
         }
     }
-    uf_plan_reason(st, pe, r->file_hashes, r->in_hashes, r->forced, missing,
-                   r->reason, sizeof r->reason);
+    cJSON *prev = uf_pstate_explain(pe); /* parsed only for a stage that runs */
+    uf_plan_reason(st, prev, r->file_hashes, r->in_hashes, r->forced, missing, r->reason, UF_REASON_MAX);
+    cJSON_Delete(prev);
     if (o->explain && o->progress) uf_progress_explain(o->progress, st->id, r->reason);
     return 0;
 }
@@ -283,12 +300,12 @@ static int dry_run(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, con
         int up = upstream(wf, res, i, &culprit);
         if (up == UP_FAILED) {
             r->outcome = UF_OUT_SKIPPED;
-            snprintf(r->failure, sizeof r->failure, "upstream '%s' failed", culprit);
+            snprintf(r->failure, UF_FAILURE_MAX, "upstream '%s' failed", culprit);
             continue;
         }
         if (up != UP_READY) {
             r->outcome = UF_OUT_WOULD_MAYBE;
-            snprintf(r->reason, sizeof r->reason,
+            snprintf(r->reason, UF_REASON_MAX,
                      "after '%s' runs (its key needs that stage's outputs; it may then be a hit)",
                      culprit ? culprit : "upstream");
             continue;
@@ -420,7 +437,7 @@ int uf_exec_run(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, const 
             const char *culprit = NULL;
             if (upstream(wf, res, i, &culprit) == UP_FAILED) {
                 r->outcome = UF_OUT_SKIPPED;
-                snprintf(r->failure, sizeof r->failure, "upstream '%s' failed", culprit);
+                snprintf(r->failure, UF_FAILURE_MAX, "upstream '%s' failed", culprit);
                 if (o->progress) uf_progress_skipped(o->progress, wf->stages[i].id, r->failure);
                 sched_done(&s, res, i);
                 continue;
@@ -511,7 +528,7 @@ out:
     for (size_t i = 0; i < wf->n_stages; i++)
         if (res[i].needed && res[i].outcome == UF_OUT_PENDING && (cancelling || rc)) {
             res[i].outcome = UF_OUT_SKIPPED;
-            snprintf(res[i].failure, sizeof res[i].failure, "%s", cancelling ? "cancelled" : "not run");
+            snprintf(res[i].failure, UF_FAILURE_MAX, "%s", cancelling ? "cancelled" : "not run");
         }
     if (o->progress) uf_progress_end(o->progress);
     if (sfd >= 0) close(sfd);

@@ -37,6 +37,11 @@ typedef enum uf_outcome {
     UF_OUT_WOULD_MAYBE    /* dry run: downstream of a would-run stage; key not known yet */
 } uf_outcome;
 
+/* The text buffers of a result live in blocks apart from the results, touched (so paged
+ * in) only for the stages that miss or fail: 1.3 KB a stage would otherwise cost a 5000-
+ * stage no-op rerun 1600 page faults, and a fault costs 25-45 us on this VM. */
+enum { UF_REASON_MAX = 512, UF_FAILURE_MAX = 768 };
+
 /* What happened to one stage; parallel to wf->stages.  Owned by uf_exec_results_free. */
 typedef struct uf_stage_result {
     uf_outcome outcome;
@@ -50,10 +55,14 @@ typedef struct uf_stage_result {
     uf_hash *out_hashes;      /* n_outputs */
     unsigned char *out_present;
     char **published;         /* n_outputs: path relative to the results folder, or NULL */
-    char reason[512];         /* why it ran or would run */
-    char failure[768];        /* why it failed or was skipped */
-    struct cJSON *metrics;    /* object, owned */
-    struct cJSON *warnings;   /* array, owned */
+    char *reason;             /* why it ran or would run (UF_REASON_MAX bytes, in a block of its own) */
+    char *failure;            /* why it failed or was skipped (UF_FAILURE_MAX bytes, likewise) */
+    struct cJSON *metrics;    /* object, owned; NULL on a hit restored from the plan state, */
+    struct cJSON *warnings;   /* array, owned;  which leaves them as text instead: */
+    const char *metrics_json, *warnings_json; /* compact JSON (not NUL-terminated), borrowed from
+                                 the plan state; parsed one stage at a time when the provenance
+                                 is written, so 5000 hits grow the heap by nothing */
+    size_t metrics_len, warnings_len;
     char start[32];           /* UTC ISO 8601 of the computation (from the action on hits) */
     double wall_s, cpu_s;     /* of the computation */
     long peak_rss_kb;         /* ru_maxrss of the child */
@@ -63,7 +72,7 @@ typedef struct uf_exec_opts {
     int jobs;                       /* ≥ 1 */
     int dry_run;                    /* decide what would run; run nothing */
     int explain;                    /* print each miss's reason */
-    const struct uf_json_index *prev_state; /* stage id → previous plan state entry; may be NULL */
+    const struct uf_pstate *prev_state; /* the previous run's plan state (planstate.h); may be NULL */
     const uf_registry *reg;         /* for output formats (canonical extensions) */
     uf_progress_sink *progress;          /* may be NULL */
     double cancel_grace;            /* seconds between SIGTERM and SIGKILL on cancel (0: 2 s) */

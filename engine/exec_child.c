@@ -4,6 +4,7 @@
 #include "engine/exec_child.h"
 
 #include <errno.h>
+#include <math.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
@@ -176,9 +177,10 @@ int uf_child_finish(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, uf
     size_t i = ch->stage;
     const uf_wf_stage *st = &wf->stages[i];
     uf_stage_result *r = &res[i];
-    r->wall_s = uf_mono_now() - ch->start;
-    r->cpu_s = (double)ru->ru_utime.tv_sec + 1e-6 * (double)ru->ru_utime.tv_usec +
-               (double)ru->ru_stime.tv_sec + 1e-6 * (double)ru->ru_stime.tv_usec;
+    /* to the microsecond, as rusage counts: short decimals print fast and read well */
+    r->wall_s = round((uf_mono_now() - ch->start) * 1e6) / 1e6;
+    r->cpu_s = (double)(ru->ru_utime.tv_sec + ru->ru_stime.tv_sec) +
+               (double)(ru->ru_utime.tv_usec + ru->ru_stime.tv_usec) / 1e6;
     r->peak_rss_kb = ru->ru_maxrss;
     int ok = 0, rc = 0;
     uf_error se, re;
@@ -190,17 +192,17 @@ int uf_child_finish(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, uf
     if (WIFSIGNALED(status)) {
         int s = WTERMSIG(status);
         if (ch->timed_out)
-            snprintf(r->failure, sizeof r->failure, "timed out after %g s (killed)", st->timeout);
+            snprintf(r->failure, UF_FAILURE_MAX, "timed out after %g s (killed)", st->timeout);
         else if (cancelling)
-            snprintf(r->failure, sizeof r->failure, "cancelled");
+            snprintf(r->failure, UF_FAILURE_MAX, "cancelled");
         else
-            snprintf(r->failure, sizeof r->failure, "killed by signal %d (%s)%s", s,
+            snprintf(r->failure, UF_FAILURE_MAX, "killed by signal %d (%s)%s", s,
                      uf_signal_name(s, sig, sizeof sig), s == SIGKILL ? "; out of memory?" : "");
     } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
-        if (have_result && !ok) uf_error_one_line(&se, r->failure, sizeof r->failure);
-        else snprintf(r->failure, sizeof r->failure, "exited with status %d", WEXITSTATUS(status));
+        if (have_result && !ok) uf_error_one_line(&se, r->failure, UF_FAILURE_MAX);
+        else snprintf(r->failure, UF_FAILURE_MAX, "exited with status %d", WEXITSTATUS(status));
     } else if (!have_result || !ok) {
-        snprintf(r->failure, sizeof r->failure, "exited without a result");
+        snprintf(r->failure, UF_FAILURE_MAX, "exited without a result");
     }
     if (!r->failure[0]) {
         for (size_t k = 0; k < r->n_outputs && !r->failure[0]; k++) {
@@ -208,14 +210,14 @@ int uf_child_finish(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, uf
             if (lstat(ch->out_tmp[k], &sb) != 0 || !S_ISREG(sb.st_mode)) {
                 r->out_present[k] = 0;
                 if (!(st->def->outputs[k].flags & UF_PORT_OPTIONAL))
-                    snprintf(r->failure, sizeof r->failure, "did not write required output '%s'",
+                    snprintf(r->failure, UF_FAILURE_MAX, "did not write required output '%s'",
                              st->def->outputs[k].name);
                 continue;
             }
             uf_error pe;
             uf_error_clear(&pe);
             if (uf_cache_put_file(c, ch->out_tmp[k], &r->out_hashes[k], &pe) != 0) {
-                uf_error_one_line(&pe, r->failure, sizeof r->failure);
+                uf_error_one_line(&pe, r->failure, UF_FAILURE_MAX);
                 if (pe.code == UF_ENOSPC) rc = UF_ERR(err, UF_ENOSPC, NULL, "%s", pe.msg);
                 break;
             }
@@ -246,7 +248,7 @@ int uf_child_finish(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, uf
         uf_error ae;
         uf_error_clear(&ae);
         if (uf_cache_put_action(c, &r->key, a, &ae) != 0) {
-            uf_error_one_line(&ae, r->failure, sizeof r->failure);
+            uf_error_one_line(&ae, r->failure, UF_FAILURE_MAX);
             if (ae.code == UF_ENOSPC) rc = UF_ERR(err, UF_ENOSPC, NULL, "%s", ae.msg);
         }
         cJSON_Delete(a);

@@ -1,6 +1,12 @@
-/* engine/hash.c: SHA-256 through libcrypto's EVP, and canonical JSON for cache keys.
+/* engine/hash.c: SHA-256 through libcrypto, and canonical JSON for cache keys.
  *
- * Files are hashed with 1 MiB reads into one EVP context; with posix_fadvise(SEQUENTIAL)
+ * SHA-256 is libcrypto's SHA256_Init/Update/Final: the same assembly (SHA-NI, AVX2) the EVP
+ * default provider calls, without EVP's first-use cost.  The first EVP_Digest of a process
+ * loads openssl.cnf, the default provider and its name tables: about 6 million
+ * instructions (2-3 ms here), more than the rest of a 20-stage no-op rerun.  The low-level
+ * calls are deprecated in OpenSSL 3 but kept and exported; a libcrypto built without them
+ * (OPENSSL_NO_DEPRECATED_3_0) gets the EVP path, with the same digests.
+ * Files are hashed with 1 MiB reads into one context; with posix_fadvise(SEQUENTIAL)
  * the kernel reads ahead, so throughput is libcrypto's (SHA-NI: about 1.6 GB/s here).
  * Canonical JSON is written by a small recursive writer into a growing buffer: objects are
  * written with their members sorted by key (a pointer array, qsort, ties kept in original
@@ -15,7 +21,10 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#define OPENSSL_SUPPRESS_DEPRECATED /* SHA256_Init & co: see above */
+#include <openssl/opensslconf.h>
 #include <openssl/evp.h>
+#include <openssl/sha.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,20 +44,28 @@ void uf_hash_hex(const uf_hash *h, char out[65]) {
     out[64] = '\0';
 }
 
+/* Value of a hex digit, or -1; a table, as parsing hashes is on every hit's path. */
 static int hex_value(char c) {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
+    static const signed char kHex[256] = {
+        ['0'] = 1,  ['1'] = 2,  ['2'] = 3,  ['3'] = 4,  ['4'] = 5,  ['5'] = 6,  ['6'] = 7,  ['7'] = 8,
+        ['8'] = 9,  ['9'] = 10, ['a'] = 11, ['b'] = 12, ['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16,
+        ['A'] = 11, ['B'] = 12, ['C'] = 13, ['D'] = 14, ['E'] = 15, ['F'] = 16,
+    }; /* value + 1, so that 0 means "not a digit" */
+    return kHex[(unsigned char)c] - 1;
 }
 
 int uf_hash_from_hex(const char *hex, uf_hash *out) {
     if (!hex) return UF_EINVAL;
-    for (int i = 0; i < 64; i++)
-        if (hex_value(hex[i]) < 0) return UF_EINVAL; /* also stops at a short string's NUL */
+    unsigned char b[32];
+    for (int i = 0; i < 32; i++) { /* stops at a short string's NUL, which is no digit */
+        int hi = hex_value(hex[2 * i]);
+        if (hi < 0) return UF_EINVAL;
+        int lo = hex_value(hex[2 * i + 1]);
+        if (lo < 0) return UF_EINVAL;
+        b[i] = (unsigned char)(hi << 4 | lo);
+    }
     if (hex[64] != '\0') return UF_EINVAL;
-    for (int i = 0; i < 32; i++)
-        out->b[i] = (unsigned char)(hex_value(hex[2 * i]) << 4 | hex_value(hex[2 * i + 1]));
+    memcpy(out->b, b, sizeof b);
     return 0;
 }
 
@@ -56,19 +73,38 @@ int uf_hash_equal(const uf_hash *a, const uf_hash *b) { return memcmp(a->b, b->b
 
 /* ---------------------------------------------------------------- SHA-256 ---- */
 
-void uf_hash_bytes(const void *data, size_t n, uf_hash *out) {
+/* One SHA-256 computation: the low-level context, or EVP where libcrypto lacks it. */
+#ifndef OPENSSL_NO_DEPRECATED_3_0
+typedef SHA256_CTX sha_ctx;
+static int sha_init(sha_ctx *c) { return SHA256_Init(c); }
+static int sha_update(sha_ctx *c, const void *p, size_t n) { return SHA256_Update(c, p, n); }
+static int sha_final(sha_ctx *c, unsigned char out[32]) { return SHA256_Final(out, c); }
+static void sha_free(sha_ctx *c) { (void)c; }
+#else
+typedef struct sha_ctx { EVP_MD_CTX *md; } sha_ctx;
+static int sha_init(sha_ctx *c) { return (c->md = EVP_MD_CTX_new()) && EVP_DigestInit_ex(c->md, EVP_sha256(), NULL); }
+static int sha_update(sha_ctx *c, const void *p, size_t n) { return EVP_DigestUpdate(c->md, p, n); }
+static int sha_final(sha_ctx *c, unsigned char out[32]) {
     unsigned int len = 0;
-    if (!EVP_Digest(data, n, out->b, &len, EVP_sha256(), NULL) || len != 32)
-        memset(out->b, 0, sizeof out->b);
+    return EVP_DigestFinal_ex(c->md, out, &len) && len == 32;
+}
+static void sha_free(sha_ctx *c) { EVP_MD_CTX_free(c->md); }
+#endif
+
+void uf_hash_bytes(const void *data, size_t n, uf_hash *out) {
+    sha_ctx c;
+    if (!sha_init(&c) || !sha_update(&c, data, n) || !sha_final(&c, out->b)) memset(out->b, 0, sizeof out->b);
+    sha_free(&c);
 }
 
 int uf_hash_fd(int fd, const char *path, uf_hash *out, uf_error *err) {
     enum { BUF = 1 << 20 };
     unsigned char *buf = malloc(BUF);
-    EVP_MD_CTX *ctx = EVP_MD_CTX_new();
-    int rc = 0;
-    if (!buf || !ctx) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory hashing '%s'", path); goto done; }
-    if (!EVP_DigestInit_ex(ctx, EVP_sha256(), NULL)) {
+    sha_ctx ctx;
+    int rc = 0, started = 0;
+    if (!buf) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory hashing '%s'", path); goto done; }
+    started = 1;
+    if (!sha_init(&ctx)) {
         rc = UF_ERR(err, UF_EINTERNAL, NULL, "libcrypto could not start SHA-256 for '%s'", path);
         goto done;
     }
@@ -83,16 +119,15 @@ int uf_hash_fd(int fd, const char *path, uf_hash *out, uf_error *err) {
             goto done;
         }
         if (k == 0) break;
-        if (!EVP_DigestUpdate(ctx, buf, (size_t)k)) {
+        if (!sha_update(&ctx, buf, (size_t)k)) {
             rc = UF_ERR(err, UF_EINTERNAL, NULL, "libcrypto failed hashing '%s'", path);
             goto done;
         }
     }
-    unsigned int len = 0;
-    if (!EVP_DigestFinal_ex(ctx, out->b, &len) || len != 32)
+    if (!sha_final(&ctx, out->b))
         rc = UF_ERR(err, UF_EINTERNAL, NULL, "libcrypto failed finishing the hash of '%s'", path);
 done:
-    EVP_MD_CTX_free(ctx);
+    if (started) sha_free(&ctx);
     free(buf);
     return rc;
 }
@@ -135,6 +170,56 @@ static size_t canonical_spelling(char *s) {
     return n;
 }
 
+/* The fast path of uf_json_number for the common case, a value that is a decimal of at most
+ * 15 significant digits (0.5, 1e-4, 0.006287): finds the smallest k with v = m / 10^k,
+ * |m| < 10^15 (m / 10^k is one correctly rounded division of two exact doubles, so the
+ * test is exact), and writes m·10^-k as %.15g would.  Any decimal of at most DBL_DIG = 15
+ * significant digits survives the trip to a double and back to 15 digits, so %.15g gives
+ * these very digits and the slow path would stop at 15 with the same text.  %g's rules:
+ * exponent form when the decimal exponent X < -4 (X >= 15 cannot happen with |m| < 10^15),
+ * trailing zeros dropped.  Returns 0 when v is not such a decimal (the caller then prints). */
+static int short_decimal(double v, char *out) {
+    static const double p10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    double a = fabs(v);
+    int k = 0;
+    long long m = 0;
+    for (;; k++) {
+        if (k > 22) return 0;
+        double t = a * p10[k];
+        if (t >= 1e15) return 0;
+        m = (long long)(t + 0.5);
+        if ((double)m / p10[k] == a) break;
+        if (m > 0 && (double)(m - 1) / p10[k] == a) { m--; break; }
+        if ((double)(m + 1) / p10[k] == a) { m++; break; }
+    }
+    if (m == 0) return 0;
+    while (k > 0 && m % 10 == 0) { m /= 10; k--; }
+    char rev[24], d[24] = {0};
+    int L = 0, n = 0;
+    while (m) { rev[L++] = (char)('0' + m % 10); m /= 10; }
+    for (int i = 0; i < L; i++) d[i] = rev[L - 1 - i];
+    int X = L - 1 - k; /* decimal exponent of the leading digit */
+    if (v < 0) out[n++] = '-';
+    if (X < -4) { /* d[0].d[1..]e-X */
+        out[n++] = d[0];
+        if (L > 1) { out[n++] = '.'; memcpy(out + n, d + 1, (size_t)(L - 1)); n += L - 1; }
+        n += snprintf(out + n, 8, "e-%d", -X);
+    } else if (X < 0) { /* 0.000ddd */
+        out[n++] = '0';
+        out[n++] = '.';
+        for (int i = 0; i < -X - 1; i++) out[n++] = '0';
+        memcpy(out + n, d, (size_t)L);
+        n += L;
+    } else { /* ddd.ddd (k > 0 here: integers took the integer path) */
+        memcpy(out + n, d, (size_t)(X + 1));
+        n += X + 1;
+        if (L > X + 1) { out[n++] = '.'; memcpy(out + n, d + X + 1, (size_t)(L - X - 1)); n += L - X - 1; }
+    }
+    out[n] = '\0';
+    return 1;
+}
+
 size_t uf_json_number(double v, char *out, size_t n) {
     char buf[64];
     if (!isfinite(v)) {
@@ -143,8 +228,14 @@ size_t uf_json_number(double v, char *out, size_t n) {
     }
     if (v == floor(v) && fabs(v) < 9007199254740992.0) { /* 2^53: every such integer is exact */
         long long i = (long long)v;
-        snprintf(buf, sizeof buf, "%lld", i);
-    } else {
+        unsigned long long u = i < 0 ? 0ull - (unsigned long long)i : (unsigned long long)i;
+        char rev[24];
+        size_t k = 0, len = 0;
+        do { rev[k++] = (char)('0' + u % 10); u /= 10; } while (u);
+        if (i < 0) buf[len++] = '-';
+        while (k) buf[len++] = rev[--k];
+        buf[len] = '\0';
+    } else if (!short_decimal(v, buf)) {
         /* 17 significant digits always round-trip an IEEE double; fewer often do, and the
          * shortest that does is the canonical one. */
         for (int digits = 15; digits <= 17; digits++) {
@@ -153,8 +244,12 @@ size_t uf_json_number(double v, char *out, size_t n) {
         }
         canonical_spelling(buf);
     }
-    snprintf(out, n, "%s", buf);
-    return strlen(buf) < n ? strlen(buf) : (n ? n - 1 : 0);
+    size_t len = strlen(buf);
+    if (n == 0) return 0;
+    if (len >= n) len = n - 1;
+    memcpy(out, buf, len);
+    out[len] = '\0';
+    return len;
 }
 
 /* ------------------------------------------------------------ the writer ---- */
@@ -185,6 +280,14 @@ static void put(sbuf *b, const char *s, size_t n) {
 
 static void put_string(sbuf *b, const char *s) {
     static const char hex[] = "0123456789abcdef";
+    size_t len = 0;
+    while (s[len] && (unsigned char)s[len] >= 0x20 && s[len] != '"' && s[len] != '\\') len++;
+    if (!s[len]) { /* nothing to escape: the usual case */
+        put(b, "\"", 1);
+        put(b, s, len);
+        put(b, "\"", 1);
+        return;
+    }
     put(b, "\"", 1);
     const char *run = s;
     for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
@@ -228,10 +331,28 @@ static int member_cmp(const void *a, const void *b) {
     return x->index < y->index ? -1 : x->index > y->index;
 }
 
-/* `path` names the value for strict-mode messages ("" at the top). */
-static void put_value(sbuf *b, const cJSON *v, const char *path);
+/* Where a value sits, for strict-mode messages: a chain of steps up to the top (NULL),
+ * spelt out ("params.w[1]") only when a refusal needs it. */
+typedef struct jpath {
+    const struct jpath *up;
+    const char *key; /* member name, or NULL for an array element */
+    long index;
+} jpath;
 
-static void refuse(sbuf *b, const char *path, const char *what) {
+static void put_value(sbuf *b, const cJSON *v, const jpath *path);
+
+static size_t spell_path(const jpath *p, char *out, size_t n) {
+    if (!p) { if (n) out[0] = '\0'; return 0; }
+    size_t k = spell_path(p->up, out, n);
+    int w = p->key ? snprintf(out + k, n - k, "%s%s", k ? "." : "", p->key)
+                   : snprintf(out + k, n - k, "[%ld]", p->index);
+    k += w > 0 ? (size_t)w : 0;
+    return k < n ? k : n - 1;
+}
+
+static void refuse(sbuf *b, const jpath *at, const char *what) {
+    char path[512];
+    spell_path(at, path, sizeof path);
     if (!b->bad)
         UF_ERR(b->err, UF_EINVAL, NULL, "%s%s%s has no canonical JSON form", path[0] ? "'" : "",
                path[0] ? path : "the value", path[0] ? "'" : "");
@@ -239,37 +360,39 @@ static void refuse(sbuf *b, const char *path, const char *what) {
     b->bad = 1;
 }
 
-static void child_path(char *out, size_t n, const char *path, const char *key, long index) {
-    if (key) snprintf(out, n, "%s%s%s", path, path[0] ? "." : "", key);
-    else snprintf(out, n, "%s[%ld]", path, index);
-}
-
-static void put_object(sbuf *b, const cJSON *v, const char *path) {
+static void put_object(sbuf *b, const cJSON *v, const jpath *path) {
     size_t count = 0;
     for (const cJSON *c = v->child; c; c = c->next) count++;
-    member *m = count ? malloc(count * sizeof *m) : NULL;
-    if (count && !m) { b->oom = 1; return; }
+    member small[16];
+    member *m = count <= 16 ? small : malloc(count * sizeof *m);
+    if (!m) { b->oom = 1; return; }
     size_t i = 0;
     for (const cJSON *c = v->child; c; c = c->next, i++) m[i] = (member){c, i};
-    if (count) qsort(m, count, sizeof *m, member_cmp);
+    if (count > 16) qsort(m, count, sizeof *m, member_cmp);
+    else /* insertion sort: most objects are small, and qsort's set-up costs more */
+        for (size_t j = 1; j < count; j++)
+            for (size_t k = j; k > 0 && member_cmp(&m[k - 1], &m[k]) > 0; k--) {
+                member t = m[k];
+                m[k] = m[k - 1];
+                m[k - 1] = t;
+            }
     put(b, "{", 1);
     for (i = 0; i < count; i++) {
         const char *key = m[i].item->string ? m[i].item->string : "";
-        char sub[512];
-        child_path(sub, sizeof sub, path, key, 0);
+        jpath sub = {path, key, 0};
         if (b->strict && i > 0 && strcmp(key, m[i - 1].item->string ? m[i - 1].item->string : "") == 0)
-            refuse(b, sub, "the key appears twice in its object");
+            refuse(b, &sub, "the key appears twice in its object");
         if (i) put(b, ",", 1);
         put_string(b, key);
         put(b, ":", 1);
-        put_value(b, m[i].item, sub);
+        put_value(b, m[i].item, &sub);
     }
     put(b, "}", 1);
-    free(m);
+    if (m != small) free(m);
 }
 
-static void put_value(sbuf *b, const cJSON *v, const char *path) {
-    char num[64], sub[512];
+static void put_value(sbuf *b, const cJSON *v, const jpath *path) {
+    char num[64];
     switch (v->type & 0xFF) {
     case cJSON_NULL: put(b, "null", 4); return;
     case cJSON_False: put(b, "false", 5); return;
@@ -285,8 +408,8 @@ static void put_value(sbuf *b, const cJSON *v, const char *path) {
         put(b, "[", 1);
         for (const cJSON *c = v->child; c; c = c->next, i++) {
             if (i) put(b, ",", 1);
-            child_path(sub, sizeof sub, path, NULL, i);
-            put_value(b, c, sub);
+            jpath sub = {path, NULL, i};
+            put_value(b, c, &sub);
         }
         put(b, "]", 1);
         return;
@@ -303,7 +426,7 @@ static char *canonical(const cJSON *v, int strict, uf_error *err) {
     sbuf b = {0};
     b.strict = strict;
     b.err = err;
-    if (v) put_value(&b, v, "");
+    if (v) put_value(&b, v, NULL);
     else put(&b, "null", 4);
     if (b.oom) {
         free(b.p);

@@ -1,4 +1,4 @@
-/* engine/hash.h: SHA-256 (through libcrypto's EVP) and canonical JSON.
+/* engine/hash.h: SHA-256 (libcrypto's) and canonical JSON.
  *
  * Canonical JSON is the byte form a cache key is hashed from: object keys sorted by
  * byte order (strcmp), no whitespace, strings with minimal JSON escapes (only '"', '\\'

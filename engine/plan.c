@@ -1,7 +1,8 @@
 /* engine/plan.c: cache keys, look-ups and explanations (see plan.h).
  *
- * Planning is linear in the number of stages: one key document per stage, one action read
- * per key, one stat per output object; explanations are computed only for misses. */
+ * Planning is linear in the number of stages: one key document per stage, one stat per
+ * output object, and an action read only for a key the previous run did not record
+ * (planstate.h); explanations are computed only for misses. */
 #include "engine/plan.h"
 
 #include <math.h>
@@ -31,11 +32,13 @@ static int zero_hash(const uf_hash *h) {
 
 int uf_plan_key(uf_cache *c, const uf_wf_stage *st, const uf_hash *in_hashes,
                 uf_hash *file_hashes, uf_hash *key, uf_error *err) {
-    cJSON *params = cJSON_Duplicate(st->params, 1);
+    /* the params enter the document by reference; only a stage with input-file params
+     * gets a copy, to put the content hashes in place of the paths */
+    cJSON *params = st->n_file_params ? cJSON_Duplicate(st->params, 1) : NULL;
     cJSON *doc = cJSON_CreateObject();
     cJSON *inputs = cJSON_CreateObject();
     int rc = 0;
-    if (!params || !doc || !inputs) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory"); goto done; }
+    if ((st->n_file_params && !params) || !doc || !inputs) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory"); goto done; }
     for (size_t i = 0; i < st->n_file_params; i++) {
         memset(&file_hashes[i], 0, sizeof file_hashes[i]);
         const cJSON *p = cJSON_GetObjectItemCaseSensitive(st->params, st->file_params[i]);
@@ -58,8 +61,8 @@ int uf_plan_key(uf_cache *c, const uf_wf_stage *st, const uf_hash *in_hashes,
     cJSON_AddNumberToObject(doc, "cache_format", UF_CACHE_FORMAT);
     cJSON_AddItemToObject(doc, "inputs", inputs);
     inputs = NULL;
-    cJSON_AddItemToObject(doc, "params", params);
-    params = NULL;
+    if (params || st->params) cJSON_AddItemReferenceToObject(doc, "params", params ? params : st->params);
+    else cJSON_AddNullToObject(doc, "params");
     cJSON_AddStringToObject(doc, "stage", st->def->name);
     cJSON_AddNumberToObject(doc, "version", st->def->version);
     rc = uf_hash_json(doc, key, err);
@@ -297,47 +300,4 @@ void uf_plan_workflow_id(const uf_workflow *wf, char *out, size_t n) {
                                    *s == '-' || *s == '_' ? *s : '_');
     name[k] = '\0';
     snprintf(out, n, "%s-%.12s", name, hex);
-}
-
-void uf_plan_state_name(const uf_workflow *wf, char *out, size_t n) {
-    char id[96];
-    uf_plan_workflow_id(wf, id, sizeof id);
-    snprintf(out, n, "plan/%s.json", id);
-}
-
-/* ---- index ---- */
-
-static int cmp_item(const void *a, const void *b) {
-    return strcmp((*(const cJSON *const *)a)->string, (*(const cJSON *const *)b)->string);
-}
-
-static int cmp_key(const void *key, const void *item) {
-    return strcmp((const char *)key, (*(const cJSON *const *)item)->string);
-}
-
-int uf_json_index_build(const cJSON *obj, uf_json_index *ix) {
-    ix->items = NULL;
-    ix->n = 0;
-    size_t n = 0;
-    for (const cJSON *e = cJSON_IsObject(obj) ? obj->child : NULL; e; e = e->next) n++;
-    if (!n) return 0;
-    ix->items = malloc(n * sizeof *ix->items);
-    if (!ix->items) return UF_ENOMEM;
-    for (const cJSON *e = obj->child; e; e = e->next)
-        if (e->string) ix->items[ix->n++] = e;
-    qsort(ix->items, ix->n, sizeof *ix->items, cmp_item);
-    return 0;
-}
-
-const cJSON *uf_json_index_get(const uf_json_index *ix, const char *key) {
-    if (!ix || !ix->n || !key) return NULL;
-    const cJSON *const *p = bsearch(key, ix->items, ix->n, sizeof *ix->items, cmp_key);
-    return p ? *p : NULL;
-}
-
-void uf_json_index_free(uf_json_index *ix) {
-    if (!ix) return;
-    free(ix->items);
-    ix->items = NULL;
-    ix->n = 0;
 }

@@ -9,8 +9,8 @@
  * to an earlier value finds the earlier action (run cache).  Moving, touching or renaming
  * an input file, or moving the workflow folder, keeps the key.
  *
- * Explanations compare with the state of the previous run of the same workflow and stage
- * id (state/runs/<workflow id>.json, one entry per stage id; see uf_plan_state_entry).
+ * Explanations compare with what the previous run of the same workflow recorded for the
+ * same stage id (its plan state entry, planstate.h; see uf_plan_state_entry).
  */
 #ifndef UF_ENGINE_PLAN_H
 #define UF_ENGINE_PLAN_H
@@ -60,20 +60,8 @@ struct cJSON *uf_plan_state_entry(const uf_wf_stage *st, const uf_hash *key,
                                   const uf_hash *file_hashes, const uf_hash *in_hashes);
 
 /* The workflow's id "<name>-<12 hex of the SHA-256 of its absolute path>" (for
- * uf_cache_record_run), and its plan state file under state/: "plan/<id>.json". */
+ * uf_cache_record_run and the plan state's file name). */
 void uf_plan_workflow_id(const uf_workflow *wf, char *out, size_t n);
-void uf_plan_state_name(const uf_workflow *wf, char *out, size_t n);
-
-/* A sorted index over an object's members, so that planning 5000 stages against a state
- * of 5000 entries stays linear-logarithmic (cJSON's own look-up is a linear scan).
- * Borrows the object; free with uf_json_index_free. */
-typedef struct uf_json_index {
-    const struct cJSON **items;
-    size_t n;
-} uf_json_index;
-int uf_json_index_build(const struct cJSON *obj, uf_json_index *ix); /* 0 or UF_ENOMEM */
-const struct cJSON *uf_json_index_get(const uf_json_index *ix, const char *key);
-void uf_json_index_free(uf_json_index *ix);
 
 /* A JSON value as the user would write it in YAML: 1e-4, 0.5, 50, true, pardiso, [1, 2]. */
 void uf_plan_format_value(const struct cJSON *v, char *buf, size_t n);

@@ -1,4 +1,4 @@
-/* engine/provenance.c: builds and writes provenance.json (see provenance.h). */
+/* engine/provenance.c: writes provenance.json (see provenance.h). */
 #include "engine/provenance.h"
 
 #include <limits.h>
@@ -10,6 +10,8 @@
 
 #include <cjson/cJSON.h>
 
+#include "engine/fs.h"
+#include "engine/hash.h"
 #include "engine/publish.h"
 
 static void cpu_model(char *out, size_t n) {
@@ -45,10 +47,165 @@ cJSON *uf_provenance_host(void) {
     return h;
 }
 
-static void add_hash(cJSON *o, const char *name, const uf_hash *h) {
+/* ---- a streaming writer of indented JSON ----
+ * The document is written straight into one growing buffer, members in the order the
+ * header lists them: a 5000-stage provenance is about 4 MB, and building it as a cJSON tree
+ * and printing that cost ten times more than writing it (and most of a no-op rerun).
+ * Layout: one member per line, indented by tabs; numbers in uf_json_number's canonical
+ * form (locale-independent); empty containers as {} and []. */
+typedef struct jw {
+    char *p;
+    size_t n, cap;
+    int oom, depth, first; /* first: nothing written yet in the open container */
+    int fd;                /* >= 0: flush to this file every 64 KiB (then p stays small) */
+    const char *path;      /* of fd, for messages */
+    uf_error *err;
+    int io;                /* a write to fd failed (err says why) */
+} jw;
+
+/* Makes room for n more bytes (and the final NUL); 0 when out of memory or after an I/O
+ * error.  Streaming keeps the buffer at 64 KiB: a 5000-stage provenance is 4 MB, and fresh
+ * memory costs a page fault per 4 KiB (25-45 us each on this VM). */
+static int room(jw *w, size_t n) {
+    if (w->oom || w->io) return 0;
+    if (w->n + n + 1 <= w->cap) return 1;
+    if (w->fd >= 0 && w->n > 0) {
+        if (uf_fs_write_all(w->fd, w->p, w->n, w->path, w->err) != 0) { w->io = 1; return 0; }
+        w->n = 0;
+        if (n + 1 <= w->cap) return 1;
+    }
+    size_t cap = w->cap ? w->cap : 1 << 16;
+    while (cap < w->n + n + 1) cap *= 2;
+    char *np = realloc(w->p, cap);
+    if (!np) { w->oom = 1; return 0; }
+    w->p = np;
+    w->cap = cap;
+    return 1;
+}
+
+static void put(jw *w, const char *s, size_t n) {
+    if (!room(w, n)) return;
+    memcpy(w->p + w->n, s, n);
+    w->n += n;
+}
+
+static int plain_byte(unsigned char c) { return c >= 0x20 && c != '"' && c != '\\'; }
+
+static void put_str(jw *w, const char *s) {
+    static const char hex[] = "0123456789abcdef";
+    s = s ? s : "";
+    size_t len = 0;
+    while (s[len] && plain_byte((unsigned char)s[len])) len++;
+    if (!s[len]) { /* the common case: nothing to escape */
+        if (!room(w, len + 2)) return;
+        w->p[w->n++] = '"';
+        memcpy(w->p + w->n, s, len);
+        w->n += len;
+        w->p[w->n++] = '"';
+        return;
+    }
+    put(w, "\"", 1);
+    const char *run = s;
+    for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
+        if (plain_byte(*c)) continue;
+        char e[7] = {'\\', (char)*c, 0};
+        size_t k = 2;
+        switch (*c) {
+        case '\b': e[1] = 'b'; break;
+        case '\f': e[1] = 'f'; break;
+        case '\n': e[1] = 'n'; break;
+        case '\r': e[1] = 'r'; break;
+        case '\t': e[1] = 't'; break;
+        case '"': case '\\': break;
+        default: memcpy(e, "\\u00", 4); e[4] = hex[*c >> 4]; e[5] = hex[*c & 15]; k = 6;
+        }
+        put(w, run, (size_t)((const char *)c - run));
+        put(w, e, k);
+        run = (const char *)c + 1;
+    }
+    put(w, run, strlen(run));
+    put(w, "\"", 1);
+}
+
+/* A newline and the indentation of the current depth (after a comma unless first). */
+static void newline(jw *w, int comma) {
+    size_t d = (size_t)w->depth;
+    if (!room(w, d + 2)) return;
+    if (comma) w->p[w->n++] = ',';
+    w->p[w->n++] = '\n';
+    memset(w->p + w->n, '\t', d);
+    w->n += d;
+}
+
+/* Starts a member (key != NULL, in an object) or an element (in an array). */
+static void item(jw *w, const char *key) {
+    if (w->depth > 0) newline(w, !w->first);
+    w->first = 0;
+    if (key) {
+        put_str(w, key);
+        put(w, ": ", 2);
+    }
+}
+
+static void begin(jw *w, const char *key, char open) {
+    item(w, key);
+    put(w, &open, 1);
+    w->depth++;
+    w->first = 1;
+}
+
+static void end(jw *w, char close) {
+    w->depth--;
+    if (!w->first) newline(w, 0);
+    put(w, &close, 1);
+    w->first = 0;
+}
+
+static void str(jw *w, const char *key, const char *v) { item(w, key); put_str(w, v); }
+
+static void num(jw *w, const char *key, double v) {
+    char b[64];
+    item(w, key);
+    uf_json_number(v, b, sizeof b); /* "null" for NaN and infinities */
+    put(w, b, strlen(b));
+}
+
+static void null(jw *w, const char *key) { item(w, key); put(w, "null", 4); }
+
+static void hash(jw *w, const char *key, const uf_hash *h) {
     char hex[65];
     uf_hash_hex(h, hex);
-    cJSON_AddStringToObject(o, name, hex);
+    str(w, key, hex);
+}
+
+/* Any cJSON value (params, metrics, vars), members in their order. */
+static void value(jw *w, const char *key, const cJSON *v) {
+    if (!v) { null(w, key); return; }
+    switch (v->type & 0xFF) {
+    case cJSON_False: item(w, key); put(w, "false", 5); return;
+    case cJSON_True: item(w, key); put(w, "true", 4); return;
+    case cJSON_Number: num(w, key, v->valuedouble); return;
+    case cJSON_String: str(w, key, v->valuestring); return;
+    case cJSON_Array:
+    case cJSON_Object: {
+        int obj = cJSON_IsObject(v);
+        begin(w, key, obj ? '{' : '[');
+        for (const cJSON *c = v->child; c; c = c->next) value(w, obj ? (c->string ? c->string : "") : NULL, c);
+        end(w, obj ? '}' : ']');
+        return;
+    }
+    default: null(w, key); return;
+    }
+}
+
+/* metrics or warnings: the tree, or the text a hit kept (parsed here and dropped at once),
+ * or an empty container. */
+static void json_field(jw *w, const char *key, const cJSON *v, const char *text, size_t n, int array) {
+    cJSON *parsed = !v && text && n ? cJSON_ParseWithLength(text, n) : NULL;
+    if (parsed && (array ? !cJSON_IsArray(parsed) : !cJSON_IsObject(parsed))) { cJSON_Delete(parsed); parsed = NULL; }
+    if (v || parsed) value(w, key, v ? v : parsed);
+    else { begin(w, key, array ? '[' : '{'); end(w, array ? ']' : '}'); }
+    cJSON_Delete(parsed);
 }
 
 static const char *cache_word(uf_outcome o) {
@@ -61,117 +218,149 @@ static const char *cache_word(uf_outcome o) {
     }
 }
 
-static cJSON *stage_json(const uf_workflow *wf, const uf_wf_stage *st, const uf_stage_result *r) {
-    cJSON *s = cJSON_CreateObject();
-    cJSON_AddStringToObject(s, "id", st->id);
-    cJSON_AddStringToObject(s, "stage", st->def->name);
-    cJSON_AddNumberToObject(s, "version", st->def->version);
-    if (r->key_known) add_hash(s, "key", &r->key);
-    else cJSON_AddNullToObject(s, "key");
-    cJSON_AddStringToObject(s, "cache", cache_word(r->outcome));
-    cJSON_AddStringToObject(s, "reason", r->outcome == UF_OUT_CACHED ? "" : r->reason);
-    cJSON_AddStringToObject(s, "failure", r->failure);
-    cJSON_AddItemToObject(s, "params", cJSON_Duplicate(st->params, 1));
-    cJSON *files = cJSON_AddObjectToObject(s, "input_files");
+static void stage_json(jw *w, const uf_workflow *wf, const uf_wf_stage *st, const uf_stage_result *r) {
+    begin(w, NULL, '{');
+    str(w, "id", st->id);
+    str(w, "stage", st->def->name);
+    num(w, "version", st->def->version);
+    if (r->key_known) hash(w, "key", &r->key);
+    else null(w, "key");
+    str(w, "cache", cache_word(r->outcome));
+    str(w, "reason", r->outcome == UF_OUT_CACHED ? "" : r->reason);
+    str(w, "failure", r->outcome == UF_OUT_CACHED ? "" : r->failure); /* a hit has none (and its page stays out) */
+    value(w, "params", st->params);
+    begin(w, "input_files", '{');
     for (size_t i = 0; i < st->n_file_params; i++) {
         const cJSON *p = cJSON_GetObjectItemCaseSensitive(st->params, st->file_params[i]);
         if (!cJSON_IsString(p)) continue;
-        cJSON *f = cJSON_AddObjectToObject(files, st->file_params[i]);
-        cJSON_AddStringToObject(f, "path", p->valuestring);
-        if (r->key_known) add_hash(f, "sha256", &r->file_hashes[i]);
+        begin(w, st->file_params[i], '{');
+        str(w, "path", p->valuestring);
+        if (r->key_known) hash(w, "sha256", &r->file_hashes[i]);
+        end(w, '}');
     }
-    cJSON *ins = cJSON_AddObjectToObject(s, "inputs");
+    end(w, '}');
+    begin(w, "inputs", '{');
     for (size_t i = 0; i < st->n_inputs; i++) {
-        cJSON *in = cJSON_AddObjectToObject(ins, st->inputs[i].port);
-        char from[512];
-        snprintf(from, sizeof from, "%s.%s", st->inputs[i].from_stage, st->inputs[i].from_port);
-        cJSON_AddStringToObject(in, "from", from);
-        if (r->key_known) add_hash(in, "sha256", &r->in_hashes[i]);
+        begin(w, st->inputs[i].port, '{');
+        item(w, "from");
+        put(w, "\"", 1);
+        put(w, st->inputs[i].from_stage, strlen(st->inputs[i].from_stage)); /* ids and ports: names, nothing to escape */
+        put(w, ".", 1);
+        put(w, st->inputs[i].from_port, strlen(st->inputs[i].from_port));
+        put(w, "\"", 1);
+        if (r->key_known) hash(w, "sha256", &r->in_hashes[i]);
+        end(w, '}');
     }
-    cJSON *outs = cJSON_AddObjectToObject(s, "outputs");
+    end(w, '}');
+    begin(w, "outputs", '{');
     for (size_t k = 0; k < r->n_outputs; k++) {
         if (!r->out_present[k]) continue;
-        cJSON *o = cJSON_AddObjectToObject(outs, st->def->outputs[k].name);
-        add_hash(o, "sha256", &r->out_hashes[k]);
+        begin(w, st->def->outputs[k].name, '{');
+        hash(w, "sha256", &r->out_hashes[k]);
         /* every published copy, as absolute paths (empty when not published) */
-        cJSON *pub = cJSON_AddArrayToObject(o, "published");
+        begin(w, "published", '[');
         for (const char *p = r->published[k]; p && *p;) {
             const char *nl = strchr(p, '\n');
             size_t len = nl ? (size_t)(nl - p) : strlen(p);
             char full[PATH_MAX + 512];
             snprintf(full, sizeof full, "%s/%.*s", wf->results_dir, (int)len, p);
-            cJSON_AddItemToArray(pub, cJSON_CreateString(full));
+            str(w, NULL, full);
             p = nl ? nl + 1 : p + len;
         }
+        end(w, ']');
+        end(w, '}');
     }
+    end(w, '}');
     int computed = r->outcome == UF_OUT_CACHED || r->outcome == UF_OUT_RAN || r->outcome == UF_OUT_FAILED;
-    if (computed && r->start[0]) cJSON_AddStringToObject(s, "start", r->start);
-    else cJSON_AddNullToObject(s, "start");
-    cJSON_AddNumberToObject(s, "wall_s", computed ? r->wall_s : 0);
-    cJSON_AddNumberToObject(s, "cpu_s", computed ? r->cpu_s : 0);
-    cJSON_AddNumberToObject(s, "peak_rss_kb", computed ? (double)r->peak_rss_kb : 0);
-    cJSON_AddItemToObject(s, "metrics", r->metrics ? cJSON_Duplicate(r->metrics, 1) : cJSON_CreateObject());
-    cJSON_AddItemToObject(s, "warnings", r->warnings ? cJSON_Duplicate(r->warnings, 1) : cJSON_CreateArray());
-    return s;
+    if (computed && r->start[0]) str(w, "start", r->start);
+    else null(w, "start");
+    num(w, "wall_s", computed ? r->wall_s : 0);
+    num(w, "cpu_s", computed ? r->cpu_s : 0);
+    num(w, "peak_rss_kb", computed ? (double)r->peak_rss_kb : 0);
+    json_field(w, "metrics", r->metrics, r->metrics_json, r->metrics_len, 0);
+    json_field(w, "warnings", r->warnings, r->warnings_json, r->warnings_len, 1);
+    end(w, '}');
 }
 
-cJSON *uf_provenance_build(const uf_workflow *wf, const uf_stage_result *res, const uf_prov_info *info) {
-    cJSON *p = cJSON_CreateObject();
-    if (!p) return NULL;
-    cJSON_AddStringToObject(p, "format", "unwrapflow-provenance/1");
-    cJSON *eng = cJSON_AddObjectToObject(p, "engine");
-    cJSON_AddStringToObject(eng, "name", "unwrapflow");
-    cJSON_AddStringToObject(eng, "version", uf_engine_version());
-    cJSON_AddStringToObject(eng, "commit", uf_engine_commit());
-    cJSON_AddItemToObject(p, "libraries", uf_versions_json(info->libs));
-    cJSON_AddItemToObject(p, "host", uf_provenance_host());
-    cJSON *argv = cJSON_AddArrayToObject(p, "command_line");
-    for (int i = 0; i < info->argc; i++) cJSON_AddItemToArray(argv, cJSON_CreateString(info->argv[i]));
+static void emit(jw *w, const uf_workflow *wf, const uf_stage_result *res, const uf_prov_info *info) {
+    begin(w, NULL, '{');
+    str(w, "format", "unwrapflow-provenance/1");
+    begin(w, "engine", '{');
+    str(w, "name", "unwrapflow");
+    str(w, "version", uf_engine_version());
+    str(w, "commit", uf_engine_commit());
+    end(w, '}');
+    cJSON *libs = uf_versions_json(info->libs), *host = uf_provenance_host();
+    value(w, "libraries", libs);
+    value(w, "host", host);
+    cJSON_Delete(libs);
+    cJSON_Delete(host);
+    begin(w, "command_line", '[');
+    for (int i = 0; i < info->argc; i++) str(w, NULL, info->argv[i]);
+    end(w, ']');
     char cwd[PATH_MAX];
-    cJSON_AddStringToObject(p, "cwd", getcwd(cwd, sizeof cwd) ? cwd : "");
-    cJSON_AddStringToObject(p, "started", info->started ? info->started : "");
-    cJSON_AddStringToObject(p, "finished", info->finished ? info->finished : "");
-    cJSON_AddStringToObject(p, "status", info->status ? info->status : "");
-    cJSON *w = cJSON_AddObjectToObject(p, "workflow");
-    cJSON_AddStringToObject(w, "name", wf->name ? wf->name : "");
-    cJSON_AddStringToObject(w, "description", wf->description ? wf->description : "");
-    cJSON_AddStringToObject(w, "path", wf->path);
-    cJSON *files = cJSON_AddArrayToObject(w, "files");
+    str(w, "cwd", getcwd(cwd, sizeof cwd) ? cwd : "");
+    str(w, "started", info->started ? info->started : "");
+    str(w, "finished", info->finished ? info->finished : "");
+    str(w, "status", info->status ? info->status : "");
+    begin(w, "workflow", '{');
+    str(w, "name", wf->name ? wf->name : "");
+    str(w, "description", wf->description ? wf->description : "");
+    str(w, "path", wf->path);
+    begin(w, "files", '[');
     for (size_t i = 0; i < wf->n_files; i++) {
-        cJSON *f = cJSON_CreateObject();
-        cJSON_AddStringToObject(f, "path", wf->files[i].path);
+        begin(w, NULL, '{');
+        str(w, "path", wf->files[i].path);
         uf_hash h;
         memcpy(h.b, wf->files[i].sha256, sizeof h.b);
-        add_hash(f, "sha256", &h);
-        cJSON_AddItemToArray(files, f);
+        hash(w, "sha256", &h);
+        end(w, '}');
     }
-    cJSON_AddItemToObject(w, "vars", wf->vars ? cJSON_Duplicate(wf->vars, 1) : cJSON_CreateObject());
-    cJSON *ov = cJSON_AddArrayToObject(w, "overrides");
-    for (size_t i = 0; i < wf->n_overrides; i++) cJSON_AddItemToArray(ov, cJSON_CreateString(wf->overrides[i]));
-    cJSON_AddStringToObject(w, "results", wf->results_dir);
-    cJSON_AddStringToObject(w, "cache", info->cache_dir ? info->cache_dir : "");
-    cJSON *stages = cJSON_AddArrayToObject(p, "stages");
+    end(w, ']');
+    if (wf->vars) value(w, "vars", wf->vars);
+    else { begin(w, "vars", '{'); end(w, '}'); }
+    begin(w, "overrides", '[');
+    for (size_t i = 0; i < wf->n_overrides; i++) str(w, NULL, wf->overrides[i]);
+    end(w, ']');
+    str(w, "results", wf->results_dir);
+    str(w, "cache", info->cache_dir ? info->cache_dir : "");
+    end(w, '}');
+    begin(w, "stages", '[');
     for (size_t k = 0; k < wf->n_stages; k++) {
         size_t i = wf->order[k];
         if (!res[i].needed) continue;
-        cJSON_AddItemToArray(stages, stage_json(wf, &wf->stages[i], &res[i]));
+        stage_json(w, wf, &wf->stages[i], &res[i]);
     }
-    return p;
+    end(w, ']');
+    end(w, '}');
+    put(w, "\n", 1);
+}
+
+char *uf_provenance_text(const uf_workflow *wf, const uf_stage_result *res, const uf_prov_info *info) {
+    jw w = {0};
+    w.fd = -1;
+    emit(&w, wf, res, info);
+    if (w.oom || !room(&w, 0)) { free(w.p); return NULL; }
+    w.p[w.n] = '\0';
+    return w.p;
+}
+
+typedef struct prov_job { const uf_workflow *wf; const uf_stage_result *res; const uf_prov_info *info; } prov_job;
+
+static int fill(void *ctx, int fd, const char *path, uf_error *err) {
+    const prov_job *j = ctx;
+    jw w = {0};
+    w.fd = fd, w.path = path, w.err = err;
+    emit(&w, j->wf, j->res, j->info);
+    int rc = w.io ? (err->code ? err->code : UF_EIO) : 0;
+    if (!rc && w.oom) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory writing the provenance");
+    if (!rc && w.n && uf_fs_write_all(fd, w.p, w.n, path, err) != 0) rc = err->code ? err->code : UF_EIO;
+    free(w.p);
+    return rc;
 }
 
 int uf_provenance_write(const uf_workflow *wf, const uf_stage_result *res, const uf_prov_info *info,
                         uf_error *err) {
-    cJSON *p = uf_provenance_build(wf, res, info);
-    char *text = p ? cJSON_Print(p) : NULL;
-    cJSON_Delete(p);
-    if (!text) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory writing the provenance");
-    size_t n = strlen(text);
-    text[n] = '\0';
-    char *withnl = realloc(text, n + 2);
-    if (!withnl) { free(text); return UF_ERR(err, UF_ENOMEM, NULL, "out of memory writing the provenance"); }
-    withnl[n] = '\n';
-    withnl[n + 1] = '\0';
-    int rc = uf_publish_bytes(wf->results_dir, "provenance.json", withnl, n + 1, err);
-    free(withnl);
-    return rc;
+    prov_job j = {wf, res, info};
+    return uf_publish_stream(wf->results_dir, "provenance.json", fill, &j, err);
 }

@@ -1,7 +1,6 @@
 /* engine/provenance.h: <results>/provenance.json, the record of one run.
  *
- * Keys in a fixed order (cJSON keeps insertion order), so two runs differ only where
- * they really differ:
+ * Keys in a fixed order, so two runs differ only where they really differ:
  *   {"format": "unwrapflow-provenance/1",
  *    "engine": {"name", "version", "commit"},
  *    "libraries": {"libyaml", "cJSON", "OpenSSL", ...stage libraries},
@@ -36,9 +35,9 @@ typedef struct uf_prov_info {
     const uf_lib_versions *libs;     /* may be NULL */
 } uf_prov_info;
 
-/* The provenance document (caller frees with cJSON_Delete); NULL when out of memory. */
-struct cJSON *uf_provenance_build(const uf_workflow *wf, const uf_stage_result *res,
-                                  const uf_prov_info *info);
+/* The provenance document as indented JSON text ending in a newline (caller frees with
+ * free()); NULL when out of memory.  Written as a stream, without a cJSON tree. */
+char *uf_provenance_text(const uf_workflow *wf, const uf_stage_result *res, const uf_prov_info *info);
 /* Builds it and writes <results>/provenance.json (through publish's checks, atomically). */
 int uf_provenance_write(const uf_workflow *wf, const uf_stage_result *res, const uf_prov_info *info,
                         uf_error *err);

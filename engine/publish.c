@@ -3,7 +3,17 @@
  * The walk from the results folder to a file's folder goes one component at a time with
  * openat(O_DIRECTORY|O_NOFOLLOW), creating what is missing; a component that is a symlink
  * is resolved and followed only when it stays inside the results folder.  The final write
- * is to a fresh temporary name in that folder (O_EXCL|O_NOFOLLOW), then renameat. */
+ * is to a fresh temporary name in that folder (O_EXCL|O_NOFOLLOW), then renameat.
+ *
+ * Replacing an existing file swaps the two names with renameat2(RENAME_EXCHANGE) and then
+ * removes the temporary name, which by then holds the old bytes: readers see the old file
+ * or the new one, never neither, as with a plain rename.  The reason is ext4: a rename over
+ * an existing file makes the kernel start writing the new file's data back at once
+ * (auto_da_alloc), which costs 1.5-4 ms here for a small provenance.json, a third of a
+ * no-op rerun; the exchange does not.  A kill -9 between the two calls leaves the old copy
+ * under its hidden temporary name (".<name>.uf-XXXXXXXX"), like one during the write.  File
+ * systems without RENAME_EXCHANGE get the plain rename. */
+#define _GNU_SOURCE /* renameat2 */
 #include "engine/publish.h"
 
 #include <errno.h>
@@ -22,6 +32,7 @@
 
 #include "engine/fs.h"
 #include "engine/plan.h"
+#include "engine/planstate.h"
 #include "engine/stagectx.h"
 
 typedef struct dest {
@@ -171,9 +182,23 @@ static const char *ext_of(const char *base) {
     return dot && dot != base ? dot + 1 : "";
 }
 
+/* Puts the finished temporary file `tmp` in place of `base` (see the top of the file). */
+static int replace_at(int dirfd, const char *tmp, const char *base, const char *dir, uf_error *err) {
+#ifdef RENAME_EXCHANGE
+    if (renameat2(dirfd, tmp, dirfd, base, RENAME_EXCHANGE) == 0) {
+        (void)unlinkat(dirfd, tmp, 0); /* the old bytes */
+        return 0;
+    }
+#endif
+    if (renameat(dirfd, tmp, dirfd, base) != 0) /* no file yet, or no exchange here */
+        return UF_ERR(err, UF_EIO, NULL, "cannot publish '%s/%s': %s", dir, base, strerror(errno));
+    return 0;
+}
+
 /* Writes either a copy/conversion of src or the bytes (src NULL) to rel. */
+/* ... or what fill(ctx, fd) writes (src and data NULL). */
 static int publish(const char *results_dir, const char *rel, const char *src, const uf_format *fmt,
-                   const void *data, size_t n, uf_error *err) {
+                   const void *data, size_t n, uf_publish_fill fill, void *ctx, uf_error *err) {
     dest d;
     int rc = open_dest(results_dir, rel, &d, err);
     if (rc) return rc;
@@ -197,12 +222,12 @@ static int publish(const char *results_dir, const char *rel, const char *src, co
     int fd = open_tmp(&d, tmp, sizeof tmp, err);
     if (fd < 0) { close(d.dirfd); return fd; }
     snprintf(tmp_path, sizeof tmp_path, "%s/%s", d.dir, tmp);
-    if (!src) rc = uf_fs_write_all(fd, data, n, tmp_path, err);
+    if (fill) rc = fill(ctx, fd, tmp_path, err);
+    else if (!src) rc = uf_fs_write_all(fd, data, n, tmp_path, err);
     else if (!convert) rc = copy_fd(src, fd, tmp_path, err);
     if (close(fd) != 0 && !rc) rc = UF_ERR(err, UF_EIO, NULL, "cannot write '%s': %s", tmp_path, strerror(errno));
     if (!rc && convert) rc = fmt->convert(src, tmp_path, ext, err);
-    if (!rc && renameat(d.dirfd, tmp, d.dirfd, d.base) != 0)
-        rc = UF_ERR(err, UF_EIO, NULL, "cannot publish '%s/%s': %s", d.dir, d.base, strerror(errno));
+    if (!rc) rc = replace_at(d.dirfd, tmp, d.base, d.dir, err);
     if (rc) unlinkat(d.dirfd, tmp, 0);
     close(d.dirfd);
     if (rc) uf_error_context(err, "while publishing '%s'", rel);
@@ -211,33 +236,61 @@ static int publish(const char *results_dir, const char *rel, const char *src, co
 
 int uf_publish_file(const char *results_dir, const char *rel, const char *src, const uf_format *fmt,
                     uf_error *err) {
-    return publish(results_dir, rel, src, fmt, NULL, 0, err);
+    return publish(results_dir, rel, src, fmt, NULL, 0, NULL, NULL, err);
 }
 
 int uf_publish_bytes(const char *results_dir, const char *rel, const void *data, size_t n, uf_error *err) {
-    return publish(results_dir, rel, NULL, NULL, data, n, err);
+    return publish(results_dir, rel, NULL, NULL, data, n, NULL, NULL, err);
+}
+
+int uf_publish_stream(const char *results_dir, const char *rel, uf_publish_fill fill, void *ctx, uf_error *err) {
+    return publish(results_dir, rel, NULL, NULL, NULL, 0, fill, ctx, err);
 }
 
 /* ---- every output ---- */
 
-static void stamp(const struct stat *sb, const char *hex, char *out, size_t n) {
-    snprintf(out, n, "%s %llu:%llu:%lld:%lld", hex, (unsigned long long)sb->st_dev, (unsigned long long)sb->st_ino,
-             (long long)sb->st_size, (long long)sb->st_mtim.tv_sec * 1000000000LL + sb->st_mtim.tv_nsec);
+/* Appends the strings (NULL-terminated list) to out[*k..n), always NUL-terminated; a
+ * plain join for the per-output paths and stamps, which snprintf made a tenth of a no-op
+ * rerun. */
+static void join(char *out, size_t n, size_t *k, const char *const *parts) {
+    for (; *parts; parts++) {
+        size_t l = strlen(*parts);
+        if (*k + l >= n) l = *k + 1 < n ? n - *k - 1 : 0;
+        memcpy(out + *k, *parts, l);
+        *k += l;
+    }
+    out[*k] = '\0';
 }
 
-static int publish_one(const uf_workflow *wf, const uf_format *fmt, uf_cache *c, const char *rel,
-                       const uf_hash *h, const uf_json_index *memo_prev, cJSON *memo_new, uf_error *err) {
+static const char *udec(unsigned long long v, char buf[24]) {
+    char *p = buf + 23;
+    *p = '\0';
+    do { *--p = (char)('0' + v % 10); v /= 10; } while (v);
+    return p;
+}
+
+static void stamp(const struct stat *sb, const char *hex, char *out, size_t n) {
+    char a[24], b[24], c[24], d[24];
+    long long mt = (long long)sb->st_mtim.tv_sec * 1000000000LL + sb->st_mtim.tv_nsec;
+    const char *parts[] = {hex, " ", udec((unsigned long long)sb->st_dev, a), ":", udec((unsigned long long)sb->st_ino, b), ":",
+                           udec((unsigned long long)sb->st_size, c), ":", mt < 0 ? "-" : "",
+                           udec(mt < 0 ? 0ull - (unsigned long long)mt : (unsigned long long)mt, d), NULL};
+    size_t k = 0;
+    join(out, n, &k, parts);
+}
+
+/* rfd: the results folder, open (or -1), so the unchanged-copy check is a short fstatat */
+static int publish_one(const uf_workflow *wf, const uf_format *fmt, uf_cache *c, int rfd, const char *rel,
+                       const uf_hash *h, const uf_pstate *memo_prev, cJSON *memo_new, uf_error *err) {
     char hex[65], full[PATH_MAX + 512], st_now[200];
     uf_hash_hex(h, hex);
-    snprintf(full, sizeof full, "%s/%s", wf->results_dir, rel);
+    size_t k = 0;
+    join(full, sizeof full, &k, (const char *const[]){wf->results_dir, "/", rel, NULL});
     struct stat sb;
-    const cJSON *old = uf_json_index_get(memo_prev, rel);
-    if (cJSON_IsString(old) && lstat(full, &sb) == 0 && S_ISREG(sb.st_mode)) {
+    uf_span old = uf_pstate_published(memo_prev, rel);
+    if (old.p && (rfd >= 0 ? fstatat(rfd, rel, &sb, AT_SYMLINK_NOFOLLOW) : lstat(full, &sb)) == 0 && S_ISREG(sb.st_mode)) {
         stamp(&sb, hex, st_now, sizeof st_now);
-        if (strcmp(st_now, old->valuestring) == 0) {
-            cJSON_AddStringToObject(memo_new, rel, st_now);
-            return 0;
-        }
+        if (strlen(st_now) == old.n && memcmp(st_now, old.p, old.n) == 0) return 0; /* unchanged: not re-listed */
     }
     char src[PATH_MAX];
     uf_cache_object_path(c, h, src, sizeof src);
@@ -251,8 +304,8 @@ static int publish_one(const uf_workflow *wf, const uf_format *fmt, uf_cache *c,
 }
 
 int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, uf_stage_result *res,
-                   const uf_json_index *memo_prev, cJSON *memo_new, uf_error *err) {
-    int first = 0;
+                   const uf_pstate *memo_prev, cJSON *memo_new, uf_error *err) {
+    int first = 0, rfd = open(wf->results_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC); /* may not exist yet */
     for (size_t i = 0; i < wf->n_stages; i++) {
         const uf_wf_stage *st = &wf->stages[i];
         uf_stage_result *r = &res[i];
@@ -270,16 +323,18 @@ int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, u
                 char rel[PATH_MAX];
                 if (p < st->n_publish) {
                     if (strcmp(st->publish[p].port, port->name) != 0) continue;
-                    snprintf(rel, sizeof rel, "%s", st->publish[p].path);
+                    size_t rk = 0;
+                    join(rel, sizeof rel, &rk, (const char *const[]){st->publish[p].path, NULL});
                 } else if (n_paths == 0) {
-                    snprintf(rel, sizeof rel, "%s/%s.%s", st->id, port->name, fmt ? fmt->canonical_ext : "bin");
+                    size_t rk = 0;
+                    join(rel, sizeof rel, &rk, (const char *const[]){st->id, "/", port->name, ".", fmt ? fmt->canonical_ext : "bin", NULL});
                 } else {
                     break;
                 }
                 n_paths++;
                 uf_error e;
                 uf_error_clear(&e);
-                int rc = publish_one(wf, fmt, c, rel, &r->out_hashes[k], memo_prev, memo_new, &e);
+                int rc = publish_one(wf, fmt, c, rfd, rel, &r->out_hashes[k], memo_prev, memo_new, &e);
                 if (rc) {
                     if (!first) {
                         *err = e;
@@ -291,12 +346,16 @@ int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, u
                 /* published[k]: the paths, '\n'-separated (provenance lists them) */
                 size_t old = r->published[k] ? strlen(r->published[k]) : 0;
                 char *joined = realloc(r->published[k], old + strlen(rel) + 2);
-                if (!joined) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
+                if (!joined) {
+                    if (rfd >= 0) close(rfd);
+                    return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
+                }
                 if (old) joined[old++] = '\n';
                 strcpy(joined + old, rel);
                 r->published[k] = joined;
             }
         }
     }
+    if (rfd >= 0) close(rfd);
     return first;
 }

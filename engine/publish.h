@@ -29,10 +29,11 @@
 struct cJSON;
 
 /* Publishes every output of the stages that ran or hit; fills res[i].published.  memo_prev
- * (may be NULL) indexes the previous run's memo object, memo_new (an empty object) receives
- * this run's.  Returns 0 or the first error (later files are still attempted). */
+ * (the previous run's plan state, may be NULL) holds the stamps of the copies it published
+ * (a copy whose stamp is unchanged is not written again); memo_new (an empty object)
+ * receives the stamps that changed, rel → stamp (so a no-op rerun builds nothing here).  Returns 0 or the first error (later files are still attempted). */
 int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, uf_stage_result *res,
-                   const struct uf_json_index *memo_prev, struct cJSON *memo_new, uf_error *err);
+                   const struct uf_pstate *memo_prev, struct cJSON *memo_new, uf_error *err);
 
 /* Publishes the canonical file `src` of an artifact of format `fmt` (may be NULL: a plain
  * copy) to results_dir/rel, converting by rel's extension.  results_dir is created. */
@@ -42,5 +43,10 @@ int uf_publish_file(const char *results_dir, const char *rel, const char *src, c
 /* Writes n bytes to results_dir/rel under the same rules (for provenance.json). */
 int uf_publish_bytes(const char *results_dir, const char *rel, const void *data, size_t n,
                      uf_error *err);
+/* Like uf_publish_bytes, for content written piecewise: fill(ctx, fd, path, err) writes it
+ * to fd, a fresh temporary file (`path` names it for messages), and returns 0 or an error
+ * (then rel is unchanged). */
+typedef int (*uf_publish_fill)(void *ctx, int fd, const char *path, uf_error *err);
+int uf_publish_stream(const char *results_dir, const char *rel, uf_publish_fill fill, void *ctx, uf_error *err);
 
 #endif

@@ -13,7 +13,6 @@
 
 #include <cjson/cJSON.h>
 #include <errno.h>
-#include <openssl/evp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,11 +22,13 @@
 #include <unistd.h>
 
 #include "engine/graph.h"
+#include "engine/hash.h"
 #include "engine/lexpath.h"
 #include "engine/strmap.h"
 #include "engine/vars.h"
 #include "engine/wf_stage.h"
 #include "engine/yaml_doc.h"
+#include "engine/yaml_memo.h"
 
 static const char *const kTopKeys[] = {"name", "description", "vars", "results", "extends", "stages"};
 enum { kNumTopKeys = sizeof kTopKeys / sizeof kTopKeys[0] };
@@ -36,6 +37,7 @@ typedef struct loader {
     uf_workflow *wf;
     const uf_registry *reg;
     uf_arena *a;
+    const char *memo; /* folder of parsed-file memos (yaml_memo.h), or NULL */
     uf_ynode **roots; /* one per wf->files entry */
     size_t cap;
 } loader;
@@ -152,15 +154,18 @@ static int load_file(loader *ld, char *abs, char *shown, const uf_ynode *from, u
         if (from) return uf_ynode_fail(err, from, "cannot read '%s': %s", shown, strerror(errno));
         return UF_ERR(err, UF_EIO, NULL, "cannot read workflow '%s': %s", shown, strerror(errno));
     }
-    unsigned int md_len = 0;
-    if (!EVP_Digest(data, len, f->sha256, &md_len, EVP_sha256(), NULL) || md_len != 32) {
-        release(data, len, mapped);
-        return UF_ERR(err, UF_EINTERNAL, NULL, "sha-256 of '%s' failed (libcrypto)", shown);
-    }
+    uf_hash fh;
+    uf_hash_bytes(data, len, &fh);
+    memcpy(f->sha256, fh.b, sizeof fh.b);
     wf->n_files++;
-    ld->roots[wf->n_files - 1] = uf_ydoc_parse(data, len, f->shown, NULL, ld->a, err);
+    uf_ynode *root = ld->memo ? uf_ymemo_get(ld->memo, abs, f->sha256, f->shown, ld->a) : NULL;
+    if (!root) {
+        root = uf_ydoc_parse(data, len, f->shown, NULL, ld->a, err);
+        if (root && ld->memo) (void)uf_ymemo_put(ld->memo, abs, f->sha256, root); /* best effort */
+    }
+    ld->roots[wf->n_files - 1] = root;
     release(data, len, mapped);
-    if (!ld->roots[wf->n_files - 1]) return err->code;
+    if (!root) return err->code;
     return check_top(ld->roots[wf->n_files - 1], err);
 }
 
@@ -369,7 +374,7 @@ static int load(loader *ld, const char *path, const uf_load_opts *o, uf_error *e
 
 uf_workflow *uf_workflow_load(const char *path, const uf_load_opts *opts, const uf_registry *reg, uf_error *err) {
     static const uf_load_opts kNone = {0};
-    loader ld = {.reg = reg};
+    loader ld = {.reg = reg, .memo = opts ? opts->parse_memo : NULL};
     if (!(ld.wf = calloc(1, sizeof *ld.wf)) || !(ld.a = ld.wf->arena_ = uf_arena_new())) {
         free(ld.wf);
         oom(err);

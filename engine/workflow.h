@@ -89,6 +89,8 @@ typedef struct uf_load_opts {
     const char *const *vars;   /* "NAME=VALUE" strings (n_vars) */
     size_t n_vars;
     const char *results_dir;   /* overrides `results:` when non-NULL (relative to cwd) */
+    const char *parse_memo;    /* folder where parsed files are remembered by content, so an
+                                  unchanged file is not parsed again (yaml_memo.h); NULL: off */
 } uf_load_opts;
 
 /* Loads and validates a workflow; NULL with err filled on any problem in the file, the

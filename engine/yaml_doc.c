@@ -20,9 +20,11 @@
 #include "engine/strmap.h"
 
 /* ---- arena ----------------------------------------------------------------------------- */
-/* Blocks double from 64 KiB up to 4 MiB and are mapped with MAP_POPULATE where available:
+/* Blocks double from 64 KiB up to 1 MiB and are mapped with MAP_POPULATE where available:
  * a large workflow touches megabytes of nodes once, and faulting them in one page at a time
- * costs more than building them (on a virtual machine, several times more). */
+ * costs more than building them (on a virtual machine, several times more).  Populating is
+ * not free either (about 14 us a page here, against 25 us for a fault), so the blocks stop
+ * growing at 1 MiB: the last block's unused tail stays small. */
 typedef struct block {
     struct block *next;
     size_t used, cap, mapped; /* mapped: bytes from mmap, 0 when from malloc */
@@ -69,7 +71,7 @@ static void *arena_raw(uf_arena *a, size_t n, size_t align) {
     size_t at = h ? (h->used + align - 1) & ~(align - 1) : 0;
     if (!h || at > h->cap || h->cap - at < n) {
         size_t cap = a->next_cap ? a->next_cap : 65536;
-        if (cap < 4u << 20) a->next_cap = 2 * cap;
+        if (cap < 1u << 20) a->next_cap = 2 * cap;
         if (cap < n) cap = n;
         block *b = new_block(cap);
         if (!b) return NULL;

@@ -155,6 +155,52 @@ static void canonical_json_should_write_numbers_in_one_form(void) {
 
 /* Random bit patterns: the canonical text reads back to the same double, uses the fewest of
  * 15/16/17 digits, and has no '+', ',' or spaces. */
+/* The spelling uf_json_number promises, computed the slow way: the fewest of 15, 16, 17
+ * significant digits of %g that read back, the exponent without '+' or leading zeros. */
+static void reference_number(double v, char *out, size_t n) {
+    char buf[64];
+    for (int digits = 15; digits <= 17; digits++) {
+        snprintf(buf, sizeof buf, "%.*g", digits, v);
+        if (strtod(buf, NULL) == v) break;
+    }
+    size_t k = 0;
+    for (const char *p = buf; *p && k + 1 < n; p++) {
+        if (*p == '+') continue;
+        if (*p == '0' && k > 0 && (out[k - 1] == 'e' || (out[k - 1] == '-' && k > 1 && out[k - 2] == 'e')) && p[1])
+            continue;
+        out[k++] = *p;
+    }
+    out[k] = '\0';
+}
+
+static void short_decimals_should_print_as_printf_would(void) {
+    uint64_t s = 0x2545F4914F6CDD1Dull;
+    int checked = 0;
+    for (int i = 0; i < 60000; i++) {
+        s ^= s << 13, s ^= s >> 7, s ^= s << 17;
+        double v;
+        if (i % 2 == 0) { /* m / 10^k: the decimals people write (0.5, 1e-4, 0.006287) */
+            long long m = (long long)(s >> 11) % (i % 4 == 0 ? 1000 : 1000000000000000LL);
+            int k = (int)((s >> 3) % 24);
+            v = (double)m / pow(10, k) * (s & 1 ? -1 : 1);
+        } else {
+            memcpy(&v, &s, sizeof v);
+            if (i % 3 == 0) v = ldexp((double)(s >> 11) / 9007199254740992.0, (int)(s % 60) - 30);
+        }
+        if (!isfinite(v) || v == floor(v)) continue;
+        char got[64], want[64];
+        uf_json_number(v, got, sizeof got);
+        reference_number(v, want, sizeof want);
+        if (strcmp(got, want) != 0) {
+            CHECK_STR(got, want);
+            fprintf(stderr, "  for %.17g\n", v);
+            break;
+        }
+        checked++;
+    }
+    CHECK(checked > 30000);
+}
+
 static void canonical_numbers_should_round_trip_with_fewest_digits(void) {
     uint64_t s = 0x9E3779B97F4A7C15ull;
     int checked = 0;
@@ -309,6 +355,7 @@ int main(void) {
     UF_RUN(canonical_json_should_sort_keys_bytewise_and_drop_whitespace);
     UF_RUN(canonical_json_should_write_numbers_in_one_form);
     UF_RUN(canonical_numbers_should_round_trip_with_fewest_digits);
+    UF_RUN(short_decimals_should_print_as_printf_would);
     UF_RUN(canonical_strings_should_use_minimal_escapes);
     UF_RUN(equal_values_should_hash_equal_and_different_values_differently);
     UF_RUN(hashing_should_refuse_nan_and_duplicate_keys_naming_the_path);

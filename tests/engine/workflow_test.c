@@ -191,7 +191,7 @@ static void overrides_should_replace_params_and_vars_and_be_recorded(void) {
     const char *sets[] = {"cmcf.delta=5e-4", "cmcf.max_iter=12", "cmcf.conformalize=false",
                           "cmcf.solver=pardiso", "cmcf.shape=[4, 5]", "cmcf.max_iter=13"};
     const char *vars[] = {"meshfile=sub/other.obj", "extra=${meshfile}!"};
-    uf_load_opts o = {sets, 6, vars, 2, NULL};
+    uf_load_opts o = {sets, 6, vars, 2, NULL, NULL};
     uf_error err;
     char *dir = wf_tmpdir();
     free(wf_write(dir, "sub/other.obj", "v 0 0 0\n"));
@@ -221,24 +221,24 @@ static void overrides_should_replace_params_and_vars_and_be_recorded(void) {
 
 static void override_errors_should_name_the_override(void) {
     const char *s1[] = {"cmcf.max_iter=1e-4"};
-    uf_load_opts o1 = {s1, 1, NULL, 0, NULL};
+    uf_load_opts o1 = {s1, 1, NULL, 0, NULL, NULL};
     WF_EXPECT_ERROR(kTwoStages, &o1, "in override '--set cmcf.max_iter=1e-4': expected an integer for 'max_iter', got '1e-4'\n");
     const char *s2[] = {"cmfc.delta=1"};
-    uf_load_opts o2 = {s2, 1, NULL, 0, NULL};
+    uf_load_opts o2 = {s2, 1, NULL, 0, NULL, NULL};
     WF_EXPECT_ERROR(kTwoStages, &o2, "in override '--set cmfc.delta=1': unknown stage 'cmfc'\n"
                                      "  note: did you mean 'cmcf'?\n");
     const char *s3[] = {"cmcf.dleta=1"};
-    uf_load_opts o3 = {s3, 1, NULL, 0, NULL};
+    uf_load_opts o3 = {s3, 1, NULL, 0, NULL, NULL};
     WF_EXPECT_ERROR(kTwoStages, &o3, "in override '--set cmcf.dleta=1': 'conformalized_mean_curvature_flow' has no parameter 'dleta'\n"
                                      "  note: did you mean 'delta'?\n");
     const char *s4[] = {"cmcf=1"};
-    uf_load_opts o4 = {s4, 1, NULL, 0, NULL};
+    uf_load_opts o4 = {s4, 1, NULL, 0, NULL, NULL};
     WF_EXPECT_ERROR(kTwoStages, &o4, "in override '--set cmcf=1': expected STAGE.PARAM=VALUE\n");
     const char *v5[] = {"meshfile"};
-    uf_load_opts o5 = {NULL, 0, v5, 1, NULL};
+    uf_load_opts o5 = {NULL, 0, v5, 1, NULL, NULL};
     WF_EXPECT_ERROR(kTwoStages, &o5, "in override '--var meshfile': expected NAME=VALUE with NAME of letters, digits and '_'\n");
     const char *v6[] = {"meshfile=nothere.obj"};
-    uf_load_opts o6 = {NULL, 0, v6, 1, NULL};
+    uf_load_opts o6 = {NULL, 0, v6, 1, NULL, NULL};
     {
         uf_error err;
         char *path;
@@ -252,7 +252,7 @@ static void override_errors_should_name_the_override(void) {
         free(dir), free(path);
     }
     const char *s7[] = {"cmcf.solver=[a"};
-    uf_load_opts o7 = {s7, 1, NULL, 0, NULL};
+    uf_load_opts o7 = {s7, 1, NULL, 0, NULL, NULL};
     WF_EXPECT_ERROR(kTwoStages, &o7, "in override '--set cmcf.solver=[a': invalid yaml: did not find expected ',' or ']' (while parsing a flow sequence at line 1)\n");
 }
 
@@ -292,7 +292,7 @@ static void vars_errors_should_point_into_the_string(void) {
 
 static void aliases_should_share_values_but_not_overrides(void) {
     const char *sets[] = {"b.max_iter=9"};
-    uf_load_opts o = {sets, 1, NULL, 0, NULL};
+    uf_load_opts o = {sets, 1, NULL, 0, NULL, NULL};
     uf_error err;
     uf_workflow *wf = wf_load_text("stages:\n"
                                    "  s:\n"
@@ -636,7 +636,7 @@ static void publish_paths_should_stay_inside_results_with_a_known_extension(void
 }
 
 static void results_option_should_win_over_the_file(void) {
-    uf_load_opts o = {NULL, 0, NULL, 0, "elsewhere/r"};
+    uf_load_opts o = {NULL, 0, NULL, 0, "elsewhere/r", NULL};
     uf_error err;
     uf_workflow *wf = wf_load_text("results: mine\nstages: {}\n", &o, &err, NULL);
     CHECK_OK(wf ? 0 : -1, &err);

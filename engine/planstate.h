@@ -1,0 +1,87 @@
+/* engine/planstate.h: what the previous run of a workflow decided, read once per run.
+ *
+ * One text file per workflow, state/plan/<workflow id>.tsv in the cache, modelled on
+ * ninja's .ninja_log: a signature line, then one line per record, tab-separated, read in
+ * one pass into an index by stage id, and rewritten whole (atomically, through tmp/) only
+ * when something in it changed, so a no-op rerun writes nothing here.
+ *     unwrapflow plan v2
+ *     D  <day of the last touch (days since 1970)>  <keys in the last run record>
+ *     S  <id> <key> <port=hex,...|-> <start|-> <wall_s> <cpu_s> <peak_rss_kb>
+ *        <metrics JSON> <warnings JSON> <explain JSON: {"files","inputs","key","params","run","version"}>
+ *     P  <stamp "hex dev:ino:size:mtime_ns"> <published path, relative to the results>
+ * (each record on one line; fields separated by one tab).  An S line mirrors the stage's
+ * action (outputs, metrics, warnings, timings), so a hit on the previous key needs neither
+ * the action file nor a JSON parse (its metrics are parsed when the provenance is written);
+ * the explain JSON is parsed only for a stage that runs.  JSON fields are compact cJSON text (no raw tab or newline).  The file
+ * only saves work and words: an unknown signature, a damaged or truncated line is dropped
+ * (that stage then looks its key up in actions/ and is explained as "no cached result"), and
+ * every decision still rests on the key.  Stage ids and port names contain no tab or
+ * newline (the loader checks them); a published path that does is simply not remembered.
+ * The JSON state of earlier versions (plan/<id>.json) is ignored and removed on rewrite.
+ */
+#ifndef UF_ENGINE_PLANSTATE_H
+#define UF_ENGINE_PLANSTATE_H
+
+#include <stddef.h>
+
+#include "engine/cache.h"
+#include "engine/error.h"
+#include "engine/exec.h"
+#include "engine/hash.h"
+#include "engine/workflow.h"
+
+struct cJSON;
+
+/* A run of bytes in the state file (not NUL-terminated); p NULL when absent. */
+typedef struct uf_span {
+    const char *p;
+    size_t n;
+} uf_span;
+
+/* One S line.  The id is a NUL-terminated copy; the other text stays in the file, which
+ * is mapped, not read: only the pages a run looks at are paged in (16 at a time), where a
+ * copy of a 5000-stage state (3 MB) would cost 750 page faults. */
+typedef struct uf_pstate_entry {
+    const char *id;
+    uf_span outputs, start, metrics, warnings, explain;
+    uf_hash key;
+    double wall_s, cpu_s;
+    long peak_rss_kb;
+} uf_pstate_entry;
+
+typedef struct uf_pstate uf_pstate;
+
+/* The file's name under state/ for workflow wf ("plan/<id>.tsv"). */
+void uf_pstate_name(const uf_workflow *wf, char *out, size_t n);
+/* Reads the state (caller frees with uf_pstate_free).  An absent, unreadable or foreign
+ * file is an empty state (loaded() then says 0), so this fails only when out of memory. */
+uf_pstate *uf_pstate_load(uf_cache *c, const char *name, uf_error *err);
+void uf_pstate_free(uf_pstate *s);
+int uf_pstate_loaded(const uf_pstate *s); /* 1 when a v2 file was read */
+/* The D line's fields; -1 when absent. */
+long uf_pstate_touched_day(const uf_pstate *s);
+long uf_pstate_recorded(const uf_pstate *s);
+
+/* The entry of stage `id`, or NULL (s may be NULL). */
+const uf_pstate_entry *uf_pstate_find(const uf_pstate *s, const char *id);
+/* Output hash of `port` in e's outputs: 0, or -1 when it has none. */
+int uf_pstate_output(const uf_pstate_entry *e, const char *port, uf_hash *out);
+/* e's explain JSON as a cJSON object (the shape of uf_plan_state_entry, for uf_plan_reason);
+ * NULL when e is NULL or the text is damaged.  Caller frees with cJSON_Delete. */
+struct cJSON *uf_pstate_explain(const uf_pstate_entry *e);
+/* The stamp last recorded for a published path ({NULL, 0} when none). */
+uf_span uf_pstate_published(const uf_pstate *s, const char *rel);
+
+/* After a run, the new state is the previous one with the entry of every stage that hit or
+ * ran replaced (new ones appended, the others kept in their order) and the published stamps
+ * merged with `published` (an object rel → stamp of the copies this run wrote anew).  changed: 1 when
+ * that differs from `prev` in anything but the D line. */
+int uf_pstate_changed(const uf_pstate *prev, const uf_workflow *wf, const uf_stage_result *res,
+                      const struct cJSON *published);
+/* Writes that new state with the D line (today, recorded), atomically, and removes the
+ * JSON state of earlier versions.  0 or an error (the old file is then unchanged). */
+int uf_pstate_write(uf_cache *c, const char *name, const uf_pstate *prev, const uf_workflow *wf,
+                    const uf_stage_result *res, const struct cJSON *published, long today,
+                    long recorded, uf_error *err);
+
+#endif
