@@ -87,36 +87,47 @@ static int dir_has_entries(const char *dir) {
     return found;
 }
 
-/* Checks the version file, or writes it into an empty folder. */
+/* Reads the version file: its text (caller frees), or NULL with *enoent set when there is none. */
+static char *read_version(const char *path, int *enoent, uf_error *err) {
+    size_t n = 0;
+    *enoent = 0;
+    char *text = uf_fs_read_all(path, &n, enoent, err);
+    while (text && n > 0 && (text[n - 1] == '\n' || text[n - 1] == '\r' || text[n - 1] == ' ')) text[--n] = '\0';
+    return text;
+}
+
+/* Checks the version file, or writes it into an empty folder.  An opener creating the cache
+ * renames the version file in before it makes any other entry, so entries without a version
+ * file are either a foreign folder or another opener that created the cache between our
+ * read and our look at the folder: the file is then read once more before calling the
+ * folder foreign. */
 static int check_version(uf_cache *c, uf_error *err) {
     char path[UF_CACHE_PATH];
     int rc, enoent = 0;
     if ((rc = uf_cache_path_(c, path, "version", err))) return rc;
     uf_error local = {0};
-    size_t n = 0;
-    char *text = uf_fs_read_all(path, &n, &enoent, &local);
-    if (text) {
-        while (n > 0 && (text[n - 1] == '\n' || text[n - 1] == '\r' || text[n - 1] == ' ')) text[--n] = '\0';
-        rc = 0;
-        if (strcmp(text, UF_CACHE_VERSION) != 0) {
-            rc = UF_ERR(err, UF_EINVAL, NULL,
-                        "cache folder '%s' has layout '%.64s', but this unwrapflow reads '%s'",
-                        c->dir, text, UF_CACHE_VERSION);
-            uf_error_hint(err, "remove the folder (everything in it can be recomputed) or choose "
-                               "another one with --cache DIR");
-        }
-        free(text);
-        return rc;
+    char *text = read_version(path, &enoent, &local);
+    if (!text && enoent && dir_has_entries(c->dir)) text = read_version(path, &enoent, &local);
+    else if (!text && enoent) {
+        static const char kText[] = UF_CACHE_VERSION "\n";
+        return uf_fs_write_atomic(path, NULL, kText, sizeof kText - 1, 0644, c->flags, err);
     }
-    if (!enoent) return UF_ERR(err, local.code, NULL, "%s", local.msg);
-    if (dir_has_entries(c->dir)) {
+    if (!text && !enoent) return UF_ERR(err, local.code, NULL, "%s", local.msg);
+    if (!text) {
         UF_ERR(err, UF_EINVAL, NULL, "folder '%s' is not an unwrapflow cache: it is not empty and has no "
                "'version' file", c->dir);
         uf_error_hint(err, "choose a new or empty folder with --cache DIR (or UNWRAPFLOW_CACHE)");
         return UF_EINVAL;
     }
-    static const char kText[] = UF_CACHE_VERSION "\n";
-    return uf_fs_write_atomic(path, NULL, kText, sizeof kText - 1, 0644, c->flags, err);
+    rc = 0;
+    if (strcmp(text, UF_CACHE_VERSION) != 0) {
+        rc = UF_ERR(err, UF_EINVAL, NULL, "cache folder '%s' has layout '%.64s', but this unwrapflow reads '%s'",
+                    c->dir, text, UF_CACHE_VERSION);
+        uf_error_hint(err, "remove the folder (everything in it can be recomputed) or choose "
+                           "another one with --cache DIR");
+    }
+    free(text);
+    return rc;
 }
 
 uf_cache *uf_cache_open(const char *dir, uf_error *err) {

@@ -126,13 +126,16 @@ int uf_cache_touch_action(uf_cache *c, const uf_hash *key, uf_error *err);
 int uf_cache_record_run(uf_cache *c, const char *wf_id, const uf_hash *keys, size_t n, uf_error *err);
 typedef struct uf_gc_stats {
     size_t actions_removed, objects_removed, actions_kept, objects_kept;
+    size_t state_removed; /* plan states and parsed-YAML memos (state/plan, state/yaml) */
     unsigned long long bytes_freed;
 } uf_gc_stats;
 /* Removes actions not used in the last keep_days days and objects no remaining action
  * names (and stale tmp/ files), except what any recorded newest run used.  An object is
  * "named" by an action when its hex hash is a string anywhere in the action's JSON.  Also
  * keeps objects younger than an hour (put, action not yet written), removes tmp/ entries
- * older than an hour, unheld lock files and memo entries unused for keep_days.  Needs the
+ * older than an hour, unheld lock files and memo entries unused for keep_days, and plan
+ * states and parsed-YAML memos whose last day of use ended more than keep_days ago (see
+ * cache_gc.c; the mtime's day of such a file is its last day of use).  Needs the
  * cache to itself: another open handle (any process) makes it UF_EIO "in use", removing
  * nothing; an unreadable run record also stops it before anything is removed. */
 int uf_cache_gc(uf_cache *c, double keep_days, uf_gc_stats *stats, uf_error *err);

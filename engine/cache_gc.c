@@ -11,7 +11,15 @@
  *   3. objects: remove those not collected, unless younger than an hour (a put whose
  *      action is not written yet);
  *   4. tmp/ entries older than an hour, lock files nobody holds, memo entries unused for
- *      keep_days.
+ *      keep_days;
+ *   5. the per-workflow speed-ups under state/: plan states (state/plan/<wf_id>.tsv, and
+ *      the .json of earlier versions) and parsed-YAML memos (state/yaml/<path hash>.ydoc)
+ *      whose last day of use ended more than keep_days ago, and their writers' leftover
+ *      ".uf-*" temporaries older than an hour.  Both are rewritten or touched on the first
+ *      run of each day that uses them (planstate.h's D line, yaml_memo.h), so the day of a
+ *      file's mtime is its last day of use; a workflow file that was deleted or renamed, or
+ *      a workflow id no longer run, leaves files nobody touches, and they go once that day
+ *      is past keep_days.  Only speed is lost with them: the run records stay (step 1).
  * gc holds locks/cache.lock exclusively, which every open handle holds shared, so it never
  * runs while a run is using the cache.
  */
@@ -274,6 +282,34 @@ static int sweep_tmp_and_locks(gc_ctx *g) {
     return rc;
 }
 
+/* Step 5: in state/<sub>, files named *<ext1> or *<ext2> whose mtime's day ended before
+ * the cutoff, and ".uf-" temporaries past the grace period. */
+static int sweep_state_dir(gc_ctx *g, const char *sub, const char *ext1, const char *ext2) {
+    char dir[UF_CACHE_PATH], path[UF_CACHE_PATH + 300];
+    snprintf(dir, sizeof dir, "%s/state/%s", g->c->dir, sub);
+    DIR *d = opendir(dir);
+    if (!d) return errno == ENOENT ? 0 : fail_errno(g->err, "read folder", dir);
+    struct dirent *e;
+    int rc = 0;
+    while (!rc && (e = readdir(d)) != NULL) {
+        size_t n = strlen(e->d_name), n1 = strlen(ext1), n2 = ext2 ? strlen(ext2) : 0;
+        int tmp = strncmp(e->d_name, ".uf-", 4) == 0;
+        int ours = e->d_name[0] != '.' && ((n > n1 && !strcmp(e->d_name + n - n1, ext1)) ||
+                                           (ext2 && n > n2 && !strcmp(e->d_name + n - n2, ext2)));
+        struct stat st;
+        if ((!tmp && !ours) || fstatat(dirfd(d), e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
+            continue;
+        double used_until = tmp ? mtime_s(&st) + kGraceS : ((double)(st.st_mtim.tv_sec / 86400) + 1.0) * 86400.0;
+        if (used_until >= (tmp ? g->now : g->cutoff)) continue;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        if (unlink(path) != 0 && errno != ENOENT) { rc = fail_errno(g->err, "remove", path); break; }
+        g->st->state_removed++;
+        g->st->bytes_freed += (unsigned long long)st.st_size;
+    }
+    closedir(d);
+    return rc;
+}
+
 int uf_cache_gc(uf_cache *c, double keep_days, uf_gc_stats *stats, uf_error *err) {
     uf_gc_stats local_stats;
     if (!stats) stats = &local_stats;
@@ -300,6 +336,8 @@ int uf_cache_gc(uf_cache *c, double keep_days, uf_gc_stats *stats, uf_error *err
     if (!rc) rc = sweep_actions(&g);
     if (!rc) rc = sweep_objects(&g);
     if (!rc) rc = sweep_tmp_and_locks(&g);
+    if (!rc) rc = sweep_state_dir(&g, "plan", ".tsv", ".json");
+    if (!rc) rc = sweep_state_dir(&g, "yaml", ".ydoc", NULL);
     if (!rc && !(rc = uf_memo_load_(c, err))) {
         uf_memo_prune_(c, (int64_t)g.cutoff);
         rc = uf_memo_write_(c, 0, err);

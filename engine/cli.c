@@ -331,8 +331,9 @@ static int cmd_gc(int argc, char **argv) {
     uf_cache_close(c);
     opts_free(&o);
     if (rc) return report(&err);
-    printf("gc %s: removed %zu action%s and %zu object%s (%.1f MB), kept %zu actions and %zu objects\n", dir,
-           s.actions_removed, s.actions_removed == 1 ? "" : "s", s.objects_removed, s.objects_removed == 1 ? "" : "s",
+    printf("gc %s: removed %zu action%s, %zu object%s and %zu state file%s (%.1f MB), kept %zu actions and %zu "
+           "objects\n", dir, s.actions_removed, s.actions_removed == 1 ? "" : "s", s.objects_removed,
+           s.objects_removed == 1 ? "" : "s", s.state_removed, s.state_removed == 1 ? "" : "s",
            (double)s.bytes_freed / 1e6, s.actions_kept, s.objects_kept);
     return EXIT_OK;
 }

@@ -242,7 +242,10 @@ static void restore_from_state(const uf_wf_stage *st, uf_stage_result *r, const 
     r->metrics = r->warnings = NULL;
     r->metrics_json = pe->metrics.p, r->metrics_len = pe->metrics.n;
     r->warnings_json = pe->warnings.p, r->warnings_len = pe->warnings.n;
-    snprintf(r->start, sizeof r->start, "%.*s", (int)pe->start.n, pe->start.p ? pe->start.p : "");
+    size_t ns = pe->start.p ? pe->start.n : 0; /* a copy cut to the field, as snprintf would */
+    if (ns > sizeof r->start - 1) ns = sizeof r->start - 1;
+    if (ns) memcpy(r->start, pe->start.p, ns);
+    r->start[ns] = '\0';
     r->wall_s = pe->wall_s;
     r->cpu_s = pe->cpu_s;
     r->peak_rss_kb = pe->peak_rss_kb;

@@ -35,12 +35,15 @@
 
 /* ------------------------------------------------------------------- hex ---- */
 
+/* Two hex digits per byte from one table: a hit prints six hashes (provenance, lookups). */
+#define UF_HEX_ROW(h) h "0" h "1" h "2" h "3" h "4" h "5" h "6" h "7" h "8" h "9" h "a" h "b" h "c" h "d" h "e" h "f"
+static const char kHexPairs[513] = UF_HEX_ROW("0") UF_HEX_ROW("1") UF_HEX_ROW("2") UF_HEX_ROW("3")
+    UF_HEX_ROW("4") UF_HEX_ROW("5") UF_HEX_ROW("6") UF_HEX_ROW("7") UF_HEX_ROW("8") UF_HEX_ROW("9")
+    UF_HEX_ROW("a") UF_HEX_ROW("b") UF_HEX_ROW("c") UF_HEX_ROW("d") UF_HEX_ROW("e") UF_HEX_ROW("f");
+#undef UF_HEX_ROW
+
 void uf_hash_hex(const uf_hash *h, char out[65]) {
-    static const char digits[] = "0123456789abcdef";
-    for (int i = 0; i < 32; i++) {
-        out[2 * i] = digits[h->b[i] >> 4];
-        out[2 * i + 1] = digits[h->b[i] & 15];
-    }
+    for (int i = 0; i < 32; i++) memcpy(out + 2 * i, kHexPairs + 2 * h->b[i], 2);
     out[64] = '\0';
 }
 

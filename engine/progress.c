@@ -79,9 +79,22 @@ static void line(uf_progress_sink *p, const char *id, const char *text, int now)
     draw_bars(p);
 }
 
+/* Appends n bytes of s at t[*at], keeping room for the NUL in cap (cut, as snprintf would). */
+static void cat(char *t, size_t cap, size_t *at, const char *s, size_t n) {
+    if (n > cap - 1 - *at) n = cap - 1 - *at;
+    memcpy(t + *at, s, n);
+    *at += n;
+    t[*at] = '\0';
+}
+
 void uf_progress_cached(uf_progress_sink *p, const char *id, const char *stage) {
-    char t[512];
-    snprintf(t, sizeof t, "  cached  %s (%s)\n", id, stage);
+    char t[512]; /* "  cached  <id> (<stage>)\n", one per hit: no snprintf (1 us each) */
+    size_t at = 0;
+    cat(t, sizeof t, &at, "  cached  ", 10);
+    cat(t, sizeof t, &at, id, strlen(id));
+    cat(t, sizeof t, &at, " (", 2);
+    cat(t, sizeof t, &at, stage, strlen(stage));
+    cat(t, sizeof t, &at, ")\n", 2);
     line(p, id, t, 0);
 }
 

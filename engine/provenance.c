@@ -2,6 +2,7 @@
 #include "engine/provenance.h"
 
 #include <limits.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -66,7 +67,7 @@ typedef struct jw {
 /* Makes room for n more bytes (and the final NUL); 0 when out of memory or after an I/O
  * error.  Streaming keeps the buffer at 64 KiB: a 5000-stage provenance is 4 MB, and fresh
  * memory costs a page fault per 4 KiB (25-45 us each on this VM). */
-static int room(jw *w, size_t n) {
+static int room_slow(jw *w, size_t n) {
     if (w->oom || w->io) return 0;
     if (w->n + n + 1 <= w->cap) return 1;
     if (w->fd >= 0 && w->n > 0) {
@@ -83,6 +84,12 @@ static int room(jw *w, size_t n) {
     return 1;
 }
 
+/* The common case inline (a call per member cost a tenth of the writer): room in the
+ * buffer and no error so far. */
+static inline int room(jw *w, size_t n) {
+    return (w->n + n + 1 <= w->cap && !w->oom && !w->io) || room_slow(w, n);
+}
+
 static void put(jw *w, const char *s, size_t n) {
     if (!room(w, n)) return;
     memcpy(w->p + w->n, s, n);
@@ -91,12 +98,30 @@ static void put(jw *w, const char *s, size_t n) {
 
 static int plain_byte(unsigned char c) { return c >= 0x20 && c != '"' && c != '\\'; }
 
+/* How many of s's first n bytes need no escape, 8 at a time: a word has a byte below 0x20
+ * when (x - 0x20..) & ~x & 0x80.. (exact as a yes/no), a '"' or '\\' when x XOR it has a
+ * zero byte (the same test with 0x01..).  Provenance strings are mostly 64-digit hashes
+ * and paths: this is a quarter of the byte loop's instructions. */
+static size_t plain_prefix(const char *s, size_t n) {
+    const uint64_t ones = 0x0101010101010101u, highs = 0x8080808080808080u;
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        uint64_t x, q, b;
+        memcpy(&x, s + i, 8);
+        q = x ^ (ones * '"');
+        b = x ^ (ones * '\\');
+        if (((x - ones * 0x20) & ~x) & highs) break;
+        if ((((q - ones) & ~q) | ((b - ones) & ~b)) & highs) break;
+    }
+    while (i < n && plain_byte((unsigned char)s[i])) i++;
+    return i;
+}
+
 static void put_str(jw *w, const char *s) {
     static const char hex[] = "0123456789abcdef";
     s = s ? s : "";
-    size_t len = 0;
-    while (s[len] && plain_byte((unsigned char)s[len])) len++;
-    if (!s[len]) { /* the common case: nothing to escape */
+    size_t len = strlen(s);
+    if (plain_prefix(s, len) == len) { /* the common case: nothing to escape */
         if (!room(w, len + 2)) return;
         w->p[w->n++] = '"';
         memcpy(w->p + w->n, s, len);
@@ -198,9 +223,100 @@ static void value(jw *w, const char *key, const cJSON *v) {
     }
 }
 
-/* metrics or warnings: the tree, or the text a hit kept (parsed here and dropped at once),
- * or an empty container. */
+/* ---- the compact JSON text a hit kept, re-laid out without a tree ----
+ * The plan state keeps a stage's metrics and warnings as cJSON's compact text; a hit
+ * writes them from that text: the same calls as value() on the parsed tree, so the same
+ * bytes (numbers through strtod, as cJSON reads them, then uf_json_number; strings, which
+ * need no escaping here, copied with their quotes).  Anything else (an escape, a space,
+ * nesting deeper than 32, trailing bytes) is left to cJSON: a first pass only checks. */
+typedef struct tj {
+    const char *p, *end;
+    jw *w; /* NULL: check only */
+} tj;
+
+/* A string without escapes at t->p: its bytes between the quotes, or NULL. */
+static const char *tj_string(tj *t, size_t *len) {
+    if (t->p >= t->end || *t->p != '"') return NULL;
+    const char *s = ++t->p;
+    while (t->p < t->end && *t->p != '"') {
+        if (*t->p == '\\' || (unsigned char)*t->p < 0x20) return NULL;
+        t->p++;
+    }
+    if (t->p >= t->end) return NULL;
+    *len = (size_t)(t->p++ - s);
+    return s;
+}
+
+static int tj_value(tj *t, int depth) {
+    jw *w = t->w;
+    if (t->p >= t->end || depth > 32) return 0;
+    char c = *t->p;
+    if (c == '{' || c == '[') {
+        char close = c == '{' ? '}' : ']';
+        if (w) { put(w, &c, 1); w->depth++; w->first = 1; }
+        t->p++;
+        for (int k = 0; t->p < t->end && *t->p != close; k++) {
+            if (k && *t->p++ != ',') return 0;
+            const char *key = NULL;
+            size_t kn = 0;
+            if (close == '}' && (!(key = tj_string(t, &kn)) || t->p >= t->end || *t->p++ != ':')) return 0;
+            if (w) { /* item() with the key's bytes, which need no escaping */
+                newline(w, !w->first);
+                w->first = 0;
+                if (key) { put(w, key - 1, kn + 2); put(w, ": ", 2); }
+            }
+            if (!tj_value(t, depth + 1)) return 0;
+        }
+        if (t->p >= t->end) return 0;
+        t->p++;
+        if (w) end(w, close);
+        return 1;
+    }
+    if (c == '"') {
+        size_t n = 0;
+        const char *s = tj_string(t, &n);
+        if (s && w) put(w, s - 1, n + 2);
+        return s != NULL;
+    }
+    static const struct { const char *word; size_t n; } kWords[] = {{"true", 4}, {"false", 5}, {"null", 4}};
+    for (size_t i = 0; i < 3; i++) {
+        if ((size_t)(t->end - t->p) >= kWords[i].n && memcmp(t->p, kWords[i].word, kWords[i].n) == 0) {
+            if (w) put(w, kWords[i].word, kWords[i].n);
+            t->p += kWords[i].n;
+            return 1;
+        }
+    }
+    char b[64];
+    size_t n = 0;
+    while (t->p + n < t->end && n < sizeof b - 1 && strchr("0123456789+-.eE", t->p[n]) && t->p[n]) n++;
+    if (n == 0 || n == sizeof b - 1) return 0;
+    memcpy(b, t->p, n);
+    b[n] = '\0';
+    char *after;
+    double v = strtod(b, &after);
+    if (after != b + n) return 0;
+    t->p += n;
+    if (w) {
+        uf_json_number(v, b, sizeof b);
+        put(w, b, strlen(b));
+    }
+    return 1;
+}
+
+/* Writes member `key` from compact text when tj_value can; 0 (nothing written) otherwise. */
+static int text_field(jw *w, const char *key, const char *text, size_t n, int array) {
+    if (n == 0 || text[0] != (array ? '[' : '{')) return 0;
+    tj check = {text, text + n, NULL};
+    if (!tj_value(&check, 0) || check.p != check.end) return 0;
+    item(w, key);
+    tj out = {text, text + n, w};
+    return tj_value(&out, 0);
+}
+
+/* metrics or warnings: the tree, or the text a hit kept (laid out from the text, or parsed
+ * here and dropped at once), or an empty container. */
 static void json_field(jw *w, const char *key, const cJSON *v, const char *text, size_t n, int array) {
+    if (!v && text && text_field(w, key, text, n, array)) return;
     cJSON *parsed = !v && text && n ? cJSON_ParseWithLength(text, n) : NULL;
     if (parsed && (array ? !cJSON_IsArray(parsed) : !cJSON_IsObject(parsed))) { cJSON_Delete(parsed); parsed = NULL; }
     if (v || parsed) value(w, key, v ? v : parsed);
@@ -262,8 +378,14 @@ static void stage_json(jw *w, const uf_workflow *wf, const uf_wf_stage *st, cons
         for (const char *p = r->published[k]; p && *p;) {
             const char *nl = strchr(p, '\n');
             size_t len = nl ? (size_t)(nl - p) : strlen(p);
-            char full[PATH_MAX + 512];
-            snprintf(full, sizeof full, "%s/%.*s", wf->results_dir, (int)len, p);
+            char full[PATH_MAX + 512]; /* results_dir "/" the line, cut as snprintf would */
+            size_t nd = strlen(wf->results_dir), cap = sizeof full - 1;
+            if (nd > cap) nd = cap;
+            memcpy(full, wf->results_dir, nd);
+            if (nd < cap) full[nd++] = '/';
+            size_t nr = len > cap - nd ? cap - nd : len;
+            memcpy(full + nd, p, nr);
+            full[nd + nr] = '\0';
             str(w, NULL, full);
             p = nl ? nl + 1 : p + len;
         }

@@ -134,7 +134,16 @@ uf_scalar_type uf_scalar_resolve(const char *s, size_t n) {
     static const char *const bools[] = {"true", "True", "TRUE", "false", "False", "FALSE", NULL};
     static const char *const specials[] = {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF",
                                            "-.inf", "-.Inf", "-.INF", ".nan", ".NaN", ".NAN", NULL};
-    if (n == 0 || one_of(s, n, nulls)) return UF_SNULL;
+    if (n == 0) return UF_SNULL;
+    /* most scalars are names and paths: a first byte that starts no null, bool or number
+     * (nor the NUL that all_in's strchr would take for a digit) makes a string at once */
+    switch (s[0]) {
+    case '~': case 'n': case 'N': case 't': case 'T': case 'f': case 'F': case '+': case '-': case '.':
+    case '0': case '1': case '2': case '3': case '4': case '5': case '6': case '7': case '8': case '9':
+    case '\0': break;
+    default: return UF_SSTR;
+    }
+    if (one_of(s, n, nulls)) return UF_SNULL;
     if (one_of(s, n, bools)) return UF_SBOOL;
     size_t sign = (s[0] == '-' || s[0] == '+');
     if (all_in(s + sign, n - sign, "0123456789")) return UF_SINT;

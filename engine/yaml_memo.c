@@ -16,6 +16,7 @@
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "engine/fs.h"
@@ -86,8 +87,7 @@ uf_ynode *uf_ymemo_get(const char *folder, const char *abs, const unsigned char 
     void *map = fstat(fd, &sb) == 0 && sb.st_size > MAGIC_LEN + 32 && (uintmax_t)sb.st_size < kMaxBytes
                     ? mmap(NULL, (size_t)sb.st_size, PROT_READ, MAP_PRIVATE, fd, 0)
                     : MAP_FAILED;
-    close(fd);
-    if (map == MAP_FAILED) return NULL;
+    if (map == MAP_FAILED) { close(fd); return NULL; }
     const char *text = map;
     size_t n = (size_t)sb.st_size;
     uf_ynode *root = NULL;
@@ -97,6 +97,9 @@ uf_ynode *uf_ymemo_get(const char *folder, const char *abs, const unsigned char 
         if (r.p != r.end) root = NULL; /* trailing bytes: not ours */
     }
     munmap(map, n);
+    /* a hit marks the memo as used for gc, once a day (the first hit of a day), as actions are */
+    if (root && (long)(sb.st_mtim.tv_sec / 86400) != (long)(time(NULL) / 86400)) (void)futimens(fd, NULL);
+    close(fd);
     return root; /* a failed read leaves some nodes in the arena; they are freed with it */
 }
 

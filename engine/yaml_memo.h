@@ -12,6 +12,8 @@
  * ignored and the file is parsed; a file that does not parse is never remembered.  Shared
  * (aliased) nodes are written once per use, up to a size bound beyond which the tree is
  * simply not remembered; error messages are unaffected (they re-read the user's file).
+ * The first hit of a day refreshes the memo's mtime, so its mtime's day is the last day it
+ * was used: gc (cache_gc.c) removes memos whose last day of use ended before --keep-days.
  */
 #ifndef UF_ENGINE_YAML_MEMO_H
 #define UF_ENGINE_YAML_MEMO_H

@@ -2,9 +2,11 @@
  *
  * The memo is checked by counting real hashing (uf_cache_files_hashed) across runs and by
  * falsifying its file (a believed lie proves the memo answered); gc by backdating the
- * mtimes of actions, objects and temporaries and checking what survives.
+ * mtimes of actions, objects, temporaries, plan states and YAML memos and checking what
+ * survives.
  */
 #include <cjson/cJSON.h>
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -12,10 +14,13 @@
 #include <string.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "engine/cache.h"
 #include "engine/fs.h"
+#include "engine/hash.h"
+#include "engine/yaml_memo.h"
 #include "tests/engine/cache_fixture.h"
 #include "tests/test.h"
 
@@ -356,6 +361,105 @@ static void gc_should_drop_memo_entries_unused_for_keep_days(void) {
     cleanup(c, dir);
 }
 
+/* --------------------------------------------------- plan states, YAML memos ---- */
+
+static int exists(const char *dir, const char *rel) {
+    char p[4400];
+    snprintf(p, sizeof p, "%s/%s", dir, rel);
+    return access(p, F_OK) == 0;
+}
+
+/* Seconds back to a moment of yesterday (UTC), however late today it is. */
+static double age_of_yesterday(void) { return (double)(time(NULL) % 86400) + 60.0; }
+
+static void gc_should_remove_plan_states_and_yaml_memos_whose_last_day_of_use_is_past_keep_days(void) {
+    char *dir;
+    uf_cache *c = open_fresh(&dir);
+    const char *cd = uf_cache_dir(c);
+    char p[4400];
+    snprintf(p, sizeof p, "%s/state/plan", cd);
+    CHECK_INT(mkdir(p, 0777), 0);
+    snprintf(p, sizeof p, "%s/state/yaml", cd);
+    CHECK_INT(mkdir(p, 0777), 0);
+    snprintf(p, sizeof p, "%s/state/runs", cd);
+    CHECK_INT(mkdir(p, 0777), 0);
+    static const struct { const char *rel; double age_days; int kept_3, kept_0; } kFiles[] = {
+        {"state/plan/gone-1a2b.tsv", 10, 0, 0},        /* a workflow not run for 10 days */
+        {"state/plan/old-3c4d.json", 10, 0, 0},        /* the JSON state of earlier versions */
+        {"state/plan/week-5e6f.tsv", 2.5, 1, 0},       /* used 2.5 days ago: within 3 days */
+        {"state/plan/today-7a8b.tsv", 0, 1, 1},        /* used today: its day is not over */
+        {"state/plan/notes.txt", 10, 1, 1},            /* not ours: left alone */
+        {"state/yaml/0123456789abcdef0123456789abcdef.ydoc", 10, 0, 0},
+        {"state/yaml/fedcba9876543210fedcba9876543210.ydoc", 0, 1, 1},
+        {"state/runs/gone-1a2b.json", 10, 1, 1},       /* the newest run stays (a gc root) */
+    };
+    enum { NF = sizeof kFiles / sizeof kFiles[0] };
+    for (size_t i = 0; i < NF; i++) {
+        snprintf(p, sizeof p, "%s/%s", cd, kFiles[i].rel);
+        write_text(p, i + 1 == NF ? "{\"keys\": [], \"time\": 0, \"workflow\": \"gone-1a2b\"}\n" : "x\n",
+                   kFiles[i].age_days * 86400.0);
+    }
+    /* writers' leftovers: an old one goes, a fresh one (a write under way) stays */
+    snprintf(p, sizeof p, "%s/state/yaml/.uf-old.tmp", cd);
+    write_text(p, "partial", 7200);
+    snprintf(p, sizeof p, "%s/state/plan/.uf-new.tmp", cd);
+    write_text(p, "partial", 60);
+    uf_gc_stats st;
+    uf_error err = {0};
+    CHECK_OK(uf_cache_gc(c, 3, &st, &err), &err);
+    for (size_t i = 0; i < NF; i++) {
+        int kept = exists(cd, kFiles[i].rel);
+        if (kept != kFiles[i].kept_3) fprintf(stderr, "  keep-days 3: %s %s\n", kFiles[i].rel, kept ? "kept" : "removed");
+        CHECK_INT(kept, kFiles[i].kept_3);
+    }
+    CHECK(!exists(cd, "state/yaml/.uf-old.tmp") && exists(cd, "state/plan/.uf-new.tmp"));
+    CHECK_INT(st.state_removed, 4);
+    /* keep-days 0 keeps what was used today only; yesterday's last minute is gone */
+    snprintf(p, sizeof p, "%s/state/plan/yesterday-9c0d.tsv", cd);
+    write_text(p, "x\n", age_of_yesterday());
+    CHECK_OK(uf_cache_gc(c, 0, &st, &err), &err);
+    for (size_t i = 0; i < NF; i++) CHECK_INT(exists(cd, kFiles[i].rel), kFiles[i].kept_0);
+    CHECK(!exists(cd, "state/plan/yesterday-9c0d.tsv"));
+    CHECK_INT(st.state_removed, 2);
+    cleanup(c, dir);
+}
+
+static void a_yaml_memo_hit_should_mark_the_memo_used_today_so_gc_keeps_it(void) {
+    char *dir;
+    uf_cache *c = open_fresh(&dir);
+    char folder[4300];
+    snprintf(folder, sizeof folder, "%s/state/yaml", uf_cache_dir(c));
+    static const char kYaml[] = "name: used\nstages: {a: {run: t, params: {x: 1}}}\n";
+    uf_arena *a = uf_arena_new();
+    uf_error err = {0};
+    uf_ynode *root = uf_ydoc_parse(kYaml, strlen(kYaml), "wf.yaml", NULL, a, &err);
+    CHECK(root != NULL);
+    uf_hash h;
+    uf_hash_bytes(kYaml, strlen(kYaml), &h);
+    CHECK_INT(uf_ymemo_put(folder, "/abs/used.yaml", h.b, root), 0);
+    CHECK_INT(uf_ymemo_put(folder, "/abs/unused.yaml", h.b, root), 0);
+    CHECK_INT(count_entries(folder), 2);
+    /* both last used 5 days ago; then the used one is read once */
+    DIR *d = opendir(folder);
+    struct dirent *e;
+    while (d && (e = readdir(d)) != NULL) {
+        if (e->d_name[0] == '.') continue;
+        char p[4600];
+        snprintf(p, sizeof p, "%s/%s", folder, e->d_name);
+        set_mtime(p, 5 * 86400.0);
+    }
+    if (d) closedir(d);
+    CHECK(uf_ymemo_get(folder, "/abs/used.yaml", h.b, "wf.yaml", a) != NULL);
+    uf_gc_stats st;
+    CHECK_OK(uf_cache_gc(c, 1, &st, &err), &err);
+    CHECK_INT(st.state_removed, 1);
+    CHECK_INT(count_entries(folder), 1);
+    CHECK(uf_ymemo_get(folder, "/abs/used.yaml", h.b, "wf.yaml", a) != NULL);
+    CHECK(uf_ymemo_get(folder, "/abs/unused.yaml", h.b, "wf.yaml", a) == NULL);
+    uf_arena_free(a);
+    cleanup(c, dir);
+}
+
 int main(void) {
     UF_RUN(an_unchanged_input_should_not_be_hashed_again_in_the_next_run);
     UF_RUN(the_memo_file_should_answer_for_an_identical_stat);
@@ -366,5 +470,7 @@ int main(void) {
     UF_RUN(gc_should_stop_on_an_unreadable_run_record);
     UF_RUN(gc_should_remove_unheld_lock_files_only);
     UF_RUN(gc_should_drop_memo_entries_unused_for_keep_days);
+    UF_RUN(gc_should_remove_plan_states_and_yaml_memos_whose_last_day_of_use_is_past_keep_days);
+    UF_RUN(a_yaml_memo_hit_should_mark_the_memo_used_today_so_gc_keeps_it);
     return uf_test_done();
 }

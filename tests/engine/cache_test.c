@@ -302,6 +302,46 @@ static void concurrent_writers_should_never_corrupt_the_cache(void) {
 
 /* ----------------------------------------------------------------- locks ---- */
 
+/* Two runs started together on a new cache both create it: the one that finds no version
+ * file, then (a moment later) the other's layout, must see that the folder has just become a
+ * cache rather than call it "not an unwrapflow cache".  Openers start together on a barrier
+ * (a pipe closed by the parent); 20 rounds of 6 caught the race in most rounds. */
+static void openers_racing_to_create_one_cache_should_all_succeed(void) {
+    enum { ROUNDS = 20, N = 6 };
+    int failed = 0;
+    for (int round = 0; round < ROUNDS; round++) {
+        char *base = uf_test_tmpdir(), dir[4200];
+        snprintf(dir, sizeof dir, "%s/cache", base);
+        int go[2];
+        if (pipe(go) != 0) { CHECK(0); free(base); return; }
+        pid_t pids[N];
+        for (int k = 0; k < N; k++) {
+            if ((pids[k] = fork()) == 0) {
+                close(go[1]);
+                char b;
+                (void)read(go[0], &b, 1); /* returns 0 when the parent closes its end */
+                uf_error err = {0};
+                uf_cache *cc = uf_cache_open(dir, &err);
+                if (!cc) fprintf(stderr, "  opener %d: %s\n", k, err.msg);
+                uf_cache_close(cc);
+                _exit(cc ? 0 : 1);
+            }
+        }
+        close(go[0]);
+        close(go[1]);
+        for (int k = 0; k < N; k++) {
+            int status = 0;
+            waitpid(pids[k], &status, 0);
+            failed += !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+        }
+        uf_error err = {0};
+        uf_cache *c = uf_cache_open(dir, &err);
+        CHECK(c != NULL);
+        cleanup(c, base);
+    }
+    CHECK_INT(failed, 0);
+}
+
 static void a_held_lock_should_make_trylock_fail_until_released(void) {
     char *dir;
     uf_cache *c = open_fresh(&dir);
@@ -497,6 +537,7 @@ int main(void) {
     UF_RUN(a_crash_leftover_in_tmp_should_be_invisible_and_collected);
     UF_RUN(a_writer_killed_at_any_instant_should_leave_only_complete_files);
     UF_RUN(concurrent_writers_should_never_corrupt_the_cache);
+    UF_RUN(openers_racing_to_create_one_cache_should_all_succeed);
     UF_RUN(a_held_lock_should_make_trylock_fail_until_released);
     UF_RUN(lock_should_wait_for_the_holder);
     UF_RUN(unlock_should_release_even_when_a_forked_child_holds_the_descriptor);

@@ -315,13 +315,49 @@ static void two_concurrent_runs_on_one_cache_compute_each_key_once(void) {
 
 static const char kDiamond[] =
     "name: diamond\nresults: res\nstages:\n"
+    "  z1:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z1, seconds: 0.4}\n"
+    "  z2:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z2, seconds: 0.4}\n"
     "  src:\n    run: t_count\n    params: {counter: %1$s/count, tag: src}\n"
     "  l:\n    run: t_count\n    inputs: {in: src.out}\n    params: {counter: %1$s/count, tag: l, value: 2}\n"
     "  r:\n    run: t_count\n    inputs: {in: src.out}\n    params: {counter: %1$s/count, tag: r, value: 3}\n"
-    "  p:\n    run: t_pair\n    inputs: {a: l.out, b: r.out}\n    params: {counter: %1$s/count, tag: p}\n"
-    "  z1:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z1, seconds: 0.4}\n"
-    "  z2:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z2, seconds: 0.4}\n";
+    "  p:\n    run: t_pair\n    inputs: {a: l.out, b: r.out}\n    params: {counter: %1$s/count, tag: p}\n";
 
+/* When stage `id` ran, from the provenance in `results`: [*t0, *t1] in seconds since 1970
+ * (start is to the millisecond); 0 when it is not there. */
+static int ran_between(const char *results, const char *id, double *t0, double *t1) {
+    char path[4400];
+    snprintf(path, sizeof path, "%s/provenance.json", results);
+    char *text = th_read(path);
+    cJSON *prov = text ? cJSON_Parse(text) : NULL;
+    free(text);
+    int ok = 0;
+    const cJSON *st = NULL;
+    cJSON_ArrayForEach(st, cJSON_GetObjectItemCaseSensitive(prov, "stages")) {
+        const cJSON *sid = cJSON_GetObjectItemCaseSensitive(st, "id");
+        const cJSON *start = cJSON_GetObjectItemCaseSensitive(st, "start");
+        const cJSON *wall = cJSON_GetObjectItemCaseSensitive(st, "wall_s");
+        if (!cJSON_IsString(sid) || strcmp(sid->valuestring, id) || !cJSON_IsString(start) || !cJSON_IsNumber(wall))
+            continue;
+        struct tm tm = {0};
+        double sec = 0;
+        if (sscanf(start->valuestring, "%d-%d-%dT%d:%d:%lfZ", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour,
+                   &tm.tm_min, &sec) != 6)
+            break;
+        tm.tm_year -= 1900;
+        tm.tm_mon -= 1;
+        *t0 = (double)timegm(&tm) + sec;
+        *t1 = *t0 + wall->valuedouble;
+        ok = 1;
+    }
+    cJSON_Delete(prov);
+    if (!ok) fprintf(stderr, "--- no start and wall_s for '%s' in %s\n", id, path);
+    return ok;
+}
+
+/* Whether the two sleeps overlapped is read from the provenance (when each started, how long
+ * it took), not from the runs' wall times, which a loaded machine stretches at random: -j 2
+ * starts z1 and z2 (ready first, in file order) together, so they share most of their
+ * 0.4 s; -j 1 runs them one after the other (1 ms: the start's rounding). */
 static void j2_gives_byte_identical_results_to_j1_and_runs_independent_stages_at_once(void) {
     char wf[4200];
     char *dir = fixture(kDiamond, wf, sizeof wf);
@@ -330,12 +366,15 @@ static void j2_gives_byte_identical_results_to_j1_and_runs_independent_stages_at
     th_path(c2, sizeof c2, dir, "cache2");
     th_path(r1, sizeof r1, dir, "res1");
     th_path(r2, sizeof r2, dir, "res2");
-    double t0 = now_s();
     CHECK_INT(cli(dir, (const char *[]){"run", wf, "-j", "1", "--cache", c1, "--results", r1, NULL}, NULL, NULL), 0);
-    double t1 = now_s();
     CHECK_INT(cli(dir, (const char *[]){"run", wf, "-j2", "--cache", c2, "--results", r2, NULL}, NULL, NULL), 0);
-    double t2 = now_s();
-    CHECK(t2 - t1 < (t1 - t0) - 0.25); /* the two sleeps overlap */
+    double a0 = 0, a1 = 0, b0 = 0, b1 = 0;
+    CHECK(ran_between(r1, "z1", &a0, &a1) && ran_between(r1, "z2", &b0, &b1));
+    CHECK(a1 - a0 >= 0.4 && b1 - b0 >= 0.4);
+    CHECK(a1 <= b0 + 0.001 || b1 <= a0 + 0.001); /* -j 1: one after the other */
+    CHECK(ran_between(r2, "z1", &a0, &a1) && ran_between(r2, "z2", &b0, &b1));
+    CHECK(a1 - a0 >= 0.4 && b1 - b0 >= 0.4);
+    CHECK(b0 < a1 - 0.2 && a0 < b1 - 0.2); /* -j 2: at once, for 0.2 s at least */
     static const char *const kFiles[] = {"src/out.txt", "l/out.txt", "r/out.txt", "p/out.txt", "z1/out.txt", "z2/out.txt"};
     for (size_t i = 0; i < sizeof kFiles / sizeof kFiles[0]; i++) {
         char a[4400], b[4400];

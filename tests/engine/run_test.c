@@ -502,6 +502,58 @@ static void provenance_records_every_field(void) {
     fx_free(&f);
 }
 
+/* A hit writes metrics and warnings from the text the plan state kept, a miss from the
+ * stage's tree: the two provenances must agree byte for byte in those members, for numbers
+ * of every shape and for strings that need escaping (quote, backslash, tab, UTF-8). */
+static const char kMetrics[] =
+    "name: metrics\nresults: res\nstages:\n"
+    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: plain, value: 0.1}\n"
+    "  b:\n    run: t_count\n    params: {counter: %1$s/count, tag: \"q\\\"b\\\\t\\tz\", value: -2}\n"
+    "  c:\n    run: t_count\n    params: {counter: %1$s/count, tag: \"h\\u00e9llo {[,:]}\", value: 1e-300}\n"
+    "  d:\n    run: t_count\n    params: {counter: %1$s/count, tag: d, value: 9007199254740993.5}\n"
+    "  e:\n    run: t_count\n    params: {counter: %1$s/count, tag: e, value: 1.7976931348623157e308}\n"
+    "  f:\n    run: t_count\n    params: {counter: %1$s/count, tag: '', value: -0.0}\n";
+
+/* The "metrics" and "warnings" members of every stage of the provenance in dir, joined. */
+static char *metrics_text(const char *results) {
+    char path[4200];
+    snprintf(path, sizeof path, "%s/provenance.json", results);
+    char *t = th_read(path), *out = calloc(1, t ? strlen(t) + 1 : 1);
+    size_t n = 0;
+    for (const char *p = t ? strstr(t, "\"metrics\": ") : NULL; p && out; p = strstr(p, "\"metrics\": ")) {
+        const char *e = strstr(p, "\n\t\t}");
+        if (!e) break;
+        memcpy(out + n, p, (size_t)(e - p));
+        n += (size_t)(e - p);
+        p = e;
+    }
+    free(t);
+    return out;
+}
+
+static void a_hit_writes_metrics_and_warnings_exactly_as_the_run_that_made_them(void) {
+    fx f;
+    fx_init(&f, kMetrics);
+    th_run r;
+    run_set(&f, &r, NULL, NULL, 0);
+    CHECK_INT(r.rc, 0);
+    if (r.rc) fprintf(stderr, "--- %s\n%s\n", r.err, r.log ? r.log : "");
+    th_run_free(&r);
+    char *miss = metrics_text(f.results);
+    run_set(&f, &r, NULL, NULL, 0);
+    CHECK_INT(r.rc, 0);
+    CHECK(contains(r.log, "cached  f (t_count)"));
+    th_run_free(&r);
+    char *hit = metrics_text(f.results);
+    CHECK(miss && strstr(miss, "\"tag\": \"q\\\"b\\\\t\\tz\"") && strstr(miss, "negative"));
+    CHECK(miss && strstr(miss, "1e-300") && strstr(miss, "h\xc3\xa9llo {[,:]}"));
+    CHECK(miss && hit && strlen(miss) > 6 * 40); /* six stages, metrics and warnings each */
+    CHECK_STR(hit, miss);
+    free(miss);
+    free(hit);
+    fx_free(&f);
+}
+
 static void values_print_as_the_user_writes_them(void) {
     static const struct { const char *json, *text; } kCases[] = {
         {"1e-4", "1e-4"}, {"5e-4", "5e-4"}, {"0.5", "0.5"}, {"50", "50"}, {"-2.5", "-2.5"},
@@ -561,6 +613,7 @@ int main(void) {
     UF_RUN(published_files_are_copies_in_the_results_folder);
     UF_RUN(publish_refuses_a_symlink_pointing_out_of_the_results_folder);
     UF_RUN(provenance_records_every_field);
+    UF_RUN(a_hit_writes_metrics_and_warnings_exactly_as_the_run_that_made_them);
     UF_RUN(values_print_as_the_user_writes_them);
     UF_RUN(progress_draws_a_live_bar_on_a_terminal_and_plain_lines_otherwise);
     return uf_test_done();
