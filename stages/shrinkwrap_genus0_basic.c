@@ -12,8 +12,9 @@
  * shrinkwrap_final-iter_<name>_cMCF-Sref.obj in the seed), `watertight_in` (the input:
  * input_Sref_to_shrinkwrapping_<name>.obj), `genus0` (the alpha wrap before subdivision:
  * initial_genus0_shrinkwrap_Sref_<name>.obj), `iterations` (the seed's iter_stats, see
- * stages/core/shrinkwrap_stage.h).  Unlike the reference, a failed genus-0 search is a
- * warning, not silence (docs/COMPATIBILITY.md).
+ * stages/core/shrinkwrap_stage.h).  With make_manifold, an input that is not watertight is
+ * voxelised through a watertight version of it (`watertight_in` is then that version).  Unlike
+ * the reference, a failed genus-0 search is a warning, not silence (docs/COMPATIBILITY.md).
  */
 #include <stdlib.h>
 
@@ -58,7 +59,8 @@ int shrinkwrap_genus0_basic_run(uf_stage_ctx *sc, uf_error *err) {
     if (!rc) rc = geo_shrinkwrap_genus0_basic(&in, &o, &r, err);
     if (!rc) rc = uf_sw_record_from_result(&r, 0, NULL, &rec, err);
     if (!rc) rc = uf_write_mesh_output(sc, "mesh", &r.last, err);
-    if (!rc) rc = uf_write_mesh_output(sc, "watertight_in", &in, err);
+    /* the input as given, or its watertight version under make_manifold */
+    if (!rc) rc = uf_write_mesh_output(sc, "watertight_in", r.made_watertight ? &r.watertight : &in, err);
     if (!rc) rc = uf_write_mesh_output(sc, "genus0", &r.genus0, err);
     if (!rc) rc = uf_write_record_output(sc, "iterations", rec, err);
     if (!rc) {

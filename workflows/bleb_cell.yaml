@@ -70,7 +70,8 @@ stages:
              voxelize_dilate_ksize: 3, voxelize_erode_ksize: 2, extra_pad: 25,
              genus0_alpha_frac: 0.15, genus0_alpha_auto: true, genus0_tol: 1.0e-3,
              total_shrinkwrap_iters: 100, decay_rate: 0.75, remesh_iters: 10, conformalize: false,
-             min_size: 40.0e+3, upsample: 1, min_lr: 0.24, deltaL: 5.0e-4, alpha: 0.1, beta: 0.5,
+             min_size: 40.0e+3, upsample: 1, min_lr: 0.24, make_manifold: false, watertight_fraction: 0.1,
+             deltaL: 5.0e-4, alpha: 0.1, beta: 0.5,
              solver: pardiso, curvature_weighting: false, debugviz: true}
     publish:
       mesh: ["Step1_cMCF_reference/shrinkwrap_${basefname}_cMCF-Sref.obj",

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "stages/cgal/cgal_shim.h"
+#include "stages/core/laplacian.h"
 #include "stages/core/mesh_repair.h"
 #include "stages/core/mesh_topology.h"
 
@@ -179,5 +180,26 @@ int geo_alphawrap_once(const double *P, int n, double alpha, double offset, geo_
     free(label);
     if (rc) geo_mesh_free(out);
     info->euler = info->euler_raw;
+    return rc;
+}
+
+int geo_alphawrap_watertight(const geo_mesh *m, double fraction, geo_mesh *out, double *h, uf_error *err) {
+    if (!(fraction > 0) || !isfinite(fraction) || m->nf == 0)
+        return UF_ERR(err, UF_EINVAL, NULL, "'watertight_fraction' must be > 0, got '%g'", fraction);
+    double *A2 = malloc((size_t)m->nf * sizeof *A2), area = 0;
+    if (!A2) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the face areas");
+    geo_doublearea(m->V, m->F, m->nf, A2);
+    for (int i = 0; i < m->nf; i++) area += A2[i] / 2;
+    free(A2);
+    double leaf = sqrt(area / (fraction * m->nf));
+    if (!(leaf > 0) || !isfinite(leaf))
+        return UF_ERR(err, UF_EINVAL, NULL, "the mesh has no area: it cannot be made watertight");
+    geo_mesh raw;
+    geo_mesh_init(&raw);
+    long long chi = 0;
+    int rc = wrap_at(m->V, m->nv, leaf, leaf / 2, &raw, &chi, err);
+    if (!rc) rc = geo_mesh_largest_watertight(&raw, out, NULL, NULL, err);
+    geo_mesh_free(&raw);
+    if (h) *h = leaf;
     return rc;
 }

@@ -69,4 +69,13 @@ int geo_alphawrap_genus0(const double *P, int n, double alpha_min, double alpha_
 int geo_alphawrap_once(const double *P, int n, double alpha, double offset, geo_mesh *out, geo_alphawrap_info *info,
                        uf_error *err);
 
+/* make_manifold's watertight version of a mesh that is not (spec step1b §4.10).  The reference
+ * calls point-cloud-utils' make_mesh_watertight (Huang et al.'s Manifold) with resolution =
+ * fraction·nf octree leaves; Manifold is not available here, so: CGAL's alpha wrap of the
+ * vertices at the leaf size that many leaves give on the mesh's area, h = √(area /
+ * (fraction·nf)), with alpha = h and offset = h/2, then the largest watertight component.
+ * Holes narrower than about 2h are closed.  fraction > 0.  UF_ENUMERIC when no component
+ * is watertight. */
+int geo_alphawrap_watertight(const geo_mesh *m, double fraction, geo_mesh *out, double *h, uf_error *err);
+
 #endif

@@ -53,6 +53,7 @@ void geo_shrinkwrap_opts_default(geo_shrinkwrap_opts *o) {
     o->upsample = 1;
     o->min_lr = 0.24;
     o->deltaL = 5e-4;
+    o->watertight_fraction = 0.1;
     o->alpha = 0.2;
     o->beta = 0.5;
     o->keep_all_meshes = 1;
@@ -332,25 +333,79 @@ static int genus0_start(const geo_mesh *in, const double *P, const geo_shrinkwra
     return 0;
 }
 
-int geo_shrinkwrap_genus0_basic(const geo_mesh *in, const geo_shrinkwrap_opts *o, geo_shrinkwrap_result *r,
-                                uf_error *err) {
-    geo_shrinkwrap_result_free(r);
-    int rc = check_opts(o, 1, err);
-    if (!rc) rc = check_mesh(in, "input", err);
-    if (rc) return rc;
+/* shrinkwrap_genus0_basic with the binary made from `bin_src` (the input itself, or its
+ * watertight version under make_manifold). */
+static int basic(const geo_mesh *in, const geo_mesh *bin_src, const geo_shrinkwrap_opts *o, geo_shrinkwrap_result *r,
+                 uf_error *err) {
     double e_p = o->extra_pad, *field = NULL, *P = padded_points(in, e_p, err);
     geo_mesh wrap;
     geo_mesh_init(&wrap);
-    rc = P ? make_field(in, o, 1, &field, r, err) : UF_ENOMEM;
+    int rc = P ? make_field(bin_src, o, 1, &field, r, err) : UF_ENOMEM;
     if (!rc) rc = genus0_start(in, P, o, &wrap, r, err);
     if (!rc) rc = shifted(&r->genus0, &wrap, -e_p, err);
-    if (!rc) rc = geo_mesh_copy(&r->watertight, in, err);
+    if (!rc) rc = geo_mesh_copy(&r->watertight, bin_src, err);
     double t0 = now();
     if (!rc) rc = subdivide_to(&wrap, o->min_size, err);
     r->t_remesh += now() - t0;
     if (!rc) rc = epochs(&wrap, P, in->nv, field, o, r, err);
     geo_mesh_free(&wrap);
     free(field), free(P);
+    return rc;
+}
+
+/* The area-weighted centroid of the face barycentres (trimesh's center_mass of a surface). */
+static void centroid(const geo_mesh *m, double c[3]) {
+    double A = 0;
+    c[0] = c[1] = c[2] = 0;
+    for (int f = 0; f < m->nf; f++) {
+        const double *a = m->V + 3 * (size_t)m->F[3 * f], *b = m->V + 3 * (size_t)m->F[3 * f + 1],
+                     *d = m->V + 3 * (size_t)m->F[3 * f + 2];
+        double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+        double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+        double w = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) / 2;
+        for (int k = 0; k < 3; k++) c[k] += w * (a[k] + b[k] + d[k]) / 3;
+        A += w;
+    }
+    for (int k = 0; k < 3; k++) c[k] = A > 0 ? c[k] / A : 0;
+}
+
+static void move(geo_mesh *m, const double d[3]) {
+    for (int i = 0; i < m->nv; i++)
+        for (int k = 0; k < 3; k++) m->V[3 * i + k] += d[k];
+}
+
+int geo_shrinkwrap_genus0_basic(const geo_mesh *in, const geo_shrinkwrap_opts *o, geo_shrinkwrap_result *r,
+                                uf_error *err) {
+    geo_shrinkwrap_result_free(r);
+    int rc = check_opts(o, 1, err);
+    if (!rc) rc = check_mesh(in, "input", err);
+    if (rc) return rc;
+    geo_edge_stats es;
+    if ((rc = geo_edge_stats_compute(in->F, in->nf, &es, err)) != 0) return rc;
+    if (!o->make_manifold || es.watertight) {
+        rc = basic(in, in, o, r, err);
+    } else {
+        /* make_manifold (§4.10): the binary from a watertight version W; the input moved by
+         * c_W − c_in for the wrap and the flow, every result moved back */
+        geo_mesh W, moved;
+        geo_mesh_init(&W), geo_mesh_init(&moved);
+        double t0 = now(), cw[3], ci[3], off[3], back[3];
+        rc = geo_alphawrap_watertight(in, o->watertight_fraction, &W, &r->watertight_leaf, err);
+        r->t_alpha += now() - t0;
+        if (!rc) rc = geo_mesh_copy(&moved, in, err);
+        if (!rc) {
+            centroid(&W, cw), centroid(in, ci);
+            for (int k = 0; k < 3; k++) off[k] = cw[k] - ci[k], back[k] = -off[k];
+            move(&moved, off);
+            rc = basic(&moved, &W, o, r, err);
+        }
+        if (!rc) {
+            move(&r->last, back), move(&r->genus0, back), move(&r->watertight, back);
+            for (int k = 0; k < r->n; k++) move(&r->iter[k], back);
+            r->made_watertight = 1;
+        }
+        geo_mesh_free(&W), geo_mesh_free(&moved);
+    }
     if (rc) geo_shrinkwrap_result_free(r);
     return rc;
 }

@@ -20,8 +20,11 @@
  * mesh (subdivided wrap / in), k = e+1 the mesh after epoch e.  The alpha search and the
  * component pick are stages/core/alphawrap_genus0.h.
  * curvature_weighting multiplies the field by the normalised |mean curvature| of the
- * binary's SDF (field_weight.h).  Not implemented (UF_EINVAL): upsample ≠ 1; make_manifold
- * has no option (no Manifold library).
+ * binary's SDF (field_weight.h).  make_manifold (basic, an input that is not watertight):
+ * the binary comes from a watertight wrap of the input (geo_alphawrap_watertight, our stand-in
+ * for point-cloud-utils' Manifold); as the reference, the input is moved by c_w − c_in (the
+ * area-weighted centroids) for the wrap and the flow, and every result is moved back; the
+ * `watertight` result is that wrap.  Not implemented (UF_EINVAL): upsample ≠ 1.
  * Ownership: the result owns everything; geo_shrinkwrap_result_free accepts NULL.  r must
  * be initialised (geo_shrinkwrap_result_init); the functions free what it held first and
  * leave it empty on failure.
@@ -54,6 +57,9 @@ typedef struct geo_shrinkwrap_opts {
     double upsample;           /* 1 (only 1 is supported: see docs/COMPATIBILITY.md) */
     double min_lr;             /* 0.24 */
     double deltaL;             /* 5e-4 */
+    int make_manifold;         /* 0; basic only: a non-watertight input gets a watertight version
+                                  (geo_alphawrap_watertight) for the binary, centroids aligned */
+    double watertight_fraction;/* 0.1: the resolution of that version (alphawrap_genus0.h) */
     double alpha, beta;        /* 0.2, 0.5 */
     int curvature_weighting;   /* 0 */
     int keep_all_meshes;       /* 1: every iterate in iter[]; 0: only entries 0, best, last
@@ -89,6 +95,9 @@ typedef struct geo_shrinkwrap_result {
     size_t vol_dims[3];   /* the padded binary / field grid */
     /* wall seconds: voxelize, alpha search, field, active-contour solves, remesh+subdivide, chamfer */
     double t_voxelize, t_alpha, t_field, t_solve, t_remesh, t_chamfer;
+    /* make_manifold: 1 when the input was not watertight and was wrapped, at leaf size h */
+    int made_watertight;
+    double watertight_leaf;
 } geo_shrinkwrap_result;
 
 void geo_shrinkwrap_result_init(geo_shrinkwrap_result *r);

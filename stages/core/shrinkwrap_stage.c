@@ -26,6 +26,8 @@ int uf_shrinkwrap_params(uf_stage_ctx *sc, int attract, geo_shrinkwrap_opts *o, 
         o->genus0_alpha_auto = uf_param_bool(sc, "genus0_alpha_auto");
         o->genus0_offset = uf_param_number(sc, "genus0_offset");
         o->genus0_tol = uf_param_number(sc, "genus0_tol");
+        o->make_manifold = uf_param_bool(sc, "make_manifold");
+        o->watertight_fraction = uf_param_number(sc, "watertight_fraction");
     }
     o->total_shrinkwrap_iters = clamp_int(uf_param_int(sc, "total_shrinkwrap_iters"));
     o->decay_rate = uf_param_number(sc, "decay_rate");
@@ -211,6 +213,8 @@ void uf_shrinkwrap_metrics(uf_stage_ctx *sc, const geo_shrinkwrap_result *r, int
         uf_metric_number(sc, "alpha_used", r->alpha_used);
         uf_metric_number(sc, "n_wraps", r->n_wraps);
         uf_metric_bool(sc, "genus0_reached", r->genus0_reached);
+        uf_metric_bool(sc, "made_watertight", r->made_watertight);
+        if (r->made_watertight) uf_metric_number(sc, "watertight_leaf_size", r->watertight_leaf);
         if (!r->genus0_reached)
             uf_warn(sc, "the alpha wrap at the upper bound of the search (alpha %g) is not genus 0: the shrinkwrap "
                         "starts from a mesh that is not genus 0 (raise genus0_alpha_frac, or set "

@@ -128,6 +128,38 @@ static void a_sphere_should_be_wrapped_when_skip_is_off(void) {
     uf_harness_free(&h);
 }
 
+static void an_open_surface_should_be_made_watertight_with_make_manifold(void) {
+    /* a sphere with a few faces cut out: Euler 1, not watertight */
+    geo_mesh m;
+    geo_mesh_init(&m);
+    make_icosphere(3, 20, kC, &m.V, &m.nv, &m.F, &m.nf);
+    m.nf -= 3;
+    char path[4200];
+    snprintf(path, sizeof path, "%s.open.ply", g_sphere);
+    uf_error err = {0};
+    CHECK_OK(geo_mesh_write_ply(path, &m, &err), &err);
+    geo_mesh_free(&m);
+    char p[2048];
+    snprintf(p, sizeof p, "%.*s, \"make_manifold\": true, \"watertight_fraction\": 0.1}", (int)strlen(kParams) - 1,
+             kParams);
+    uf_harness h;
+    CHECK_INT(uf_harness_run(&h, "shrinkwrap_genus0_basic", p, (const char *const[]){"mesh", path, NULL}), 0);
+    if (h.rc) printf("  stage error: %s\n", h.err.msg);
+    CHECK_NEAR(uf_harness_metric(&h, "made_watertight"), 1, 0);
+    geo_mesh w, last;
+    sw_read(uf_harness_output(&h, "watertight_in"), &w);
+    sw_check_closed(&w, 2);
+    sw_read(uf_harness_output(&h, "mesh"), &last);
+    sw_check_closed(&last, 2);
+    /* the results are in the input's frame: the last iterate surrounds the sphere's centre */
+    double c[3] = {0, 0, 0};
+    for (int i = 0; i < last.nv; i++)
+        for (int d = 0; d < 3; d++) c[d] += last.V[3 * i + d] / last.nv;
+    for (int d = 0; d < 3; d++) CHECK_NEAR(c[d], kC[d], 1.0);
+    geo_mesh_free(&w), geo_mesh_free(&last);
+    uf_harness_free(&h);
+}
+
 static void fewer_total_iterations_than_one_epoch_should_fail_naming_them(void) {
     uf_harness h;
     int rc = uf_harness_run(&h, "shrinkwrap_genus0_basic",
@@ -148,6 +180,7 @@ int main(void) {
     UF_RUN(a_genus0_input_should_pass_through_untouched);
     UF_RUN(a_genus1_knot_should_become_a_close_genus0_surface);
     UF_RUN(a_sphere_should_be_wrapped_when_skip_is_off);
+    UF_RUN(an_open_surface_should_be_made_watertight_with_make_manifold);
     UF_RUN(fewer_total_iterations_than_one_epoch_should_fail_naming_them);
     return uf_test_done();
 }
