@@ -47,6 +47,6 @@ uf_add_test(punchout_test SOURCES tests/core/punchout_test.c tests/core/pycheck.
 # ---- uf_shrinkwrap: stages/core/shrinkwrap.c ----
 uf_add_library(uf_shrinkwrap
   SOURCES stages/core/shrinkwrap.c stages/core/alphawrap_genus0.c stages/core/field_weight.c
-  DEPS uf_contour uf_attract uf_geom uf_binary uf_mesh uf_engine)
+  DEPS uf_contour uf_attract uf_sphere uf_geom uf_binary uf_mesh uf_engine)  # uf_sphere: the surface centroid
 uf_add_test(shrinkwrap_test SOURCES tests/core/shrinkwrap_test.c LIBS uf_shrinkwrap uf_mc uf_engine LABELS slow)
 uf_add_test(field_weight_test SOURCES tests/core/field_weight_test.c tests/core/pycheck.c LIBS uf_shrinkwrap uf_engine)

@@ -77,5 +77,9 @@ void uf_warn(uf_stage_ctx *sc, const char *fmt, ...) __attribute__((format(print
 void uf_progress(uf_stage_ctx *sc, double fraction); /* 0..1 */
 /* Non-zero once the run has been cancelled (SIGINT/SIGTERM); long loops should check it. */
 int uf_cancelled(const uf_stage_ctx *sc);
+/* The two above with the kernels' hook signatures (`void (*progress)(void *user, double)`,
+ * `int (*cancelled)(void *user)`), user = the stage's uf_stage_ctx. */
+void uf_progress_hook(void *sc, double fraction);
+int uf_cancelled_hook(void *sc);
 
 #endif

@@ -297,3 +297,6 @@ int uf_stage_result_read(const char *path, int *ok, uf_error *stage_err, cJSON *
     *warnings = cJSON_IsArray(w) ? w : (cJSON_Delete(w), cJSON_CreateArray());
     return 0;
 }
+
+void uf_progress_hook(void *sc, double fraction) { uf_progress(sc, fraction); }
+int uf_cancelled_hook(void *sc) { return uf_cancelled(sc); }

@@ -36,9 +36,6 @@ const uf_port conformalized_mean_curvature_flow_outputs[] = {
     {NULL, NULL, 0, NULL},
 };
 
-static void on_progress(void *user, double f) { uf_progress(user, f); }
-static int on_cancel(void *user) { return uf_cancelled(user); }
-
 static int iterations_record(const geo_cmcf_result *r, const geo_mesh *m, geo_record *rec, uf_error *err) {
     size_t dv[3] = {(size_t)m->nv, 3, (size_t)r->n_iter + 1}, df[2] = {(size_t)m->nf, 3};
     int64_t *f = malloc(sizeof *f * 3 * (size_t)m->nf);
@@ -89,7 +86,7 @@ int conformalized_mean_curvature_flow_run(uf_stage_ctx *sc, uf_error *err) {
     o.conformalize = uf_param_bool(sc, "conformalize");
     o.robust_L = uf_param_bool(sc, "robust_L");
     o.mollify_factor = uf_param_number(sc, "mollify_factor");
-    o.progress = on_progress, o.cancelled = on_cancel, o.user = sc;
+    o.progress = uf_progress_hook, o.cancelled = uf_cancelled_hook, o.user = sc;
     const char *solver = uf_param_string(sc, "solver");
     geo_mesh m;
     geo_mesh_init(&m);

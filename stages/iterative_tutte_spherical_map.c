@@ -30,9 +30,6 @@ const uf_port iterative_tutte_spherical_map_outputs[] = {
     {NULL, NULL, 0, NULL},
 };
 
-static void on_progress(void *user, double f) { uf_progress(user, f); }
-static int on_cancel(void *user) { return uf_cancelled(user); }
-
 static int clamp(long long v) { return v > 100000 ? 100000 : v < 0 ? 0 : (int)v; }
 
 static int write_record(uf_stage_ctx *sc, const geo_tutte_result *r, uf_error *err) {
@@ -59,7 +56,7 @@ int iterative_tutte_spherical_map_run(uf_stage_ctx *sc, uf_error *err) {
     o.max_iter = clamp(uf_param_int(sc, "max_iter"));
     o.mollify_factor = uf_param_number(sc, "mollify_factor");
     o.scale = uf_param_number(sc, "scale");
-    o.progress = on_progress, o.cancelled = on_cancel, o.user = sc;
+    o.progress = uf_progress_hook, o.cancelled = uf_cancelled_hook, o.user = sc;
     geo_mesh m;
     geo_mesh_init(&m);
     geo_tutte_result r;

@@ -9,9 +9,6 @@
 #include "stages/core/artifact.h"
 #include "stages/core/curve_plot.h"
 
-static void on_progress(void *user, double f) { uf_progress(user, f); }
-static int on_cancel(void *user) { return uf_cancelled(user); }
-
 static int clamp_int(long long v) { return v > 1000000 ? 1000000 : v < 0 ? 0 : (int)v; }
 
 int uf_distortion_flow_params(uf_stage_ctx *sc, geo_adf_opts *o, uf_error *err) {
@@ -27,7 +24,7 @@ int uf_distortion_flow_params(uf_stage_ctx *sc, geo_adf_opts *o, uf_error *err) 
     o->robust_L = uf_param_bool(sc, "robust_L");
     o->mollify_factor = uf_param_number(sc, "mollify_factor");
     o->run_to_max_iter = uf_param_bool(sc, "run_to_max_iter");
-    o->progress = on_progress, o->cancelled = on_cancel, o->user = sc;
+    o->progress = uf_progress_hook, o->cancelled = uf_cancelled_hook, o->user = sc;
     /* flip_delaunay, eps, debugviz: accepted, no effect (as in the reference) */
     (void)uf_param_bool(sc, "flip_delaunay"), (void)uf_param_number(sc, "eps"), (void)uf_param_bool(sc, "debugviz");
     return 0;

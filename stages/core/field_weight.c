@@ -45,18 +45,24 @@ static double min_from(const double *a, size_t from, size_t n) {
 
 /* numpy's linear percentile: position q = p/100·(n−1) between the sorted values x[⌊q⌋] and
  * x[⌊q⌋+1], with numpy's lerp (a + t(b − a), or b − (b − a)(1 − t) for t ≥ ½). */
-int geo_percentile(const double *x, size_t n, double p, double *out, uf_error *err) {
+int geo_percentiles(const double *x, size_t n, const double *p, size_t m, double *out, uf_error *err) {
     double *a = malloc(n * sizeof *a);
     if (!a) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a percentile of %zu values", n);
-    memcpy(a, x, n * sizeof *a);
-    double q = p / 100.0 * (double)(n - 1);
-    size_t k = (size_t)floor(q);
-    if (k >= n - 1) k = n - 1;
-    double t = q - (double)k, lo = select_kth(a, n, k);
-    double hi = k + 1 < n ? min_from(a, k + 1, n) : lo; /* after selection, a[k+1..] ≥ a[k] */
+    memcpy(a, x, n * sizeof *a); /* selection only permutes a: one copy serves every p */
+    for (size_t j = 0; j < m; j++) {
+        double q = p[j] / 100.0 * (double)(n - 1);
+        size_t k = (size_t)floor(q);
+        if (k >= n - 1) k = n - 1;
+        double t = q - (double)k, lo = select_kth(a, n, k);
+        double hi = k + 1 < n ? min_from(a, k + 1, n) : lo; /* after selection, a[k+1..] ≥ a[k] */
+        out[j] = t >= 0.5 ? hi - (hi - lo) * (1 - t) : lo + t * (hi - lo);
+    }
     free(a);
-    *out = t >= 0.5 ? hi - (hi - lo) * (1 - t) : lo + t * (hi - lo);
     return 0;
+}
+
+int geo_percentile(const double *x, size_t n, double p, double *out, uf_error *err) {
+    return geo_percentiles(x, n, &p, 1, out, err);
 }
 
 int geo_curvature_weight_field(const double *sdf, const size_t dims[3], double *field, uf_error *err) {
@@ -72,12 +78,13 @@ int geo_curvature_weight_field(const double *sdf, const size_t dims[3], double *
         }
         rc = geo_divergence(g, g + n, g + 2 * n, dims, NULL, H, err);
     }
-    double p0 = 0, p1 = 0;
+    const double ps[2] = {0.01, 99.99};
+    double pv[2] = {0, 0};
     if (!rc) {
         for (size_t i = 0; i < n; i++) H[i] = fabs(-0.5 * H[i]);
-        rc = geo_percentile(H, n, 0.01, &p0, err);
+        rc = geo_percentiles(H, n, ps, 2, pv, err);
     }
-    if (!rc) rc = geo_percentile(H, n, 99.99, &p1, err);
+    double p0 = pv[0], p1 = pv[1];
     for (size_t i = 0; !rc && i < n; i++) {
         /* numpy.interp(x, (p0, p1), (0, 1)): 0 at or below p0, 1 at or above p1 */
         double w = H[i] <= p0 ? 0.0 : H[i] >= p1 ? 1.0 : (H[i] - p0) / (p1 - p0);

@@ -30,6 +30,7 @@
 #include "stages/core/kdtree.h"
 #include "stages/core/mesh_topology.h"
 #include "stages/core/surface_remesh.h"
+#include "stages/core/tutte_sphere.h"
 #include "stages/core/upsample.h"
 #include "stages/core/voxelize.h"
 
@@ -353,22 +354,6 @@ static int basic(const geo_mesh *in, const geo_mesh *bin_src, const geo_shrinkwr
     return rc;
 }
 
-/* The area-weighted centroid of the face barycentres (trimesh's center_mass of a surface). */
-static void centroid(const geo_mesh *m, double c[3]) {
-    double A = 0;
-    c[0] = c[1] = c[2] = 0;
-    for (int f = 0; f < m->nf; f++) {
-        const double *a = m->V + 3 * (size_t)m->F[3 * f], *b = m->V + 3 * (size_t)m->F[3 * f + 1],
-                     *d = m->V + 3 * (size_t)m->F[3 * f + 2];
-        double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-        double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-        double w = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) / 2;
-        for (int k = 0; k < 3; k++) c[k] += w * (a[k] + b[k] + d[k]) / 3;
-        A += w;
-    }
-    for (int k = 0; k < 3; k++) c[k] = A > 0 ? c[k] / A : 0;
-}
-
 static void move(geo_mesh *m, const double d[3]) {
     for (int i = 0; i < m->nv; i++)
         for (int k = 0; k < 3; k++) m->V[3 * i + k] += d[k];
@@ -394,7 +379,7 @@ int geo_shrinkwrap_genus0_basic(const geo_mesh *in, const geo_shrinkwrap_opts *o
         r->t_alpha += now() - t0;
         if (!rc) rc = geo_mesh_copy(&moved, in, err);
         if (!rc) {
-            centroid(&W, cw), centroid(in, ci);
+            geo_surface_centroid(W.V, W.F, W.nf, cw), geo_surface_centroid(in->V, in->F, in->nf, ci);
             for (int k = 0; k < 3; k++) off[k] = cw[k] - ci[k], back[k] = -off[k];
             move(&moved, off);
             rc = basic(&moved, &W, o, r, err);

@@ -6,9 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void on_progress(void *user, double f) { uf_progress(user, f); }
-static int on_cancel(void *user) { return uf_cancelled(user); }
-
 static int clamp_int(long long v) { return v > 100000000 ? 100000000 : v < 0 ? 0 : (int)v; }
 
 int uf_shrinkwrap_params(uf_stage_ctx *sc, int attract, geo_shrinkwrap_opts *o, uf_error *err) {
@@ -43,9 +40,8 @@ int uf_shrinkwrap_params(uf_stage_ctx *sc, int attract, geo_shrinkwrap_opts *o, 
     o->keep_all_meshes = uf_param_bool(sc, "keep_all_meshes");
     /* solver: every choice is the same SPD system, solved by CHOLMOD; debugviz: plots only */
     (void)uf_param_string(sc, "solver"), (void)uf_param_bool(sc, "debugviz");
-    o->progress = on_progress, o->cancelled = on_cancel, o->user = sc;
-    if (o->remesh_iters < 1)
-        return UF_ERR(err, UF_EINVAL, NULL, "remesh_iters must be at least 1 (it is the number of steps per epoch)");
+    o->progress = uf_progress_hook, o->cancelled = uf_cancelled_hook, o->user = sc;
+    /* remesh_iters ≥ 1: the schema and the kernel check it */
     if (o->total_shrinkwrap_iters < o->remesh_iters)
         return UF_ERR(err, UF_EINVAL, NULL,
                       "total_shrinkwrap_iters (%d) is smaller than remesh_iters (%d): no epoch would run; raise "
