@@ -14,6 +14,7 @@ uf_add_library(uf_engine
     engine/memo.c
     engine/plan.c
     engine/planstate.c
+    engine/prefetch.c
     engine/progress.c
     engine/provenance.c
     engine/publish.c
@@ -29,7 +30,7 @@ uf_add_library(uf_engine
     engine/workflow.c
     engine/yaml_doc.c
     engine/yaml_memo.c
-  DEPS PkgConfig::YAML PkgConfig::CJSON PkgConfig::CRYPTO)
+  DEPS PkgConfig::YAML PkgConfig::CJSON PkgConfig::CRYPTO Threads::Threads)
 target_compile_definitions(uf_engine PUBLIC UF_VERSION="${PROJECT_VERSION}")
 # the git commit for --version and the provenance (as of configure time; "unknown" outside git)
 execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short=12 HEAD
@@ -59,5 +60,6 @@ target_link_libraries(uf_test_cli PRIVATE uf_test_stages)
 uf_add_test(run_test SOURCES tests/engine/run_test.c LIBS uf_test_stages LABELS slow)
 uf_add_test(cli_test SOURCES tests/engine/cli_test.c LIBS uf_test_stages LABELS slow)
 uf_add_test(planstate_test SOURCES tests/engine/planstate_test.c LIBS uf_test_stages)
+uf_add_test(prefetch_test SOURCES tests/engine/prefetch_test.c LIBS uf_test_stages)
 uf_add_test(yaml_memo_test SOURCES tests/engine/yaml_memo_test.c LIBS uf_test_stages)
 add_dependencies(cli_test uf_test_cli)

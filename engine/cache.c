@@ -182,8 +182,11 @@ void uf_cache_object_path(const uf_cache *c, const uf_hash *h, char *out, size_t
     snprintf(out, n, "%s/objects/sha256/%.2s/%s", c->dir, hex, hex + 2);
 }
 
+void uf_cache_set_known(uf_cache *c, uf_cache_known_fn fn, void *ctx) { c->known = fn, c->known_ctx = ctx; }
+
 int uf_cache_has_object(const uf_cache *c, const uf_hash *h) {
     char path[UF_CACHE_PATH];
+    if (c->known && c->known(c->known_ctx, h)) return 1;
     if (c->objects_fd >= 0) { /* "ab/cdef...": two path components instead of the full walk */
         char hex[66];
         uf_hash_hex(h, hex);

@@ -65,6 +65,12 @@ void uf_cache_set_durable(uf_cache *c, int on);
 /* Path of the object with hash h (it may not exist); writes at most n bytes. */
 void uf_cache_object_path(const uf_cache *c, const uf_hash *h, char *out, size_t n);
 int uf_cache_has_object(const uf_cache *c, const uf_hash *h);
+/* Answers looked up ahead of time (prefetch.h): known(ctx, h) returns 1 when object h was
+ * seen in the store moments ago under this run's shared lock (so gc cannot have removed it
+ * since), else 0, and has_object then looks at the store itself.  fn NULL removes it; ctx
+ * is borrowed and must outlive its use here. */
+typedef int (*uf_cache_known_fn)(void *ctx, const uf_hash *h);
+void uf_cache_set_known(uf_cache *c, uf_cache_known_fn fn, void *ctx);
 /* A fresh unique path under tmp/ ending in `suffix` (e.g. ".ply"); the file exists, empty,
  * so the name is reserved (open it with O_TRUNC, or replace it); caller frees the string
  * and, if it never puts the file, unlinks it (gc removes tmp/ files older than an hour). */

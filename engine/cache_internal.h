@@ -31,6 +31,8 @@ struct uf_cache {
     uf_memo_entry *memo;
     size_t memo_cap, memo_n;
     size_t files_hashed;
+    uf_cache_known_fn known; /* answers looked up ahead (uf_cache_set_known); may be NULL */
+    void *known_ctx;
 };
 
 /* "<dir>/<rel>" into out (UF_CACHE_PATH bytes); UF_EINVAL when too long. */

@@ -401,6 +401,7 @@ static int launch(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
         }
     }
     slot->lock_fd = lfd;
+    if (o->before_fork) o->before_fork(o->before_fork_ctx);
     int rc = uf_child_start(c, wf, res, i, o, slot, sfd, mask, err);
     if (rc) {
         uf_cache_unlock(c, lfd);

@@ -76,6 +76,8 @@ typedef struct uf_exec_opts {
     const uf_registry *reg;         /* for output formats (canonical extensions) */
     uf_progress_sink *progress;          /* may be NULL */
     double cancel_grace;            /* seconds between SIGTERM and SIGKILL on cancel (0: 2 s) */
+    void (*before_fork)(void *ctx); /* called before each stage's fork (may be NULL): the run */
+    void *before_fork_ctx;          /* stops its other thread there (prefetch.h) */
 } uf_exec_opts;
 
 /* Allocates the results for wf (all PENDING, needed = 1); NULL when out of memory. */

@@ -41,10 +41,19 @@ struct uf_pstate {
     uf_strmap ids, rels;
 };
 
-void uf_pstate_name(const uf_workflow *wf, char *out, size_t n) {
-    char id[96];
-    uf_plan_workflow_id(wf, id, sizeof id);
-    snprintf(out, n, "plan/%s.tsv", id);
+void uf_pstate_name(const char *workflow_path, char *out, size_t n) {
+    uf_hash h;
+    char hex[65], base[64];
+    uf_hash_bytes(workflow_path, strlen(workflow_path), &h);
+    uf_hash_hex(&h, hex);
+    const char *b = strrchr(workflow_path, '/');
+    b = b ? b + 1 : workflow_path;
+    size_t k = 0;
+    for (; *b && *b != '.' && k + 1 < sizeof base; b++) /* the file name without its extension */
+        base[k++] = (char)((*b >= 'a' && *b <= 'z') || (*b >= 'A' && *b <= 'Z') || (*b >= '0' && *b <= '9') ||
+                                   *b == '-' || *b == '_' ? *b : '_');
+    base[k] = '\0';
+    snprintf(out, n, "plan/%s-%.12s.tsv", k ? base : "workflow", hex);
 }
 
 /* ------------------------------------------------------------- reading ---- */
@@ -135,9 +144,9 @@ static int parse(uf_pstate *s) {
 }
 
 /* Maps state/<name> read-only; leaves s->map NULL when absent or unreadable. */
-static void map_file(uf_cache *c, const char *name, uf_pstate *s) {
+static void map_file(const char *cache_dir, const char *name, uf_pstate *s) {
     char path[4200];
-    snprintf(path, sizeof path, "%s/state/%s", uf_cache_dir(c), name);
+    snprintf(path, sizeof path, "%s/state/%s", cache_dir, name);
     int fd = open(path, O_RDONLY | O_CLOEXEC);
     if (fd < 0) return;
     struct stat sb;
@@ -149,7 +158,7 @@ static void map_file(uf_cache *c, const char *name, uf_pstate *s) {
     close(fd);
 }
 
-uf_pstate *uf_pstate_load(uf_cache *c, const char *name, uf_error *err) {
+uf_pstate *uf_pstate_load(const char *cache_dir, const char *name, uf_error *err) {
     uf_pstate *s = calloc(1, sizeof *s);
     if (!s || !(s->names = uf_arena_new()) || uf_strmap_init(&s->ids, 64) || uf_strmap_init(&s->rels, 64)) {
         uf_pstate_free(s);
@@ -157,7 +166,7 @@ uf_pstate *uf_pstate_load(uf_cache *c, const char *name, uf_error *err) {
         return NULL;
     }
     s->day = s->recorded = -1;
-    map_file(c, name, s); /* absent or unreadable: start over */
+    map_file(cache_dir, name, s); /* absent or unreadable: start over */
     if (s->map && parse(s) != 0) {
         uf_pstate_free(s);
         UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
@@ -207,6 +216,33 @@ cJSON *uf_pstate_explain(const uf_pstate_entry *e) {
     cJSON *v = e ? cJSON_ParseWithLength(e->explain.p, e->explain.n) : NULL;
     if (v && !cJSON_IsObject(v)) { cJSON_Delete(v); v = NULL; }
     return v;
+}
+
+size_t uf_pstate_count(const uf_pstate *s) { return s ? s->n : 0; }
+const uf_pstate_entry *uf_pstate_at(const uf_pstate *s, size_t i) { return s && i < s->n ? &s->e[i] : NULL; }
+size_t uf_pstate_n_published(const uf_pstate *s) { return s ? s->np : 0; }
+const char *uf_pstate_published_rel(const uf_pstate *s, size_t i) { return s && i < s->np ? s->p[i].rel : NULL; }
+
+long uf_pstate_published_index(const uf_pstate *s, const char *rel) {
+    size_t i;
+    return s && uf_strmap_get(&s->rels, rel, &i) ? (long)i : -1;
+}
+
+size_t uf_pstate_output_hashes(const uf_pstate_entry *e, uf_hash *out, size_t max) {
+    size_t k = 0;
+    const char *p = e ? e->outputs.p : NULL, *end = p ? p + e->outputs.n : NULL;
+    while (p && p < end && k < max) {
+        const char *comma = memchr(p, ',', (size_t)(end - p)), *stop = comma ? comma : end;
+        const char *eq = memchr(p, '=', (size_t)(stop - p));
+        if (eq && stop - eq == 65) {
+            char hex[65];
+            memcpy(hex, eq + 1, 64);
+            hex[64] = '\0';
+            if (uf_hash_from_hex(hex, &out[k]) == 0) k++;
+        }
+        p = comma ? comma + 1 : end;
+    }
+    return k;
 }
 
 uf_span uf_pstate_published(const uf_pstate *s, const char *rel) {

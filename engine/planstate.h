@@ -51,11 +51,15 @@ typedef struct uf_pstate_entry {
 
 typedef struct uf_pstate uf_pstate;
 
-/* The file's name under state/ for workflow wf ("plan/<id>.tsv"). */
-void uf_pstate_name(const uf_workflow *wf, char *out, size_t n);
-/* Reads the state (caller frees with uf_pstate_free).  An absent, unreadable or foreign
- * file is an empty state (loaded() then says 0), so this fails only when out of memory. */
-uf_pstate *uf_pstate_load(uf_cache *c, const char *name, uf_error *err);
+/* The file's name under state/ for the workflow file at workflow_path (absolute, as the
+ * loader makes it): "plan/<file name>-<12 hex of the path's hash>.tsv".  It depends on the
+ * path alone, so the state can be read while the workflow is still being parsed
+ * (prefetch.h). */
+void uf_pstate_name(const char *workflow_path, char *out, size_t n);
+/* Reads cache_dir/state/<name> (caller frees with uf_pstate_free).  An absent, unreadable
+ * or foreign file is an empty state (loaded() then says 0), so this fails only when out of
+ * memory.  Reading needs no lock: the file is only ever replaced by rename. */
+uf_pstate *uf_pstate_load(const char *cache_dir, const char *name, uf_error *err);
 void uf_pstate_free(uf_pstate *s);
 int uf_pstate_loaded(const uf_pstate *s); /* 1 when a v2 file was read */
 /* The D line's fields; -1 when absent. */
@@ -69,6 +73,14 @@ int uf_pstate_output(const uf_pstate_entry *e, const char *port, uf_hash *out);
 /* e's explain JSON as a cJSON object (the shape of uf_plan_state_entry, for uf_plan_reason);
  * NULL when e is NULL or the text is damaged.  Caller frees with cJSON_Delete. */
 struct cJSON *uf_pstate_explain(const uf_pstate_entry *e);
+/* The S entries in file order, and the P lines (published paths) by index. */
+size_t uf_pstate_count(const uf_pstate *s);
+const uf_pstate_entry *uf_pstate_at(const uf_pstate *s, size_t i); /* NULL past the end */
+size_t uf_pstate_n_published(const uf_pstate *s);
+const char *uf_pstate_published_rel(const uf_pstate *s, size_t i);
+long uf_pstate_published_index(const uf_pstate *s, const char *rel); /* -1 when not recorded */
+/* The output hashes of e (at most max, in port order) into out; returns how many. */
+size_t uf_pstate_output_hashes(const uf_pstate_entry *e, uf_hash *out, size_t max);
 /* The stamp last recorded for a published path ({NULL, 0} when none). */
 uf_span uf_pstate_published(const uf_pstate *s, const char *rel);
 

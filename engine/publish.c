@@ -33,6 +33,7 @@
 #include "engine/fs.h"
 #include "engine/plan.h"
 #include "engine/planstate.h"
+#include "engine/prefetch.h"
 #include "engine/stagectx.h"
 
 typedef struct dest {
@@ -281,14 +282,17 @@ static void stamp(const struct stat *sb, const char *hex, char *out, size_t n) {
 
 /* rfd: the results folder, open (or -1), so the unchanged-copy check is a short fstatat */
 static int publish_one(const uf_workflow *wf, const uf_format *fmt, uf_cache *c, int rfd, const char *rel,
-                       const uf_hash *h, const uf_pstate *memo_prev, cJSON *memo_new, uf_error *err) {
+                       const uf_hash *h, const uf_pstate *memo_prev, cJSON *memo_new, uf_prefetch *pf,
+                       uf_error *err) {
     char hex[65], full[PATH_MAX + 512], st_now[200];
     uf_hash_hex(h, hex);
     size_t k = 0;
     join(full, sizeof full, &k, (const char *const[]){wf->results_dir, "/", rel, NULL});
     struct stat sb;
     uf_span old = uf_pstate_published(memo_prev, rel);
-    if (old.p && (rfd >= 0 ? fstatat(rfd, rel, &sb, AT_SYMLINK_NOFOLLOW) : lstat(full, &sb)) == 0 && S_ISREG(sb.st_mode)) {
+    int known = old.p ? uf_prefetch_stat(pf, rel, &sb) : 0; /* 1, -1 (no such file), 0: not known */
+    if (old.p && !known) known = (rfd >= 0 ? fstatat(rfd, rel, &sb, AT_SYMLINK_NOFOLLOW) : lstat(full, &sb)) == 0 ? 1 : -1;
+    if (old.p && known == 1 && S_ISREG(sb.st_mode)) {
         stamp(&sb, hex, st_now, sizeof st_now);
         if (strlen(st_now) == old.n && memcmp(st_now, old.p, old.n) == 0) return 0; /* unchanged: not re-listed */
     }
@@ -304,7 +308,7 @@ static int publish_one(const uf_workflow *wf, const uf_format *fmt, uf_cache *c,
 }
 
 int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, uf_stage_result *res,
-                   const uf_pstate *memo_prev, cJSON *memo_new, uf_error *err) {
+                   const uf_pstate *memo_prev, cJSON *memo_new, uf_prefetch *pf, uf_error *err) {
     int first = 0, rfd = open(wf->results_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC); /* may not exist yet */
     for (size_t i = 0; i < wf->n_stages; i++) {
         const uf_wf_stage *st = &wf->stages[i];
@@ -334,7 +338,7 @@ int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, u
                 n_paths++;
                 uf_error e;
                 uf_error_clear(&e);
-                int rc = publish_one(wf, fmt, c, rfd, rel, &r->out_hashes[k], memo_prev, memo_new, &e);
+                int rc = publish_one(wf, fmt, c, rfd, rel, &r->out_hashes[k], memo_prev, memo_new, pf, &e);
                 if (rc) {
                     if (!first) {
                         *err = e;

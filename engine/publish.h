@@ -27,13 +27,17 @@
 #include "engine/workflow.h"
 
 struct cJSON;
+struct uf_prefetch;
 
 /* Publishes every output of the stages that ran or hit; fills res[i].published.  memo_prev
  * (the previous run's plan state, may be NULL) holds the stamps of the copies it published
  * (a copy whose stamp is unchanged is not written again); memo_new (an empty object)
  * receives the stamps that changed, rel → stamp (so a no-op rerun builds nothing here).  Returns 0 or the first error (later files are still attempted). */
+/* pf (may be NULL) answers the stats of unchanged copies ahead of time (prefetch.h); pass
+ * it only when no stage ran since it looked. */
 int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, uf_stage_result *res,
-                   const struct uf_pstate *memo_prev, struct cJSON *memo_new, uf_error *err);
+                   const struct uf_pstate *memo_prev, struct cJSON *memo_new, struct uf_prefetch *pf,
+                   uf_error *err);
 
 /* Publishes the canonical file `src` of an artifact of format `fmt` (may be NULL: a plain
  * copy) to results_dir/rel, converting by rel's extension.  results_dir is created. */

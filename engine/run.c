@@ -3,7 +3,8 @@
  * The plan state kept for hits and explanations (state/plan/<workflow id>.tsv, see
  * planstate.h) is rewritten only when something in it changed, and the run record (gc's
  * roots) only when a key or the set of stages did, so a no-op rerun writes only the
- * provenance. */
+ * provenance.  The plan state is read, and the file-system questions it implies are asked,
+ * by a second thread while this one parses the workflow (prefetch.h). */
 #include "engine/run.h"
 
 #include <stdlib.h>
@@ -18,6 +19,7 @@
 #include "engine/lexpath.h"
 #include "engine/plan.h"
 #include "engine/planstate.h"
+#include "engine/prefetch.h"
 #include "engine/progress.h"
 #include "engine/provenance.h"
 #include "engine/publish.h"
@@ -80,32 +82,55 @@ int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
         cache_dir = dir ? uf_fs_join(dir, ".unwrapflow") : NULL;
         free(cwd), free(abs), free(dir);
     }
-    if (cache_dir) memo_dir = uf_fs_join(cache_dir, "state/yaml");
+    char state_name[160], pf_name[160] = "";
+    uf_prefetch *pf = NULL;
+    if (cache_dir) {
+        memo_dir = uf_fs_join(cache_dir, "state/yaml");
+        char *cwd = uf_path_cwd(), *abs = cwd ? uf_path_absolute(cwd, o->workflow) : NULL; /* as the loader makes wf->path */
+        if (abs) {
+            uf_pstate_name(abs, pf_name, sizeof pf_name);
+            pf = uf_prefetch_start(cache_dir, pf_name);
+        }
+        free(cwd), free(abs);
+    }
     uf_load_opts lo = {o->sets, o->n_sets, o->vars, o->n_vars, o->results_dir, memo_dir};
     uf_workflow *wf = uf_workflow_load(o->workflow, &lo, reg, err);
     free(memo_dir);
     if (!wf) {
+        uf_prefetch_stop(pf);
         free(cache_dir);
         return err->code ? err->code : UF_EINVAL;
     }
+    uf_prefetch_results_dir(pf, wf->results_dir);
     uf_cache *c = NULL;
     uf_stage_result *res = NULL;
-    uf_pstate *prev = NULL;
+    const uf_pstate *prev = NULL;
+    uf_pstate *own = NULL; /* the state when the prefetch thread could not read it */
     cJSON *memo = NULL;
     int rc = 0;
     if (!cache_dir) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory"); goto done; }
     if (!(c = uf_cache_open(cache_dir, err))) { rc = err->code; goto done; }
     const char *durable = getenv("UNWRAPFLOW_DURABLE"); /* "0": no fsync (scratch caches, benchmarks) */
     if (durable && strcmp(durable, "0") == 0) uf_cache_set_durable(c, 0);
-    char state_name[160], wf_id[96];
-    uf_pstate_name(wf, state_name, sizeof state_name);
+    char wf_id[96];
+    uf_pstate_name(wf->path, state_name, sizeof state_name);
+    if (strcmp(state_name, pf_name) != 0) { /* not the file the thread read (never, as wf->path is made) */
+        uf_prefetch_stop(pf);
+        pf = NULL;
+    }
     uf_plan_workflow_id(wf, wf_id, sizeof wf_id);
-    if (!(prev = uf_pstate_load(c, state_name, err))) { rc = err->code; goto done; } /* damaged: explain from scratch */
+    if ((prev = uf_prefetch_state(pf))) {
+        uf_cache_set_known(c, uf_prefetch_known, pf);
+    } else if (!(prev = own = uf_pstate_load(uf_cache_dir(c), state_name, err))) { /* damaged: explain from scratch */
+        rc = err->code;
+        goto done;
+    }
     if (!(res = uf_exec_results_new(wf))) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory"); goto done; }
     if ((rc = uf_exec_select(wf, res, o->targets, o->n_targets, o->forces, o->n_forces, o->force_all, err))) goto done;
     uf_progress_sink ps;
     uf_progress_init(&ps, (o->dry_run || o->status) && !o->explain ? NULL : o->log, o->log_tty);
-    uf_exec_opts eo = {o->jobs, o->dry_run || o->status, o->explain, prev, reg, &ps, o->cancel_grace};
+    uf_exec_opts eo = {o->jobs, o->dry_run || o->status, o->explain, prev, reg, &ps, o->cancel_grace,
+                       uf_prefetch_quiesce_hook, pf};
     uf_error xe;
     uf_error_clear(&xe);
     int xrc = uf_exec_run(c, wf, res, &eo, &xe);
@@ -119,7 +144,12 @@ int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
     memo = cJSON_CreateObject();
     uf_error pe;
     uf_error_clear(&pe);
-    int prc = memo ? uf_publish_all(wf, reg, c, res, prev, memo, &pe) : UF_ERR(&pe, UF_ENOMEM, NULL, "out of memory");
+    /* the prefetched stats of the published copies are a snapshot from before the stages:
+     * good only when none ran */
+    int ran = 0;
+    for (size_t i = 0; i < wf->n_stages; i++) ran |= res[i].outcome == UF_OUT_RAN || res[i].outcome == UF_OUT_FAILED;
+    int prc = memo ? uf_publish_all(wf, reg, c, res, prev, memo, ran ? NULL : pf, &pe)
+                   : UF_ERR(&pe, UF_ENOMEM, NULL, "out of memory");
     /* mark hits as used for gc: once a day for keys the previous run had too, always for
      * run-cache hits on older actions (a no-op rerun then costs no write per stage) */
     uf_error we;
@@ -155,7 +185,9 @@ int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
     else if (vrc) { *err = ve; rc = vrc; }
 done:
     if (err->code != UF_OK && err->where.file) err->where.file = err->file;
-    uf_pstate_free(prev);
+    if (c) uf_cache_set_known(c, NULL, NULL);
+    uf_prefetch_stop(pf); /* after the last use of prev */
+    uf_pstate_free(own);
     cJSON_Delete(memo);
     uf_exec_results_free(res, wf->n_stages);
     uf_cache_close(c);
