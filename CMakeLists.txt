@@ -14,6 +14,10 @@ option(UF_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 option(UF_FUZZ "build the libFuzzer targets under tests/fuzz (needs clang)" OFF)
 
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+# Symbols bound once at start-up: a stage runs in a fork of the engine, and with lazy binding
+# every child resolved (and copied the page of) each library function it called first, about
+# 1.4 ms of the engine's overhead per executed stage (bench/engine_bench.c).
+add_link_options(LINKER:-z,now)
 set(UF_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
 if(UF_WERROR)
   list(APPEND UF_WARNINGS -Werror)

@@ -10,6 +10,7 @@ uf_add_library(uf_engine
     engine/fs.c
     engine/graph.c
     engine/hash.c
+    engine/heap.c
     engine/lexpath.c
     engine/memo.c
     engine/plan.c
@@ -60,6 +61,7 @@ target_link_libraries(uf_test_cli PRIVATE uf_test_stages)
 uf_add_test(run_test SOURCES tests/engine/run_test.c LIBS uf_test_stages LABELS slow)
 uf_add_test(cli_test SOURCES tests/engine/cli_test.c LIBS uf_test_stages LABELS slow)
 uf_add_test(planstate_test SOURCES tests/engine/planstate_test.c LIBS uf_test_stages)
+uf_add_test(heap_test SOURCES tests/engine/heap_test.c LIBS uf_engine LABELS nosan)
 uf_add_test(prefetch_test SOURCES tests/engine/prefetch_test.c LIBS uf_test_stages)
 uf_add_test(yaml_memo_test SOURCES tests/engine/yaml_memo_test.c LIBS uf_test_stages)
 add_dependencies(cli_test uf_test_cli)

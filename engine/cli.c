@@ -5,12 +5,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <cjson/cJSON.h>
 
 #include "engine/cache.h"
 #include "engine/fs.h"
 #include "engine/graph.h"
+#include "engine/heap.h"
 #include "engine/run.h"
 #include "engine/spell.h"
 #include "engine/stagectx.h"
@@ -205,6 +207,9 @@ static int cmd_run(int argc, char **argv, const uf_registry *reg, const uf_lib_v
     ro.log = stderr;
     ro.log_tty = -1;
     ro.libs = libs;
+    /* a big workflow (some 600 stages and more): its no-op rerun is mostly fresh memory */
+    struct stat sb;
+    if (ro.workflow && stat(ro.workflow, &sb) == 0 && sb.st_size >= (64 << 10)) ro.heap_tuned = uf_heap_prepare((size_t)64 << 20);
     uf_error err;
     uf_error_clear(&err);
     int rc = uf_run(&ro, reg, &err);

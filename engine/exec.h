@@ -78,6 +78,7 @@ typedef struct uf_exec_opts {
     double cancel_grace;            /* seconds between SIGTERM and SIGKILL on cancel (0: 2 s) */
     void (*before_fork)(void *ctx); /* called before each stage's fork (may be NULL): the run */
     void *before_fork_ctx;          /* stops its other thread there (prefetch.h) */
+    int heap_tuned;                 /* children call uf_heap_restore (heap.h) */
 } uf_exec_opts;
 
 /* Allocates the results for wf (all PENDING, needed = 1); NULL when out of memory. */

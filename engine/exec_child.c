@@ -21,6 +21,7 @@
 #include <cjson/cJSON.h>
 
 #include "engine/fs.h"
+#include "engine/heap.h"
 #include "engine/plan.h"
 #include "engine/stagectx.h"
 
@@ -150,6 +151,7 @@ int uf_child_start(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, siz
         return UF_ERR(err, UF_EIO, NULL, "cannot start stage '%s': fork: %s", st->id, strerror(errno));
     }
     if (pid == 0) {
+        if (o->heap_tuned) uf_heap_restore();
         close(p[0]);
         ch->pipe_fd = p[1];
         child_main(wf, res, i, ch, c, sfd, blocked);

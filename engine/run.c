@@ -130,7 +130,7 @@ int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
     uf_progress_sink ps;
     uf_progress_init(&ps, (o->dry_run || o->status) && !o->explain ? NULL : o->log, o->log_tty);
     uf_exec_opts eo = {o->jobs, o->dry_run || o->status, o->explain, prev, reg, &ps, o->cancel_grace,
-                       uf_prefetch_quiesce_hook, pf};
+                       uf_prefetch_quiesce_hook, pf, o->heap_tuned};
     uf_error xe;
     uf_error_clear(&xe);
     int xrc = uf_exec_run(c, wf, res, &eo, &xe);

@@ -37,6 +37,7 @@ typedef struct uf_run_opts {
     int log_tty;               /* live bars on log: 1, 0, or -1 to ask isatty */
     const uf_lib_versions *libs; /* libraries of the stages, for the provenance; may be NULL */
     double cancel_grace;       /* seconds from SIGTERM to SIGKILL of children (0: 2 s) */
+    int heap_tuned;            /* the program called uf_heap_prepare: children restore (heap.h) */
 } uf_run_opts;
 
 /* Returns 0 when every stage succeeded (or would be up to date), UF_ESTAGE when a stage
