@@ -18,6 +18,11 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
 # every child resolved (and copied the page of) each library function it called first, about
 # 1.4 ms of the engine's overhead per executed stage (bench/engine_bench.c).
 add_link_options(LINKER:-z,now)
+# Position-independent throughout: the stages' objects also make up the module the executable
+# loads on demand (stages/lazy.h).  No semantic interposition, so calls within a library are
+# still inlined as in a non-PIC build.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 set(UF_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
 if(UF_WERROR)
   list(APPEND UF_WARNINGS -Werror)
@@ -65,9 +70,26 @@ include(cmake/sphere.cmake)
 include(cmake/uv.cmake)
 include(cmake/stages.cmake)
 
-add_executable(unwrapflow engine/main.c)
+# The executable: the engine and the stage tables; the stages' code is the module
+# libunwrapflow_stages.so beside it, loaded when a stage runs (stages/lazy.h).  The tables
+# are generated from the module's own registry by uf_registry_gen.
+add_library(unwrapflow_stages MODULE stages/module.c)
+target_compile_options(unwrapflow_stages PRIVATE ${UF_WARNINGS})
+target_link_libraries(unwrapflow_stages PRIVATE uf_stages uf_engine)
+add_executable(uf_registry_gen stages/registry_gen.c stages/module.c)
+target_compile_options(uf_registry_gen PRIVATE ${UF_WARNINGS})
+target_link_libraries(uf_registry_gen PRIVATE uf_stages uf_engine)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/gen/registry_lazy.c
+  COMMAND uf_registry_gen ${CMAKE_BINARY_DIR}/gen/registry_lazy.c
+  DEPENDS uf_registry_gen
+  COMMENT "generating the executable's stage tables")
+add_executable(unwrapflow engine/main.c stages/lazy.c ${CMAKE_BINARY_DIR}/gen/registry_lazy.c
+                          ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c)
 target_compile_options(unwrapflow PRIVATE ${UF_WARNINGS})
-target_link_libraries(unwrapflow PRIVATE uf_stages uf_engine)
+target_include_directories(unwrapflow PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(unwrapflow PRIVATE uf_engine ${CMAKE_DL_LIBS})
+add_dependencies(unwrapflow unwrapflow_stages)
 
 enable_testing()
 include(cmake/tests.cmake)

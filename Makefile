@@ -19,8 +19,8 @@ build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# The seed's cell (genus 2: Steps 0-1; the shrinkwrap to genus 0 is not built yet), then the
-# genus-0 example cell through Steps 0-4; ends with the one picture to open first.
+# The seed's Example 1 on the bundled cell (genus 2): Steps 0-4, with the genus-0 shrinkwrap;
+# ends with the one picture to open first.
 demo: build
 	$(BUILD)/unwrapflow run workflows/bleb_cell.yaml
 	@echo

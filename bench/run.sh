@@ -5,7 +5,7 @@
 set -euo pipefail
 BUILD=${1:-build}
 cd "$(dirname "$0")/.."
-cmake --build "$BUILD" -j "$(nproc 2>/dev/null || echo 2)" --target bench uf_test_cli
+cmake --build "$BUILD" -j "$(nproc 2>/dev/null || echo 2)" --target bench uf_test_cli unwrapflow
 if command -v hyperfine >/dev/null 2>&1; then
   dir=$(mktemp -d /tmp/uf_bench.XXXXXX)
   trap 'rm -rf "$dir"' EXIT
@@ -20,4 +20,16 @@ if command -v hyperfine >/dev/null 2>&1; then
   UNWRAPFLOW_DURABLE=0 "$BUILD/uf_test_cli" run "$dir/chain20.yaml" 2>/dev/null
   echo "hyperfine: no-op rerun of a 20-stage workflow, all cached"
   hyperfine -N --warmup 3 --min-runs 30 "$BUILD/uf_test_cli run $dir/chain20.yaml" "/bin/true"
+  # the same with the real executable and real stages: read a mesh, measure it 19 times
+  {
+    echo "name: real20"; echo "results: res_real"; echo "stages:"
+    echo "  s0:"; echo "    run: read_mesh"; echo "    params: {meshfile: $PWD/tests/data/sphere966.off}"
+    for i in $(seq 1 19); do
+      echo "  s$i:"; echo "    run: measure_props_trimesh"; echo "    inputs: {mesh: s0.mesh}"
+      echo "    params: {clean: $([ $((i % 2)) -eq 0 ] && echo true || echo false), main_component: $([ $((i % 4)) -lt 2 ] && echo true || echo false)}"
+    done
+  } > "$dir/real20.yaml"
+  UNWRAPFLOW_DURABLE=0 "$BUILD/unwrapflow" run "$dir/real20.yaml" 2>/dev/null
+  echo "hyperfine: no-op rerun of a 20-stage workflow of real stages with the unwrapflow executable"
+  hyperfine -N --warmup 3 --min-runs 30 "$BUILD/unwrapflow run $dir/real20.yaml"
 fi

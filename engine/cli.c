@@ -345,7 +345,7 @@ static int cmd_gc(int argc, char **argv) {
 
 static int cmd_version(const uf_lib_versions *libs) {
     printf("unwrapflow %s (commit %s)\n", uf_engine_version(), uf_engine_commit());
-    cJSON *v = uf_versions_json(libs);
+    cJSON *v = uf_versions_json(libs, NULL);
     for (const cJSON *e = v ? v->child : NULL; e; e = e->next) printf("  %-10s %s\n", e->string, e->valuestring);
     cJSON_Delete(v);
     return EXIT_OK;

@@ -272,8 +272,6 @@ void uf_prefetch_quiesce(uf_prefetch *p) {
     p->running = 0;
 }
 
-void uf_prefetch_quiesce_hook(void *p) { uf_prefetch_quiesce(p); }
-
 void uf_prefetch_stop(uf_prefetch *p) {
     if (!p) return;
     uf_prefetch_quiesce(p);

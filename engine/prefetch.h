@@ -58,8 +58,6 @@ int uf_prefetch_stat(uf_prefetch *p, const char *rel, struct stat *sb);
 void uf_prefetch_finish(uf_prefetch *p);
 /* Stops and joins the thread; the answers it found stay available.  Idempotent. */
 void uf_prefetch_quiesce(uf_prefetch *p);
-/* For uf_exec_opts.before_fork. */
-void uf_prefetch_quiesce_hook(void *p);
 /* Quiesces, releases the lock and frees everything, the plan state included. */
 void uf_prefetch_stop(uf_prefetch *p);
 

@@ -412,7 +412,9 @@ static void emit(jw *w, const uf_workflow *wf, const uf_stage_result *res, const
     str(w, "version", uf_engine_version());
     str(w, "commit", uf_engine_commit());
     end(w, '}');
-    cJSON *libs = uf_versions_json(info->libs), *host = uf_provenance_host();
+    char state[4200] = "";
+    if (info->cache_dir) snprintf(state, sizeof state, "%s/state", info->cache_dir);
+    cJSON *libs = uf_versions_json(info->libs, state[0] ? state : NULL), *host = uf_provenance_host();
     value(w, "libraries", libs);
     value(w, "host", host);
     cJSON_Delete(libs);

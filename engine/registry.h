@@ -32,6 +32,10 @@ typedef struct uf_registry {
     size_t n_schemas;
     const uf_format *formats;      /* one per artifact type */
     size_t n_formats;
+    /* Makes the stages' code ready in this process (the executable loads it on demand,
+     * stages/lazy.h); the engine calls it before it forks a stage, so that each child
+     * inherits the loaded code.  NULL when the code is linked in. */
+    int (*load)(uf_error *err);
 } uf_registry;
 
 /* Looks a stage (schema, format) up by name; NULL when absent. */

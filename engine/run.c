@@ -54,6 +54,25 @@ static void print_plan(FILE *out, const uf_workflow *wf, const uf_stage_result *
     fputc('\n', out);
 }
 
+/* Before a stage forks: the look-ahead thread stops (a child inherits one thread), and the
+ * stages' code is loaded once here rather than in every child (registry.h). */
+typedef struct fork_prep {
+    uf_prefetch *pf;
+    const uf_registry *reg;
+    int loaded;
+} fork_prep;
+
+static void before_fork(void *ctx) {
+    fork_prep *f = ctx;
+    uf_prefetch_quiesce(f->pf);
+    if (!f->loaded && f->reg && f->reg->load) {
+        uf_error e;
+        uf_error_clear(&e);
+        (void)f->reg->load(&e); /* on failure the child tries again and says why */
+        f->loaded = 1;
+    }
+}
+
 static int summarise(const uf_workflow *wf, const uf_stage_result *res, uf_error *err) {
     size_t nfail = 0;
     char names[256] = "";
@@ -129,8 +148,9 @@ int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
     if ((rc = uf_exec_select(wf, res, o->targets, o->n_targets, o->forces, o->n_forces, o->force_all, err))) goto done;
     uf_progress_sink ps;
     uf_progress_init(&ps, (o->dry_run || o->status) && !o->explain ? NULL : o->log, o->log_tty);
+    fork_prep fp = {pf, reg, 0};
     uf_exec_opts eo = {o->jobs, o->dry_run || o->status, o->explain, prev, reg, &ps, o->cancel_grace,
-                       uf_prefetch_quiesce_hook, pf, o->heap_tuned};
+                       before_fork, &fp, o->heap_tuned};
     uf_error xe;
     uf_error_clear(&xe);
     int xrc = uf_exec_run(c, wf, res, &eo, &xe);

@@ -3,6 +3,7 @@
 #include "engine/versions.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 
 #include <cjson/cJSON.h>
 #include <openssl/crypto.h>
@@ -18,17 +19,22 @@
 const char *uf_engine_version(void) { return UF_VERSION; }
 const char *uf_engine_commit(void) { return UF_GIT_COMMIT[0] ? UF_GIT_COMMIT : "unknown"; }
 
-cJSON *uf_versions_json(const uf_lib_versions *extra) {
+cJSON *uf_versions_json(const uf_lib_versions *extra, const char *state_dir) {
     cJSON *v = cJSON_CreateObject();
     if (!v) return NULL;
     cJSON_AddStringToObject(v, "libyaml", yaml_get_version_string());
     cJSON_AddStringToObject(v, "cJSON", cJSON_Version());
     cJSON_AddStringToObject(v, "OpenSSL", OpenSSL_version(OPENSSL_VERSION));
-    for (size_t i = 0; extra && i < extra->n; i++) {
-        char buf[128] = "unknown";
-        if (extra->libs[i].get) extra->libs[i].get(buf, sizeof buf);
-        buf[sizeof buf - 1] = '\0';
-        cJSON_AddStringToObject(v, extra->libs[i].name, buf);
+    size_t n = extra ? extra->n : 0;
+    char (*texts)[128] = n ? calloc(n, sizeof *texts) : NULL;
+    if (n && !texts) { cJSON_Delete(v); return NULL; }
+    for (size_t i = 0; i < n; i++) snprintf(texts[i], sizeof texts[i], "unknown");
+    if (n && extra->ask_all) extra->ask_all(state_dir, texts, n);
+    for (size_t i = 0; i < n; i++) {
+        if (!extra->ask_all && extra->libs[i].get) extra->libs[i].get(texts[i], sizeof texts[i]);
+        texts[i][sizeof texts[i] - 1] = '\0';
+        cJSON_AddStringToObject(v, extra->libs[i].name, texts[i]);
     }
+    free(texts);
     return v;
 }

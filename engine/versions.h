@@ -20,6 +20,11 @@ typedef struct uf_lib_version {
 typedef struct uf_lib_versions {
     const uf_lib_version *libs;            /* borrowed; n entries */
     size_t n;
+    /* Optional: asks all n at once, texts[i] for libs[i] (each NUL-terminated).  state_dir
+     * is the run's cache state folder, where the asker may remember the answers for as long
+     * as the library files stay the same (stages/lazy.c), or NULL.  When NULL, each get()
+     * is called. */
+    void (*ask_all)(const char *state_dir, char (*texts)[128], size_t n);
 } uf_lib_versions;
 
 /* The engine's version ("0.1.0") and git commit ("abc1234…" or "unknown"). */
@@ -27,7 +32,8 @@ const char *uf_engine_version(void);
 const char *uf_engine_commit(void);
 
 /* An object {name: version} of libyaml, cJSON, OpenSSL and then every entry of `extra`
- * (may be NULL), in that order; caller frees with cJSON_Delete. */
-struct cJSON *uf_versions_json(const uf_lib_versions *extra);
+ * (may be NULL), in that order; state_dir as for ask_all (may be NULL).  Caller frees
+ * with cJSON_Delete. */
+struct cJSON *uf_versions_json(const uf_lib_versions *extra, const char *state_dir);
 
 #endif

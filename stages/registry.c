@@ -54,4 +54,5 @@ void uf_builtin_registry(uf_registry *out) {
     out->n_schemas = uf_embedded_schemas_count;
     out->formats = uf_artifact_formats(&nf);
     out->n_formats = nf;
+    out->load = NULL;
 }

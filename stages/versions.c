@@ -51,4 +51,5 @@ static const uf_lib_version kLibs[] = {
 void uf_stage_lib_versions(uf_lib_versions *out) {
     out->libs = kLibs;
     out->n = sizeof kLibs / sizeof kLibs[0];
+    out->ask_all = NULL;
 }

@@ -431,7 +431,7 @@ static void provenance_records_every_field(void) {
     fx f;
     fx_init(&f, kChain);
     static const uf_lib_version kFake[] = {{"FakeLib", fake_version}};
-    uf_lib_versions libs = {kFake, 1};
+    uf_lib_versions libs = {kFake, 1, NULL};
     char *argv[] = {"unwrapflow", "run", f.wf};
     uf_run_opts o = {0};
     o.libs = &libs;

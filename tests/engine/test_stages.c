@@ -196,4 +196,5 @@ void uf_test_registry(uf_registry *out, int version) {
     out->n_schemas = sizeof kSchemas / sizeof kSchemas[0];
     out->formats = kFormats;
     out->n_formats = sizeof kFormats / sizeof kFormats[0];
+    out->load = NULL;
 }

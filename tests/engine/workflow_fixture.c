@@ -73,6 +73,7 @@ void wf_test_registry(uf_registry *out) {
     out->n_schemas = sizeof kSchemas / sizeof kSchemas[0];
     out->formats = kFormats;
     out->n_formats = sizeof kFormats / sizeof kFormats[0];
+    out->load = NULL;
 }
 
 /* test-only: the folders to remove at the end */
