@@ -189,10 +189,67 @@ static void prefetch_thread_blocks_the_signals_the_run_reads(void) {
     fx_free(&f);
 }
 
+/* A workflow big enough for the run to start the thread (a plan state of 64 KiB and more):
+ * a no-op rerun hits everything; a removed object and a removed published copy are both
+ * noticed on the next rerun, through the thread's answers. */
+static void a_big_rerun_through_the_thread_notices_what_went_missing(void) {
+    char *dir = uf_test_tmpdir(), wf[4300], counter[4300], path[4400];
+    th_path(wf, sizeof wf, dir, "big.yaml");
+    th_path(counter, sizeof counter, dir, "count");
+    enum { N = 300 };
+    size_t cap = N * 128 + 256, k = 0;
+    char *text = malloc(cap);
+    CHECK(text != NULL);
+    k += (size_t)snprintf(text + k, cap - k, "name: big\nresults: res\nstages:\n");
+    for (int i = 0; i < N; i++)
+        k += (size_t)snprintf(text + k, cap - k, "  s%d:\n    run: t_count\n    params: {counter: %s, tag: s%d}\n", i, counter, i);
+    th_write(wf, text);
+    free(text);
+    uf_run_opts o = {0};
+    th_run r;
+    th_run_wf(wf, 1, &o, &r);
+    CHECK_INT(r.rc, 0);
+    th_run_free(&r);
+    char name[160], state[4400];
+    uf_pstate_name(wf, name, sizeof name);
+    snprintf(state, sizeof state, "%s/.unwrapflow/state/%s", dir, name);
+    struct stat sb;
+    CHECK(stat(state, &sb) == 0 && sb.st_size >= (64 << 10)); /* so the run starts the thread */
+    o = (uf_run_opts){0};
+    th_run_wf(wf, 1, &o, &r);
+    CHECK_INT(r.rc, 0);
+    CHECK_INT(th_count(counter, "s7") + th_count(counter, "s250"), 2); /* nothing ran again */
+    th_run_free(&r);
+    /* remove s7's object and s250's published copy */
+    fx f = {.dir = dir};
+    th_path(f.cache, sizeof f.cache, dir, ".unwrapflow");
+    uf_prefetch *p = uf_prefetch_start(f.cache, name);
+    uf_hash h = output_of(uf_prefetch_state(p), "s7");
+    uf_prefetch_stop(p);
+    object_path(&f, &h, path, sizeof path);
+    CHECK_INT(unlink(path), 0);
+    snprintf(path, sizeof path, "%s/res/s250/out.txt", dir);
+    CHECK_INT(unlink(path), 0);
+    o = (uf_run_opts){0};
+    o.explain = 1;
+    th_run_wf(wf, 1, &o, &r);
+    CHECK_INT(r.rc, 0);
+    CHECK(r.log && strstr(r.log, "  explain s7: output object missing from cache\n"));
+    th_run_free(&r);
+    CHECK_INT(th_count(counter, "s7"), 2);
+    CHECK_INT(th_count(counter, "s250"), 1); /* its copy is published again, not recomputed */
+    CHECK_INT(access(path, F_OK), 0);
+    char cmd[4400];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    CHECK_INT(system(cmd), 0);
+    free(dir);
+}
+
 int main(void) {
     UF_RUN(prefetch_answers_what_the_store_and_results_hold);
     UF_RUN(prefetch_trusts_no_object_while_gc_holds_the_cache);
     UF_RUN(prefetch_of_a_missing_cache_answers_nothing);
     UF_RUN(prefetch_thread_blocks_the_signals_the_run_reads);
+    UF_RUN(a_big_rerun_through_the_thread_notices_what_went_missing);
     return uf_test_done();
 }
