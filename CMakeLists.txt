@@ -90,6 +90,10 @@ target_compile_options(unwrapflow PRIVATE ${UF_WARNINGS})
 target_include_directories(unwrapflow PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(unwrapflow PRIVATE uf_engine ${CMAKE_DL_LIBS})
 add_dependencies(unwrapflow unwrapflow_stages)
+# installed: bin/unwrapflow and lib/unwrapflow/libunwrapflow_stages.so, where the executable
+# looks for its module (stages/lazy.c); the schemas are embedded, so nothing else is needed
+install(TARGETS unwrapflow RUNTIME DESTINATION bin)
+install(TARGETS unwrapflow_stages LIBRARY DESTINATION lib/unwrapflow)
 
 enable_testing()
 include(cmake/tests.cmake)
