@@ -51,9 +51,10 @@ static int io_fail(uf_error *err, const char *what, const char *path) {
     return UF_ERR(err, uf_fs_status_of_errno(e), NULL, "cannot %s '%s': %s", what, path, strerror(e));
 }
 
-int uf_cache_flock_path_(const char *path, int how, int *fd, uf_error *err) {
+/* uf_cache_flock_path_, with the file created (create = 1) or only opened if it exists. */
+static int flock_path(const char *path, int how, int create, int *fd, uf_error *err) {
     for (;;) {
-        int f = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        int f = open(path, O_RDWR | O_CLOEXEC | (create ? O_CREAT : 0), 0644);
         if (f < 0) return io_fail(err, "open lock", path);
         int r;
         while ((r = flock(f, how)) != 0 && errno == EINTR) {}
@@ -71,6 +72,16 @@ int uf_cache_flock_path_(const char *path, int how, int *fd, uf_error *err) {
         }
         close(f); /* gc removed the file between our open and flock: lock the new one */
     }
+}
+
+int uf_cache_flock_path_(const char *path, int how, int *fd, uf_error *err) { return flock_path(path, how, 1, fd, err); }
+
+int uf_cache_share_lock(const char *dir) {
+    char path[UF_CACHE_PATH];
+    int fd = -1;
+    uf_error ignored = {0};
+    if (uf_fs_join_buf(path, sizeof path, dir, "locks/cache.lock") != 0) return -1;
+    return flock_path(path, LOCK_SH | LOCK_NB, 0, &fd, &ignored) == 1 ? fd : -1;
 }
 
 /* ---------------------------------------------------------- open, close ---- */

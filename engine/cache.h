@@ -61,6 +61,11 @@ const char *uf_cache_dir(const uf_cache *c);
  * crash consistency against process death needs no sync).  For tests and scratch caches. */
 void uf_cache_set_durable(uf_cache *c, int on);
 
+/* The shared lock a run holds, on an existing cache at dir, taken without waiting and
+ * without creating anything: the descriptor (close it to release), or -1 when there is no
+ * cache there or gc holds it.  For a look-up made before uf_cache_open (prefetch.h). */
+int uf_cache_share_lock(const char *dir);
+
 /* ---- objects ---- */
 /* Path of the object with hash h (it may not exist); writes at most n bytes. */
 void uf_cache_object_path(const uf_cache *c, const uf_hash *h, char *out, size_t n);

@@ -20,7 +20,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 enum { ST_FREE, ST_BUSY, ST_YES, ST_NO, ST_ASKER };
@@ -77,7 +77,10 @@ static pf_obj *find(const uf_prefetch *p, const uf_hash *h) {
 static int build(uf_prefetch *p) {
     size_t n = 0, ne = uf_pstate_count(p->state);
     uf_hash hs[64];
-    for (size_t i = 0; i < ne; i++) n += uf_pstate_output_hashes(uf_pstate_at(p->state, i), hs, 64);
+    for (size_t i = 0; i < ne; i++) { /* at most this many: each "port=<64 hex>" takes ≥ 66 bytes */
+        size_t len = uf_pstate_at(p->state, i)->outputs.n;
+        n += len ? len / 66 + 1 : 0;
+    }
     p->n_file = uf_pstate_n_published(p->state);
     if (p->n_file && !(p->file = calloc(p->n_file, sizeof *p->file))) return -1;
     if (!n) return 0;
@@ -98,23 +101,6 @@ static int build(uf_prefetch *p) {
     return 0;
 }
 
-/* The cache's shared lock, taken only if the cache exists and without waiting (gc holds it
- * exclusively: then nothing is probed).  As uf_cache_flock_path_, it makes sure the file
- * locked is still the one at the path. */
-static int take_lock(const char *cache_dir) {
-    char path[4200];
-    if ((size_t)snprintf(path, sizeof path, "%s/locks/cache.lock", cache_dir) >= sizeof path) return -1;
-    int fd = open(path, O_RDWR | O_CLOEXEC);
-    if (fd < 0) return -1;
-    struct stat a, b;
-    if (flock(fd, LOCK_SH | LOCK_NB) != 0 || fstat(fd, &a) != 0 || stat(path, &b) != 0 || a.st_ino != b.st_ino ||
-        a.st_dev != b.st_dev) {
-        close(fd);
-        return -1;
-    }
-    return fd;
-}
-
 static int claim(atomic_int *st) {
     int z = ST_FREE;
     return atomic_compare_exchange_strong(st, &z, ST_BUSY);
@@ -122,7 +108,8 @@ static int claim(atomic_int *st) {
 
 static void probe_objects(uf_prefetch *p) {
     char path[4200];
-    if (!p->n_obj || (p->lock_fd = take_lock(p->cache_dir)) < 0) return;
+    /* without waiting: while gc holds the cache exclusively, nothing is probed */
+    if (!p->n_obj || (p->lock_fd = uf_cache_share_lock(p->cache_dir)) < 0) return;
     if ((size_t)snprintf(path, sizeof path, "%s/objects/sha256", p->cache_dir) >= sizeof path) return;
     int dfd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd < 0) return;
@@ -172,6 +159,13 @@ static void *run_thread(void *arg) {
     pthread_mutex_unlock(&p->mu);
     if (dir && p->n_file) probe_files(p, dir);
     return NULL;
+}
+
+int uf_prefetch_worth(const char *cache_dir, const char *state_name) {
+    char path[4200];
+    struct stat sb;
+    return (size_t)snprintf(path, sizeof path, "%s/state/%s", cache_dir, state_name) < sizeof path &&
+           stat(path, &sb) == 0 && sb.st_size >= (64 << 10);
 }
 
 uf_prefetch *uf_prefetch_start(const char *cache_dir, const char *state_name) {

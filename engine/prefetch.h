@@ -37,6 +37,9 @@
 
 typedef struct uf_prefetch uf_prefetch;
 
+/* 1 when the plan state is big enough (64 KiB: some hundred stages) for a thread to pay:
+ * a thread and its malloc arena cost about 0.7 ms, a small workflow's whole rerun 8 ms. */
+int uf_prefetch_worth(const char *cache_dir, const char *state_name);
 /* Starts the thread on the cache folder cache_dir (which may not exist yet: then there is
  * nothing to look up) and the plan state name (uf_pstate_name).  NULL when no thread could
  * be started; the run then does everything itself. */

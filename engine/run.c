@@ -9,7 +9,6 @@
 
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <time.h>
 
 #include <cjson/cJSON.h>
@@ -109,12 +108,7 @@ int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
         char *cwd = uf_path_cwd(), *abs = cwd ? uf_path_absolute(cwd, o->workflow) : NULL; /* as the loader makes wf->path */
         if (abs) {
             uf_pstate_name(abs, pf_name, sizeof pf_name);
-            /* worth a thread only for a state of some hundred stages or more */
-            char *state = uf_fs_join(cache_dir, "state");
-            char *file = state ? uf_fs_join(state, pf_name) : NULL;
-            struct stat sb;
-            if (file && stat(file, &sb) == 0 && sb.st_size >= (64 << 10)) pf = uf_prefetch_start(cache_dir, pf_name);
-            free(state), free(file);
+            if (uf_prefetch_worth(cache_dir, pf_name)) pf = uf_prefetch_start(cache_dir, pf_name);
         }
         free(cwd), free(abs);
     }
