@@ -87,12 +87,7 @@ static char *fixture(const char *fmt, char *wf, size_t n) {
     return dir;
 }
 
-static void cleanup(char *dir) {
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0) fprintf(stderr, "cannot remove %s\n", dir);
-    free(dir);
-}
+static void cleanup(char *dir) { th_remove_dir(dir); }
 
 /* Every object's content hashes to its name; every action is JSON whose outputs exist. */
 static int cache_consistent(const char *dir) {

@@ -20,24 +20,16 @@ static const char kWf[] =
 
 typedef struct fx { char *dir; char wf[4096], counter[4096]; } fx;
 
-/* The workflow text for folder dir (the format repeats %1$s: not a literal here). */
-static void wf_text(char *out, size_t n, const char *fmt, const char *dir) { snprintf(out, n, fmt, dir); }
-
 static void fx_init(fx *f) {
     f->dir = uf_test_tmpdir();
     th_path(f->wf, sizeof f->wf, f->dir, "wf.yaml");
     th_path(f->counter, sizeof f->counter, f->dir, "count");
     char text[4096];
-    wf_text(text, sizeof text, kWf, f->dir);
+    th_fill(text, sizeof text, kWf, f->dir);
     th_write(f->wf, text);
 }
 
-static void fx_free(fx *f) {
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", f->dir);
-    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", f->dir);
-    free(f->dir);
-}
+static void fx_free(fx *f) { th_remove_dir(f->dir); }
 
 static int runs(const fx *f) { return th_count(f->counter, "a") + th_count(f->counter, "b") + th_count(f->counter, "c"); }
 
@@ -141,7 +133,7 @@ static void a_param_change_is_explained_from_the_plan_state(void) {
     fx_init(&f);
     CHECK_INT(run(&f, 0, NULL, 0), 0);
     char text[4096];
-    wf_text(text, sizeof text, kWf, f.dir);
+    th_fill(text, sizeof text, kWf, f.dir);
     char *v = strstr(text, "value: 0.25");
     memcpy(v, "value: 0.75", 11);
     th_write(f.wf, text);

@@ -28,16 +28,13 @@ static const char kWf[] =
 
 typedef struct fx { char *dir; char wf[4096], cache[4096], res[4096], name[160]; } fx;
 
-/* The workflow text for folder dir (the format repeats %1$s: not a literal here). */
-static void wf_text(char *out, size_t n, const char *fmt, const char *dir) { snprintf(out, n, fmt, dir); }
-
 static void fx_init(fx *f) {
     f->dir = uf_test_tmpdir();
     th_path(f->wf, sizeof f->wf, f->dir, "wf.yaml");
     th_path(f->cache, sizeof f->cache, f->dir, ".unwrapflow");
     th_path(f->res, sizeof f->res, f->dir, "res");
     char text[4096];
-    wf_text(text, sizeof text, kWf, f->dir);
+    th_fill(text, sizeof text, kWf, f->dir);
     th_write(f->wf, text);
     uf_run_opts o = {0};
     th_run r;
@@ -47,12 +44,7 @@ static void fx_init(fx *f) {
     uf_pstate_name(f->wf, f->name, sizeof f->name);
 }
 
-static void fx_free(fx *f) {
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", f->dir);
-    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", f->dir);
-    free(f->dir);
-}
+static void fx_free(fx *f) { th_remove_dir(f->dir); }
 
 /* The output hash of stage `id` in the state. */
 static uf_hash output_of(const uf_pstate *s, const char *id) {
@@ -147,10 +139,7 @@ static void prefetch_of_a_missing_cache_answers_nothing(void) {
     uf_prefetch_stop(NULL);
     uf_prefetch_quiesce(NULL);
     CHECK(uf_prefetch_state(NULL) == NULL);
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    CHECK_INT(system(cmd), 0);
-    free(dir);
+    CHECK_INT(th_remove_dir(dir), 0);
 }
 
 /* SigBlk of the process's one thread that is not the main one, from /proc. */
@@ -239,10 +228,7 @@ static void a_big_rerun_through_the_thread_notices_what_went_missing(void) {
     CHECK_INT(th_count(counter, "s7"), 2);
     CHECK_INT(th_count(counter, "s250"), 1); /* its copy is published again, not recomputed */
     CHECK_INT(access(path, F_OK), 0);
-    char cmd[4400];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    CHECK_INT(system(cmd), 0);
-    free(dir);
+    CHECK_INT(th_remove_dir(dir), 0);
 }
 
 int main(void) {

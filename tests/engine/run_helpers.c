@@ -37,6 +37,17 @@ int th_count(const char *counter, const char *tag) {
     return n;
 }
 
+void th_fill(char *out, size_t n, const char *fmt, const char *dir) { snprintf(out, n, fmt, dir); }
+
+int th_remove_dir(char *dir) {
+    char cmd[4200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    int rc = system(cmd) == 0 ? 0 : -1;
+    if (rc) fprintf(stderr, "could not remove %s\n", dir);
+    free(dir);
+    return rc;
+}
+
 void th_path(char *out, size_t n, const char *dir, const char *name) {
     snprintf(out, n, "%s/%s", dir, name);
 }

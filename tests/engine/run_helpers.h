@@ -14,6 +14,11 @@ void th_write(const char *path, const char *text);
 char *th_read(const char *path);
 /* How many lines of the counter file equal `tag`. */
 int th_count(const char *counter, const char *tag);
+/* The text fmt with dir in place of every %1$s (a workflow naming its folder), into out. */
+void th_fill(char *out, size_t n, const char *fmt, const char *dir);
+/* Removes the folder dir with everything in it (a test's temporary folder) and frees dir;
+ * 0, or -1 (said on stderr) when it could not. */
+int th_remove_dir(char *dir);
 /* "dir/name" in a static-free way: into out. */
 void th_path(char *out, size_t n, const char *dir, const char *name);
 

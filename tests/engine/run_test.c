@@ -41,16 +41,11 @@ static void fx_init(fx *f, const char *yaml_fmt) {
     th_path(f->counter, sizeof f->counter, f->dir, "count");
     th_path(f->results, sizeof f->results, f->dir, "res");
     char text[8192];
-    snprintf(text, sizeof text, yaml_fmt, f->dir);
+    th_fill(text, sizeof text, yaml_fmt, f->dir);
     th_write(f->wf, text);
 }
 
-static void fx_free(fx *f) {
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", f->dir);
-    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", f->dir);
-    free(f->dir);
-}
+static void fx_free(fx *f) { th_remove_dir(f->dir); }
 
 /* Runs the fixture's workflow with up to four --set overrides (NULL-terminated). */
 static void run_set(fx *f, th_run *r, const char *s0, const char *s1, int explain) {

@@ -132,10 +132,7 @@ static void lazy_run_matches_the_linked_run(void) {
     CHECK(la && lb && cJSON_Compare(la, lb, 1));
     CHECK(cJSON_GetObjectItem(la, "CHOLMOD") && strncmp(cJSON_GetObjectItem(la, "CHOLMOD")->valuestring, "unknown", 7) != 0);
     cJSON_Delete(la), cJSON_Delete(lb);
-    char cmd[4400];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    CHECK_INT(system(cmd), 0);
-    free(dir);
+    CHECK_INT(th_remove_dir(dir), 0);
 }
 
 static void lazy_versions_memo_holds_while_files_stay_the_same(void) {
@@ -185,10 +182,7 @@ static void lazy_versions_memo_holds_while_files_stay_the_same(void) {
     }
     free(m);
     free(t);
-    char cmd[4400];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    CHECK_INT(system(cmd), 0);
-    free(dir);
+    CHECK_INT(th_remove_dir(dir), 0);
 }
 
 int main(void) {
