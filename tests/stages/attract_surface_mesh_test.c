@@ -47,7 +47,7 @@ static void a_larger_sphere_should_be_pulled_onto_the_reference(void) {
      * (dilate 2 / erode 2, spec §4.1), and the vertices oscillate by ±lr/2 about it */
     geo_mesh last, in, ref, ini;
     sw_read(uf_harness_output(&h, "mesh"), &last);
-    sw_check_closed(&last, 2);
+    check_closed_mesh(&last, 2, 1);
     CHECK(fabs(mean_radius(&last) - 20.6) < 1.0);
     sw_read(g_in, &in), sw_read(uf_harness_output(&h, "mesh_initial"), &ini);
     CHECK_INT(in.nv, ini.nv);
@@ -83,7 +83,7 @@ static void a_larger_sphere_should_be_pulled_onto_the_reference(void) {
                              (const char *const[]){"iterations", uf_harness_output(&h2, "iterations"), NULL}), 0);
     geo_mesh fin;
     sw_read(uf_harness_output(&s, "mesh"), &fin);
-    sw_check_closed(&fin, 2);
+    check_closed_mesh(&fin, 2, 1);
     geo_mesh_free(&fin), geo_mesh_free(&last), geo_mesh_free(&in), geo_mesh_free(&ref), geo_mesh_free(&ini);
     geo_record_free(r), geo_record_free(r2);
     uf_harness_free(&s), uf_harness_free(&h2), uf_harness_free(&h);
@@ -98,7 +98,7 @@ static void curvature_weighting_should_still_pull_the_sphere_in(void) {
     CHECK(uf_harness_metric(&h, "chamfer_best") < uf_harness_metric(&h, "chamfer_first"));
     geo_mesh last;
     sw_read(uf_harness_output(&h, "mesh"), &last);
-    sw_check_closed(&last, 2);
+    check_closed_mesh(&last, 2, 1);
     geo_mesh_free(&last);
     uf_harness_free(&h);
 }
@@ -129,7 +129,7 @@ static void a_punch_out_round_should_chain_after_the_shrinkwrap(void) {
     if (pu.rc) printf("  stage error: %s\n", pu.err.msg);
     geo_mesh p;
     sw_read(uf_harness_output(&pu, "mesh"), &p);
-    sw_check_closed(&p, 2);
+    check_closed_mesh(&p, 2, 1);
     CHECK_INT(uf_harness_run(&at, "attract_surface_mesh", kParams,
                              (const char *const[]){"mesh_in", uf_harness_output(&pu, "mesh"), "mesh_ref", g_knot,
                                                    "history", uf_harness_output(&sw, "iterations"), NULL}), 0);
@@ -143,7 +143,7 @@ static void a_punch_out_round_should_chain_after_the_shrinkwrap(void) {
                              (const char *const[]){"iterations", uf_harness_output(&at, "iterations"), NULL}), 0);
     geo_mesh fin;
     sw_read(uf_harness_output(&se, "mesh"), &fin);
-    sw_check_closed(&fin, 2);
+    check_closed_mesh(&fin, 2, 1);
     geo_mesh_free(&p), geo_mesh_free(&fin);
     geo_record_free(r);
     uf_harness_free(&se), uf_harness_free(&at), uf_harness_free(&pu), uf_harness_free(&sw);

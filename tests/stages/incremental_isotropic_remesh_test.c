@@ -10,6 +10,7 @@
 #include "stages/core/mesh_topology.h"
 #include "stages/core/surface_remesh.h"
 #include "tests/core/icosphere.h"
+#include "tests/core/mesh_checks.h"
 #include "tests/stages/stage_harness.h"
 #include "tests/test.h"
 
@@ -50,17 +51,6 @@ static int run(const char *path, const char *params, geo_mesh *out, uf_harness *
     return h->rc;
 }
 
-static void check_closed(const geo_mesh *m, long long chi, int outward) {
-    geo_edge_stats s;
-    long long e = 0;
-    uf_error err = {0};
-    CHECK_OK(geo_edge_stats_compute(m->F, m->nf, &s, &err), &err);
-    CHECK(s.watertight && s.winding_consistent);
-    CHECK_OK(geo_euler_number(m->F, m->nf, m->nv, &e, &err), &err);
-    CHECK_INT(e, chi);
-    CHECK(outward ? geo_signed_volume(m->V, m->F, m->nf) > 0 : geo_signed_volume(m->V, m->F, m->nf) < 0);
-}
-
 static double fraction_near(const geo_mesh *m, double L) {
     int in = 0, n = 0;
     for (int f = 0; f < m->nf; f++)
@@ -80,7 +70,7 @@ static void default_target_should_keep_the_density_and_the_sphere(void) {
     CHECK_OK(geo_mesh_read_ply(g_sphere, &in, &err), &err);
     uf_harness h;
     CHECK_OK(run(g_sphere, "{}", &m, &h), &h.err);
-    check_closed(&m, 2, 1);
+    check_closed_mesh(&m, 2, 1);
     double L = geo_avg_edge_length(in.V, in.F, in.nf);
     CHECK_NEAR(uf_harness_metric(&h, "target_edge_length"), L, 1e-12);
     CHECK(m.nv > 0.7 * in.nv && m.nv < 1.4 * in.nv);
@@ -102,7 +92,7 @@ static void explicit_target_should_set_the_vertex_count_from_the_area(void) {
     uf_harness h;
     const double L = 2.0;
     CHECK_OK(run(g_sphere, "{\"target_edge_length\": 2.0, \"n_iters\": 5}", &m, &h), &h.err);
-    check_closed(&m, 2, 1);
+    check_closed_mesh(&m, 2, 1);
     double expect = 4 * M_PI * kR * kR / (0.866 * L * L);
     CHECK(m.nv > 0.75 * expect && m.nv < 1.25 * expect);
     CHECK(fraction_near(&m, L) > 0.9);
@@ -118,7 +108,7 @@ static void knot_should_stay_genus_one_and_keep_its_orientation(void) {
     int outward = geo_signed_volume(in.V, in.F, in.nf) > 0;
     uf_harness h;
     CHECK_OK(run(g_knot, "{\"n_iters\": 3}", &m, &h), &h.err);
-    check_closed(&m, 0, outward);
+    check_closed_mesh(&m, 0, outward);
     CHECK_INT(uf_harness_metric(&h, "euler_number"), 0);
     geo_mesh_free(&in);
     geo_mesh_free(&m);

@@ -9,6 +9,7 @@
 #include "stages/core/mesh_io.h"
 #include "stages/core/mesh_topology.h"
 #include "tests/core/icosphere.h"
+#include "tests/core/mesh_checks.h"
 #include "tests/stages/stage_harness.h"
 #include "tests/test.h"
 
@@ -63,22 +64,11 @@ static int run(const char *wrap, const char *ref, geo_mesh *out, uf_harness *h) 
     return h->rc;
 }
 
-static void check_closed_genus0(const geo_mesh *m) {
-    geo_edge_stats s;
-    long long chi = 0;
-    uf_error err = {0};
-    CHECK_OK(geo_edge_stats_compute(m->F, m->nf, &s, &err), &err);
-    CHECK(s.watertight && s.winding_consistent);
-    CHECK_OK(geo_euler_number(m->F, m->nf, m->nv, &chi, &err), &err);
-    CHECK_INT(chi, 2);
-    CHECK(geo_signed_volume(m->V, m->F, m->nf) > 0);
-}
-
 static void membrane_over_a_dent_should_be_punched_out_and_patched(void) {
     geo_mesh out;
     uf_harness h;
     CHECK_OK(run(g_wrap, g_ref, &out, &h), &h.err);
-    check_closed_genus0(&out);
+    check_closed_mesh(&out, 2, 1);
     CHECK(uf_harness_metric(&h, "n_flagged") > 50);
     CHECK(uf_harness_metric(&h, "faces_removed") > 100);
     CHECK(uf_harness_metric(&h, "holes_patched") >= 1);
@@ -101,7 +91,7 @@ static void wrap_on_its_reference_should_keep_every_face(void) {
     CHECK_NEAR(uf_harness_metric(&h, "n_flagged"), 0, 0);
     CHECK_NEAR(uf_harness_metric(&h, "holes_patched"), 0, 0);
     CHECK_INT(out.nf, in.nf);
-    check_closed_genus0(&out);
+    check_closed_mesh(&out, 2, 1);
     geo_mesh_free(&in);
     geo_mesh_free(&out);
     uf_harness_free(&h);

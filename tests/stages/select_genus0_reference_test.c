@@ -61,7 +61,7 @@ static void the_closest_genus0_iterate_should_be_picked_first_on_ties(void) {
     /* remeshed: still a closed genus-0 surface of about the same density */
     CHECK_INT(run(p, "{}", &h), 0);
     sw_read(uf_harness_output(&h, "mesh"), &m);
-    sw_check_closed(&m, 2);
+    check_closed_mesh(&m, 2, 1);
     CHECK(m.nv > ms[1].nv / 2 && m.nv < ms[1].nv * 2);
     geo_mesh_free(&m);
     uf_harness_free(&h);

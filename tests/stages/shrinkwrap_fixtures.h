@@ -11,6 +11,7 @@
 #include "stages/core/mesh_io.h"
 #include "stages/core/mesh_topology.h"
 #include "tests/core/icosphere.h"
+#include "tests/core/mesh_checks.h"
 #include "tests/stages/stage_harness.h"
 #include "tests/test.h"
 
@@ -42,18 +43,6 @@ static inline void sw_read(const char *path, geo_mesh *m) {
     uf_error err = {0};
     CHECK(path != NULL);
     if (path) CHECK_OK(geo_mesh_read_ply(path, m, &err), &err);
-}
-
-/* Closed, consistently oriented, outward (volume > 0), with Euler number chi. */
-static inline void sw_check_closed(const geo_mesh *m, long long chi) {
-    geo_edge_stats s;
-    long long e = 0;
-    uf_error err = {0};
-    CHECK_OK(geo_edge_stats_compute(m->F, m->nf, &s, &err), &err);
-    CHECK(s.watertight && s.winding_consistent);
-    CHECK_OK(geo_euler_number(m->F, m->nf, m->nv, &e, &err), &err);
-    CHECK_INT(e, chi);
-    CHECK(geo_signed_volume(m->V, m->F, m->nf) > 0);
 }
 
 static inline geo_record *sw_read_record(const char *path) {

@@ -65,7 +65,7 @@ static void a_genus1_knot_should_become_a_close_genus0_surface(void) {
     sw_read(uf_harness_output(&h, "genus0"), &g0);
     sw_read(uf_harness_output(&h, "mesh"), &last);
     sw_read(uf_harness_output(&h, "watertight_in"), &in);
-    sw_check_closed(&g0, 2);
+    check_closed_mesh(&g0, 2, 1);
     geo_record *r = sw_read_record(uf_harness_output(&h, "iterations"));
     uf_sw_iters it = {0};
     uf_error err = {0};
@@ -88,7 +88,7 @@ static void a_genus1_knot_should_become_a_close_genus0_surface(void) {
             geo_mesh m;
             geo_mesh_init(&m);
             CHECK_OK(uf_sw_iters_mesh(&it, k, &m, &err), &err);
-            sw_check_closed(&m, 2);
+            check_closed_mesh(&m, 2, 1);
             geo_mesh_free(&m);
         }
     }
@@ -106,7 +106,7 @@ static void a_genus1_knot_should_become_a_close_genus0_surface(void) {
                              (const char *const[]){"iterations", uf_harness_output(&h, "iterations"), NULL}), 0);
     geo_mesh fin;
     sw_read(uf_harness_output(&s, "mesh"), &fin);
-    sw_check_closed(&fin, 2);
+    check_closed_mesh(&fin, 2, 1);
     CHECK_NEAR(uf_harness_metric(&s, "picked_iterate"), (double)best, 0);
     CHECK_NEAR(uf_harness_metric(&s, "fallback"), 0, 0);
     geo_mesh_free(&fin), geo_mesh_free(&g0), geo_mesh_free(&last), geo_mesh_free(&in);
@@ -123,7 +123,7 @@ static void a_sphere_should_be_wrapped_when_skip_is_off(void) {
     CHECK_NEAR(uf_harness_metric(&h, "skipped"), 0, 0);
     geo_mesh m;
     sw_read(uf_harness_output(&h, "mesh"), &m);
-    sw_check_closed(&m, 2);
+    check_closed_mesh(&m, 2, 1);
     geo_mesh_free(&m);
     uf_harness_free(&h);
 }
@@ -148,9 +148,9 @@ static void an_open_surface_should_be_made_watertight_with_make_manifold(void) {
     CHECK_NEAR(uf_harness_metric(&h, "made_watertight"), 1, 0);
     geo_mesh w, last;
     sw_read(uf_harness_output(&h, "watertight_in"), &w);
-    sw_check_closed(&w, 2);
+    check_closed_mesh(&w, 2, 1);
     sw_read(uf_harness_output(&h, "mesh"), &last);
-    sw_check_closed(&last, 2);
+    check_closed_mesh(&last, 2, 1);
     /* the results are in the input's frame: the last iterate surrounds the sphere's centre */
     double c[3] = {0, 0, 0};
     for (int i = 0; i < last.nv; i++)
