@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # bench/run.sh BUILD_DIR: builds and runs every benchmark (figures, not pass/fail).
-#   `make bench` calls it.  The benchmarks registered in cmake/bench.cmake run through the
-#   `bench` target; the engine's no-op reruns are also timed with hyperfine when installed.
+#   `make bench` calls it.  The benchmarks registered in cmake/bench.cmake are built in
+#   parallel (`bench_build`) and run one after another (`bench`, -j 1); the engine's no-op
+#   reruns are also timed with hyperfine when installed.
 set -euo pipefail
 BUILD=${1:-build}
 cd "$(dirname "$0")/.."
-cmake --build "$BUILD" -j "$(nproc 2>/dev/null || echo 2)" --target bench uf_test_cli unwrapflow
+# build in parallel, then run the benchmarks one at a time (two at once share the cores)
+cmake --build "$BUILD" -j "$(nproc 2>/dev/null || echo 2)" --target bench_build uf_test_cli unwrapflow
+cmake --build "$BUILD" -j 1 --target bench
 if command -v hyperfine >/dev/null 2>&1; then
   dir=$(mktemp -d /tmp/uf_bench.XXXXXX)
   trap 'rm -rf "$dir"' EXIT

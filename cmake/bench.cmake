@@ -1,10 +1,13 @@
 # cmake/bench.cmake: benchmarks under bench/ (figures, not pass/fail; not in ctest).
 # They are built with everything else so that they keep compiling (-DUF_BENCH=OFF skips
-# them); `cmake --build BUILD --target bench` builds and runs them all, one after another.
+# them). `bench_build` builds them all; `bench` runs them, one after another only when built
+# with -j 1 (a Makefile generator runs independent targets in parallel, and two benchmarks
+# sharing the two cores give wrong figures): bench/run.sh does both steps.
 #   uf_add_bench(NAME SOURCES src... [LIBS lib...] [ARGS arg...])
 option(UF_BENCH "build the benchmarks under bench/" ON)
 if(UF_BENCH)
   add_custom_target(bench)
+  add_custom_target(bench_build)
 endif()
 
 function(uf_add_bench name)
@@ -19,6 +22,7 @@ function(uf_add_bench name)
   add_custom_target(run_${name} COMMAND ${name} ${B_ARGS} DEPENDS ${name} USES_TERMINAL
                     COMMENT "benchmark ${name}")
   add_dependencies(bench run_${name})
+  add_dependencies(bench_build ${name})
 endfunction()
 
 # ---- benchmarks, sorted ----
