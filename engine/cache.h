@@ -6,9 +6,14 @@
  *     actions/<key>.json          stage key -> output hashes, metrics, timings (a cJSON object)
  *     locks/<key>.lock            flock(2)ed while a key computes (cache.lock: see open/gc)
  *     state/runs/<wf_id>.json     the keys of a workflow's newest run (gc's roots)
- *     state/plan/<wf_id>.tsv      what that run decided, one line per stage (planstate.h):
- *                                 a hit on the same key needs no action file
+ *     state/plan/<name>-<id>.tsv  what the newest run of a workflow file decided, one line per
+ *                                 stage: a hit on the same key needs no action file; named by
+ *                                 the file's path only (uf_pstate_name: its base name and 12
+ *                                 hex digits of SHA-256(path)), so it can be read before the
+ *                                 YAML is parsed (planstate.h, prefetch.h)
  *     state/yaml/<path id>.ydoc   each workflow file's parsed tree, by content (yaml_memo.h)
+ *     state/libraries.tsv         the linked libraries' versions, with the identity of every
+ *                                 file loaded when they were asked (stages/lazy.c)
  *     memo                        (dev, inode, size, mtime_ns) -> SHA-256 of input files
  *     tmp/                        files being written; never referenced by name elsewhere
  *
@@ -26,13 +31,13 @@
  * crash can only leave unreferenced files in tmp/, which gc sweeps.  Names are hashes, so
  * two writers of the same object or action write the same bytes and either rename wins.
  * Locks are flock(2), which the kernel releases when a process dies: no stale lock files
- * to break by hand.  Three files are read once per run and rewritten whole only when they
- * change, as ninja's logs are: the memo, a workflow's plan state and its parsed-YAML memo.
- * Each only saves work: its loss costs a re-hash, one action read per stage or one parse,
- * never a wrong result, because every decision still rests on the key and actions/.  gc is
- * mark and sweep from the newest run of each workflow plus everything used within
- * keep_days (cache_gc.c).  Measured here (ext4 on
- * virtio): a durable object + action write costs about 1.4 ms, 0.3 ms without the syncs;
+ * to break by hand.  Four files are read once per run and rewritten whole only when they
+ * change, as ninja's logs are: the memo, a workflow's plan state, its parsed-YAML memo and the
+ * library versions.  Each only saves work: its loss costs a re-hash, one action read per
+ * stage, one parse or one loading of the stage module, never a wrong result, because every
+ * decision still rests on the key and actions/.  gc is mark and sweep from the newest run
+ * of each workflow plus everything used within keep_days (cache_gc.c).  Measured here (ext4
+ * on virtio): a durable object + action write costs about 1.4 ms, 0.3 ms without the syncs;
  * a memo hit about 3 us per file; uf_hash_file about 1.4 GB/s.
  */
 #ifndef UF_ENGINE_CACHE_H
