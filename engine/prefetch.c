@@ -3,8 +3,8 @@
  * Every question has a slot with an atomic state: FREE (nobody has it), BUSY (the thread is
  * asking the file system), YES/NO (answered), ASKER (the main thread claimed it and asked
  * itself).  The thread and the asker both claim a FREE slot by compare-and-swap, so each
- * question is put to the file system at most once by the thread, and the asker waits only
- * on a BUSY slot: one system call.  The tables are built before `ready` is set and are
+ * question is put to the file system at most once by the thread; on a BUSY slot the asker
+ * asks too rather than wait (answer).  The tables are built before `ready` is set and are
  * read-only afterwards except for those states and the answers written before them
  * (release) and read after them (acquire).
  */
@@ -13,7 +13,6 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
-#include <sched.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <stdint.h>
@@ -113,7 +112,7 @@ static void probe_objects(uf_prefetch *p) {
     if ((size_t)snprintf(path, sizeof path, "%s/objects/sha256", p->cache_dir) >= sizeof path) return;
     int dfd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd < 0) return;
-    for (size_t k = 0; k < p->n_obj && !atomic_load(&p->stop); k++) {
+    for (size_t k = p->n_obj; k-- > 0 && !atomic_load(&p->stop);) { /* from the end: see answer */
         pf_obj *o = &p->obj[p->order[k]];
         if (!claim(&o->st)) continue;
         char hex[66];
@@ -129,7 +128,7 @@ static void probe_objects(uf_prefetch *p) {
 static void probe_files(uf_prefetch *p, const char *results_dir) {
     int rfd = open(results_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (rfd < 0) return;
-    for (size_t i = 0; i < p->n_file && !atomic_load(&p->stop); i++) {
+    for (size_t i = p->n_file; i-- > 0 && !atomic_load(&p->stop);) { /* likewise */
         pf_file *f = &p->file[i];
         if (!claim(&f->st)) continue;
         struct stat sb;
@@ -220,16 +219,19 @@ void uf_prefetch_results_dir(uf_prefetch *p, const char *results_dir) {
     free(d);
 }
 
-/* The asker's side of a slot: ST_YES/ST_NO when answered (waiting out a BUSY one), or
- * ST_ASKER when it claimed the slot or had claimed it before. */
+/* The asker's side of a slot: ST_YES/ST_NO when answered, or ST_ASKER when the asker is to
+ * ask itself: it claimed the slot now or before, or the thread is asking that very question
+ * (BUSY).  The asker never waits: the same question twice costs one system call, while a
+ * wait on a thread that the hypervisor or the scheduler has just descheduled costs
+ * milliseconds (a spin with sched_yield here made up to 22 000 calls in a 5000-stage
+ * rerun).  The asker goes through the questions in about the plan state's order and the
+ * thread from the end, so the two meet once, in the middle, instead of racing for the
+ * same questions the whole way once the asker has caught up (the asker, answered, is
+ * the faster of the two). */
 static int answer(atomic_int *st) {
     int s = atomic_load_explicit(st, memory_order_acquire);
     if (s == ST_FREE && atomic_compare_exchange_strong(st, &s, ST_ASKER)) return ST_ASKER;
-    while (s == ST_BUSY) {
-        sched_yield();
-        s = atomic_load_explicit(st, memory_order_acquire);
-    }
-    return s;
+    return s == ST_BUSY ? ST_ASKER : s;
 }
 
 int uf_prefetch_known(void *ctx, const uf_hash *h) {

@@ -17,8 +17,9 @@
  * - an object seen absent, or not reached yet, is "not known": the asker looks itself;
  * - a stat of a published copy is a snapshot of the moment it was taken: the caller uses it
  *   only when no stage ran in between (run.c), i.e. when the run took a moment.
- * A question the thread has not reached is claimed by the asker, who answers it itself, so
- * nobody waits for the thread except on the one question it is answering at that instant.
+ * A question the thread has not reached, or is answering at that instant, the asker answers
+ * itself: nobody ever waits for the thread.  The thread asks from the last question back,
+ * so the two meet once, in the middle.
  *
  * Threads: the helper blocks every signal (the run takes SIGINT, SIGTERM and SIGCHLD
  * through a signalfd in the main thread), and uf_prefetch_quiesce must be called before the
