@@ -63,5 +63,6 @@ uf_add_test(cli_test SOURCES tests/engine/cli_test.c LIBS uf_test_stages LABELS 
 uf_add_test(planstate_test SOURCES tests/engine/planstate_test.c LIBS uf_test_stages)
 uf_add_test(heap_test SOURCES tests/engine/heap_test.c LIBS uf_engine LABELS nosan)
 uf_add_test(prefetch_test SOURCES tests/engine/prefetch_test.c LIBS uf_test_stages)
+uf_add_test(provenance_test SOURCES tests/engine/provenance_test.c LIBS uf_test_stages)
 uf_add_test(yaml_memo_test SOURCES tests/engine/yaml_memo_test.c LIBS uf_test_stages)
 add_dependencies(cli_test uf_test_cli)

@@ -2,6 +2,8 @@
 #include "engine/provenance.h"
 
 #include <limits.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -404,6 +406,72 @@ static void stage_json(jw *w, const uf_workflow *wf, const uf_wf_stage *st, cons
     end(w, '}');
 }
 
+/* ---- the stages array, in two halves at once for a big workflow ----
+ * The stages are four fifths of a big provenance (850 bytes each) and writing them was a
+ * third of a 5000-stage no-op rerun.  From PAR_MIN_STAGES on, a second thread lays out the
+ * second half of the list into a buffer of its own while this one streams the first; the
+ * buffer follows.  Each stage's bytes depend only on the depth and on whether a stage came
+ * before it, which the second half is told, so the file is the same byte for byte (and is
+ * written serially when no thread can be started). */
+enum { PAR_MIN_STAGES = 1000 };
+
+static void stages_json(jw *w, const uf_workflow *wf, const uf_stage_result *res, size_t from, size_t to) {
+    for (size_t k = from; k < to; k++) {
+        size_t i = wf->order[k];
+        if (res[i].needed) stage_json(w, wf, &wf->stages[i], &res[i]);
+    }
+}
+
+typedef struct half_job {
+    jw w; /* in memory (fd -1) */
+    const uf_workflow *wf;
+    const uf_stage_result *res;
+    size_t from, to;
+} half_job;
+
+static void *half_thread(void *arg) {
+    half_job *j = arg;
+    stages_json(&j->w, j->wf, j->res, j->from, j->to);
+    return NULL;
+}
+
+/* Appends a block: straight to the file after what is buffered, when streaming. */
+static void put_block(jw *w, const char *p, size_t n) {
+    if (w->fd < 0 || w->oom || w->io) { put(w, p, n); return; }
+    if ((w->n && uf_fs_write_all(w->fd, w->p, w->n, w->path, w->err) != 0) ||
+        (n && uf_fs_write_all(w->fd, p, n, w->path, w->err) != 0)) {
+        w->io = 1;
+        return;
+    }
+    w->n = 0;
+}
+
+static void stages_array(jw *w, const uf_workflow *wf, const uf_stage_result *res, int one_thread) {
+    size_t n = wf->n_stages, mid = n / 2;
+    half_job j = {.w = {.fd = -1}, .wf = wf, .res = res, .from = mid, .to = n};
+    pthread_t t;
+    int threaded = 0;
+    begin(w, "stages", '[');
+    if (n >= PAR_MIN_STAGES && !one_thread) {
+        j.w.depth = w->depth, j.w.first = 1;
+        for (size_t k = 0; k < mid && j.w.first; k++) j.w.first = !res[wf->order[k]].needed;
+        sigset_t all, old; /* the run reads its signals through a signalfd: none for this thread */
+        sigfillset(&all);
+        pthread_sigmask(SIG_SETMASK, &all, &old);
+        threaded = pthread_create(&t, NULL, half_thread, &j) == 0;
+        pthread_sigmask(SIG_SETMASK, &old, NULL);
+    }
+    stages_json(w, wf, res, 0, threaded ? mid : n);
+    if (threaded) {
+        pthread_join(t, NULL);
+        if (j.w.oom) w->oom = 1;
+        else put_block(w, j.w.p, j.w.n);
+        w->first = w->first && j.w.first;
+        free(j.w.p);
+    }
+    end(w, ']');
+}
+
 static void emit(jw *w, const uf_workflow *wf, const uf_stage_result *res, const uf_prov_info *info) {
     begin(w, NULL, '{');
     str(w, "format", "unwrapflow-provenance/1");
@@ -449,13 +517,7 @@ static void emit(jw *w, const uf_workflow *wf, const uf_stage_result *res, const
     str(w, "results", wf->results_dir);
     str(w, "cache", info->cache_dir ? info->cache_dir : "");
     end(w, '}');
-    begin(w, "stages", '[');
-    for (size_t k = 0; k < wf->n_stages; k++) {
-        size_t i = wf->order[k];
-        if (!res[i].needed) continue;
-        stage_json(w, wf, &wf->stages[i], &res[i]);
-    }
-    end(w, ']');
+    stages_array(w, wf, res, info->one_thread);
     end(w, '}');
     put(w, "\n", 1);
 }

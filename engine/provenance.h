@@ -15,6 +15,8 @@
  *                "start", "wall_s", "cpu_s", "peak_rss_kb", "metrics", "warnings"}]}
  * Stages appear in the workflow's topological order; stages outside --target are left out.
  * On a hit, start, wall, cpu and memory are those of the run that computed the outputs.
+ * From 1000 stages on, a second thread (all signals blocked, joined before the call returns)
+ * lays out the second half of the stages while the caller writes the first.
  */
 #ifndef UF_ENGINE_PROVENANCE_H
 #define UF_ENGINE_PROVENANCE_H
@@ -33,6 +35,8 @@ typedef struct uf_prov_info {
     const char *started, *finished;  /* UTC ISO 8601 */
     const char *status;
     const uf_lib_versions *libs;     /* may be NULL */
+    int one_thread;                  /* 1: every stage laid out on the calling thread (the
+                                        bytes are the same either way; tests compare) */
 } uf_prov_info;
 
 /* The provenance document as indented JSON text ending in a newline (caller frees with

@@ -195,7 +195,7 @@ int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
     uf_cache_flush_memo(c, &we);
     utc_iso(finished);
     const char *status = xrc == UF_ECANCEL ? "cancelled" : xrc || prc ? "failed" : "ok";
-    uf_prov_info info = {o->argc, o->argv, uf_cache_dir(c), started, finished, status, o->libs};
+    uf_prov_info info = {o->argc, o->argv, uf_cache_dir(c), started, finished, status, o->libs, 0};
     uf_error ve;
     uf_error_clear(&ve);
     int vrc = uf_provenance_write(wf, res, &info, &ve);
