@@ -437,9 +437,10 @@ static void *half_thread(void *arg) {
 
 /* Appends a block: straight to the file after what is buffered, when streaming. */
 static void put_block(jw *w, const char *p, size_t n) {
+    if (n == 0) return; /* (p may then be NULL: the half had no needed stage) */
     if (w->fd < 0 || w->oom || w->io) { put(w, p, n); return; }
     if ((w->n && uf_fs_write_all(w->fd, w->p, w->n, w->path, w->err) != 0) ||
-        (n && uf_fs_write_all(w->fd, p, n, w->path, w->err) != 0)) {
+        uf_fs_write_all(w->fd, p, n, w->path, w->err) != 0) {
         w->io = 1;
         return;
     }
