@@ -35,4 +35,26 @@ if command -v hyperfine >/dev/null 2>&1; then
   UNWRAPFLOW_DURABLE=0 "$BUILD/unwrapflow" run "$dir/real20.yaml" 2>/dev/null
   echo "hyperfine: no-op rerun of a 20-stage workflow of real stages with the unwrapflow executable"
   hyperfine -N --warmup 3 --min-runs 30 "$BUILD/unwrapflow run $dir/real20.yaml"
+  # side by side with ninja (the yardstick: 5000 no-op edges), when it is installed:
+  # the same binary tree (stage i reads stage (i-1)/2) as a workflow and as a build.ninja
+  if command -v ninja >/dev/null 2>&1; then
+    mkdir -p "$dir/ninja"
+    {
+      echo "name: tree5000"; echo "results: res_tree"; echo "stages:"
+      echo "  s0:"; echo "    run: t_count"; echo "    params: {counter: /dev/null, tag: s0}"
+      for i in $(seq 1 4999); do
+        echo "  s$i:"; echo "    run: t_count"; echo "    inputs: {in: s$(((i - 1) / 2)).out}"
+        echo "    params: {counter: /dev/null, tag: s$i}"
+      done
+    } > "$dir/tree5000.yaml"
+    {
+      printf 'rule cp\n  command = cp $in $out\nbuild s0.out: cp seed\n'
+      for i in $(seq 1 4999); do echo "build s$i.out: cp s$(((i - 1) / 2)).out"; done
+    } > "$dir/ninja/build.ninja"
+    echo x > "$dir/ninja/seed"
+    UNWRAPFLOW_DURABLE=0 "$BUILD/uf_test_cli" run "$dir/tree5000.yaml" 2>/dev/null
+    ninja -C "$dir/ninja" >/dev/null
+    echo "hyperfine: no-op rerun of 5000 stages, unwrapflow and ninja (5000 edges)"
+    hyperfine -N --warmup 3 --min-runs 30 "$BUILD/uf_test_cli run $dir/tree5000.yaml" "ninja -C $dir/ninja"
+  fi
 fi
