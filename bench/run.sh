@@ -12,14 +12,19 @@ cmake --build "$BUILD" -j 1 --target bench
 if command -v hyperfine >/dev/null 2>&1; then
   dir=$(mktemp -d /tmp/uf_bench.XXXXXX)
   trap 'rm -rf "$dir"' EXIT
-  {
-    echo "name: chain20"; echo "results: res"; echo "stages:"
-    for i in $(seq 0 19); do
+  # t_count_workflow NAME N chain|tree: N t_count stages; stage i reads stage i-1 (chain)
+  # or (i-1)/2 (tree), as engine_bench's
+  t_count_workflow() {
+    echo "name: $1"; echo "results: res_$1"; echo "stages:"
+    for i in $(seq 0 $(($2 - 1))); do
       echo "  s$i:"; echo "    run: t_count"
-      [ "$i" -gt 0 ] && echo "    inputs: {in: s$((i - 1)).out}"
+      if [ "$i" -gt 0 ]; then
+        echo "    inputs: {in: s$([ "$3" = chain ] && echo $((i - 1)) || echo $(((i - 1) / 2))).out}"
+      fi
       echo "    params: {counter: /dev/null, tag: s$i}"
     done
-  } > "$dir/chain20.yaml"
+  }
+  t_count_workflow chain20 20 chain > "$dir/chain20.yaml"
   UNWRAPFLOW_DURABLE=0 "$BUILD/uf_test_cli" run "$dir/chain20.yaml" 2>/dev/null
   echo "hyperfine: no-op rerun of a 20-stage workflow, all cached"
   hyperfine -N --warmup 3 --min-runs 30 "$BUILD/uf_test_cli run $dir/chain20.yaml" "/bin/true"
@@ -39,14 +44,7 @@ if command -v hyperfine >/dev/null 2>&1; then
   # the same binary tree (stage i reads stage (i-1)/2) as a workflow and as a build.ninja
   if command -v ninja >/dev/null 2>&1; then
     mkdir -p "$dir/ninja"
-    {
-      echo "name: tree5000"; echo "results: res_tree"; echo "stages:"
-      echo "  s0:"; echo "    run: t_count"; echo "    params: {counter: /dev/null, tag: s0}"
-      for i in $(seq 1 4999); do
-        echo "  s$i:"; echo "    run: t_count"; echo "    inputs: {in: s$(((i - 1) / 2)).out}"
-        echo "    params: {counter: /dev/null, tag: s$i}"
-      done
-    } > "$dir/tree5000.yaml"
+    t_count_workflow tree5000 5000 tree > "$dir/tree5000.yaml"
     {
       printf 'rule cp\n  command = cp $in $out\nbuild s0.out: cp seed\n'
       for i in $(seq 1 4999); do echo "build s$i.out: cp s$(((i - 1) / 2)).out"; done
