@@ -69,12 +69,19 @@ typedef struct jw {
 /* Makes room for n more bytes (and the final NUL); 0 when out of memory or after an I/O
  * error.  Streaming keeps the buffer at 64 KiB: a 5000-stage provenance is 4 MB, and fresh
  * memory costs a page fault per 4 KiB (25-45 us each on this VM). */
+/* Writes out what is buffered, when streaming to a file; 0 after an I/O error. */
+static int flush(jw *w) {
+    if (w->fd < 0 || w->n == 0) return !w->io;
+    if (uf_fs_write_all(w->fd, w->p, w->n, w->path, w->err) != 0) { w->io = 1; return 0; }
+    w->n = 0;
+    return 1;
+}
+
 static int room_slow(jw *w, size_t n) {
     if (w->oom || w->io) return 0;
     if (w->n + n + 1 <= w->cap) return 1;
     if (w->fd >= 0 && w->n > 0) {
-        if (uf_fs_write_all(w->fd, w->p, w->n, w->path, w->err) != 0) { w->io = 1; return 0; }
-        w->n = 0;
+        if (!flush(w)) return 0;
         if (n + 1 <= w->cap) return 1;
     }
     size_t cap = w->cap ? w->cap : 1 << 16;
@@ -408,11 +415,11 @@ static void stage_json(jw *w, const uf_workflow *wf, const uf_wf_stage *st, cons
 
 /* ---- the stages array, in two halves at once for a big workflow ----
  * The stages are four fifths of a big provenance (850 bytes each) and writing them was a
- * third of a 5000-stage no-op rerun.  From PAR_MIN_STAGES on, a second thread lays out the
- * second half of the list into a buffer of its own while this one streams the first; the
- * buffer follows.  Each stage's bytes depend only on the depth and on whether a stage came
- * before it, which the second half is told, so the file is the same byte for byte (and is
- * written serially when no thread can be started). */
+ * third of a 5000-stage no-op rerun.  From PAR_MIN_STAGES listed (needed) stages on, a
+ * second thread lays out the second half of them into a buffer of its own while this one
+ * streams the first; the buffer follows.  A stage's bytes depend only on the depth and on
+ * whether a stage came before it (one always has: the first half is not empty), so the file
+ * is the same byte for byte (and is written serially when no thread can be started). */
 enum { PAR_MIN_STAGES = 1000 };
 
 static void stages_json(jw *w, const uf_workflow *wf, const uf_stage_result *res, size_t from, size_t to) {
@@ -437,25 +444,23 @@ static void *half_thread(void *arg) {
 
 /* Appends a block: straight to the file after what is buffered, when streaming. */
 static void put_block(jw *w, const char *p, size_t n) {
-    if (n == 0) return; /* (p may then be NULL: the half had no needed stage) */
-    if (w->fd < 0 || w->oom || w->io) { put(w, p, n); return; }
-    if ((w->n && uf_fs_write_all(w->fd, w->p, w->n, w->path, w->err) != 0) ||
-        uf_fs_write_all(w->fd, p, n, w->path, w->err) != 0) {
-        w->io = 1;
-        return;
-    }
-    w->n = 0;
+    if (w->fd < 0 || w->oom || w->io) put(w, p, n);
+    else if (flush(w) && uf_fs_write_all(w->fd, p, n, w->path, w->err) != 0) w->io = 1;
 }
 
 static void stages_array(jw *w, const uf_workflow *wf, const uf_stage_result *res, int one_thread) {
-    size_t n = wf->n_stages, mid = n / 2;
-    half_job j = {.w = {.fd = -1}, .wf = wf, .res = res, .from = mid, .to = n};
+    size_t n = wf->n_stages, listed = 0, mid = n;
+    for (size_t i = 0; i < n; i++) listed += res[i].needed != 0;
+    half_job j = {.w = {.fd = -1}, .wf = wf, .res = res, .to = n};
     pthread_t t;
     int threaded = 0;
     begin(w, "stages", '[');
-    if (n >= PAR_MIN_STAGES && !one_thread) {
-        j.w.depth = w->depth, j.w.first = 1;
-        for (size_t k = 0; k < mid && j.w.first; k++) j.w.first = !res[wf->order[k]].needed;
+    if (listed >= PAR_MIN_STAGES && !one_thread) {
+        /* the second half starts at the order index of the (listed/2 + 1)-th listed stage */
+        mid = 0;
+        for (size_t half = listed / 2; half || !res[wf->order[mid]].needed; mid++)
+            half -= res[wf->order[mid]].needed != 0;
+        j.from = mid, j.w.depth = w->depth; /* and first = 0: the first half is not empty */
         sigset_t all, old; /* the run reads its signals through a signalfd: none for this thread */
         sigfillset(&all);
         pthread_sigmask(SIG_SETMASK, &all, &old);
@@ -467,7 +472,6 @@ static void stages_array(jw *w, const uf_workflow *wf, const uf_stage_result *re
         pthread_join(t, NULL);
         if (j.w.oom) w->oom = 1;
         else put_block(w, j.w.p, j.w.n);
-        w->first = w->first && j.w.first;
         free(j.w.p);
     }
     end(w, ']');

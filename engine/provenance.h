@@ -15,7 +15,7 @@
  *                "start", "wall_s", "cpu_s", "peak_rss_kb", "metrics", "warnings"}]}
  * Stages appear in the workflow's topological order; stages outside --target are left out.
  * On a hit, start, wall, cpu and memory are those of the run that computed the outputs.
- * From 1000 stages on, a second thread (all signals blocked, joined before the call returns)
+ * From 1000 listed stages on, a second thread (all signals blocked, joined before the call returns)
  * lays out the second half of the stages while the caller writes the first.
  */
 #ifndef UF_ENGINE_PROVENANCE_H

@@ -1,7 +1,7 @@
 /* tests/engine/provenance_test.c: the provenance writer (engine/provenance.c) on a workflow
  * big enough for its second thread: the document it lays out in two halves is the one it
- * lays out on one thread, byte for byte, whichever halves hold the needed stages, and it
- * is valid JSON listing exactly the needed stages in order. */
+ * lays out on one thread, byte for byte, wherever in the order the listed stages lie, and
+ * it is valid JSON listing exactly the needed stages in order. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,8 +19,7 @@
 enum { N = 1201 }; /* over the writer's 1000, and odd: the halves differ in length */
 
 /* Short chains of t_count stages (s0 -> s1, s2 -> s3 -> s4, s5 -> s6 -> s7, ...), so that a
- * target's needed stages are a few neighbours of it; s599 -> s600 -> s601 spans the split
- * (the second half starts at s600). */
+ * target's needed stages are a few neighbours of it. */
 static char *workflow_text(const char *dir) {
     size_t cap = (size_t)N * 160 + 256, n = 0;
     char *t = malloc(cap);
@@ -64,13 +63,14 @@ static void fill_results(const uf_workflow *wf, uf_stage_result *res) {
     }
 }
 
-/* Lays the document out both ways for the stages `targets` selects; checks they agree and
- * list exactly the needed stages in order; returns how many stages were listed. */
-static int both_ways_agree(const uf_workflow *wf, uf_stage_result *res, const char *target) {
+/* Lays the document out both ways for the stages `targets` select (all when n_targets is
+ * 0); checks they agree and list exactly the needed stages in order; returns how many
+ * stages were listed. */
+static int both_ways_agree(const uf_workflow *wf, uf_stage_result *res, const char *const *targets,
+                           size_t n_targets) {
     uf_error err;
     uf_error_clear(&err);
-    const char *targets[] = {target};
-    CHECK_INT(uf_exec_select(wf, res, targets, target ? 1 : 0, NULL, 0, 0, &err), 0);
+    CHECK_INT(uf_exec_select(wf, res, targets, n_targets, NULL, 0, 0, &err), 0);
     char *argv[] = {"unwrapflow", "run", "big.yaml"};
     uf_prov_info info = {.argc = 3, .argv = argv, .cache_dir = "/c", .started = "s", .finished = "f", .status = "ok"};
     char *two = uf_provenance_text(wf, res, &info);
@@ -115,10 +115,20 @@ static void two_halves_give_the_bytes_of_one_thread(void) {
     CHECK_INT(wf->n_stages, N);
     uf_stage_result *res = uf_exec_results_new(wf);
     fill_results(wf, res);
-    CHECK_INT(both_ways_agree(wf, res, NULL), N);      /* both halves */
-    CHECK_INT(both_ways_agree(wf, res, "s1102"), 3);   /* only the second half: s1100..s1102 */
-    CHECK_INT(both_ways_agree(wf, res, "s10"), 3);     /* only the first half: s8..s10 */
-    CHECK_INT(both_ways_agree(wf, res, "s601"), 3);    /* s599 | s600, s601: across the split */
+    /* ids of every stage from s200 on, and of every stage before s1050 */
+    static char ids[N][8];
+    const char *late[N], *early[N];
+    size_t n_late = 0, n_early = 0;
+    for (int i = 0; i < N; i++) {
+        snprintf(ids[i], sizeof ids[i], "s%d", i);
+        if (i >= 200) late[n_late++] = ids[i];
+        if (i < 1050) early[n_early++] = ids[i];
+    }
+    CHECK_INT(both_ways_agree(wf, res, NULL, 0), N);                 /* every stage */
+    CHECK_INT(both_ways_agree(wf, res, late, n_late), N - 200);     /* none of the first 200 (s200 starts a chain) */
+    CHECK_INT(both_ways_agree(wf, res, early, n_early), 1050);      /* none of the last 151 */
+    const char *few[] = {"s601"};
+    CHECK_INT(both_ways_agree(wf, res, few, 1), 3);                 /* s599..s601, one thread */
     uf_exec_results_free(res, wf->n_stages);
     uf_workflow_free(wf);
     th_remove_dir(dir);
