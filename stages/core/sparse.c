@@ -80,9 +80,10 @@ geo_spd *geo_spd_new(const geo_csc *L, const geo_spd_opts *opts, uf_error *err) 
     }
     s->L = cholmod_analyze(s->A, &s->c);
     if (!s->L || s->c.status != CHOLMOD_OK) {
+        int status = s->c.status; /* read before the free */
         geo_spd_free(s);
         return UF_ERR(err, UF_ENUMERIC, NULL, "cholmod_analyze failed (status %d) with ordering '%s'",
-                      s->c.status, geo_ordering_name(opts->ordering)), NULL;
+                      status, geo_ordering_name(opts->ordering)), NULL;
     }
     return s;
 }
