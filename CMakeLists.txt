@@ -22,6 +22,7 @@ add_link_options(LINKER:-z,now)
 # loads on demand (stages/lazy.h).  No semantic interposition, so calls within a library are
 # still inlined as in a non-PIC build.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+enable_testing()
 add_compile_options(-fno-semantic-interposition)
 set(UF_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
 if(UF_WERROR)
@@ -32,9 +33,10 @@ if(UF_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# ---- dependencies (Debian packages; scripts/install-deps.sh installs what is missing) ----
+# ---- dependencies: each looked up once, here (scripts/install-deps.sh installs what is missing)
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenMP COMPONENTS C)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CRYPTO REQUIRED IMPORTED_TARGET libcrypto)
@@ -46,28 +48,28 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+find_library(LAPACK_LIBRARY lapack REQUIRED)
 find_library(MATH_LIBRARY m)
+set(UF_SUITESPARSE ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
-# ---- libraries: each area defines its own in cmake/<area>.cmake, so that a broken file in
-# one area does not stop another from building and testing.  Dependencies are acyclic:
-#   uf_engine  engine/ (knows nothing of geometry)
-#   uf_mesh    stages/core mesh type, mesh io, topology           -> uf_engine
-#   uf_io      stages/core record, MAT, TIFF, colormaps           -> uf_engine
-#   uf_volume  stages/core volume kernels (EDT, filters, morph.)  -> uf_engine
-#   uf_mc      stages/core marching cubes                         -> uf_volume uf_mesh
-#   uf_stages  artifacts, stages/*.c, registry, embedded schemas  -> all of the above
+# The kernels' floating point, set once: -O3, and no contraction into FMA, so that results do
+# not depend on the CPU the build runs on (the colormap tables must equal matplotlib's bit for
+# bit, the fields and flows u-Unwrap3D's).  OpenMP loops give the same bits for any thread
+# count (each output element by one thread, ordered reductions).
+set(UF_KERNEL_FLAGS -O3 -ffp-contract=off)
+
+# ---- libraries, bottom up (each links only what is below it):
+#   uf_base       base/: the error value and the canonical number spelling
+#   uf_engine     engine/: the workflow engine, knows nothing of geometry      -> uf_base, libyaml, cJSON, libcrypto
+#   uf_cgal       stages/cgal/: the only C++, a plain-C shim                    -> uf_base, CGAL
+#   uf_<area>     stages/core/<area>/: pure kernels (cmake/core.cmake)          -> uf_base, other areas
+#   uf_glue       stages/glue/: artifacts and what stages share                 -> kernels, uf_engine
+#   uf_stages     stages/*.c, the generated stage table, the embedded schemas   -> uf_glue
 include(cmake/functions.cmake)
+include(cmake/tests.cmake)
 include(cmake/engine.cmake)
-include(cmake/mesh.cmake)
-include(cmake/io.cmake)
-include(cmake/volume.cmake)
-include(cmake/marching_cubes.cmake)
-include(cmake/cmcf.cmake)
-include(cmake/binary.cmake)
 include(cmake/cgal.cmake)
-include(cmake/shrinkwrap.cmake)
-include(cmake/sphere.cmake)
-include(cmake/uv.cmake)
+include(cmake/core.cmake)
 include(cmake/stages.cmake)
 
 # The executable: the engine and the stage tables; the stages' code is the module
@@ -95,8 +97,8 @@ add_dependencies(unwrapflow unwrapflow_stages)
 install(TARGETS unwrapflow RUNTIME DESTINATION bin)
 install(TARGETS unwrapflow_stages LIBRARY DESTINATION lib/unwrapflow)
 
-enable_testing()
-include(cmake/tests.cmake)
+include(cmake/e2e.cmake)
+include(cmake/bench.cmake)
 if(UF_FUZZ)
   include(cmake/fuzz.cmake)
 endif()

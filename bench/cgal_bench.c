@@ -17,8 +17,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "stages/core/mesh_io.h"
-#include "stages/core/mesh_topology.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_topology.h"
 #include "tests/stages/stage_harness.h"
 
 static double now(void) {

@@ -18,9 +18,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "stages/core/cmcf.h"
-#include "stages/core/laplacian.h"
-#include "stages/core/mesh_io.h"
+#include "stages/core/curvature/cmcf.h"
+#include "stages/core/sparse/laplacian.h"
+#include "stages/core/io/mesh_io.h"
 
 /* 4-to-1 midpoint subdivision (no smoothing) */
 static int subdivide(geo_mesh *m, uf_error *err) {

@@ -18,7 +18,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "stages/core/marching_cubes.h"
+#include "stages/core/isosurface/marching_cubes.h"
 
 enum { REPEAT = 5 };
 

@@ -14,9 +14,9 @@
 #include <sys/resource.h>
 #include <time.h>
 
-#include "stages/core/mesh_io.h"
-#include "stages/core/mesh_topology.h"
-#include "stages/core/shrinkwrap.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_topology.h"
+#include "stages/core/shrinkwrap/shrinkwrap.h"
 
 static double now(void) {
     struct timespec ts;

@@ -17,13 +17,13 @@
 #include <string.h>
 #include <time.h>
 
-#include "stages/core/area_distortion_flow.h"
-#include "stages/core/cmcf.h"
-#include "stages/core/laplacian.h"
-#include "stages/core/mat_io.h"
-#include "stages/core/mesh_io.h"
-#include "stages/core/mesh_topology.h"
-#include "stages/core/tutte_sphere.h"
+#include "stages/core/sphere/area_distortion_flow.h"
+#include "stages/core/curvature/cmcf.h"
+#include "stages/core/sparse/laplacian.h"
+#include "stages/core/io/mat_io.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_topology.h"
+#include "stages/core/sphere/tutte_sphere.h"
 
 static double now(void) {
     struct timespec t;

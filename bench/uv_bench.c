@@ -10,9 +10,9 @@
 #include <stdlib.h>
 #include <time.h>
 
-#include "stages/core/mesh_locate.h"
-#include "stages/core/uv_aspect.h"
-#include "stages/core/uv_map.h"
+#include "stages/core/spatial/triangle_bvh.h"
+#include "stages/core/sphere/uv_aspect.h"
+#include "stages/core/sphere/uv_map.h"
 #include "tests/core/icosphere.h"
 #include "tests/core/sphere_fixtures.h"
 

@@ -23,12 +23,12 @@
 #include <omp.h>
 #endif
 
-#include "stages/core/edt.h"
-#include "stages/core/gaussian.h"
-#include "stages/core/gradient.h"
-#include "stages/core/interp3.h"
-#include "stages/core/morphology.h"
-#include "stages/core/signed_distance.h"
+#include "stages/core/volume/edt.h"
+#include "stages/core/volume/gaussian.h"
+#include "stages/core/volume/gradient.h"
+#include "stages/core/volume/interp3.h"
+#include "stages/core/volume/morphology.h"
+#include "stages/core/volume/signed_distance.h"
 
 enum { NKERNELS = 7, REPEAT = 5, SCIPY_REPEAT = 3 };
 static const char *const names[NKERNELS] = {"edt",       "signed_distance", "gaussian_s3", "gradient",

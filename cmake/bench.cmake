@@ -26,18 +26,18 @@ function(uf_add_bench name)
 endfunction()
 
 # ---- benchmarks, sorted ----
-uf_add_bench(cgal_bench SOURCES bench/cgal_bench.c tests/stages/stage_harness.c tests/test.c
-             LIBS uf_stages uf_engine ARGS 2)
-uf_add_bench(cmcf_bench SOURCES bench/cmcf_bench.c LIBS uf_cmcf uf_mesh uf_engine
+uf_add_bench(cgal_bench SOURCES bench/cgal_bench.c
+             LIBS uf_stage_harness uf_testkit ARGS 2)
+uf_add_bench(cmcf_bench SOURCES bench/cmcf_bench.c LIBS uf_curvature uf_io
              ARGS ${CMAKE_SOURCE_DIR}/../shared --cell ${CMAKE_SOURCE_DIR}/data/bleb_cell.obj)
 uf_add_bench(hash_bench SOURCES bench/hash_bench.c LIBS uf_engine)
-uf_add_bench(marching_cubes_bench SOURCES bench/marching_cubes_bench.c LIBS uf_mc uf_engine ARGS 200 256)
-uf_add_bench(shrinkwrap_bench SOURCES bench/shrinkwrap_bench.c LIBS uf_shrinkwrap uf_mesh uf_engine
+uf_add_bench(marching_cubes_bench SOURCES bench/marching_cubes_bench.c LIBS uf_isosurface ARGS 200 256)
+uf_add_bench(shrinkwrap_bench SOURCES bench/shrinkwrap_bench.c LIBS uf_shrinkwrap uf_io
              ARGS ${CMAKE_SOURCE_DIR}/data/bleb_cell.obj)
-uf_add_bench(sphere_bench SOURCES bench/sphere_bench.c LIBS uf_sphere uf_cmcf uf_io uf_mesh uf_engine
+uf_add_bench(sphere_bench SOURCES bench/sphere_bench.c LIBS uf_sphere uf_curvature uf_io
              ARGS ${CMAKE_SOURCE_DIR}/../shared --cell ${CMAKE_SOURCE_DIR}/data/bleb_cell.obj)
-uf_add_bench(uv_bench SOURCES bench/uv_bench.c LIBS uf_uv uf_engine PkgConfig::MATIO ARGS ${CMAKE_SOURCE_DIR}/../shared)
-uf_add_bench(volume_bench SOURCES bench/volume_bench.c LIBS uf_volume uf_engine ARGS 200 256)
+uf_add_bench(uv_bench SOURCES bench/uv_bench.c LIBS uf_sphere uf_io PkgConfig::MATIO ARGS ${CMAKE_SOURCE_DIR}/../shared)
+uf_add_bench(volume_bench SOURCES bench/volume_bench.c LIBS uf_volume ARGS 200 256)
 # the engine around the stages (helper "run"): no-op reruns, overhead per executed stage
 if(UF_BENCH)
   uf_add_bench(engine_bench SOURCES bench/engine_bench.c ARGS $<TARGET_FILE:uf_test_cli> 15)

@@ -1,10 +1,12 @@
-# cmake/engine.cmake: the workflow engine (engine/), its tests and test-only stages.
+# cmake/engine.cmake: the error base (base/), the workflow engine (engine/), their tests and
+# the engine tests' test-only stages.
+uf_add_library(uf_base SOURCES base/error.c base/numfmt.c)
+
 uf_add_library(uf_engine
   SOURCES
     engine/cache.c
     engine/cache_gc.c
     engine/cli.c
-    engine/error.c
     engine/exec.c
     engine/exec_child.c
     engine/fs.c
@@ -31,7 +33,7 @@ uf_add_library(uf_engine
     engine/workflow.c
     engine/yaml_doc.c
     engine/yaml_memo.c
-  DEPS PkgConfig::YAML PkgConfig::CJSON PkgConfig::CRYPTO Threads::Threads)
+  DEPS uf_base PkgConfig::YAML PkgConfig::CJSON PkgConfig::CRYPTO Threads::Threads)
 target_compile_definitions(uf_engine PUBLIC UF_VERSION="${PROJECT_VERSION}")
 # the git commit for --version and the provenance (as of configure time; "unknown" outside git)
 execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short=12 HEAD
@@ -48,8 +50,6 @@ uf_add_test(graph_test SOURCES tests/engine/graph_test.c tests/engine/workflow_f
 uf_add_test(workflow_test SOURCES tests/engine/workflow_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(cache_test SOURCES tests/engine/cache_test.c tests/engine/cache_fixture.c LIBS uf_engine)
 uf_add_test(cache_gc_test SOURCES tests/engine/cache_gc_test.c tests/engine/cache_fixture.c LIBS uf_engine)
-# benchmarks (bench/, `--target bench`); included here until CMakeLists.txt includes it
-include(${CMAKE_SOURCE_DIR}/cmake/bench.cmake)
 # engine run tests (helper "run"): the test-only registry, a CLI binary on it, and the tests
 add_library(uf_test_stages STATIC tests/engine/test_stages.c tests/engine/run_helpers.c)
 target_include_directories(uf_test_stages PUBLIC ${CMAKE_SOURCE_DIR})
@@ -58,10 +58,10 @@ target_link_libraries(uf_test_stages PUBLIC uf_engine)
 add_executable(uf_test_cli tests/engine/uf_test_cli.c)
 target_compile_options(uf_test_cli PRIVATE ${UF_WARNINGS})
 target_link_libraries(uf_test_cli PRIVATE uf_test_stages)
-uf_add_test(run_test SOURCES tests/engine/run_test.c LIBS uf_test_stages LABELS slow)
-uf_add_test(cli_test SOURCES tests/engine/cli_test.c LIBS uf_test_stages LABELS slow)
+uf_add_test(run_test SOURCES tests/engine/run_test.c LIBS uf_test_stages)
+uf_add_test(cli_test SOURCES tests/engine/cli_test.c LIBS uf_test_stages)
 uf_add_test(planstate_test SOURCES tests/engine/planstate_test.c LIBS uf_test_stages)
-uf_add_test(heap_test SOURCES tests/engine/heap_test.c LIBS uf_engine LABELS nosan)
+uf_add_test(heap_test SOURCES tests/engine/heap_test.c LIBS uf_engine)
 uf_add_test(prefetch_test SOURCES tests/engine/prefetch_test.c LIBS uf_test_stages)
 uf_add_test(provenance_test SOURCES tests/engine/provenance_test.c LIBS uf_test_stages)
 uf_add_test(yaml_memo_test SOURCES tests/engine/yaml_memo_test.c LIBS uf_test_stages)

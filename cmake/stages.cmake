@@ -1,5 +1,5 @@
-# cmake/stages.cmake: artifacts, the stage files (stages/*.c), the registry with the
-# embedded schemas, and the stage tests.
+# cmake/stages.cmake: the stage glue (stages/glue/), the stage files (stages/*.c), the registry
+# with the embedded schemas, and every stage test (tests/stages/).
 file(GLOB UF_SCHEMA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/schemas/*.json)
 add_custom_command(
   OUTPUT ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
@@ -8,16 +8,19 @@ add_custom_command(
   DEPENDS ${UF_SCHEMA_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
   COMMENT "embedding the schemas")
 
+# what stages share: the artifacts and their publish converters, the parameters and outputs
+# that several stages have in common
+file(GLOB UF_GLUE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/stages/glue/*.c)
+uf_add_library(uf_glue
+  SOURCES ${UF_GLUE_SOURCES}
+  DEPS uf_shrinkwrap uf_sphere uf_curvature uf_volume uf_io uf_plot uf_mesh uf_engine
+       PkgConfig::CJSON PkgConfig::PNG PkgConfig::TIFF)
+
 uf_add_library(uf_stages
   SOURCES
-    stages/core/artifact.c
     stages/registry.c
     stages/versions.c
     ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
-    stages/core/binary_curvature_io.c
-    stages/core/distortion_flow_stage.c
-    stages/core/uv_map_stage.c
-    stages/core/shrinkwrap_stage.c
     # stage files, sorted:
     stages/apply_optimized_sphere_rotation_from_weights.c
     stages/area_distortion_flow_relax_sphere.c
@@ -46,28 +49,18 @@ uf_add_library(uf_stages
     stages/uniform_distortion_flow_relax_sphere.c
     stages/uv_map_sphere_surface_parameterization.c
     stages/voxelize_image_mesh_pts.c
-  DEPS PkgConfig::TIFF PkgConfig::MATIO PkgConfig::CAIRO uf_shrinkwrap uf_punchout uf_contour uf_uv uf_geom uf_cgal uf_sphere uf_cmcf uf_binary uf_mc uf_volume uf_io uf_mesh uf_engine
-       ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+  DEPS uf_glue uf_shrinkwrap uf_sphere uf_curvature uf_isosurface uf_remesh uf_spatial uf_sparse uf_volume uf_io
+       uf_plot uf_mesh uf_cgal uf_engine PkgConfig::TIFF PkgConfig::MATIO PkgConfig::CAIRO)
 
-# ---- stage tests ----
-uf_add_test(registry_test SOURCES tests/stages/registry_test.c LIBS uf_stages uf_engine)
-uf_add_test(voxelize_image_mesh_pts_test
-  SOURCES tests/stages/voxelize_image_mesh_pts_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
-uf_add_test(compute_mean_curvature_from_binary_test
-  SOURCES tests/stages/compute_mean_curvature_from_binary_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
-uf_add_test(mean_curvature_binary_test
-  SOURCES tests/stages/mean_curvature_binary_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
-uf_add_test(savemat_test SOURCES tests/stages/savemat_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
-uf_add_test(synthetic_cell_test
-  SOURCES tests/stages/synthetic_cell_test.c LIBS uf_stages uf_engine)
-uf_add_test(get_colors_test SOURCES tests/stages/get_colors_test.c LIBS uf_stages uf_engine)
-uf_add_test(remove_nonshrinkwrap_triangles_test
-  SOURCES tests/stages/remove_nonshrinkwrap_triangles_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
-uf_add_test(shrinkwrap_genus0_basic_test
-  SOURCES tests/stages/shrinkwrap_genus0_basic_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine
-  LABELS slow)
-uf_add_test(attract_surface_mesh_test
-  SOURCES tests/stages/attract_surface_mesh_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine
-  LABELS slow)
-uf_add_test(select_genus0_reference_test
-  SOURCES tests/stages/select_genus0_reference_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
+# ---- stage tests: one per tests/stages/*_test.c, on the in-process harness ----
+add_library(uf_stage_harness STATIC tests/stages/stage_harness.c)
+target_include_directories(uf_stage_harness PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(uf_stage_harness PRIVATE ${UF_WARNINGS})
+target_link_libraries(uf_stage_harness PUBLIC uf_stages uf_engine)
+file(GLOB UF_STAGE_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/stages/*_test.c
+                                           ${CMAKE_SOURCE_DIR}/tests/stages/glue/*_test.c)
+list(FILTER UF_STAGE_TESTS EXCLUDE REGEX "/lazy_test\\.c$")
+foreach(t ${UF_STAGE_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  uf_add_test(${name} SOURCES ${t} LIBS uf_stage_harness PkgConfig::MATIO PkgConfig::PNG)
+endforeach()

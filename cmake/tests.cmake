@@ -1,9 +1,12 @@
-# cmake/tests.cmake: tests that span areas (tests/e2e).
-uf_add_test(oracle_step0_test
-  SOURCES tests/e2e/oracle_step0_test.c tests/stages/stage_harness.c LIBS uf_stages uf_engine)
-uf_add_test(bleb_cell_workflow_test SOURCES tests/e2e/bleb_cell_workflow_test.c LIBS uf_io uf_engine LABELS slow)
-add_dependencies(bleb_cell_workflow_test unwrapflow)
-# the executable's registry with the stages' code on demand (stages/lazy.c) against the linked one
-uf_add_test(lazy_test SOURCES tests/stages/lazy_test.c stages/lazy.c ${CMAKE_BINARY_DIR}/gen/registry_lazy.c
-            LIBS uf_test_stages uf_stages uf_engine ${CMAKE_DL_LIBS})
-add_dependencies(lazy_test unwrapflow_stages)
+# cmake/tests.cmake: the test kit every test links, and the test labels.  Tests are
+# registered by the area that owns them: engine tests in cmake/engine.cmake, kernel tests by
+# uf_add_area (cmake/core.cmake), stage tests in cmake/stages.cmake, end-to-end tests in
+# cmake/e2e.cmake.  A test's name is its file's stem.
+add_library(uf_testkit STATIC tests/test.c tests/core/pycheck.c)
+target_include_directories(uf_testkit PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(uf_testkit PRIVATE ${UF_WARNINGS})
+# over a few seconds each
+set(UF_SLOW_TESTS run_test cli_test marching_cubes_test shrinkwrap_test marching_cubes_mesh_binary_test
+    shrinkwrap_genus0_basic_test attract_surface_mesh_test bleb_cell_workflow_test)
+# left out of the sanitizer run (`make test-asan`): heap_test measures the allocator itself
+set(UF_NOSAN_TESTS heap_test)

@@ -45,7 +45,7 @@
 
 #include <stddef.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/hash.h"
 
 struct cJSON;

@@ -13,7 +13,7 @@
 #include <stddef.h>
 #include <sys/types.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 /* The uf_status for an errno value: UF_ENOSPC for ENOSPC/EDQUOT, UF_ENOMEM for ENOMEM,
  * UF_EIO otherwise. */

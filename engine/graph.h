@@ -11,7 +11,7 @@
 
 #include <stdio.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/workflow.h"
 
 /* Resolves every input's from_index (through uf_workflow_find) and checks, in file order:

@@ -19,7 +19,8 @@
 
 #include <stddef.h>
 
-#include "engine/error.h"
+#include "base/error.h"
+#include "base/numfmt.h"
 
 struct cJSON;
 
@@ -44,10 +45,7 @@ int uf_hash_file(const char *path, uf_hash *out, uf_error *err);
  * messages.  Does not close fd. */
 int uf_hash_fd(int fd, const char *path, uf_hash *out, uf_error *err);
 
-/* Writes `v` as JSON in the canonical number form above into out (at least 32 bytes);
- * returns the length, or 0 for NaN/inf (out is then "null").  For every writer of
- * canonical text (records, provenance), not only for keys. */
-size_t uf_json_number(double v, char *out, size_t n);
+/* Numbers are written by uf_json_number (base/numfmt.h), as every canonical writer does. */
 
 /* Canonical JSON text of `v` (caller frees with free()); NULL only when out of memory. */
 char *uf_json_canonical(const struct cJSON *v);

@@ -18,7 +18,7 @@
 #include <stddef.h>
 
 #include "engine/cache.h"
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/hash.h"
 #include "engine/workflow.h"
 

@@ -21,7 +21,7 @@
 #ifndef UF_ENGINE_PROVENANCE_H
 #define UF_ENGINE_PROVENANCE_H
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/exec.h"
 #include "engine/versions.h"
 #include "engine/workflow.h"

@@ -20,7 +20,7 @@
 #include <stddef.h>
 
 #include "engine/cache.h"
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/exec.h"
 #include "engine/plan.h"
 #include "engine/registry.h"

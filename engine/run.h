@@ -14,7 +14,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/registry.h"
 #include "engine/versions.h"
 

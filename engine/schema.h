@@ -19,7 +19,7 @@
 
 #include <stddef.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/yaml_doc.h"
 
 struct cJSON;

@@ -6,7 +6,7 @@
  * uf_stage_ctx that hands out validated parameters (defaults filled from the stage's
  * schema), the paths of the input artifacts (canonical files in the cache, read-only) and
  * the paths to write each output to.  A stage never sees YAML, the cache or the results
- * folder; it reads and writes artifacts through stages/core/artifact.h.
+ * folder; it reads and writes artifacts through stages/glue/artifact.h.
  *
  * Artifact types (the `type` of a port) and their canonical bytes:
  *     "mesh"   PLY binary little-endian     "volume" TIFF, one page per first index
@@ -17,7 +17,7 @@
 
 #include <stddef.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 typedef struct uf_stage_ctx uf_stage_ctx; /* opaque; owned by the engine */
 

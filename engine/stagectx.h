@@ -16,7 +16,7 @@
 
 #include <stddef.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/stage.h"
 
 struct cJSON;

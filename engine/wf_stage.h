@@ -10,7 +10,7 @@
 
 #include <stddef.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/registry.h"
 #include "engine/strmap.h"
 #include "engine/workflow.h"

@@ -13,7 +13,7 @@
 
 #include <stddef.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/registry.h"
 
 struct cJSON;

@@ -14,7 +14,7 @@
 
 #include <stddef.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 /* ---- arena: bump allocator, freed as a whole ------------------------------------------ */
 typedef struct uf_arena uf_arena;

@@ -1,7 +1,7 @@
 /* stages/apply_optimized_sphere_rotation_from_weights.c: stage — rotate the sphere by the
  * optimised matrix and the quarter turn about z (meshtools.apply_optimized_sphere_rotation_
  * from_weights): p'' = Rz(θ)·R·p, θ = π/2 + α with extra_rotate_bool, else −π/2 + α, α the
- * additional angle in radians (stages/core/sphere_rotation.h).  The largest weighted axis's
+ * additional angle in radians (stages/core/sphere/sphere_rotation.h).  The largest weighted axis's
  * positive end lands on −y'', the uv equator at column 0.75·(W−1); a positive angle moves
  * features right by α/360 of the width.
  *
@@ -11,8 +11,8 @@
  */
 #include <stdlib.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/sphere_rotation.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/sphere/sphere_rotation.h"
 #include "stages/stages.h"
 
 const uf_port apply_optimized_sphere_rotation_from_weights_inputs[] = {

@@ -1,17 +1,17 @@
 /* stages/area_distortion_flow_relax_sphere.c: meshtools.area_distortion_flow_relax_sphere
  * and the seed's min_area_distort pick — Step 3, the equiareal sphere parameterisation.
  *
- * The kernel is stages/core/area_distortion_flow.h: the sphere's per-face area distortion
+ * The kernel is stages/core/sphere/area_distortion_flow.h: the sphere's per-face area distortion
  * relative to S_ref is relaxed by advection and implicit cotangent smoothing; the run
  * stops at the first rise of the mean distortion (the seed's pick; the same iteration and
  * vertices as the seed's 500-iteration run), or at max_iter, or where the reference would
- * start carrying NaN.  Outputs and metrics: stages/core/distortion_flow_stage.h (the
+ * start carrying NaN.  Outputs and metrics: stages/glue/distortion_flow.h (the
  * seed's equiareal_sphere_param_Sref_<name>.obj and area-distortion figure).
  */
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/distortion_flow_stage.h"
+#include "stages/glue/artifact.h"
+#include "stages/glue/distortion_flow.h"
 #include "stages/stages.h"
 
 const uf_port area_distortion_flow_relax_sphere_inputs[] = {

@@ -14,8 +14,8 @@
  */
 #include <stdlib.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/shrinkwrap_stage.h"
+#include "stages/glue/artifact.h"
+#include "stages/glue/shrinkwrap.h"
 #include "stages/stages.h"
 
 const uf_port attract_surface_mesh_inputs[] = {

@@ -3,7 +3,7 @@
  *
  * Faces are reversed first when the signed volume is negative, so that vertex normals point
  * outward and protrusions get H > 0 (a sphere of radius R gives ≈ +1/R).  Then libigl
- * 2.5.0's principal_curvature with k-rings of `radius` (stages/core/curvature_measures.h,
+ * 2.5.0's principal_curvature with k-rings of `radius` (stages/core/curvature/curvature_measures.h,
  * shared with the cMCF measures): H = ½(κ1 + κ2), 1/(mesh units).  The reference never
  * passes `radius` on, so it always fits 5-rings; here the parameter works, with the seed's
  * value 5 as default (docs/COMPATIBILITY.md).
@@ -15,9 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/curvature_measures.h"
-#include "stages/core/mesh_topology.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/curvature/curvature_measures.h"
+#include "stages/core/mesh/mesh_topology.h"
 #include "stages/stages.h"
 
 const uf_port compute_mean_curvature_inputs[] = {

@@ -4,7 +4,7 @@
  * u-Unwrap3D: meshtools.compute_mean_curvature_from_binary(mesh, binary, smooth_gradient,
  * eps, invert_H, return_H_img).  The binary (mesh axis order, > 0 inside) goes through
  * mean_curvature_binary with smooth = 1 and mask off, hard-wired as in the reference
- * (stages/core/binary_curvature.h); H is sampled trilinearly at the vertices with 0 outside
+ * (stages/core/volume/binary_curvature.h); H is sampled trilinearly at the vertices with 0 outside
  * the grid (RegularGridInterpolator, bounds_error False, fill_value 0).  With invert_H false a
  * convex surface has H > 0 (+1/R on a ball of radius R voxels), whatever the reference's
  * docstring says (spec §3).
@@ -14,10 +14,10 @@
  */
 #include <stdlib.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/binary_curvature.h"
-#include "stages/core/binary_curvature_io.h"
-#include "stages/core/interp3.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/volume/binary_curvature.h"
+#include "stages/glue/binary_curvature_io.h"
+#include "stages/core/volume/interp3.h"
 #include "stages/stages.h"
 
 const uf_port compute_mean_curvature_from_binary_inputs[] = {

@@ -1,7 +1,7 @@
 /* stages/conformalized_mean_curvature_flow.c: meshtools.conformalized_mean_curvature_flow —
  * the (conformalized) mean curvature flow of a surface, every iteration kept.
  *
- * The kernel is stages/core/cmcf.h (reference step0-1 §6: the first step at the scale
+ * The kernel is stages/core/curvature/cmcf.h (reference step0-1 §6: the first step at the scale
  * 1/V0_max, the reference's rescale formula, the NaN break on column 0).  `solver`:
  * 'cholmod' runs CHOLMOD (simplicial LDLᵀ, NESDIS ordering), analysed once and
  * refactorised every step; 'cholmod-pcg' solves a step by CG preconditioned with the
@@ -22,8 +22,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/cmcf.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/curvature/cmcf.h"
 #include "stages/stages.h"
 
 const uf_port conformalized_mean_curvature_flow_inputs[] = {

@@ -17,7 +17,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "stages/core/artifact.h"
+#include "stages/glue/artifact.h"
 #include "stages/stages.h"
 
 const uf_port curvature_weights_inputs[] = {

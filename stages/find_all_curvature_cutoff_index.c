@@ -4,7 +4,7 @@
  * Reads the input record's `gauss_curvature_iter` (the flow's ⟨|K|⟩ curve, 1×K), computes
  * the moving `avg_fnc` over `winsize` samples on numpy-'reflect' padding, and finds the
  * peaks of the absolute residual with scipy.signal.find_peaks semantics (height ≥
- * min_peak_height, distance min_peak_distance); stages/core/find_peaks.h has the details.
+ * min_peak_height, distance min_peak_distance); stages/core/curvature/find_peaks.h has the details.
  * Index k of the result means the mesh after k+1 flow steps (reference §7); the seed's
  * glue (select_cmcf_reference) uses it as Usteps[..., k] all the same.
  *
@@ -14,8 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/find_peaks.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/curvature/find_peaks.h"
 #include "stages/stages.h"
 
 const uf_port find_all_curvature_cutoff_index_inputs[] = {

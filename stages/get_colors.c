@@ -5,7 +5,7 @@
  *     mesh.visual.vertex_colors = uint8(255 * surf_H_colors[:, :3])
  * so this stage reads the vertex scalar `scalar` of the input mesh, divides it by `scale`,
  * maps it through the named matplotlib colormap with get_colors' normalisation
- * (stages/core/colormap.h has the exact rules), and writes
+ * (stages/core/plot/colormap.h has the exact rules), and writes
  *     mesh    the input mesh with its vertex colours set: uint8(255·rgb) truncated, alpha 255
  *     colors  a record with one field, colors: the nv×4 double RGBA in [0,1] (the seed's
  *             surf_H_colors, as savemat stores it)
@@ -14,8 +14,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/colormap.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/plot/colormap.h"
 #include "stages/stages.h"
 
 const uf_port get_colors_inputs[] = {

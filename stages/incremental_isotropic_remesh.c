@@ -17,9 +17,9 @@
 #include <stdlib.h>
 
 #include "stages/cgal/cgal_shim.h"
-#include "stages/core/artifact.h"
-#include "stages/core/mesh_topology.h"
-#include "stages/core/surface_remesh.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/mesh/mesh_topology.h"
+#include "stages/core/remesh/surface_remesh.h"
 #include "stages/stages.h"
 
 const uf_port incremental_isotropic_remesh_inputs[] = {

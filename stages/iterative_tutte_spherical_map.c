@@ -1,7 +1,7 @@
 /* stages/iterative_tutte_spherical_map.c: meshtools.iterative_tutte_spherical_map — the
  * seed's Step 2, the conformal sphere parameterisation of the genus-0 S_ref.
  *
- * The kernel is stages/core/tutte_sphere.h (radial projection about the area-weighted
+ * The kernel is stages/core/sphere/tutte_sphere.h (radial projection about the area-weighted
  * centroid, then implicit graph-Laplacian steps with the robust lumped mass, reprojected
  * onto the sphere, until no face is inverted after min_iter).  The seed asserts that the
  * last inverted-face count is 0; this stage fails with the count and the parameters to
@@ -16,8 +16,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/tutte_sphere.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/sphere/tutte_sphere.h"
 #include "stages/stages.h"
 
 const uf_port iterative_tutte_spherical_map_inputs[] = {

@@ -6,7 +6,7 @@
  * min_comp_size, split_mesh, upsamplemethod, pad_width) (spec step0-1 §9):
  *   1. presmooth σ (null: none): skimage gaussian = scipy gaussian_filter, mode 'nearest',
  *      truncate 4, then divided by its maximum (an all-zero volume has no surface: error);
- *   2. pad_width zero layers; marching cubes (Lewiner, stages/core/marching_cubes.h) at
+ *   2. pad_width zero layers; marching cubes (Lewiner, stages/core/isosurface/marching_cubes.h) at
  *      contourlevel, skimage's allow_degenerate=False; vertices shifted back by the padding;
  *   3. Trimesh(validate=True): duplicate/degenerate faces, winding, and closed bodies flipped
  *      outward (mesh_repair.h) — but first zero-area triangles (0/1 volumes without presmooth
@@ -34,12 +34,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/gaussian.h"
-#include "stages/core/marching_cubes.h"
-#include "stages/core/mesh_repair.h"
-#include "stages/core/mesh_topology.h"
-#include "stages/core/surface_remesh.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/volume/gaussian.h"
+#include "stages/core/isosurface/marching_cubes.h"
+#include "stages/core/mesh/mesh_repair.h"
+#include "stages/core/mesh/mesh_topology.h"
+#include "stages/core/remesh/surface_remesh.h"
 #include "stages/stages.h"
 
 const uf_port marching_cubes_mesh_binary_inputs[] = {

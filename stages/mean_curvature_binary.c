@@ -1,14 +1,14 @@
 /* stages/mean_curvature_binary.c: stage — the mean curvature volume of a binary's surface.
  *
  * u-Unwrap3D: segmentation.mean_curvature_binary(binary, smooth, mask, smooth_gradient, eps)
- * → (H, normals, sdf); the kernel is stages/core/binary_curvature.h.  The seed's Step 6 calls
+ * → (H, normals, sdf); the kernel is stages/core/volume/binary_curvature.h.  The seed's Step 6 calls
  * it with smooth=3, smooth_gradient=None on the topographic binary.
  */
 #include <stdlib.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/binary_curvature.h"
-#include "stages/core/binary_curvature_io.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/volume/binary_curvature.h"
+#include "stages/glue/binary_curvature_io.h"
 #include "stages/stages.h"
 
 const uf_port mean_curvature_binary_inputs[] = {

@@ -3,7 +3,7 @@
  * for a surface and its map with the same faces (e.g. S_ref and the conformal or
  * equiareal sphere), per face and summarised into the provenance metrics.
  *
- * The kernel is stages/core/param_distortion.h.  Output `record`: per face (1×m)
+ * The kernel is stages/core/sphere/param_distortion.h.  Output `record`: per face (1×m)
  * quasi_conformal_error, area_distortion, MIPS, area_MIPS, MIPS_plus, sigma1, sigma2, and
  * angle_distortion (m×3, degrees); the summaries mean_quasi_conformal_error (weighted by
  * the surface's areas), mean_area_distortion (unweighted, the notebooks' "mean equiareal
@@ -13,8 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/param_distortion.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/sphere/param_distortion.h"
 #include "stages/stages.h"
 
 const uf_port measure_parameterization_distortion_inputs[] = {

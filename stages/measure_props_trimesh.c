@@ -11,9 +11,9 @@
  * Output `props`: a record with, in this order, convex, volume, watertight, orientability
  * (logical), euler_number (int64) and genus (double); the same six as metrics.
  */
-#include "stages/core/artifact.h"
-#include "stages/core/mesh_repair.h"
-#include "stages/core/mesh_topology.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/mesh/mesh_repair.h"
+#include "stages/core/mesh/mesh_topology.h"
 #include "stages/stages.h"
 
 const uf_port measure_props_trimesh_inputs[] = {

@@ -1,7 +1,7 @@
 /* stages/optimize_sphere_rotation_from_weights.c: stage — the weighted principal-axes
  * "rotation" of the equiareal sphere (meshtools.optimize_sphere_rotation_from_weights).
  *
- * The kernel (stages/core/sphere_rotation.h) reproduces the reference step by step,
+ * The kernel (stages/core/sphere/sphere_rotation.h) reproduces the reference step by step,
  * including that the matrix is a reflection (det −1: rows large, mid, small axis of the
  * weighted covariance after the properness fix) — a proper rotation would mirror every uv
  * image against the published ones — and LAPACK dsyevd for the eigenvectors, as numpy.
@@ -14,8 +14,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/sphere_rotation.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/sphere/sphere_rotation.h"
 #include "stages/stages.h"
 
 const uf_port optimize_sphere_rotation_from_weights_inputs[] = {

@@ -11,10 +11,10 @@
  * Metrics: n_vertices, n_faces (of the output), n_components (face components of the
  * mesh as read and cleaned).
  */
-#include "stages/core/artifact.h"
-#include "stages/core/mesh_io.h"
-#include "stages/core/mesh_repair.h"
-#include "stages/core/mesh_topology.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_repair.h"
+#include "stages/core/mesh/mesh_topology.h"
 #include "stages/stages.h"
 
 #include <stdlib.h>

@@ -8,7 +8,7 @@
 
 #include <string.h>
 
-#include "stages/core/artifact.h"
+#include "stages/glue/artifact.h"
 #include "stages/stages.h"
 
 extern const uf_schema_src uf_embedded_schemas[];

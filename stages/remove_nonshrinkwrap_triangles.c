@@ -8,7 +8,7 @@
  * 2·r_in/R_circ < q_thresh), far from the nearest mesh_ref vertex (kd-tree, stages/core/
  * kdtree.h) or large, unless the 11-ring quadric-fit mean curvature is > 0.01 (convex
  * protrusions such as filopodia tips); the flags are filtered by face components and grown
- * into solid voxel regions (stages/core/nonshrinkwrap.h).  Faces with a flagged majority
+ * into solid voxel regions (stages/core/shrinkwrap/punchout.h).  Faces with a flagged majority
  * go, the largest component stays, and its holes are fan-stitched (stages/core/
  * hole_patch.h), then cleaned as trimesh does.  Coordinates must be in voxels (the voxel
  * step uses unit voxels at integer positions).
@@ -21,10 +21,10 @@
  */
 #include <stdlib.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/kdtree.h"
-#include "stages/core/mesh_topology.h"
-#include "stages/core/nonshrinkwrap.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/spatial/kdtree.h"
+#include "stages/core/mesh/mesh_topology.h"
+#include "stages/core/shrinkwrap/punchout.h"
 #include "stages/stages.h"
 
 const uf_port remove_nonshrinkwrap_triangles_inputs[] = {

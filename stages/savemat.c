@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/artifact.h"
+#include "stages/glue/artifact.h"
 #include "stages/stages.h"
 
 const uf_port savemat_inputs[] = {

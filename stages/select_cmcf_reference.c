@@ -15,9 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/curve_plot.h"
-#include "stages/core/mesh_topology.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/plot/curve_plot.h"
+#include "stages/core/mesh/mesh_topology.h"
 #include "stages/stages.h"
 
 const uf_port select_cmcf_reference_inputs[] = {

@@ -18,10 +18,10 @@
 #include <stdlib.h>
 
 #include "stages/cgal/cgal_shim.h"
-#include "stages/core/artifact.h"
-#include "stages/core/mesh_topology.h"
-#include "stages/core/shrinkwrap_stage.h"
-#include "stages/core/surface_remesh.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/mesh/mesh_topology.h"
+#include "stages/glue/shrinkwrap.h"
+#include "stages/core/remesh/surface_remesh.h"
 #include "stages/stages.h"
 
 const uf_port select_genus0_reference_inputs[] = {

@@ -5,22 +5,22 @@
  * 2; with skip_if_genus0 (default on) this stage does that check itself: a genus-0 input
  * passes through — only `iterations` is written (skipped = 1, the input as its one entry),
  * and the three mesh outputs are absent, as the seed exports nothing in that branch.
- * Otherwise (stages/core/shrinkwrap.h): voxelize, pad, the alpha-wrap genus-0 start mesh
+ * Otherwise (stages/core/shrinkwrap/shrinkwrap.h): voxelize, pad, the alpha-wrap genus-0 start mesh
  * (bisection on alpha), the attraction field, subdivision to min_size, the active-contour
  * epochs with remeshing in between, chamfer distances and the lr schedule.
  * Outputs: `mesh` (the last iterate: shrinkwrap_<name>_cMCF-Sref.obj and
  * shrinkwrap_final-iter_<name>_cMCF-Sref.obj in the seed), `watertight_in` (the input:
  * input_Sref_to_shrinkwrapping_<name>.obj), `genus0` (the alpha wrap before subdivision:
  * initial_genus0_shrinkwrap_Sref_<name>.obj), `iterations` (the seed's iter_stats, see
- * stages/core/shrinkwrap_stage.h).  With make_manifold, an input that is not watertight is
+ * stages/glue/shrinkwrap.h).  With make_manifold, an input that is not watertight is
  * voxelised through a watertight version of it (`watertight_in` is then that version).  Unlike
  * the reference, a failed genus-0 search is a warning, not silence (docs/COMPATIBILITY.md).
  */
 #include <stdlib.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/mesh_topology.h"
-#include "stages/core/shrinkwrap_stage.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/mesh/mesh_topology.h"
+#include "stages/glue/shrinkwrap.h"
 #include "stages/stages.h"
 
 const uf_port shrinkwrap_genus0_basic_inputs[] = {

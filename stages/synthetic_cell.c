@@ -20,7 +20,7 @@
  * besides the body would close loops (extra handles), so the genus stays what was asked for
  * and every bleb stays visible.
  * Outputs: `binary` (uint8 0/1, dims (n0,n1,n2) in mesh axis order, spacing voxel_size) and
- * `mesh`: the marching cubes surface (stages/core/marching_cubes.h) of the binary at level
+ * `mesh`: the marching cubes surface (stages/core/isosurface/marching_cubes.h) of the binary at level
  * 0.5, coordinates in voxels (x0,x1,x2) = (i0,i1,i2), faces wound OUTWARD (positive volume,
  * the reverse of skimage's winding).  It is computed as the surface of the background 1 - b:
  * on a 0/1 volume every ambiguous face is a saddle tie, which Lewiner's tests resolve by
@@ -35,8 +35,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/marching_cubes.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/isosurface/marching_cubes.h"
 #include "stages/stages.h"
 
 const uf_port synthetic_cell_outputs[] = {

@@ -6,7 +6,7 @@
  * target_labels) (spec step0-1 §12).  Every target vertex p is matched to its closest point q
  * on the source surface (unsigned Euclidean, over all triangles: a CGAL AABB tree,
  * stages/cgal/cgal_shim.h), with the face tri_id it lies on and the 'cross' barycentrics of q
- * in that face (closest_point.h); a scalar is Σ λ_k s(corner k), a label the mode of the
+ * in that face (spatial/barycentric.h); a scalar is Σ λ_k s(corner k), a label the mode of the
  * three corner labels (ties: the smallest).  Where q is equidistant from several faces
  * (a shared edge or vertex) the face may differ from trimesh's, not the scalar (the
  * interpolant is continuous).
@@ -24,8 +24,8 @@
 #include <string.h>
 
 #include "stages/cgal/cgal_shim.h"
-#include "stages/core/artifact.h"
-#include "stages/core/closest_point.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/spatial/barycentric.h"
 #include "stages/stages.h"
 
 const uf_port transfer_mesh_measurements_inputs[] = {

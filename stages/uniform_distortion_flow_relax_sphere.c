@@ -2,15 +2,15 @@
  * (u-Unwrap3D, 2025) — relax a sphere towards uniform triangle areas, the alternative to
  * the area-distortion flow that needs no reference surface.
  *
- * The kernel is stages/core/uniform_distortion_flow.h (the area flow's iteration with the
+ * The kernel is stages/core/sphere/uniform_distortion_flow.h (the area flow's iteration with the
  * mean face area as every face's target); stop rule, pick, outputs and metrics as
- * area_distortion_flow_relax_sphere (stages/core/distortion_flow_stage.h).
+ * area_distortion_flow_relax_sphere (stages/glue/distortion_flow.h).
  */
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/distortion_flow_stage.h"
-#include "stages/core/uniform_distortion_flow.h"
+#include "stages/glue/artifact.h"
+#include "stages/glue/distortion_flow.h"
+#include "stages/core/sphere/uniform_distortion_flow.h"
 #include "stages/stages.h"
 
 const uf_port uniform_distortion_flow_relax_sphere_inputs[] = {

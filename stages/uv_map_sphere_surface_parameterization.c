@@ -1,12 +1,12 @@
 /* stages/uv_map_sphere_surface_parameterization.c: stage — the uv map of S_ref through its
  * (rotated, equiareal) sphere parameterisation (unzip.uv_map_sphere_surface_parameterization).
  *
- * Grid g (M × W, equirectangular with both endpoints, stages/core/uv_map.h) → closest point
+ * Grid g (M × W, equirectangular with both endpoints, stages/core/sphere/uv_map.h) → closest point
  * on the sphere mesh (triangle + 'cross' barycentrics, trimesh's tie rule,
- * stages/core/mesh_locate.h) → S_uv = barycentric combination of the surface's vertices
+ * stages/core/spatial/triangle_bvh.h) → S_uv = barycentric combination of the surface's vertices
  * (sphere and surface share vertex indexing).  Width: h_opt given → 2·⌊(⌊h·M⌋+1)/2⌋;
  * otherwise a first pass at 2M and, with optimize_aspect_ratio, h from 'length_ratio'
- * (L_u/L_v with length_ratio_avg_fn) or 'beltrami' (stages/core/uv_aspect.h), then the
+ * (L_u/L_v with length_ratio_avg_fn) or 'beltrami' (stages/core/sphere/uv_aspect.h), then the
  * second pass at the optimised width; only that pass is returned.
  *
  * Outputs: uv_map (volume M×W×3 float64, the surface coordinates), match (record, the
@@ -21,12 +21,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/mesh_locate.h"
-#include "stages/core/uv_aspect.h"
-#include "stages/core/uv_map.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/spatial/triangle_bvh.h"
+#include "stages/core/sphere/uv_aspect.h"
+#include "stages/core/sphere/uv_map.h"
 #include "stages/stages.h"
-#include "stages/core/uv_map_stage.h"
+#include "stages/glue/uv_channels.h"
 
 const uf_port uv_map_sphere_surface_parameterization_inputs[] = {
     {"sphere_mesh", "mesh", 0, "the unit-sphere parameterisation (the rotated equiareal sphere)"},

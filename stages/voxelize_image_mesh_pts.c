@@ -1,7 +1,7 @@
 /* stages/voxelize_image_mesh_pts.c: stage — a closed surface mesh as a solid binary volume.
  *
  * u-Unwrap3D: meshtools.voxelize_image_mesh_pts(mesh, pad, dilate_ksize, erode_ksize,
- * vol_shape, upsample_iters_max, pitch, tol_pad); the kernel is stages/core/voxelize.h.
+ * vol_shape, upsample_iters_max, pitch, tol_pad); the kernel is stages/core/isosurface/voxelize.h.
  * vol_shape comes from the parameter or from the optional input `like` (another volume's
  * shape, as the seed's Step 1 passes mesh_S_binary.shape[::-1]), not both.
  *
@@ -12,8 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/voxelize.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/isosurface/voxelize.h"
 #include "stages/stages.h"
 
 const uf_port voxelize_image_mesh_pts_inputs[] = {

@@ -11,7 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 void uf_test_fail_(const char *file, int line, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 void uf_test_run_(const char *name, void (*fn)(void));

@@ -6,7 +6,7 @@
  * UF_ENOMEM for bad_alloc, UF_ENUMERIC for a CGAL failure on degenerate input, UF_EINVAL for
  * input the shim rejects itself (non-manifold, out-of-range indices, bad parameters).
  *
- * Meshes are plain arrays as in stages/core/mesh.h:
+ * Meshes are plain arrays as in stages/core/mesh/mesh.h:
  *   V  nv×3 double, row-major;  F  nf×3 int32, 0-based, right-hand normals outward.
  * Outputs (*Vo, *Fo, labels, pairs) are malloc'ed and owned by the caller (free()); on
  * failure they are NULL and the counts 0.  Inputs are only read.  Output meshes never have
@@ -19,12 +19,12 @@
  * constructions) and Surface_mesh.  Functions are pure (no state survives a call except in
  * a geo_cgal_aabb the caller owns) and deterministic.
  */
-#ifndef UF_CGAL_SHIM_H
-#define UF_CGAL_SHIM_H
+#ifndef UF_STAGES_CGAL_CGAL_SHIM_H
+#define UF_STAGES_CGAL_CGAL_SHIM_H
 
 #include <stdint.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 #ifdef __cplusplus
 extern "C" {

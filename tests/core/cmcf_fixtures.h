@@ -1,8 +1,8 @@
 /* tests/core/cmcf_fixtures.h: small meshes for the cMCF tests — tetrahedron, cube,
  * icosphere, torus, a minimal OBJ reader (v / f lines) and a MAT double reader (matio).
  * Static functions, included by each test file that needs them. */
-#ifndef UF_TESTS_CMCF_FIXTURES_H
-#define UF_TESTS_CMCF_FIXTURES_H
+#ifndef UF_TESTS_CORE_CMCF_FIXTURES_H
+#define UF_TESTS_CORE_CMCF_FIXTURES_H
 
 #include <math.h>
 #include <stdint.h>

@@ -1,7 +1,7 @@
 /* tests/core/cmcf_oracle.h: reading u-Unwrap3D's oracle MAT files (matio) for the cMCF
  * tests: a named variable as doubles (any numeric class), with its dims. */
-#ifndef UF_TESTS_CMCF_ORACLE_H
-#define UF_TESTS_CMCF_ORACLE_H
+#ifndef UF_TESTS_CORE_CMCF_ORACLE_H
+#define UF_TESTS_CORE_CMCF_ORACLE_H
 
 #include <math.h>
 #include <matio.h>

@@ -2,8 +2,8 @@
  * (±1, ±φ, 0) and cyclic permutations, normalised) subdivided `levels` times by edge
  * midpoints re-projected onto the unit sphere, then scaled by R and moved to centre c.
  * Header-only (static functions) so that several tests can share it. */
-#ifndef UF_TESTS_ICOSPHERE_H
-#define UF_TESTS_ICOSPHERE_H
+#ifndef UF_TESTS_CORE_ICOSPHERE_H
+#define UF_TESTS_CORE_ICOSPHERE_H
 
 #include <math.h>
 #include <stdint.h>

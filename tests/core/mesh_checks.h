@@ -1,9 +1,9 @@
 /* tests/core/mesh_checks.h: checks on output meshes shared by the stage and kernel tests. */
-#ifndef UF_TESTS_MESH_CHECKS_H
-#define UF_TESTS_MESH_CHECKS_H
+#ifndef UF_TESTS_CORE_MESH_CHECKS_H
+#define UF_TESTS_CORE_MESH_CHECKS_H
 
-#include "stages/core/mesh_io.h"
-#include "stages/core/mesh_topology.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_topology.h"
 #include "tests/test.h"
 
 /* Closed (every edge in two faces), consistently wound, with Euler number chi, and outward

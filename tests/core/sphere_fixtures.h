@@ -1,8 +1,8 @@
 /* tests/core/sphere_fixtures.h: shared fixtures of the Step 2/3 tests — the blobby_vox
  * oracle's S_ref (the chosen cMCF mesh) and its Tutte / relaxation outputs, ellipsoid
  * icospheres, and small row-major helpers.  Header-only (static functions). */
-#ifndef UF_TESTS_SPHERE_FIXTURES_H
-#define UF_TESTS_SPHERE_FIXTURES_H
+#ifndef UF_TESTS_CORE_SPHERE_FIXTURES_H
+#define UF_TESTS_CORE_SPHERE_FIXTURES_H
 
 #include <math.h>
 #include <stdint.h>

@@ -9,7 +9,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "stages/core/mat_io.h"
+#include "stages/core/io/mat_io.h"
 #include "tests/test.h"
 
 static char g_tmp[4096], g_results[4200], g_cache[4200], g_mesh[4096];

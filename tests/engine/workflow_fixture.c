@@ -8,7 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "tests/test.h"
 
 static int no_run(uf_stage_ctx *sc, uf_error *err) {

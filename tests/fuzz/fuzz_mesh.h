@@ -5,16 +5,16 @@
  * enough to keep an iteration fast: Euler number, properties, largest component with
  * fill_holes, and the trimesh clean-up.  Only UF_ENOMEM may come out of the topology code
  * on a valid mesh; anything else aborts, so the fuzzer reports it. */
-#ifndef UF_TESTS_FUZZ_MESH_H
-#define UF_TESTS_FUZZ_MESH_H
+#ifndef UF_TESTS_FUZZ_FUZZ_MESH_H
+#define UF_TESTS_FUZZ_FUZZ_MESH_H
 
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "stages/core/mesh_io.h"
-#include "stages/core/mesh_repair.h"
-#include "stages/core/mesh_topology.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_repair.h"
+#include "stages/core/mesh/mesh_topology.h"
 
 typedef int (*uf_fuzz_parse_fn)(const char *buf, size_t len, const char *name, geo_mesh *out, uf_error *err);
 

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/shrinkwrap_stage.h"
+#include "stages/glue/shrinkwrap.h"
 #include "tests/stages/shrinkwrap_fixtures.h"
 
 static char g_ref[4096], g_in[4096], g_knot[4096];

@@ -3,10 +3,10 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "stages/core/mat_io.h"
-#include "stages/core/mesh_io.h"
-#include "stages/core/tiff_io.h"
-#include "stages/core/voxelize.h"
+#include "stages/core/io/mat_io.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/io/tiff_io.h"
+#include "stages/core/isosurface/voxelize.h"
 #include "tests/core/icosphere.h"
 #include "tests/stages/stage_harness.h"
 #include "tests/test.h"

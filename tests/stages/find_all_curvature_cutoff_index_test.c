@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "engine/stagectx.h"
-#include "stages/core/mat_io.h"
+#include "stages/core/io/mat_io.h"
 #include "stages/stages.h"
 #include "tests/core/cmcf_oracle.h"
 #include "tests/test.h"

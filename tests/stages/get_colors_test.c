@@ -6,9 +6,9 @@
 
 #include "engine/schema.h"
 #include "engine/stagectx.h"
-#include "stages/core/colormap.h"
-#include "stages/core/mat_io.h"
-#include "stages/core/mesh_io.h"
+#include "stages/core/plot/colormap.h"
+#include "stages/core/io/mat_io.h"
+#include "stages/core/io/mesh_io.h"
 #include "stages/stages.h"
 #include "tests/test.h"
 

@@ -6,9 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/mesh_io.h"
-#include "stages/core/mesh_topology.h"
-#include "stages/core/surface_remesh.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_topology.h"
+#include "stages/core/remesh/surface_remesh.h"
 #include "tests/core/icosphere.h"
 #include "tests/core/mesh_checks.h"
 #include "tests/stages/stage_harness.h"

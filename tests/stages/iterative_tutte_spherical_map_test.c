@@ -4,7 +4,7 @@
  * turned into a failure that names the parameters to change. */
 #include <math.h>
 
-#include "stages/core/tutte_sphere.h"
+#include "stages/core/sphere/tutte_sphere.h"
 #include "stages/stages.h"
 #include "tests/core/sphere_fixtures.h"
 #include "tests/stages/sphere_stage_fixture.h"

@@ -6,10 +6,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/mesh_io.h"
-#include "stages/core/mesh_topology.h"
-#include "stages/core/surface_remesh.h"
-#include "stages/core/tiff_io.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_topology.h"
+#include "stages/core/remesh/surface_remesh.h"
+#include "stages/core/io/tiff_io.h"
 #include "tests/stages/stage_harness.h"
 #include "tests/test.h"
 

@@ -2,8 +2,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "stages/core/mat_io.h"
-#include "stages/core/tiff_io.h"
+#include "stages/core/io/mat_io.h"
+#include "stages/core/io/tiff_io.h"
 #include "tests/stages/stage_harness.h"
 #include "tests/test.h"
 

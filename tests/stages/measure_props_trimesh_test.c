@@ -8,8 +8,8 @@
 #include <string.h>
 
 #include "engine/stagectx.h"
-#include "stages/core/mat_io.h"
-#include "stages/core/mesh_io.h"
+#include "stages/core/io/mat_io.h"
+#include "stages/core/io/mesh_io.h"
 #include "stages/stages.h"
 #include "tests/test.h"
 

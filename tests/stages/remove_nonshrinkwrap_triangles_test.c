@@ -6,8 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/mesh_io.h"
-#include "stages/core/mesh_topology.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_topology.h"
 #include "tests/core/icosphere.h"
 #include "tests/core/mesh_checks.h"
 #include "tests/stages/stage_harness.h"

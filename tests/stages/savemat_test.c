@@ -1,7 +1,7 @@
 /* tests/stages/savemat_test.c: gathering records, renames, named numbers and clashes. */
 #include <stdlib.h>
 
-#include "stages/core/mat_io.h"
+#include "stages/core/io/mat_io.h"
 #include "tests/stages/stage_harness.h"
 #include "tests/test.h"
 

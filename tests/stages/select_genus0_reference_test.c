@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/shrinkwrap_stage.h"
+#include "stages/glue/shrinkwrap.h"
 #include "tests/core/cmcf_fixtures.h"
 #include "tests/stages/shrinkwrap_fixtures.h"
 

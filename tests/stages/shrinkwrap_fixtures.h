@@ -1,15 +1,15 @@
 /* tests/stages/shrinkwrap_fixtures.h: inputs for the shrinkwrap stage tests — a genus-0
  * sphere, the genus-1 knot (tests/data/knot.off) scaled into voxel units, and readers for the
  * stages' outputs.  Static functions, included by each shrinkwrap stage test. */
-#ifndef UF_TESTS_SHRINKWRAP_FIXTURES_H
-#define UF_TESTS_SHRINKWRAP_FIXTURES_H
+#ifndef UF_TESTS_STAGES_SHRINKWRAP_FIXTURES_H
+#define UF_TESTS_STAGES_SHRINKWRAP_FIXTURES_H
 
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "stages/core/mat_io.h"
-#include "stages/core/mesh_io.h"
-#include "stages/core/mesh_topology.h"
+#include "stages/core/io/mat_io.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_topology.h"
 #include "tests/core/icosphere.h"
 #include "tests/core/mesh_checks.h"
 #include "tests/stages/stage_harness.h"

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/shrinkwrap_stage.h"
+#include "stages/glue/shrinkwrap.h"
 #include "tests/stages/shrinkwrap_fixtures.h"
 
 static char g_sphere[4096], g_knot[4096];

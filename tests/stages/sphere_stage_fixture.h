@@ -1,8 +1,8 @@
 /* tests/stages/sphere_stage_fixture.h: running one Step 2/3 stage in-process for its test,
  * with its schema's defaults filled (schemas/<name>.json) and the given parameters, inputs
  * as PLY files in a temporary folder and outputs read back.  Header-only. */
-#ifndef UF_TESTS_SPHERE_STAGE_FIXTURE_H
-#define UF_TESTS_SPHERE_STAGE_FIXTURE_H
+#ifndef UF_TESTS_STAGES_SPHERE_STAGE_FIXTURE_H
+#define UF_TESTS_STAGES_SPHERE_STAGE_FIXTURE_H
 
 #include <cjson/cJSON.h>
 #include <stdio.h>
@@ -11,8 +11,8 @@
 #include <unistd.h>
 
 #include "engine/stagectx.h"
-#include "stages/core/mat_io.h"
-#include "stages/core/mesh_io.h"
+#include "stages/core/io/mat_io.h"
+#include "stages/core/io/mesh_io.h"
 #include "tests/test.h"
 
 typedef struct ss_run {

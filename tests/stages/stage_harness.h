@@ -5,8 +5,8 @@
  * artifact files the test wrote, and outputs go to a fresh temporary folder as
  * <port>.<canonical ext>.  The engine's own path (child process, cache) is tested in
  * tests/engine; this tests what a stage computes. */
-#ifndef UF_TESTS_STAGE_HARNESS_H
-#define UF_TESTS_STAGE_HARNESS_H
+#ifndef UF_TESTS_STAGES_STAGE_HARNESS_H
+#define UF_TESTS_STAGES_STAGE_HARNESS_H
 
 #include "engine/stagectx.h"
 

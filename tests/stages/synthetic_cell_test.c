@@ -11,8 +11,8 @@
 
 #include "engine/schema.h"
 #include "engine/stagectx.h"
-#include "stages/core/mesh_io.h"
-#include "stages/core/tiff_io.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/io/tiff_io.h"
 #include "stages/stages.h"
 #include "tests/test.h"
 

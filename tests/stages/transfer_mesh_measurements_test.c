@@ -6,9 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/mat_io.h"
-#include "stages/core/mesh_io.h"
-#include "stages/core/upsample.h"
+#include "stages/core/io/mat_io.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/remesh/upsample.h"
 #include "tests/core/icosphere.h"
 #include "tests/stages/stage_harness.h"
 #include "tests/test.h"

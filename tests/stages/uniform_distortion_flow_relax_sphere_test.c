@@ -4,7 +4,7 @@
  * the picked sphere has no inverted face and lies on the sphere. */
 #include <math.h>
 
-#include "stages/core/tutte_sphere.h"
+#include "stages/core/sphere/tutte_sphere.h"
 #include "stages/stages.h"
 #include "tests/core/sphere_fixtures.h"
 #include "tests/stages/sphere_stage_fixture.h"

@@ -8,9 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/colormap.h"
-#include "stages/core/mat_io.h"
-#include "stages/core/mesh_io.h"
+#include "stages/core/plot/colormap.h"
+#include "stages/core/io/mat_io.h"
+#include "stages/core/io/mesh_io.h"
 #include "tests/core/sphere_fixtures.h"
 #include "tests/test.h"
 

@@ -5,8 +5,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "stages/core/artifact.h"
-#include "stages/core/tiff_io.h"
+#include "stages/glue/artifact.h"
+#include "stages/core/io/tiff_io.h"
 #include "tests/stages/stage_harness.h"
 #include "tests/stages/uv_fixtures.h"
 #include "tests/test.h"

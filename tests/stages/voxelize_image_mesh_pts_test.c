@@ -1,8 +1,8 @@
 /* tests/stages/voxelize_image_mesh_pts_test.c: the stage's outputs and parameter handling. */
 #include <stdlib.h>
 
-#include "stages/core/mesh_io.h"
-#include "stages/core/tiff_io.h"
+#include "stages/core/io/mesh_io.h"
+#include "stages/core/io/tiff_io.h"
 #include "tests/core/icosphere.h"
 #include "tests/stages/stage_harness.h"
 #include "tests/test.h"

@@ -1,0 +1,20 @@
+# cmake/core.cmake: the kernels, one library per folder of stages/core (uf_add_area in
+# cmake/functions.cmake: every .c of the folder, every test of tests/core/<area>), bottom up.
+# A kernel library links uf_base, the areas below it and third-party libraries; never the
+# engine.
+uf_add_area(mesh DEPS uf_base TEST_LIBS uf_io)
+uf_add_area(volume DEPS uf_base TEST_LIBS uf_isosurface uf_io)
+uf_add_area(io DEPS uf_mesh uf_volume PkgConfig::TIFF PkgConfig::MATIO
+            TEST_LIBS uf_glue)  # the io tests also check the publish converters (stages/glue)
+uf_add_area(spatial DEPS uf_base)
+uf_add_area(sparse DEPS uf_base ${UF_SUITESPARSE})
+uf_add_area(plot DEPS uf_base PkgConfig::CAIRO)
+uf_add_area(remesh DEPS uf_cgal uf_mesh TEST_LIBS uf_io)
+uf_add_area(isosurface DEPS uf_mesh uf_volume TEST_LIBS uf_io)
+uf_add_area(curvature DEPS uf_sparse uf_mesh TEST_LIBS uf_io PkgConfig::MATIO)
+uf_add_area(sphere DEPS uf_sparse uf_spatial uf_mesh ${LAPACK_LIBRARY} TEST_LIBS uf_curvature uf_io PkgConfig::MATIO)
+uf_add_area(shrinkwrap DEPS uf_curvature uf_sphere uf_remesh uf_isosurface uf_spatial uf_volume uf_sparse uf_mesh uf_cgal
+            TEST_LIBS uf_io)
+
+# the CGAL shim's test (tests/cgal)
+uf_add_test(cgal_shim_test SOURCES tests/cgal/cgal_shim_test.c LIBS uf_cgal uf_mesh)

@@ -1,0 +1,324 @@
+/* stages/core/io/tiff_io.c: volumes to and from multi-page TIFF, through libtiff.
+ *
+ * Page i0 holds the n1×n2 slice v[i0,:,:] (ImageLength n1 rows, ImageWidth n2 columns),
+ * minisblack, one sample, uncompressed, little-endian, one strip per page, the pages'
+ * pixels one contiguous block after all directories (as ImageJ writes stacks).  The first
+ * page carries ImageJ's metadata so Fiji shows the stack with its voxel size:
+ *     ImageDescription "ImageJ=1.11a\nimages=N\nslices=N\nunit=micron\nspacing=s0\n
+ *                       loop=false\nuf_spacing=s0 s1 s2\n"   (images/slices only when N > 1)
+ *     XResolution = 1/s2, YResolution = 1/s1 (pixels per unit), ResolutionUnit none
+ * (uf_spacing repeats the three spacings exactly, since TIFF rationals round them; Fiji and
+ * tifffile ignore keys they do not know).  No DateTime, Software or host tags, so the same
+ * volume gives the same bytes.  BigTIFF ("w8") once the pixel data passes 4 GiB − 16 MiB
+ * (room for the directories), or when forced.
+ *
+ * Reading also takes ImageJ's form for stacks past 4 GiB: one directory, images=N, the N
+ * pages contiguous after the first.
+ *
+ * libtiff's messages go to a per-handle handler that keeps the first error for uf_error;
+ * nothing is printed.
+ */
+#include "stages/core/io/tiff_io.h"
+
+#include <errno.h>
+#include <locale.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <tiffio.h>
+#include <unistd.h>
+
+#include "base/numfmt.h"
+
+#define BIGTIFF_THRESHOLD ((uint64_t)0xFFFFFFFFu - (16u << 20))
+
+static int on_error(TIFF *t, void *ud, const char *module, const char *fmt, va_list ap) {
+    (void)t;
+    geo_tiff_msg *m = ud;
+    if (!m->text[0]) {
+        char buf[200];
+        vsnprintf(buf, sizeof buf, fmt, ap);
+        snprintf(m->text, sizeof m->text, "%s: %s", module ? module : "libtiff", buf);
+    }
+    return 1;
+}
+
+static int on_warning(TIFF *t, void *ud, const char *module, const char *fmt, va_list ap) {
+    (void)t, (void)ud, (void)module, (void)fmt, (void)ap;
+    return 1;
+}
+
+TIFF *geo_tiff_open(const char *path, const char *mode, geo_tiff_msg *m) {
+    TIFFOpenOptions *o = TIFFOpenOptionsAlloc();
+    if (!o) return NULL;
+    TIFFOpenOptionsSetErrorHandlerExtR(o, on_error, m);
+    TIFFOpenOptionsSetWarningHandlerExtR(o, on_warning, m);
+    TIFF *t = TIFFOpenExt(path, mode, o);
+    TIFFOpenOptionsFree(o);
+    return t;
+}
+
+/* ---- writing ---------------------------------------------------------------------------- */
+
+static void description(const geo_volume *v, char *out, size_t n) {
+    char s[3][40];
+    for (int k = 0; k < 3; k++) uf_json_number(v->spacing[k], s[k], sizeof s[k]);
+    if (v->dims[0] > 1)
+        snprintf(out, n, "ImageJ=1.11a\nimages=%zu\nslices=%zu\nunit=micron\nspacing=%s\n"
+                 "loop=false\nuf_spacing=%s %s %s\n", v->dims[0], v->dims[0], s[0], s[0], s[1], s[2]);
+    else
+        snprintf(out, n, "ImageJ=1.11a\nunit=micron\nspacing=%s\nloop=false\nuf_spacing=%s %s %s\n",
+                 s[0], s[0], s[1], s[2]);
+}
+
+/* Tags of page i0 (one strip of n1 rows); then the directory is written with its strip
+ * offsets deferred, so the pixel data can follow all directories contiguously. */
+static int write_directory(TIFF *t, const geo_volume *v, size_t i0, const char *desc) {
+    const size_t es = geo_dtype_size(v->dtype);
+    const int is_float = v->dtype == GEO_F32 || v->dtype == GEO_F64;
+    int ok = TIFFSetField(t, TIFFTAG_IMAGEWIDTH, (uint32_t)v->dims[2]) &&
+             TIFFSetField(t, TIFFTAG_IMAGELENGTH, (uint32_t)v->dims[1]) &&
+             TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, (uint16_t)(8 * es)) &&
+             TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, (uint16_t)1) &&
+             TIFFSetField(t, TIFFTAG_SAMPLEFORMAT,
+                          (uint16_t)(is_float ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT)) &&
+             TIFFSetField(t, TIFFTAG_PHOTOMETRIC, (uint16_t)PHOTOMETRIC_MINISBLACK) &&
+             TIFFSetField(t, TIFFTAG_PLANARCONFIG, (uint16_t)PLANARCONFIG_CONTIG) &&
+             TIFFSetField(t, TIFFTAG_COMPRESSION, (uint16_t)COMPRESSION_NONE) &&
+             TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, (uint32_t)v->dims[1]) &&
+             TIFFSetField(t, TIFFTAG_XRESOLUTION, 1.0 / v->spacing[2]) &&
+             TIFFSetField(t, TIFFTAG_YRESOLUTION, 1.0 / v->spacing[1]) &&
+             TIFFSetField(t, TIFFTAG_RESOLUTIONUNIT, (uint16_t)RESUNIT_NONE);
+    if (ok && i0 == 0) ok = TIFFSetField(t, TIFFTAG_IMAGEDESCRIPTION, desc);
+    return ok && TIFFDeferStrileArrayWriting(t) && TIFFWriteCheck(t, 0, "write_directory") &&
+           TIFFWriteDirectory(t);
+}
+
+/* ImageJ (and tifffile for ImageJ files) read a stack as one contiguous block from the first
+ * page's offset, so the layout is: header, every directory, then the pages in order.
+ * Pass 1 writes the directories with deferred strip offsets; pass 2 walks them once to
+ * learn their offsets, then appends each page's strip and patches its directory in place. */
+static int write_pages(TIFF *t, const geo_volume *v, geo_tiff_msg *m, const char *path, uf_error *err) {
+    const size_t n0 = v->dims[0], page = v->dims[1] * v->dims[2] * geo_dtype_size(v->dtype);
+    char desc[512];
+    description(v, desc, sizeof desc);
+    for (size_t i0 = 0; i0 < n0; i0++)
+        if (!write_directory(t, v, i0, desc))
+            return UF_ERR(err, UF_EIO, NULL, "cannot write page %zu of '%s': %s", i0, path,
+                          m->text[0] ? m->text : "libtiff failed");
+    uint64_t *off = malloc(n0 * sizeof *off);
+    if (!off) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory writing '%s'", path);
+    int ok = TIFFSetDirectory(t, 0);
+    off[0] = TIFFCurrentDirOffset(t);
+    for (size_t i0 = 1; ok && i0 < n0; i0++) {
+        ok = TIFFReadDirectory(t);
+        off[i0] = TIFFCurrentDirOffset(t);
+    }
+    size_t i0 = 0;
+    for (; ok && i0 < n0; i0++) {
+        const unsigned char *p = (const unsigned char *)v->data + i0 * page;
+        ok = TIFFSetSubDirectory(t, off[i0]) &&
+             TIFFWriteEncodedStrip(t, 0, (void *)p, (tmsize_t)page) >= 0 &&
+             TIFFForceStrileArrayWriting(t);
+    }
+    free(off);
+    if (!ok)
+        return UF_ERR(err, UF_EIO, NULL, "cannot write the pixels of '%s': %s", path,
+                      m->text[0] ? m->text : "libtiff failed");
+    return 0;
+}
+
+int geo_volume_write_tiff_opts(const char *path, const geo_volume *v, const geo_tiff_opts *o,
+                               uf_error *err) {
+    size_t bytes = 0;
+    int rc = geo_volume_bytes(v->dims[0], v->dims[1], v->dims[2], v->dtype, &bytes, err);
+    if (rc) return rc;
+    if (!v->data) return UF_ERR(err, UF_EINVAL, NULL, "cannot write an empty volume to '%s'", path);
+    if (v->dims[1] > UINT32_MAX || v->dims[2] > UINT32_MAX || v->dims[0] > UINT32_MAX - 1)
+        return UF_ERR(err, UF_EINVAL, NULL, "volume '%zux%zux%zu' has more or larger pages than "
+                      "TIFF allows", v->dims[0], v->dims[1], v->dims[2]);
+    for (int k = 0; k < 3; k++)
+        if (!(v->spacing[k] > 0) || v->spacing[k] > 1e300)
+            return UF_ERR(err, UF_EINVAL, NULL, "volume spacing %d is not a positive number", k);
+    const int big = (o && o->force_bigtiff) || (uint64_t)bytes > BIGTIFF_THRESHOLD;
+    geo_tiff_msg m = {{0}};
+    TIFF *t = geo_tiff_open(path, big ? "w8l" : "wl", &m);
+    if (!t)
+        return UF_ERR(err, UF_EIO, NULL, "cannot create '%s': %s", path,
+                      m.text[0] ? m.text : strerror(errno));
+    rc = write_pages(t, v, &m, path, err);
+    TIFFClose(t);
+    if (!rc && m.text[0]) rc = UF_ERR(err, UF_EIO, NULL, "cannot write '%s': %s", path, m.text);
+    if (rc) unlink(path);
+    return rc;
+}
+
+int geo_volume_write_tiff(const char *path, const geo_volume *v, uf_error *err) {
+    return geo_volume_write_tiff_opts(path, v, NULL, err);
+}
+
+/* ---- reading ---------------------------------------------------------------------------- */
+
+/* strtod of a '.'-decimal number whatever the locale. */
+static double parse_number(const char *s, char **end) {
+    char buf[64];
+    const char *dp = localeconv()->decimal_point;
+    size_t k = 0;
+    for (; *s && *s != '\n' && *s != ' ' && k + strlen(dp) + 1 < sizeof buf; s++) {
+        if (*s == '.') { memcpy(buf + k, dp, strlen(dp)); k += strlen(dp); }
+        else buf[k++] = *s;
+    }
+    buf[k] = 0;
+    char *e = NULL;
+    double x = strtod(buf, &e);
+    if (end) *end = (e == buf) ? NULL : (char *)s;
+    return x;
+}
+
+/* Spacing from page 0's ImageJ metadata (uf_spacing, else spacing= and the resolutions). */
+static void read_spacing(TIFF *t, double spacing[3]) {
+    const char *d = NULL;
+    if (!TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &d) || !d || strncmp(d, "ImageJ=", 7)) return;
+    const char *u = strstr(d, "\nuf_spacing=");
+    if (u) {
+        char *p = (char *)u + 12;
+        double s[3];
+        int k = 0;
+        for (; k < 3 && p; k++) {
+            s[k] = parse_number(p, &p);
+            if (p && *p == ' ') p++;
+        }
+        if (k == 3 && p && s[0] > 0 && s[1] > 0 && s[2] > 0) {
+            memcpy(spacing, s, sizeof s);
+            return;
+        }
+    }
+    const char *z = strstr(d, "\nspacing=");
+    if (z) {
+        char *e;
+        double s = parse_number(z + 9, &e);
+        if (e && s > 0) spacing[0] = s;
+    }
+    float xr = 0, yr = 0;
+    if (TIFFGetField(t, TIFFTAG_XRESOLUTION, &xr) && xr > 0) spacing[2] = 1.0 / xr;
+    if (TIFFGetField(t, TIFFTAG_YRESOLUTION, &yr) && yr > 0) spacing[1] = 1.0 / yr;
+}
+
+/* The dtype of the current page, or -1. */
+static int page_dtype(TIFF *t, uint32_t *w, uint32_t *h, const char *path, tdir_t page, uf_error *err) {
+    uint16_t bps = 0, spp = 1, fmt = SAMPLEFORMAT_UINT, planar = PLANARCONFIG_CONTIG;
+    if (!TIFFGetField(t, TIFFTAG_IMAGEWIDTH, w) || !TIFFGetField(t, TIFFTAG_IMAGELENGTH, h) ||
+        !TIFFGetFieldDefaulted(t, TIFFTAG_BITSPERSAMPLE, &bps))
+        return UF_ERR(err, UF_EINVAL, NULL, "page %u of '%s' lacks its size tags", (unsigned)page, path);
+    TIFFGetFieldDefaulted(t, TIFFTAG_SAMPLESPERPIXEL, &spp);
+    TIFFGetFieldDefaulted(t, TIFFTAG_SAMPLEFORMAT, &fmt);
+    TIFFGetFieldDefaulted(t, TIFFTAG_PLANARCONFIG, &planar);
+    if (spp != 1)
+        return UF_ERR(err, UF_EINVAL, NULL, "page %u of '%s' has %u samples per pixel; a volume "
+                      "needs 1", (unsigned)page, path, (unsigned)spp);
+    if (TIFFIsTiled(t))
+        return UF_ERR(err, UF_EINVAL, NULL, "'%s' is tiled; only striped TIFFs are read", path);
+    if (fmt == SAMPLEFORMAT_UINT && bps == 8) return GEO_U8;
+    if (fmt == SAMPLEFORMAT_UINT && bps == 16) return GEO_U16;
+    if (fmt == SAMPLEFORMAT_IEEEFP && bps == 32) return GEO_F32;
+    if (fmt == SAMPLEFORMAT_IEEEFP && bps == 64) return GEO_F64;
+    return UF_ERR(err, UF_EINVAL, NULL, "page %u of '%s' has %u-bit samples of format %u; "
+                  "uint8, uint16, float32 and float64 are read", (unsigned)page, path,
+                  (unsigned)bps, (unsigned)fmt);
+}
+
+/* ImageJ's images=N on page 0, or 0. */
+static size_t imagej_images(TIFF *t) {
+    const char *d = NULL, *k;
+    if (!TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &d) || !d || strncmp(d, "ImageJ=", 7) ||
+        !(k = strstr(d, "\nimages=")))
+        return 0;
+    char *end = NULL;
+    unsigned long long v = strtoull(k + 8, &end, 10);
+    return end != k + 8 && v < SIZE_MAX ? (size_t)v : 0;
+}
+
+/* ImageJ writes stacks past 4 GiB with a single directory and images=N: the N pages follow
+ * the first one uncompressed and contiguously.  Reads them straight from the file. */
+static int read_imagej_block(TIFF *t, const char *path, size_t nimg, geo_volume *out, uf_error *err) {
+    uint16_t comp = COMPRESSION_NONE;
+    uint64_t *offs = NULL;
+    TIFFGetFieldDefaulted(t, TIFFTAG_COMPRESSION, &comp);
+    if (comp != COMPRESSION_NONE || !TIFFGetField(t, TIFFTAG_STRIPOFFSETS, &offs) || !offs)
+        return UF_ERR(err, UF_EINVAL, NULL, "'%s' holds %zu ImageJ images in one compressed or "
+                      "strip-less page", path, nimg);
+    const size_t bytes = geo_volume_count(out) * geo_dtype_size(out->dtype);
+    struct stat st;
+    int fd = TIFFFileno(t);
+    if (fstat(fd, &st) != 0 || offs[0] > (uint64_t)st.st_size ||
+        (uint64_t)st.st_size - offs[0] < (uint64_t)bytes)
+        return UF_ERR(err, UF_EINVAL, NULL, "'%s' is shorter than its %zu ImageJ images", path, nimg);
+    unsigned char *dst = out->data;
+    for (size_t done = 0; done < bytes;) {
+        ssize_t got = pread(fd, dst + done, bytes - done, (off_t)(offs[0] + done));
+        if (got <= 0)
+            return UF_ERR(err, UF_EIO, NULL, "cannot read '%s': %s", path,
+                          got < 0 ? strerror(errno) : "unexpected end of file");
+        done += (size_t)got;
+    }
+    if (TIFFIsByteSwapped(t)) {
+        const size_t n = geo_volume_count(out);
+        if (out->dtype == GEO_U16) TIFFSwabArrayOfShort(out->data, (tmsize_t)n);
+        if (out->dtype == GEO_F32) TIFFSwabArrayOfFloat(out->data, (tmsize_t)n);
+        if (out->dtype == GEO_F64) TIFFSwabArrayOfDouble(out->data, (tmsize_t)n);
+    }
+    return 0;
+}
+
+static int read_pages(TIFF *t, const char *path, geo_volume *out, geo_tiff_msg *m, uf_error *err) {
+    uint32_t w = 0, h = 0;
+    tdir_t n = TIFFNumberOfDirectories(t);
+    int dt = page_dtype(t, &w, &h, path, 0, err);
+    if (dt < 0) return dt;
+    const size_t nimg = imagej_images(t);
+    int rc = geo_volume_alloc(out, n == 1 && nimg > 1 ? nimg : n, h, w, (geo_dtype)dt, err);
+    if (rc) return rc;
+    read_spacing(t, out->spacing);
+    if (n == 1 && nimg > 1) return read_imagej_block(t, path, nimg, out, err);
+    const size_t row = (size_t)w * geo_dtype_size(out->dtype), page = (size_t)h * row;
+    for (tdir_t p = 0; p < n; p++) {
+        uint32_t pw = 0, ph = 0, rps = 0;
+        if (p && !TIFFReadDirectory(t))
+            return UF_ERR(err, UF_EINVAL, NULL, "cannot read page %u of '%s': %s", (unsigned)p,
+                          path, m->text);
+        int pdt = page_dtype(t, &pw, &ph, path, p, err);
+        if (pdt < 0) return pdt;
+        if (pw != w || ph != h || pdt != dt)
+            return UF_ERR(err, UF_EINVAL, NULL, "page %u of '%s' is %ux%u %s, page 0 is %ux%u %s",
+                          (unsigned)p, path, ph, pw, geo_dtype_name((geo_dtype)pdt), h, w,
+                          geo_dtype_name((geo_dtype)dt));
+        TIFFGetFieldDefaulted(t, TIFFTAG_ROWSPERSTRIP, &rps);
+        if (rps == 0 || rps > h) rps = h;
+        unsigned char *dst = (unsigned char *)out->data + (size_t)p * page;
+        for (uint32_t r = 0, s = 0; r < h; r += rps, s++) {
+            size_t rows = h - r < rps ? h - r : rps;
+            tmsize_t got = TIFFReadEncodedStrip(t, s, dst + (size_t)r * row, (tmsize_t)(rows * row));
+            if (got != (tmsize_t)(rows * row))
+                return UF_ERR(err, UF_EINVAL, NULL, "page %u of '%s' is truncated or corrupt%s%s",
+                              (unsigned)p, path, m->text[0] ? ": " : "", m->text);
+        }
+    }
+    return 0;
+}
+
+int geo_volume_read_tiff(const char *path, geo_volume *out, uf_error *err) {
+    geo_volume_free(out);
+    if (access(path, R_OK) != 0)
+        return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", path, strerror(errno));
+    geo_tiff_msg m = {{0}};
+    TIFF *t = geo_tiff_open(path, "r", &m);
+    if (!t)
+        return UF_ERR(err, UF_EINVAL, NULL, "'%s' is not a TIFF file libtiff can read: %s", path,
+                      m.text[0] ? m.text : "unknown error");
+    int rc = read_pages(t, path, out, &m, err);
+    TIFFClose(t);
+    if (rc) geo_volume_free(out);
+    return rc;
+}

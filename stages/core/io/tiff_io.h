@@ -1,0 +1,42 @@
+/* stages/core/io/tiff_io.h: volumes and images as TIFF through libtiff.
+ *
+ * A volume is written one page per first index (page i0 holds n1 rows × n2 columns), the
+ * layout Fiji and skimage.io read as (n0, n1, n2).  uint8, uint16, float32, float64.
+ * BigTIFF is used past 4 GiB.  Spacing is written in ImageJ's metadata form (spacing = s0,
+ * XResolution = 1/s2, YResolution = 1/s1, unit micron; exact values in a uf_spacing key).
+ * Writing is deterministic (no date or software tags, little-endian on every machine).
+ */
+#ifndef UF_STAGES_CORE_IO_TIFF_IO_H
+#define UF_STAGES_CORE_IO_TIFF_IO_H
+
+#include "stages/core/volume/volume.h"
+
+struct tiff; /* libtiff's TIFF */
+
+/* The first libtiff error of a call, collected instead of printed (warnings are dropped). */
+typedef struct geo_tiff_msg {
+    char text[256];
+} geo_tiff_msg;
+
+/* TIFFOpen with its error and warning handlers routed into m (set m->text[0] = 0 first);
+ * NULL on failure, with the reason in m->text.  Shared by the TIFF readers and writers. */
+struct tiff *geo_tiff_open(const char *path, const char *mode, geo_tiff_msg *m);
+
+/* Reads every page of a striped, one-sample TIFF (any compression libtiff decodes) into
+ * out (freed first; caller frees with geo_volume_free): dims (pages, rows, columns), dtype
+ * from the samples, spacing from ImageJ metadata when present, else (1,1,1).  Pages of
+ * different sizes or types, tiled files and multi-sample pixels are UF_EINVAL.  ImageJ's
+ * form for stacks past 4 GiB (one directory, images=N, pages contiguous) is read too. */
+int geo_volume_read_tiff(const char *path, geo_volume *out, uf_error *err);
+/* Writes v (any dtype; Fiji opens float64 by converting it to 32-bit) as described above;
+ * a partial file is removed on failure. */
+int geo_volume_write_tiff(const char *path, const geo_volume *v, uf_error *err);
+
+typedef struct geo_tiff_opts {
+    int force_bigtiff; /* write BigTIFF whatever the size (tests the > 4 GiB path) */
+} geo_tiff_opts;
+/* geo_volume_write_tiff with options; o may be NULL. */
+int geo_volume_write_tiff_opts(const char *path, const geo_volume *v, const geo_tiff_opts *o,
+                               uf_error *err);
+
+#endif

@@ -1,0 +1,49 @@
+/* stages/core/mesh/mesh_repair.h: trimesh's mesh-changing operations — split into components
+ * with fill_holes, and the Trimesh(process, validate) clean-up (reference §13).
+ *
+ * Deliberate difference (docs/COMPATIBILITY.md): faces keep their ascending original order
+ * everywhere; trimesh permutes a component's faces with numpy's unstable argsort.  Where
+ * trimesh walks networkx graphs in an order that depends on hash grouping (fix_winding),
+ * the walk here starts at the lowest face index and visits neighbours in ascending order.
+ *
+ * All functions take a valid mesh (geo_mesh_check) and fill a caller-owned output (freed
+ * first, left empty on failure) or change the mesh in place; errors are UF_ENOMEM.
+ */
+#ifndef UF_STAGES_CORE_MESH_MESH_REPAIR_H
+#define UF_STAGES_CORE_MESH_MESH_REPAIR_H
+
+#include <stdint.h>
+
+#include "stages/core/mesh/mesh.h"
+
+/* The sub-mesh of faces[0..n-1] (in that order): its vertices are the referenced ones in
+ * ascending original order, with their colours and scalars. */
+int geo_mesh_submesh(const geo_mesh *m, const int32_t *faces, int n, geo_mesh *out, uf_error *err);
+
+/* trimesh fill_holes (§13.1), in place: on a mesh that is not watertight and has ≥ 3
+ * faces, the boundary edges (those of exactly one face) form a graph; in its networkx
+ * cycle basis (replicated as networkx ≥ 3 computes it: nodes in order of first appearance
+ * over the boundary edges sorted by (max, min) vertex, roots taken from the last node) every 3-cycle
+ * (h0,h1,h2) gets the face (h0,h1,h2) and every 4-cycle (h0,h1,h2), (h2,h3,h0); a new face
+ * is reversed unless h0 is the second vertex of the boundary edge along (h0,h1); new faces
+ * with |cross| ≤ 1e-13 are dropped; the rest are appended.  *added = faces added. */
+int geo_mesh_fill_holes(geo_mesh *m, int *added, uf_error *err);
+
+/* split(only_watertight=False) then the component with the most vertices (the first on a
+ * tie), passed through fill_holes: read_mesh's keep_largest_only and measure_props' main
+ * component.  *n_components = number of face components of m (may be NULL). */
+int geo_mesh_largest_component(const geo_mesh *m, geo_mesh *out, int *n_components, uf_error *err);
+
+/* Trimesh(V, F, process, validate) in place (§13.2); nothing when both are 0.
+ *   validate: keep the first of every face with the same sorted corners and drop
+ *             degenerate faces (with a = v1−v0, b = v2−v0: |a×b|/|a| ≤ 1e-8 or
+ *             |a×b|/|b| ≤ 1e-8); fix_winding (breadth-first over the adjacency, reversing
+ *             a face whose shared edge runs the same way as its parent's); then, on a
+ *             watertight mesh, fix_inversion: one body with negative signed volume is
+ *             reversed whole, several bodies per face component.
+ *   then (process or validate, as trimesh): drop vertices with non-finite coordinates and
+ *             their faces; merge the referenced vertices whose round(v·1e8) agree, the
+ *             first occurrence kept, in order; unreferenced vertices are dropped. */
+int geo_mesh_clean(geo_mesh *m, int process, int validate, uf_error *err);
+
+#endif

@@ -1,0 +1,54 @@
+/* stages/core/volume/volume.h: a dense 3D array.
+ *
+ *   dims[3]  sizes (n0, n1, n2); element [i0,i1,i2] is at ((i0*n1)+i1)*n2+i2: C order, the
+ *            last index fastest, as numpy.  Volumes made from meshes are in mesh axis order:
+ *            voxel [i0,i1,i2] is the point (x0,x1,x2) = (i0,i1,i2).
+ *   dtype    element type; data holds n0*n1*n2 elements of it
+ *   spacing  physical size of a voxel per axis (1,1,1 when unknown); written to TIFF metadata
+ *
+ * A geo_volume owns data.  geo_volume_alloc checks n0*n1*n2*size for overflow and for a size
+ * larger than the machine's physical memory before it allocates, and reports either as a
+ * clear UF_ENOMEM naming the shape; a zero dimension is UF_EINVAL.
+ * geo_volume_free accepts NULL and leaves the struct re-initialised (spacing 1,1,1).
+ * Functions with an `out` volume free what it held first and leave it empty on failure;
+ * out must not be the input.
+ */
+#ifndef UF_STAGES_CORE_VOLUME_VOLUME_H
+#define UF_STAGES_CORE_VOLUME_VOLUME_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "base/error.h"
+
+typedef enum geo_dtype { GEO_U8 = 0, GEO_U16, GEO_F32, GEO_F64 } geo_dtype;
+
+typedef struct geo_volume {
+    size_t dims[3];
+    geo_dtype dtype;
+    void *data;
+    double spacing[3];
+} geo_volume;
+
+size_t geo_dtype_size(geo_dtype t);
+/* "uint8", "uint16", "float32", "float64" (static storage). */
+const char *geo_dtype_name(geo_dtype t);
+void geo_volume_init(geo_volume *v);
+void geo_volume_free(geo_volume *v);
+/* *bytes = n0*n1*n2*size(t), or UF_EINVAL for a zero dim, UF_ENOMEM when it overflows. */
+int geo_volume_bytes(size_t n0, size_t n1, size_t n2, geo_dtype t, size_t *bytes, uf_error *err);
+/* Allocates a zeroed volume (after freeing what v held), spacing (1,1,1). */
+int geo_volume_alloc(geo_volume *v, size_t n0, size_t n1, size_t n2, geo_dtype t, uf_error *err);
+/* Number of elements (0 for an empty volume). */
+size_t geo_volume_count(const geo_volume *v);
+/* Deep copy (data, dims, dtype, spacing). */
+int geo_volume_copy(geo_volume *dst, const geo_volume *src, uf_error *err);
+/* numpy's in.transpose(perm): out.dims[k] = in.dims[perm[k]], out[j0,j1,j2] = in[i] with
+ * i[perm[k]] = j[k]; spacing permuted the same way.  The seed's published binary is
+ * transpose (2,1,0) of the mesh-axis-order volume. */
+int geo_volume_transpose(const geo_volume *in, const int perm[3], geo_volume *out, uf_error *err);
+/* uint8 volume of 255 where in is non-zero (NaN counts as non-zero) and 0 elsewhere: the
+ * seed's uint8(255*B) for a binary B.  Spacing kept. */
+int geo_volume_to_u8_255(const geo_volume *in, geo_volume *out, uf_error *err);
+
+#endif

@@ -1,0 +1,60 @@
+/* tests/core/plot/curve_plot_test.c: the convergence figure — an SVG with the same bytes when
+ * drawn twice in one process, labels present, NaN samples skipped; re-rendering the SVG's
+ * embedded numbers gives exactly the PNG drawn directly; a foreign SVG is rejected. */
+#include "stages/core/plot/curve_plot.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "tests/test.h"
+
+static char *slurp(const char *p, long *n) {
+    FILE *f = fopen(p, "rb");
+    *n = -1;
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    *n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = malloc((size_t)*n + 1);
+    if (fread(s, 1, (size_t)*n, f) != (size_t)*n) *n = -1;
+    s[*n > 0 ? *n : 0] = 0;
+    fclose(f);
+    return s;
+}
+
+static void svg_is_deterministic_and_png_round_trips(void) {
+    double x[30], y[30], marks[2] = {6, 20};
+    for (int k = 0; k < 30; k++) x[k] = k + 1, y[k] = 1e-3 * exp(-k / 5.0);
+    y[12] = NAN;
+    geo_curve_plot p = {x, y, 30, marks, 2, 0, 30, "Iteration Number", "Abs. Gaussian Curvature", 360, 360};
+    char *dir = uf_test_tmpdir(), a[4096], b[4096], pa[4096], pb[4096];
+    snprintf(a, sizeof a, "%s/a.svg", dir), snprintf(b, sizeof b, "%s/b.svg", dir);
+    snprintf(pa, sizeof pa, "%s/a.png", dir), snprintf(pb, sizeof pb, "%s/b.png", dir);
+    uf_error err;
+    uf_error_clear(&err);
+    CHECK_OK(geo_curve_plot_svg(a, &p, &err), &err);
+    CHECK_OK(geo_curve_plot_svg(b, &p, &err), &err);
+    long na, nb;
+    char *sa = slurp(a, &na), *sb = slurp(b, &nb);
+    CHECK(sa && sb && na > 1000 && na == nb && !memcmp(sa, sb, (size_t)na));
+    CHECK(sa && strstr(sa, "<svg") && strstr(sa, "unwrapflow-curve-plot"));
+    CHECK_OK(geo_curve_plot_png(pa, &p, 2.0, &err), &err);
+    CHECK_OK(geo_curve_plot_svg_to_png(a, pb, 2.0, &err), &err);
+    char *qa = slurp(pa, &na), *qb = slurp(pb, &nb);
+    CHECK(qa && qb && na > 1000 && na == nb && !memcmp(qa, qb, (size_t)na));
+    CHECK(qa && !memcmp(qa, "\x89PNG", 4));
+    free(sa), free(sb), free(qa), free(qb);
+    FILE *f = fopen(b, "w");
+    fputs("<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n", f);
+    fclose(f);
+    CHECK(geo_curve_plot_svg_to_png(b, pb, 1.0, &err) == UF_EINVAL);
+    remove(a), remove(b), remove(pa), remove(pb), rmdir(dir);
+    free(dir);
+}
+
+int main(void) {
+    UF_RUN(svg_is_deterministic_and_png_round_trips);
+    return uf_test_done();
+}

@@ -1,0 +1,31 @@
+# tests/tools/check_layout.cmake: the layout's rules, as a test (layout_test):
+#   - no file under stages/core or stages/cgal includes an engine header: kernels see only
+#     base/ (the error value, the number spelling), each other and third-party headers;
+#   - no file under base/ includes anything of the project outside base/.
+# Run: cmake -DSRC=<source dir> -P tests/tools/check_layout.cmake
+file(GLOB_RECURSE kernels ${SRC}/stages/core/*.c ${SRC}/stages/core/*.h ${SRC}/stages/cgal/*.cpp ${SRC}/stages/cgal/*.h)
+file(GLOB_RECURSE base ${SRC}/base/*.c ${SRC}/base/*.h)
+set(bad "")
+foreach(f ${kernels})
+  file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"(engine|stages/glue|stages/[a-z_]+\\.h)")
+  foreach(l ${lines})
+    file(RELATIVE_PATH rel ${SRC} ${f})
+    list(APPEND bad "${rel}: ${l}")
+  endforeach()
+endforeach()
+foreach(f ${base})
+  file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"(engine|stages|tests)/")
+  foreach(l ${lines})
+    file(RELATIVE_PATH rel ${SRC} ${f})
+    list(APPEND bad "${rel}: ${l}")
+  endforeach()
+endforeach()
+list(LENGTH kernels n)
+if(n LESS 50)
+  message(FATAL_ERROR "layout_test: found only ${n} kernel files under '${SRC}/stages/core': wrong SRC?")
+endif()
+if(bad)
+  string(REPLACE ";" "\n  " text "${bad}")
+  message(FATAL_ERROR "layout_test: kernels must not see the engine or the stages:\n  ${text}")
+endif()
+message(STATUS "layout_test: ${n} kernel files include no engine or stage header")
