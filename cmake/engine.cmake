@@ -4,6 +4,7 @@ uf_add_library(uf_engine
     engine/cache.c
     engine/cache_gc.c
     engine/cli.c
+    engine/clock.c
     engine/error.c
     engine/exec.c
     engine/exec_child.c

@@ -26,6 +26,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "engine/clock.h"
 #include "engine/exec_child.h"
 #include "engine/plan.h"
 #include "engine/planstate.h"

@@ -30,9 +30,6 @@ typedef struct uf_child {
     size_t plen;
 } uf_child;
 
-double uf_mono_now(void);
-void uf_utc_now_iso(char out[32]);
-
 int uf_child_start(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size_t i,
                    const uf_exec_opts *o, uf_child *ch, int sfd, const sigset_t *blocked, uf_error *err);
 /* Records a reaped child (status and ru from wait4) and frees the slot; returns 0, or

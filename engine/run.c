@@ -14,6 +14,7 @@
 #include <cjson/cJSON.h>
 
 #include "engine/cache.h"
+#include "engine/clock.h"
 #include "engine/exec.h"
 #include "engine/fs.h"
 #include "engine/lexpath.h"
@@ -24,15 +25,6 @@
 #include "engine/provenance.h"
 #include "engine/publish.h"
 #include "engine/workflow.h"
-
-static void utc_iso(char out[32]) {
-    struct timespec ts;
-    struct tm tm;
-    clock_gettime(CLOCK_REALTIME, &ts);
-    gmtime_r(&ts.tv_sec, &tm);
-    size_t n = strftime(out, 32, "%Y-%m-%dT%H:%M:%S", &tm);
-    snprintf(out + n, 32 - n, ".%03dZ", (int)(ts.tv_nsec / 1000000L) % 1000);
-}
 
 static void print_plan(FILE *out, const uf_workflow *wf, const uf_stage_result *res) {
     if (!out) return;
@@ -89,7 +81,7 @@ static int summarise(const uf_workflow *wf, const uf_stage_result *res, uf_error
 
 int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
     char started[32], finished[32];
-    utc_iso(started);
+    uf_utc_now_iso(started);
     /* the cache folder: --cache, $UNWRAPFLOW_CACHE, or .unwrapflow next to the workflow */
     char *cache_dir = NULL, *memo_dir = NULL;
     const char *env = getenv("UNWRAPFLOW_CACHE");
@@ -193,7 +185,7 @@ int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
     if (dirty || record) uf_pstate_write(c, state_name, prev, wf, res, memo, today, (long)nk, &we);
     free(keys);
     uf_cache_flush_memo(c, &we);
-    utc_iso(finished);
+    uf_utc_now_iso(finished);
     const char *status = xrc == UF_ECANCEL ? "cancelled" : xrc || prc ? "failed" : "ok";
     uf_prov_info info = {o->argc, o->argv, uf_cache_dir(c), started, finished, status, o->libs, 0};
     uf_error ve;
