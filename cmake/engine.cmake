@@ -8,12 +8,12 @@ uf_add_library(uf_engine
     engine/error.c
     engine/exec.c
     engine/exec_child.c
+    engine/file_hashes.c
     engine/fs.c
     engine/graph.c
     engine/hash.c
     engine/heap.c
     engine/lexpath.c
-    engine/memo.c
     engine/plan.c
     engine/planstate.c
     engine/prefetch.c

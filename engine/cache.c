@@ -6,7 +6,8 @@
  * are named by their SHA-256 and made read-only; an object that already exists is not
  * written again (its mtime is refreshed, which gc reads as "recently produced").  Locks are
  * flock(2) on files in locks/: the kernel drops them when a process dies, so a kill -9 never
- * leaves a stale lock behind.  The memo (memo.c) and gc (cache_gc.c) live in their own files.
+ * leaves a stale lock behind.  The memo (file_hashes.c) and gc (cache_gc.c) live in their own
+ * files.
  */
 #include "engine/cache.h"
 

@@ -123,8 +123,8 @@ int uf_cache_remove_state(uf_cache *c, const char *name, uf_error *err);
 /* ---- input files: content hash memoised by (dev, inode, size, mtime_ns) ---- */
 /* SHA-256 of the file's content (symlinks followed), from the memo when the file's identity,
  * size and mtime are unchanged since it was hashed.  A file modified less than 2 s before it
- * is hashed is not memoised (its mtime could repeat; see memo.c), so it is hashed again next
- * time.  The memo is read from disk on the first call. */
+ * is hashed is not memoised (its mtime could repeat; see file_hashes.c), so it is hashed
+ * again next time.  The memo is read from disk on the first call. */
 int uf_cache_hash_input_file(uf_cache *c, const char *path, uf_hash *out, uf_error *err);
 /* Writes the memo back if it changed (call once at the end of a run): atomic, merged with
  * entries other processes wrote meanwhile. */

@@ -1,4 +1,4 @@
-/* engine/cache_internal.h: the uf_cache struct and helpers shared by cache.c, memo.c and
+/* engine/cache_internal.h: the uf_cache struct and helpers shared by cache.c, file_hashes.c and
  * cache_gc.c.  Not for use outside those files.
  */
 #ifndef UF_ENGINE_CACHE_INTERNAL_H

@@ -1,4 +1,5 @@
-/* engine/memo.c: input-file content hashes memoised by (dev, inode, size, mtime_ns).
+/* engine/file_hashes.c: input-file content hashes memoised by (dev, inode, size, mtime_ns)
+ * (the cache's "memo" file; declared in cache.h and cache_internal.h).
  *
  * A workflow's input files (a mesh, a TIFF stack of gigabytes) enter cache keys by content,
  * so every run would hash them again; the memo remembers the hash of each file identity and
