@@ -157,24 +157,21 @@ void uf_error_one_line(const uf_error *e, char *out, size_t n) {
     if (k >= (int)n && n > 4) memcpy(out + n - 4, "...", 4); /* cut, and say so */
 }
 
-/* Records a reaped child: outputs into the store and the action, or the failure. */
-int uf_child_finish(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, uf_child *ch,
-                        int status, const struct rusage *ru, int cancelling, const uf_exec_opts *o,
-                        uf_error *err) {
-    size_t i = ch->stage;
-    const uf_wf_stage *st = &wf->stages[i];
-    uf_stage_result *r = &res[i];
+/* ---- finishing a stage ---- */
+
+/* The child's wall and CPU time and peak memory, as the action records them. */
+static void take_usage(uf_stage_result *r, const uf_child *ch, const struct rusage *ru) {
     /* to the microsecond, as rusage counts: short decimals print fast and read well */
     r->wall_s = round((uf_mono_now() - ch->start) * 1e6) / 1e6;
     r->cpu_s = (double)(ru->ru_utime.tv_sec + ru->ru_stime.tv_sec) +
                (double)(ru->ru_utime.tv_usec + ru->ru_stime.tv_usec) / 1e6;
     r->peak_rss_kb = ru->ru_maxrss;
-    int ok = 0, rc = 0;
-    uf_error se, re;
-    uf_error_clear(&se);
-    uf_error_clear(&re);
-    cJSON *metrics = NULL, *warnings = NULL;
-    int have_result = uf_stage_result_read(ch->result_path, &ok, &se, &metrics, &warnings, &re) == 0;
+}
+
+/* Why the stage failed, from its wait status and its result file (have_result: the file
+ * was read; ok and se: what it says); r->failure stays empty for a clean success. */
+static void judge_exit(const uf_wf_stage *st, uf_stage_result *r, const uf_child *ch, int status,
+                       int cancelling, int have_result, int ok, const uf_error *se) {
     char sig[32];
     if (WIFSIGNALED(status)) {
         int s = WTERMSIG(status);
@@ -186,66 +183,93 @@ int uf_child_finish(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, uf
             snprintf(r->failure, UF_FAILURE_MAX, "killed by signal %d (%s)%s", s,
                      uf_signal_name(s, sig, sizeof sig), s == SIGKILL ? "; out of memory?" : "");
     } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
-        if (have_result && !ok) uf_error_one_line(&se, r->failure, UF_FAILURE_MAX);
+        if (have_result && !ok) uf_error_one_line(se, r->failure, UF_FAILURE_MAX);
         else snprintf(r->failure, UF_FAILURE_MAX, "exited with status %d", WEXITSTATUS(status));
     } else if (!have_result || !ok) {
         snprintf(r->failure, UF_FAILURE_MAX, "exited without a result");
     }
-    if (!r->failure[0]) {
-        for (size_t k = 0; k < r->n_outputs && !r->failure[0]; k++) {
-            struct stat sb;
-            if (lstat(ch->out_tmp[k], &sb) != 0 || !S_ISREG(sb.st_mode)) {
-                r->out_present[k] = 0;
-                if (!(st->def->outputs[k].flags & UF_PORT_OPTIONAL))
-                    snprintf(r->failure, UF_FAILURE_MAX, "did not write required output '%s'",
-                             st->def->outputs[k].name);
-                continue;
-            }
-            uf_error pe;
-            uf_error_clear(&pe);
-            if (uf_cache_put_file(c, ch->out_tmp[k], &r->out_hashes[k], &pe) != 0) {
-                uf_error_one_line(&pe, r->failure, UF_FAILURE_MAX);
-                if (pe.code == UF_ENOSPC) rc = UF_ERR(err, UF_ENOSPC, NULL, "%s", pe.msg);
-                break;
-            }
-            free(ch->out_tmp[k]);
-            ch->out_tmp[k] = NULL;
-            r->out_present[k] = 1;
+}
+
+/* Moves each written output into the store (r->out_hashes, r->out_present); a missing
+ * required output or a failed put fails the stage.  Returns UF_ENOSPC (err filled) when
+ * the store is full, else 0. */
+static int store_outputs(uf_cache *c, const uf_wf_stage *st, uf_stage_result *r, uf_child *ch,
+                         uf_error *err) {
+    int rc = 0;
+    for (size_t k = 0; k < r->n_outputs && !r->failure[0]; k++) {
+        struct stat sb;
+        if (lstat(ch->out_tmp[k], &sb) != 0 || !S_ISREG(sb.st_mode)) {
+            r->out_present[k] = 0;
+            if (!(st->def->outputs[k].flags & UF_PORT_OPTIONAL))
+                snprintf(r->failure, UF_FAILURE_MAX, "did not write required output '%s'",
+                         st->def->outputs[k].name);
+            continue;
         }
+        uf_error pe;
+        uf_error_clear(&pe);
+        if (uf_cache_put_file(c, ch->out_tmp[k], &r->out_hashes[k], &pe) != 0) {
+            uf_error_one_line(&pe, r->failure, UF_FAILURE_MAX);
+            if (pe.code == UF_ENOSPC) rc = UF_ERR(err, UF_ENOSPC, NULL, "%s", pe.msg);
+            break;
+        }
+        free(ch->out_tmp[k]);
+        ch->out_tmp[k] = NULL;
+        r->out_present[k] = 1;
     }
-    if (!r->failure[0]) {
-        cJSON *a = cJSON_CreateObject();
-        char hex[65];
-        cJSON_AddStringToObject(a, "stage", st->def->name);
-        cJSON_AddNumberToObject(a, "version", st->def->version);
-        uf_hash_hex(&r->key, hex);
-        cJSON_AddStringToObject(a, "key", hex);
-        cJSON *outs = cJSON_AddObjectToObject(a, "outputs");
-        for (size_t k = 0; k < r->n_outputs; k++) {
-            if (!r->out_present[k]) continue;
-            uf_hash_hex(&r->out_hashes[k], hex);
-            cJSON_AddStringToObject(outs, st->def->outputs[k].name, hex);
-        }
-        cJSON_AddItemToObject(a, "metrics", metrics ? cJSON_Duplicate(metrics, 1) : cJSON_CreateObject());
-        cJSON_AddItemToObject(a, "warnings", warnings ? cJSON_Duplicate(warnings, 1) : cJSON_CreateArray());
-        cJSON_AddStringToObject(a, "start", r->start);
-        cJSON_AddNumberToObject(a, "wall_s", r->wall_s);
-        cJSON_AddNumberToObject(a, "cpu_s", r->cpu_s);
-        cJSON_AddNumberToObject(a, "peak_rss_kb", (double)r->peak_rss_kb);
-        uf_error ae;
-        uf_error_clear(&ae);
-        if (uf_cache_put_action(c, &r->key, a, &ae) != 0) {
-            uf_error_one_line(&ae, r->failure, UF_FAILURE_MAX);
-            if (ae.code == UF_ENOSPC) rc = UF_ERR(err, UF_ENOSPC, NULL, "%s", ae.msg);
-        }
-        cJSON_Delete(a);
+    return rc;
+}
+
+/* The action record of a stage that ran (copies of metrics and warnings, or empty ones);
+ * NULL when out of memory. */
+static cJSON *action_of(const uf_wf_stage *st, const uf_stage_result *r, const cJSON *metrics,
+                        const cJSON *warnings) {
+    cJSON *a = cJSON_CreateObject();
+    char hex[65];
+    cJSON_AddStringToObject(a, "stage", st->def->name);
+    cJSON_AddNumberToObject(a, "version", st->def->version);
+    uf_hash_hex(&r->key, hex);
+    cJSON_AddStringToObject(a, "key", hex);
+    cJSON *outs = cJSON_AddObjectToObject(a, "outputs");
+    for (size_t k = 0; k < r->n_outputs; k++) {
+        if (!r->out_present[k]) continue;
+        uf_hash_hex(&r->out_hashes[k], hex);
+        cJSON_AddStringToObject(outs, st->def->outputs[k].name, hex);
     }
+    cJSON_AddItemToObject(a, "metrics", metrics ? cJSON_Duplicate(metrics, 1) : cJSON_CreateObject());
+    cJSON_AddItemToObject(a, "warnings", warnings ? cJSON_Duplicate(warnings, 1) : cJSON_CreateArray());
+    cJSON_AddStringToObject(a, "start", r->start);
+    cJSON_AddNumberToObject(a, "wall_s", r->wall_s);
+    cJSON_AddNumberToObject(a, "cpu_s", r->cpu_s);
+    cJSON_AddNumberToObject(a, "peak_rss_kb", (double)r->peak_rss_kb);
+    return a;
+}
+
+/* Writes the action under the stage's key; a failed write fails the stage.  Returns
+ * UF_ENOSPC (err filled) when the store is full, else 0. */
+static int record_action(uf_cache *c, const uf_wf_stage *st, uf_stage_result *r, const cJSON *metrics,
+                         const cJSON *warnings, uf_error *err) {
+    int rc = 0;
+    cJSON *a = action_of(st, r, metrics, warnings);
+    uf_error ae;
+    uf_error_clear(&ae);
+    if (uf_cache_put_action(c, &r->key, a, &ae) != 0) {
+        uf_error_one_line(&ae, r->failure, UF_FAILURE_MAX);
+        if (ae.code == UF_ENOSPC) rc = UF_ERR(err, UF_ENOSPC, NULL, "%s", ae.msg);
+    }
+    cJSON_Delete(a);
+    return rc;
+}
+
+/* The result keeps the child's metrics and warnings (taken, not copied), or empty ones. */
+static void keep_metrics(uf_stage_result *r, cJSON *metrics, cJSON *warnings) {
     cJSON_Delete(r->metrics);
     cJSON_Delete(r->warnings);
     r->metrics = metrics ? metrics : cJSON_CreateObject();
     r->warnings = warnings ? warnings : cJSON_CreateArray();
-    if (ch->lock_fd >= 0) uf_cache_unlock(c, ch->lock_fd);
-    ch->lock_fd = -1;
+}
+
+/* The outcome (a failure in a cancelled run that says "cancelled" is a skip) and its line. */
+static void settle(const uf_wf_stage *st, uf_stage_result *r, int cancelling, const uf_exec_opts *o) {
     if (r->failure[0]) {
         r->outcome = cancelling && !strcmp(r->failure, "cancelled") ? UF_OUT_SKIPPED : UF_OUT_FAILED;
         memset(r->out_present, 0, r->n_outputs);
@@ -257,6 +281,29 @@ int uf_child_finish(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, uf
         r->outcome = UF_OUT_RAN;
         if (o->progress) uf_progress_ran(o->progress, st->id, st->def->name, r->wall_s);
     }
+}
+
+/* Records a reaped child: outputs into the store and the action, or the failure. */
+int uf_child_finish(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, uf_child *ch,
+                        int status, const struct rusage *ru, int cancelling, const uf_exec_opts *o,
+                        uf_error *err) {
+    size_t i = ch->stage;
+    const uf_wf_stage *st = &wf->stages[i];
+    uf_stage_result *r = &res[i];
+    take_usage(r, ch, ru);
+    int ok = 0, rc = 0;
+    uf_error se, re;
+    uf_error_clear(&se);
+    uf_error_clear(&re);
+    cJSON *metrics = NULL, *warnings = NULL;
+    int have_result = uf_stage_result_read(ch->result_path, &ok, &se, &metrics, &warnings, &re) == 0;
+    judge_exit(st, r, ch, status, cancelling, have_result, ok, &se);
+    if (!r->failure[0]) rc = store_outputs(c, st, r, ch, err);
+    if (!r->failure[0]) rc = record_action(c, st, r, metrics, warnings, err); /* rc is 0 here */
+    keep_metrics(r, metrics, warnings);
+    if (ch->lock_fd >= 0) uf_cache_unlock(c, ch->lock_fd); /* only after the action is written */
+    ch->lock_fd = -1;
+    settle(st, r, cancelling, o);
     uf_child_free(ch, r->n_outputs);
     return rc;
 }
