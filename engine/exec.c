@@ -412,136 +412,204 @@ static int launch(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
     return 1;
 }
 
+/* One run of the loop: everything it keeps between passes, on uf_exec_run's stack. */
+typedef struct exec_loop {
+    uf_cache *c;
+    const uf_workflow *wf;
+    uf_stage_result *res;
+    const uf_exec_opts *o;
+    uf_error *err;
+    int jobs;
+    double grace;        /* seconds from SIGTERM to SIGKILL on cancel */
+    sigset_t mask, old;  /* the signals read on sfd; the mask to restore */
+    int sfd;
+    uf_child *kids;      /* jobs slots */
+    struct pollfd *pfds; /* sfd and each running child's pipe */
+    sched s;
+    int rc, failed, cancelling, running;
+    double kill_at;      /* when cancelling: SIGKILL for children still running */
+} exec_loop;
+
+/* Blocks SIGCHLD, SIGINT and SIGTERM into a signalfd and allocates the slots and the
+ * scheduler; on failure L->rc says why (and exec_cleanup still undoes what was done). */
+static int exec_setup(exec_loop *L, uf_cache *c, const uf_workflow *wf, uf_stage_result *res,
+                      const uf_exec_opts *o, uf_error *err) {
+    memset(L, 0, sizeof *L);
+    L->c = c, L->wf = wf, L->res = res, L->o = o, L->err = err;
+    L->jobs = o->jobs > 0 ? o->jobs : 1;
+    L->grace = o->cancel_grace > 0 ? o->cancel_grace : 2.0;
+    sigemptyset(&L->mask);
+    sigaddset(&L->mask, SIGCHLD);
+    sigaddset(&L->mask, SIGINT);
+    sigaddset(&L->mask, SIGTERM);
+    sigprocmask(SIG_BLOCK, &L->mask, &L->old);
+    L->sfd = signalfd(-1, &L->mask, SFD_CLOEXEC | SFD_NONBLOCK);
+    L->kids = calloc((size_t)L->jobs, sizeof *L->kids);
+    L->pfds = calloc((size_t)L->jobs + 1, sizeof *L->pfds);
+    L->rc = sched_init(&L->s, wf, res);
+    if (L->rc || L->sfd < 0 || !L->kids || !L->pfds)
+        return L->rc = UF_ERR(err, L->sfd < 0 ? UF_EIO : UF_ENOMEM, NULL, "cannot set up the executor: %s",
+                              strerror(errno));
+    for (int j = 0; j < L->jobs; j++) L->kids[j].pipe_fd = L->kids[j].lock_fd = -1;
+    return 0;
+}
+
+/* Nothing new starts once the run is cancelled or an engine error happened. */
+static int stopping(const exec_loop *L) { return L->cancelling || L->rc; }
+
+/* Decides every ready stage: hits and failures cascade at once, misses queue up. */
+static void decide_ready(exec_loop *L) {
+    sched *s = &L->s;
+    while (!stopping(L) && s->r_head < s->r_tail) {
+        size_t i = s->ready[s->r_head++];
+        uf_stage_result *r = &L->res[i];
+        const char *culprit = NULL;
+        if (upstream(L->wf, L->res, i, &culprit) == UP_FAILED) {
+            r->outcome = UF_OUT_SKIPPED;
+            snprintf(r->failure, UF_FAILURE_MAX, "upstream '%s' failed", culprit);
+            if (L->o->progress) uf_progress_skipped(L->o->progress, L->wf->stages[i].id, r->failure);
+            sched_done(s, L->res, i);
+            continue;
+        }
+        int d = decide(L->c, L->wf, L->res, i, L->o, L->err);
+        if (d < 0) { L->rc = d; break; }
+        if (d) {
+            L->failed |= r->outcome == UF_OUT_FAILED;
+            sched_done(s, L->res, i);
+        } else {
+            s->runq[s->q_tail++] = i;
+        }
+    }
+}
+
+/* Fills free slots: first the stages whose lock was busy, then the queue in order; a
+ * stage whose lock is still busy (or that cannot start now) goes back to the lock queue. */
+static void fill_slots(exec_loop *L) {
+    sched *s = &L->s;
+    size_t n_lock = s->n_lock;
+    s->n_lock = 0;
+    size_t total = n_lock + (s->q_tail - s->q_head);
+    for (size_t k = 0; k < total; k++) {
+        int from_lockq = k < n_lock, full = stopping(L) || L->running >= L->jobs;
+        if (!from_lockq && full) break;
+        size_t i = from_lockq ? s->lockq[k] : s->runq[s->q_head++];
+        if (full) {
+            s->lockq[s->n_lock++] = i;
+            continue;
+        }
+        uf_child *slot = NULL;
+        for (int j = 0; j < L->jobs && !slot; j++)
+            if (L->kids[j].pid == 0) slot = &L->kids[j];
+        int l = launch(L->c, L->wf, L->res, i, L->o, slot, L->sfd, &L->mask, s, L->err);
+        if (l < 0) L->rc = l;
+        else if (l == 0) s->lockq[s->n_lock++] = i;
+        else if (slot->pid > 0) L->running++;
+    }
+}
+
+/* Waits for a signal, a progress tick, a deadline, or the next lock retry; an error of
+ * poll(2) other than EINTR ends the run (L->rc). */
+static int wait_for_event(exec_loop *L) {
+    double now = uf_mono_now(), wake = L->s.n_lock ? now + 0.05 : 0;
+    nfds_t np = 0;
+    L->pfds[np].fd = L->sfd;
+    L->pfds[np++].events = POLLIN;
+    for (int j = 0; j < L->jobs; j++) {
+        const uf_child *ch = &L->kids[j];
+        if (ch->pid <= 0) continue;
+        if (ch->deadline > 0 && !ch->timed_out && (wake == 0 || ch->deadline < wake)) wake = ch->deadline;
+        if (ch->pipe_fd >= 0) {
+            L->pfds[np].fd = ch->pipe_fd;
+            L->pfds[np++].events = POLLIN;
+        }
+    }
+    if (L->cancelling && L->kill_at > 0 && (wake == 0 || L->kill_at < wake)) wake = L->kill_at;
+    int timeout = wake == 0 ? -1 : (int)ceil(fmax(0.0, wake - now) * 1000.0);
+    if (poll(L->pfds, np, timeout) < 0 && errno != EINTR)
+        return L->rc = UF_ERR(L->err, UF_EIO, NULL, "poll: %s", strerror(errno));
+    return 0;
+}
+
+/* Drains the signalfd: the first SIGINT or SIGTERM cancels — SIGTERM to every child now,
+ * SIGKILL after the grace period (reap).  SIGCHLD needs nothing: reap polls every child. */
+static void take_signals(exec_loop *L) {
+    struct signalfd_siginfo si;
+    while (read(L->sfd, &si, sizeof si) == (ssize_t)sizeof si) {
+        if ((si.ssi_signo == SIGINT || si.ssi_signo == SIGTERM) && !L->cancelling) {
+            L->cancelling = 1;
+            L->kill_at = uf_mono_now() + L->grace;
+            for (int j = 0; j < L->jobs; j++)
+                if (L->kids[j].pid > 0) kill(L->kids[j].pid, SIGTERM);
+        }
+    }
+}
+
+static void read_progress(exec_loop *L) {
+    for (int j = 0; j < L->jobs; j++)
+        if (L->kids[j].pid > 0 && L->kids[j].pipe_fd >= 0) uf_child_read_progress(L->wf, &L->kids[j], L->o);
+}
+
+/* Kills children past their deadline (or past the cancel grace), and finishes each child
+ * that exited: its consumers may become ready. */
+static void reap(exec_loop *L) {
+    double now = uf_mono_now();
+    for (int j = 0; j < L->jobs; j++) {
+        uf_child *ch = &L->kids[j];
+        if (ch->pid <= 0) continue;
+        if (ch->deadline > 0 && !ch->timed_out && now >= ch->deadline) {
+            ch->timed_out = 1;
+            kill(ch->pid, SIGKILL);
+        }
+        if (L->cancelling && L->kill_at > 0 && now >= L->kill_at) kill(ch->pid, SIGKILL);
+        int status;
+        struct rusage ru;
+        if (wait4(ch->pid, &status, WNOHANG, &ru) != ch->pid) continue;
+        if (ch->pipe_fd >= 0) uf_child_read_progress(L->wf, ch, L->o);
+        size_t i = ch->stage;
+        int frc = uf_child_finish(L->c, L->wf, L->res, ch, status, &ru, L->cancelling, L->o, L->err);
+        L->running--;
+        if (frc && !L->rc) L->rc = frc;
+        L->failed |= L->res[i].outcome == UF_OUT_FAILED;
+        sched_done(&L->s, L->res, i);
+    }
+}
+
+/* Marks what never started as skipped (after a cancel or an engine error), ends the
+ * progress display, restores the signal mask and frees; returns the run's status. */
+static int exec_cleanup(exec_loop *L) {
+    for (size_t i = 0; i < L->wf->n_stages; i++) {
+        uf_stage_result *r = &L->res[i];
+        if (r->needed && r->outcome == UF_OUT_PENDING && stopping(L)) {
+            r->outcome = UF_OUT_SKIPPED;
+            snprintf(r->failure, UF_FAILURE_MAX, "%s", L->cancelling ? "cancelled" : "not run");
+        }
+    }
+    if (L->o->progress) uf_progress_end(L->o->progress);
+    if (L->sfd >= 0) close(L->sfd);
+    sigprocmask(SIG_SETMASK, &L->old, NULL);
+    sched_free(&L->s);
+    free(L->kids);
+    free(L->pfds);
+    if (L->rc) return L->rc;
+    if (L->cancelling) return UF_ERR(L->err, UF_ECANCEL, NULL, "cancelled");
+    return L->failed ? UF_ESTAGE : 0;
+}
+
 int uf_exec_run(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, const uf_exec_opts *o,
                 uf_error *err) {
     if (o->dry_run) return dry_run(c, wf, res, o, err);
-    int jobs = o->jobs > 0 ? o->jobs : 1;
-    double grace = o->cancel_grace > 0 ? o->cancel_grace : 2.0;
-    sigset_t mask, old;
-    sigemptyset(&mask);
-    sigaddset(&mask, SIGCHLD);
-    sigaddset(&mask, SIGINT);
-    sigaddset(&mask, SIGTERM);
-    sigprocmask(SIG_BLOCK, &mask, &old);
-    int sfd = signalfd(-1, &mask, SFD_CLOEXEC | SFD_NONBLOCK);
-    uf_child *kids = calloc((size_t)jobs, sizeof *kids);
-    struct pollfd *pfds = calloc((size_t)jobs + 1, sizeof *pfds);
-    sched s;
-    int rc = sched_init(&s, wf, res), failed = 0, cancelling = 0, running = 0;
-    double kill_at = 0;
-    if (rc || sfd < 0 || !kids || !pfds) {
-        rc = UF_ERR(err, sfd < 0 ? UF_EIO : UF_ENOMEM, NULL, "cannot set up the executor: %s", strerror(errno));
-        goto out;
-    }
-    for (int j = 0; j < jobs; j++) kids[j].pipe_fd = kids[j].lock_fd = -1;
-    for (;;) {
-        /* decide every ready stage: hits and failures cascade at once, misses queue up */
-        while (!cancelling && !rc && s.r_head < s.r_tail) {
-            size_t i = s.ready[s.r_head++];
-            uf_stage_result *r = &res[i];
-            const char *culprit = NULL;
-            if (upstream(wf, res, i, &culprit) == UP_FAILED) {
-                r->outcome = UF_OUT_SKIPPED;
-                snprintf(r->failure, UF_FAILURE_MAX, "upstream '%s' failed", culprit);
-                if (o->progress) uf_progress_skipped(o->progress, wf->stages[i].id, r->failure);
-                sched_done(&s, res, i);
-                continue;
-            }
-            int d = decide(c, wf, res, i, o, err);
-            if (d < 0) { rc = d; break; }
-            if (d) {
-                failed |= r->outcome == UF_OUT_FAILED;
-                sched_done(&s, res, i);
-            } else {
-                s.runq[s.q_tail++] = i;
-            }
-        }
-        /* fill free slots: first the stages whose lock was busy, then the queue in order */
-        size_t n_lock = s.n_lock;
-        s.n_lock = 0;
-        size_t total = n_lock + (s.q_tail - s.q_head);
-        for (size_t k = 0; k < total; k++) {
-            int from_lockq = k < n_lock;
-            if (!from_lockq && (cancelling || rc || running >= jobs)) break;
-            size_t i = from_lockq ? s.lockq[k] : s.runq[s.q_head++];
-            if (cancelling || rc || running >= jobs) {
-                s.lockq[s.n_lock++] = i;
-                continue;
-            }
-            uf_child *slot = NULL;
-            for (int j = 0; j < jobs && !slot; j++)
-                if (kids[j].pid == 0) slot = &kids[j];
-            int l = launch(c, wf, res, i, o, slot, sfd, &mask, &s, err);
-            if (l < 0) rc = l;
-            else if (l == 0) s.lockq[s.n_lock++] = i;
-            else if (slot->pid > 0) running++;
-        }
-        if (s.r_head < s.r_tail && !cancelling && !rc) continue; /* hits after a lock */
-        if (running == 0 && (s.n_lock == 0 || cancelling || rc)) break;
-        /* wait for a signal, a progress tick, a deadline, or the next lock retry */
-        double now = uf_mono_now(), wake = s.n_lock ? now + 0.05 : 0;
-        nfds_t np = 0;
-        pfds[np].fd = sfd;
-        pfds[np++].events = POLLIN;
-        for (int j = 0; j < jobs; j++) {
-            if (kids[j].pid <= 0) continue;
-            if (kids[j].deadline > 0 && !kids[j].timed_out && (wake == 0 || kids[j].deadline < wake)) wake = kids[j].deadline;
-            if (kids[j].pipe_fd >= 0) {
-                pfds[np].fd = kids[j].pipe_fd;
-                pfds[np++].events = POLLIN;
-            }
-        }
-        if (cancelling && kill_at > 0 && (wake == 0 || kill_at < wake)) wake = kill_at;
-        int timeout = wake == 0 ? -1 : (int)ceil(fmax(0.0, wake - now) * 1000.0);
-        if (poll(pfds, np, timeout) < 0 && errno != EINTR) {
-            rc = UF_ERR(err, UF_EIO, NULL, "poll: %s", strerror(errno));
-            break;
-        }
-        struct signalfd_siginfo si;
-        while (read(sfd, &si, sizeof si) == (ssize_t)sizeof si) {
-            if ((si.ssi_signo == SIGINT || si.ssi_signo == SIGTERM) && !cancelling) {
-                cancelling = 1;
-                kill_at = uf_mono_now() + grace;
-                for (int j = 0; j < jobs; j++)
-                    if (kids[j].pid > 0) kill(kids[j].pid, SIGTERM);
-            }
-        }
-        for (int j = 0; j < jobs; j++)
-            if (kids[j].pid > 0 && kids[j].pipe_fd >= 0) uf_child_read_progress(wf, &kids[j], o);
-        now = uf_mono_now();
-        for (int j = 0; j < jobs; j++) {
-            uf_child *ch = &kids[j];
-            if (ch->pid <= 0) continue;
-            if (ch->deadline > 0 && !ch->timed_out && now >= ch->deadline) {
-                ch->timed_out = 1;
-                kill(ch->pid, SIGKILL);
-            }
-            if (cancelling && kill_at > 0 && now >= kill_at) kill(ch->pid, SIGKILL);
-            int status;
-            struct rusage ru;
-            if (wait4(ch->pid, &status, WNOHANG, &ru) != ch->pid) continue;
-            if (ch->pipe_fd >= 0) uf_child_read_progress(wf, ch, o);
-            size_t i = ch->stage;
-            int frc = uf_child_finish(c, wf, res, ch, status, &ru, cancelling, o, err);
-            running--;
-            if (frc && !rc) rc = frc;
-            failed |= res[i].outcome == UF_OUT_FAILED;
-            sched_done(&s, res, i);
+    exec_loop L;
+    if (exec_setup(&L, c, wf, res, o, err) == 0) {
+        for (;;) {
+            decide_ready(&L);
+            fill_slots(&L);
+            if (L.s.r_head < L.s.r_tail && !stopping(&L)) continue; /* hits after a lock */
+            if (L.running == 0 && (L.s.n_lock == 0 || stopping(&L))) break;
+            if (wait_for_event(&L) != 0) break;
+            take_signals(&L);
+            read_progress(&L);
+            reap(&L);
         }
     }
-out:
-    for (size_t i = 0; i < wf->n_stages; i++)
-        if (res[i].needed && res[i].outcome == UF_OUT_PENDING && (cancelling || rc)) {
-            res[i].outcome = UF_OUT_SKIPPED;
-            snprintf(res[i].failure, UF_FAILURE_MAX, "%s", cancelling ? "cancelled" : "not run");
-        }
-    if (o->progress) uf_progress_end(o->progress);
-    if (sfd >= 0) close(sfd);
-    sigprocmask(SIG_SETMASK, &old, NULL);
-    sched_free(&s);
-    free(kids);
-    free(pfds);
-    if (rc) return rc;
-    if (cancelling) return UF_ERR(err, UF_ECANCEL, NULL, "cancelled");
-    return failed ? UF_ESTAGE : 0;
+    return exec_cleanup(&L);
 }
