@@ -8,6 +8,7 @@ uf_add_library(uf_engine
     engine/error.c
     engine/exec.c
     engine/exec_child.c
+    engine/exec_results.c
     engine/file_hashes.c
     engine/fs.c
     engine/graph.c
