@@ -79,131 +79,219 @@ static int summarise(const uf_workflow *wf, const uf_stage_result *res, uf_error
     return UF_ERR(err, UF_ESTAGE, NULL, "%zu stage%s failed: %s", nfail, nfail == 1 ? "" : "s", names);
 }
 
-int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
-    char started[32], finished[32];
-    uf_utc_now_iso(started);
-    /* the cache folder: --cache, $UNWRAPFLOW_CACHE, or .unwrapflow next to the workflow */
-    char *cache_dir = NULL, *memo_dir = NULL;
+/* What one run holds from the load to the end, on uf_run's stack. */
+typedef struct run_ctx {
+    const uf_run_opts *o;
+    const uf_registry *reg;
+    char *cache_dir;
+    uf_prefetch *pf;
+    char pf_name[160];    /* the plan state the prefetch thread reads ("" when none) */
+    char state_name[160]; /* the plan state of the loaded workflow */
+    uf_workflow *wf;
+    uf_cache *c;
+    const uf_pstate *prev;
+    uf_pstate *own;       /* the state when the prefetch thread could not read it */
+    uf_stage_result *res;
+    cJSON *memo;          /* the published copies' stats, for the plan state */
+} run_ctx;
+
+/* The cache folder: --cache, $UNWRAPFLOW_CACHE, or .unwrapflow next to the workflow (at
+ * abs_wf, NULL when unknown); NULL when out of memory or unknown. */
+static char *resolve_cache(const uf_run_opts *o, const char *abs_wf) {
     const char *env = getenv("UNWRAPFLOW_CACHE");
-    if (o->cache_dir) cache_dir = strdup(o->cache_dir);
-    else if (env && env[0]) cache_dir = strdup(env);
-    else {
-        char *cwd = uf_path_cwd(), *abs = cwd ? uf_path_absolute(cwd, o->workflow) : NULL;
-        char *dir = abs ? uf_path_dirname(abs) : NULL;
-        cache_dir = dir ? uf_fs_join(dir, ".unwrapflow") : NULL;
-        free(cwd), free(abs), free(dir);
-    }
-    char state_name[160], pf_name[160] = "";
-    uf_prefetch *pf = NULL;
-    if (cache_dir) {
-        memo_dir = uf_fs_join(cache_dir, "state/yaml");
-        char *cwd = uf_path_cwd(), *abs = cwd ? uf_path_absolute(cwd, o->workflow) : NULL; /* as the loader makes wf->path */
+    if (o->cache_dir) return strdup(o->cache_dir);
+    if (env && env[0]) return strdup(env);
+    char *dir = abs_wf ? uf_path_dirname(abs_wf) : NULL;
+    char *cache_dir = dir ? uf_fs_join(dir, ".unwrapflow") : NULL;
+    free(dir);
+    return cache_dir;
+}
+
+/* Resolves the cache folder, starts the thread that reads the plan state meanwhile, and
+ * loads the workflow (its parsed YAML memoised in the cache); NULL with err filled. */
+static uf_workflow *load(run_ctx *R, uf_error *err) {
+    const uf_run_opts *o = R->o;
+    /* the workflow's absolute path, once, as the loader makes wf->path */
+    char *cwd = uf_path_cwd(), *abs = cwd ? uf_path_absolute(cwd, o->workflow) : NULL;
+    free(cwd);
+    char *memo_dir = NULL;
+    R->cache_dir = resolve_cache(o, abs);
+    if (R->cache_dir) {
+        memo_dir = uf_fs_join(R->cache_dir, "state/yaml");
         if (abs) {
-            uf_pstate_name(abs, pf_name, sizeof pf_name);
-            if (uf_prefetch_worth(cache_dir, pf_name)) pf = uf_prefetch_start(cache_dir, pf_name);
+            uf_pstate_name(abs, R->pf_name, sizeof R->pf_name);
+            if (uf_prefetch_worth(R->cache_dir, R->pf_name)) R->pf = uf_prefetch_start(R->cache_dir, R->pf_name);
         }
-        free(cwd), free(abs);
     }
+    free(abs);
     uf_load_opts lo = {o->sets, o->n_sets, o->vars, o->n_vars, o->results_dir, memo_dir};
-    uf_workflow *wf = uf_workflow_load(o->workflow, &lo, reg, err);
+    R->wf = uf_workflow_load(o->workflow, &lo, R->reg, err);
     free(memo_dir);
-    if (!wf) {
-        uf_prefetch_stop(pf);
-        free(cache_dir);
-        return err->code ? err->code : UF_EINVAL;
-    }
-    uf_prefetch_results_dir(pf, wf->results_dir);
-    uf_cache *c = NULL;
-    uf_stage_result *res = NULL;
-    const uf_pstate *prev = NULL;
-    uf_pstate *own = NULL; /* the state when the prefetch thread could not read it */
-    cJSON *memo = NULL;
-    int rc = 0;
-    if (!cache_dir) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory"); goto done; }
-    if (!(c = uf_cache_open(cache_dir, err))) { rc = err->code; goto done; }
+    return R->wf;
+}
+
+static int open_cache(run_ctx *R, uf_error *err) {
+    if (!R->cache_dir) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
+    if (!(R->c = uf_cache_open(R->cache_dir, err))) return err->code;
     const char *durable = getenv("UNWRAPFLOW_DURABLE"); /* "0": no fsync (scratch caches, benchmarks) */
-    if (durable && strcmp(durable, "0") == 0) uf_cache_set_durable(c, 0);
-    char wf_id[96];
-    uf_pstate_name(wf->path, state_name, sizeof state_name);
-    if (strcmp(state_name, pf_name) != 0) { /* not the file the thread read (never, as wf->path is made) */
-        uf_prefetch_stop(pf);
-        pf = NULL;
+    if (durable && strcmp(durable, "0") == 0) uf_cache_set_durable(R->c, 0);
+    return 0;
+}
+
+/* The previous run's plan state: the prefetch thread's, or read here. */
+static int load_prev_state(run_ctx *R, uf_error *err) {
+    uf_pstate_name(R->wf->path, R->state_name, sizeof R->state_name);
+    if (strcmp(R->state_name, R->pf_name) != 0) { /* not the file the thread read (never, as wf->path is made) */
+        uf_prefetch_stop(R->pf);
+        R->pf = NULL;
     }
-    uf_plan_workflow_id(wf, wf_id, sizeof wf_id);
-    if ((prev = uf_prefetch_state(pf))) {
-        uf_cache_set_known(c, uf_prefetch_known, pf);
-    } else if (!(prev = own = uf_pstate_load(uf_cache_dir(c), state_name, err))) { /* damaged: explain from scratch */
-        rc = err->code;
-        goto done;
+    if ((R->prev = uf_prefetch_state(R->pf))) {
+        uf_cache_set_known(R->c, uf_prefetch_known, R->pf);
+        return 0;
     }
-    if (!(res = uf_exec_results_new(wf))) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory"); goto done; }
-    if ((rc = uf_exec_select(wf, res, o->targets, o->n_targets, o->forces, o->n_forces, o->force_all, err))) goto done;
+    /* read here (a damaged line is dropped: its stage is explained from scratch) */
+    if (!(R->prev = R->own = uf_pstate_load(uf_cache_dir(R->c), R->state_name, err))) return err->code;
+    return 0;
+}
+
+/* The results, with --target and --force applied. */
+static int select_stages(run_ctx *R, uf_error *err) {
+    const uf_run_opts *o = R->o;
+    if (!(R->res = uf_exec_results_new(R->wf))) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
+    return uf_exec_select(R->wf, R->res, o->targets, o->n_targets, o->forces, o->n_forces, o->force_all, err);
+}
+
+/* Decides (dry run, status) or runs the stages; xe gets the executor's error. */
+static int execute(run_ctx *R, uf_error *xe) {
+    const uf_run_opts *o = R->o;
     uf_progress_sink ps;
     uf_progress_init(&ps, (o->dry_run || o->status) && !o->explain ? NULL : o->log, o->log_tty);
-    fork_prep fp = {pf, reg, 0};
-    uf_exec_opts eo = {o->jobs, o->dry_run || o->status, o->explain, prev, reg, &ps, o->cancel_grace,
+    fork_prep fp = {R->pf, R->reg, 0};
+    uf_exec_opts eo = {o->jobs, o->dry_run || o->status, o->explain, R->prev, R->reg, &ps, o->cancel_grace,
                        before_fork, &fp, o->heap_tuned};
-    uf_error xe;
-    uf_error_clear(&xe);
-    int xrc = uf_exec_run(c, wf, res, &eo, &xe);
-    if (o->dry_run || o->status) {
-        print_plan(o->out, wf, res);
-        if (xrc && xrc != UF_ESTAGE) { *err = xe; rc = xrc; }
-        else rc = summarise(wf, res, err);
-        goto done;
-    }
-    /* publish and record what finished, even after a failure or a cancel */
-    memo = cJSON_CreateObject();
-    uf_error pe;
-    uf_error_clear(&pe);
+    uf_error_clear(xe);
+    return uf_exec_run(R->c, R->wf, R->res, &eo, xe);
+}
+
+/* Dry run and status: the plan on o->out; an engine error, else the stages that cannot run. */
+static int report_plan(const run_ctx *R, int xrc, const uf_error *xe, uf_error *err) {
+    print_plan(R->o->out, R->wf, R->res);
+    if (xrc && xrc != UF_ESTAGE) { *err = *xe; return xrc; }
+    return summarise(R->wf, R->res, err);
+}
+
+/* Publishes what finished into the results folder (R->memo: the copies' stats). */
+static int publish(run_ctx *R, uf_error *pe) {
+    R->memo = cJSON_CreateObject();
+    uf_error_clear(pe);
     /* the prefetched stats of the published copies are a snapshot from before the stages:
      * good only when none ran */
     int ran = 0;
-    for (size_t i = 0; i < wf->n_stages; i++) ran |= res[i].outcome == UF_OUT_RAN || res[i].outcome == UF_OUT_FAILED;
-    int prc = memo ? uf_publish_all(wf, reg, c, res, prev, memo, ran ? NULL : pf, &pe)
-                   : UF_ERR(&pe, UF_ENOMEM, NULL, "out of memory");
-    /* mark hits as used for gc: once a day for keys the previous run had too, always for
-     * run-cache hits on older actions (a no-op rerun then costs no write per stage) */
+    for (size_t i = 0; i < R->wf->n_stages; i++)
+        ran |= R->res[i].outcome == UF_OUT_RAN || R->res[i].outcome == UF_OUT_FAILED;
+    return R->memo ? uf_publish_all(R->wf, R->reg, R->c, R->res, R->prev, R->memo, ran ? NULL : R->pf, pe)
+                   : UF_ERR(pe, UF_ENOMEM, NULL, "out of memory");
+}
+
+/* Collects the keys of the stages that have outputs (gc's roots) and marks hits as used for
+ * gc: once a day for keys the previous run had too, always for run-cache hits on older
+ * actions (a no-op rerun then costs no write per stage).  Returns how many keys. */
+static size_t touch_hits(const run_ctx *R, uf_hash *keys, int touch_all, uf_error *we) {
+    size_t nk = 0;
+    for (size_t i = 0; keys && i < R->wf->n_stages; i++) {
+        const uf_stage_result *r = &R->res[i];
+        if (r->outcome != UF_OUT_CACHED && r->outcome != UF_OUT_RAN) continue;
+        keys[nk++] = r->key;
+        if (r->outcome != UF_OUT_CACHED) continue;
+        const uf_pstate_entry *e = uf_pstate_find(R->prev, R->wf->stages[i].id);
+        if (touch_all || !e || !uf_hash_equal(&e->key, &r->key)) uf_cache_touch_action(R->c, &r->key, we);
+    }
+    return nk;
+}
+
+/* Touches the hits, rewrites the run record and the plan state when they changed, and
+ * writes the file-hash memo back; errors here do not fail the run. */
+static void record_run(run_ctx *R) {
+    const uf_workflow *wf = R->wf;
     uf_error we;
     uf_error_clear(&we);
     long today = (long)(time(NULL) / 86400);
-    int touch_all = uf_pstate_touched_day(prev) != today;
+    int touch_all = uf_pstate_touched_day(R->prev) != today;
     uf_hash *keys = calloc(wf->n_stages + 1, sizeof *keys);
-    size_t nk = 0;
-    for (size_t i = 0; keys && i < wf->n_stages; i++) {
-        if (res[i].outcome != UF_OUT_CACHED && res[i].outcome != UF_OUT_RAN) continue;
-        keys[nk++] = res[i].key;
-        if (res[i].outcome != UF_OUT_CACHED) continue;
-        const uf_pstate_entry *e = uf_pstate_find(prev, wf->stages[i].id);
-        if (touch_all || !e || !uf_hash_equal(&e->key, &res[i].key)) uf_cache_touch_action(c, &res[i].key, &we);
-    }
-    int dirty = touch_all || !uf_pstate_loaded(prev) || uf_pstate_changed(prev, wf, res, memo);
+    size_t nk = touch_hits(R, keys, touch_all, &we);
+    int dirty = touch_all || !uf_pstate_loaded(R->prev) || uf_pstate_changed(R->prev, wf, R->res, R->memo);
     /* the run record (gc's roots) changes only when a key or the set of stages does */
-    long rec = uf_pstate_recorded(prev);
+    long rec = uf_pstate_recorded(R->prev);
     int record = dirty || nk != wf->n_stages || rec < 0 || (size_t)rec != nk;
-    if (keys && record) uf_cache_record_run(c, wf_id, keys, nk, &we);
-    if (dirty || record) uf_pstate_write(c, state_name, prev, wf, res, memo, today, (long)nk, &we);
+    char wf_id[96];
+    uf_plan_workflow_id(wf, wf_id, sizeof wf_id);
+    if (keys && record) uf_cache_record_run(R->c, wf_id, keys, nk, &we);
+    if (dirty || record) uf_pstate_write(R->c, R->state_name, R->prev, wf, R->res, R->memo, today, (long)nk, &we);
     free(keys);
-    uf_cache_flush_memo(c, &we);
+    uf_cache_flush_memo(R->c, &we);
+}
+
+static int write_provenance(const run_ctx *R, const char *started, const char *status, uf_error *ve) {
+    char finished[32];
     uf_utc_now_iso(finished);
+    uf_prov_info info = {R->o->argc, R->o->argv, uf_cache_dir(R->c), started, finished, status, R->o->libs, 0};
+    uf_error_clear(ve);
+    return uf_provenance_write(R->wf, R->res, &info, ve);
+}
+
+/* The run's status, most telling error first: the executor's own (not a stage's), the
+ * failed stages, then publishing, then the provenance. */
+static int pick_error(const run_ctx *R, int xrc, const uf_error *xe, int prc, const uf_error *pe, int vrc,
+                      const uf_error *ve, uf_error *err) {
+    if (xrc && xrc != UF_ESTAGE) { *err = *xe; return xrc; }
+    if (xrc == UF_ESTAGE) return summarise(R->wf, R->res, err);
+    if (prc) { *err = *pe; return prc; }
+    if (vrc) { *err = *ve; return vrc; }
+    return 0;
+}
+
+/* After a real run: publish and record what finished, even after a failure or a cancel,
+ * then the provenance. */
+static int publish_and_record(run_ctx *R, const char *started, int xrc, const uf_error *xe, uf_error *err) {
+    uf_error pe, ve;
+    int prc = publish(R, &pe);
+    record_run(R);
     const char *status = xrc == UF_ECANCEL ? "cancelled" : xrc || prc ? "failed" : "ok";
-    uf_prov_info info = {o->argc, o->argv, uf_cache_dir(c), started, finished, status, o->libs, 0};
-    uf_error ve;
-    uf_error_clear(&ve);
-    int vrc = uf_provenance_write(wf, res, &info, &ve);
-    if (xrc && xrc != UF_ESTAGE) { *err = xe; rc = xrc; }
-    else if (xrc == UF_ESTAGE) rc = summarise(wf, res, err);
-    else if (prc) { *err = pe; rc = prc; }
-    else if (vrc) { *err = ve; rc = vrc; }
-done:
-    if (err->code != UF_OK && err->where.file) err->where.file = err->file;
-    if (c) uf_cache_set_known(c, NULL, NULL);
-    uf_prefetch_stop(pf); /* after the last use of prev */
-    uf_pstate_free(own);
-    cJSON_Delete(memo);
-    uf_exec_results_free(res, wf->n_stages);
-    uf_cache_close(c);
-    free(cache_dir);
-    uf_workflow_free(wf);
+    int vrc = write_provenance(R, started, status, &ve);
+    return pick_error(R, xrc, xe, prc, &pe, vrc, &ve, err);
+}
+
+static void run_free(run_ctx *R) {
+    if (R->c) uf_cache_set_known(R->c, NULL, NULL);
+    uf_prefetch_stop(R->pf); /* after the last use of prev */
+    uf_pstate_free(R->own);
+    cJSON_Delete(R->memo);
+    uf_exec_results_free(R->res, R->wf->n_stages);
+    uf_cache_close(R->c);
+    free(R->cache_dir);
+    uf_workflow_free(R->wf);
+}
+
+int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
+    char started[32];
+    uf_utc_now_iso(started);
+    run_ctx R = {.o = o, .reg = reg};
+    if (!load(&R, err)) {
+        uf_prefetch_stop(R.pf);
+        free(R.cache_dir);
+        return err->code ? err->code : UF_EINVAL;
+    }
+    uf_prefetch_results_dir(R.pf, R.wf->results_dir);
+    int rc = open_cache(&R, err);
+    if (!rc) rc = load_prev_state(&R, err);
+    if (!rc) rc = select_stages(&R, err);
+    if (!rc) {
+        uf_error xe;
+        int xrc = execute(&R, &xe);
+        if (o->dry_run || o->status) rc = report_plan(&R, xrc, &xe, err);
+        else rc = publish_and_record(&R, started, xrc, &xe, err);
+    }
+    if (err->code != UF_OK && err->where.file) err->where.file = err->file; /* the workflow goes next */
+    run_free(&R);
     return rc;
 }
