@@ -7,14 +7,16 @@ uf_add_library(uf_engine
     engine/cache.c
     engine/cache_gc.c
     engine/cli.c
+    engine/clock.c
     engine/exec.c
     engine/exec_child.c
+    engine/exec_results.c
+    engine/file_hashes.c
     engine/fs.c
     engine/graph.c
     engine/hash.c
     engine/heap.c
     engine/lexpath.c
-    engine/memo.c
     engine/plan.c
     engine/planstate.c
     engine/prefetch.c
