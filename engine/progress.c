@@ -5,14 +5,9 @@
 #include "engine/progress.h"
 
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "engine/clock.h"
 
 void uf_progress_init(uf_progress_sink *p, FILE *f, int tty) {
     memset(p, 0, sizeof *p);
@@ -44,7 +39,7 @@ static void draw_bars(uf_progress_sink *p) {
     fputs("\033[K", p->f);
     fflush(p->f);
     p->bar_drawn = 1;
-    p->last_draw = now_s();
+    p->last_draw = uf_mono_now();
 }
 
 static void remove_bar(uf_progress_sink *p, const char *id) {
@@ -138,7 +133,7 @@ void uf_progress_update(uf_progress_sink *p, const char *id, double fraction) {
         p->n_bars++;
     }
     p->bars[i].fraction = fraction < 0 ? 0 : fraction > 1 ? 1 : fraction;
-    if (now_s() - p->last_draw >= 0.1 || fraction >= 1.0) draw_bars(p);
+    if (uf_mono_now() - p->last_draw >= 0.1 || fraction >= 1.0) draw_bars(p);
 }
 
 void uf_progress_end(uf_progress_sink *p) {
