@@ -8,3 +8,6 @@ uf_add_test(lazy_test SOURCES tests/stages/lazy_test.c stages/lazy.c ${CMAKE_BIN
 add_dependencies(lazy_test unwrapflow_stages)
 # the layout rules: kernels include no engine header (tests/tools/check_layout.cmake)
 add_test(NAME layout_test COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/tests/tools/check_layout.cmake)
+# the seed workflow's published bytes and keys against the kept list (tests/data/published)
+uf_add_test(published_bytes_test SOURCES tests/e2e/published_bytes_test.c LIBS uf_engine)
+add_dependencies(published_bytes_test unwrapflow)
