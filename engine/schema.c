@@ -130,8 +130,11 @@ static int compile_prop(prop *p, const cJSON *j, const char *stage, uf_error *er
 }
 
 uf_schema *uf_schema_compile(const char *stage_name, const char *json, uf_error *err) {
+    /* version, summary, inputs and outputs describe the stage, not its params: the stage
+     * table is generated from them (stages/table_gen.c checks them); ignored here */
     static const char *const kTop[] = {"$schema", "$id", "title", "description", "type",
-                                       "properties", "required", "additionalProperties", NULL};
+                                       "properties", "required", "additionalProperties",
+                                       "version", "summary", "inputs", "outputs", NULL};
     uf_schema *s = calloc(1, sizeof *s);
     if (!s || !(s->stage = strdup(stage_name))) {
         free(s);
