@@ -78,7 +78,7 @@ include(cmake/stages.cmake)
 add_library(unwrapflow_stages MODULE stages/module.c)
 target_compile_options(unwrapflow_stages PRIVATE ${UF_WARNINGS})
 target_link_libraries(unwrapflow_stages PRIVATE uf_stages uf_engine)
-add_executable(uf_registry_gen stages/registry_gen.c stages/module.c)
+add_executable(uf_registry_gen stages/registry_gen.c stages/c_literal.c stages/module.c)
 target_compile_options(uf_registry_gen PRIVATE ${UF_WARNINGS})
 target_link_libraries(uf_registry_gen PRIVATE uf_stages uf_engine)
 add_custom_command(

@@ -1,12 +1,39 @@
 # cmake/stages.cmake: the stage glue (stages/glue/), the stage files (stages/*.c), the registry
-# with the embedded schemas, and every stage test (tests/stages/).
+# with the stage table and the embedded schemas, and every stage test (tests/stages/).
+#
+# A stage is its schema: schemas/<name>.json gives its version, summary, ports and parameters,
+# and brings in stages/<name>.c and tests/stages/<name>_test.c; nothing here names a stage
+# (docs/adding-a-stage.md).
 file(GLOB UF_SCHEMA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/schemas/*.json)
+list(SORT UF_SCHEMA_FILES)
+set(UF_STAGE_SOURCES "")
+foreach(f ${UF_SCHEMA_FILES})
+  get_filename_component(name ${f} NAME_WE)
+  if(NOT EXISTS ${CMAKE_SOURCE_DIR}/stages/${name}.c)
+    message(FATAL_ERROR "schemas/${name}.json has no stage file stages/${name}.c (docs/adding-a-stage.md)")
+  endif()
+  list(APPEND UF_STAGE_SOURCES ${CMAKE_SOURCE_DIR}/stages/${name}.c)
+endforeach()
+
 add_custom_command(
   OUTPUT ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
   COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
           -DSCHEMA_DIR=${CMAKE_SOURCE_DIR}/schemas -P ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
   DEPENDS ${UF_SCHEMA_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
   COMMENT "embedding the schemas")
+
+# the stage table, the port arrays and stages/stages.h, from the schemas (stages/table_gen.c)
+add_executable(uf_table_gen stages/table_gen.c stages/c_literal.c)
+target_include_directories(uf_table_gen PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_options(uf_table_gen PRIVATE ${UF_WARNINGS})
+target_link_libraries(uf_table_gen PRIVATE uf_base PkgConfig::CJSON)
+set(UF_GEN_INCLUDE ${CMAKE_BINARY_DIR}/gen/include)
+add_custom_command(
+  OUTPUT ${UF_GEN_INCLUDE}/stages/stages.h ${CMAKE_BINARY_DIR}/gen/stage_table.c
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${UF_GEN_INCLUDE}/stages
+  COMMAND uf_table_gen ${UF_GEN_INCLUDE}/stages/stages.h ${CMAKE_BINARY_DIR}/gen/stage_table.c ${UF_SCHEMA_FILES}
+  DEPENDS uf_table_gen ${UF_SCHEMA_FILES}
+  COMMENT "generating the stage table from the schemas")
 
 # what stages share: the artifacts and their publish converters, the parameters and outputs
 # that several stages have in common
@@ -21,36 +48,12 @@ uf_add_library(uf_stages
     stages/registry.c
     stages/versions.c
     ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c
-    # stage files, sorted:
-    stages/apply_optimized_sphere_rotation_from_weights.c
-    stages/area_distortion_flow_relax_sphere.c
-    stages/attract_surface_mesh.c
-    stages/compute_mean_curvature.c
-    stages/compute_mean_curvature_from_binary.c
-    stages/conformalized_mean_curvature_flow.c
-    stages/curvature_weights.c
-    stages/find_all_curvature_cutoff_index.c
-    stages/get_colors.c
-    stages/incremental_isotropic_remesh.c
-    stages/iterative_tutte_spherical_map.c
-    stages/marching_cubes_mesh_binary.c
-    stages/mean_curvature_binary.c
-    stages/measure_parameterization_distortion.c
-    stages/measure_props_trimesh.c
-    stages/optimize_sphere_rotation_from_weights.c
-    stages/read_mesh.c
-    stages/remove_nonshrinkwrap_triangles.c
-    stages/savemat.c
-    stages/select_cmcf_reference.c
-    stages/select_genus0_reference.c
-    stages/shrinkwrap_genus0_basic.c
-    stages/synthetic_cell.c
-    stages/transfer_mesh_measurements.c
-    stages/uniform_distortion_flow_relax_sphere.c
-    stages/uv_map_sphere_surface_parameterization.c
-    stages/voxelize_image_mesh_pts.c
+    ${CMAKE_BINARY_DIR}/gen/stage_table.c
+    ${UF_GEN_INCLUDE}/stages/stages.h
+    ${UF_STAGE_SOURCES}
   DEPS uf_glue uf_shrinkwrap uf_sphere uf_curvature uf_isosurface uf_remesh uf_spatial uf_sparse uf_volume uf_io
        uf_plot uf_mesh uf_cgal uf_engine PkgConfig::TIFF PkgConfig::MATIO PkgConfig::CAIRO)
+target_include_directories(uf_stages PUBLIC ${UF_GEN_INCLUDE})
 
 # ---- stage tests: one per tests/stages/*_test.c, on the in-process harness ----
 add_library(uf_stage_harness STATIC tests/stages/stage_harness.c)

@@ -1,8 +1,9 @@
 /* engine/stage.h: what a stage is, and the only interface a stage sees of the engine.
  *
- * A stage is a row in a static const table (stages/registry.c, or a test's own table):
- * its u-Unwrap3D name, a version that is part of the cache key, typed input and output
- * ports, and a run function.  The engine calls `run` in a child process with a
+ * A stage is a row in a static const table (the built-in one is generated from
+ * schemas/<name>.json, see docs/adding-a-stage.md; a test may have its own): its u-Unwrap3D
+ * name, a version that is part of the cache key, typed input and output ports, and a run
+ * function.  The engine calls `run` in a child process with a
  * uf_stage_ctx that hands out validated parameters (defaults filled from the stage's
  * schema), the paths of the input artifacts (canonical files in the cache, read-only) and
  * the paths to write each output to.  A stage never sees YAML, the cache or the results

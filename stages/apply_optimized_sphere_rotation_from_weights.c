@@ -15,17 +15,6 @@
 #include "stages/core/sphere/sphere_rotation.h"
 #include "stages/stages.h"
 
-const uf_port apply_optimized_sphere_rotation_from_weights_inputs[] = {
-    {"sphere_mesh", "mesh", 0, "the sphere mesh to rotate (the equiareal sphere)"},
-    {"rotation", "record", 0, "rot_matrix (4x4) and extra_rotate_bool"},
-    {NULL, NULL, 0, NULL},
-};
-
-const uf_port apply_optimized_sphere_rotation_from_weights_outputs[] = {
-    {"mesh", "mesh", 0, "the rotated sphere"},
-    {NULL, NULL, 0, NULL},
-};
-
 static int read_rotation(const geo_record *r, double R[9], int *extra, uf_error *err) {
     const geo_field *m = geo_record_get(r, "rot_matrix"), *e = geo_record_get(r, "extra_rotate_bool");
     if (!m || m->cls != GEO_CLASS_DOUBLE || m->rank != 2 || m->dims[0] != 4 || m->dims[1] != 4)

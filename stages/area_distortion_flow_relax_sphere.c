@@ -14,18 +14,6 @@
 #include "stages/glue/distortion_flow.h"
 #include "stages/stages.h"
 
-const uf_port area_distortion_flow_relax_sphere_inputs[] = {
-    {"mesh", "mesh", 0, "the start sphere (the conformal sphere of Step 2)"},
-    {"mesh_orig", "mesh", 0, "the reference surface S_ref: same faces and vertex order"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port area_distortion_flow_relax_sphere_outputs[] = {
-    {"mesh", "mesh", 0, "the equiareal sphere: the start sphere at the picked iteration"},
-    {"record", "record", 0, "area_distortion_iter_curve, min_area_distort, area_distortion_at_min, stop_reason"},
-    {"plot", "plot", 0, "log mean area distortion per iteration, the pick dashed"},
-    {NULL, NULL, 0, NULL},
-};
-
 int area_distortion_flow_relax_sphere_run(uf_stage_ctx *sc, uf_error *err) {
     /* ---- inputs ---- */
     geo_adf_opts o;

@@ -18,20 +18,6 @@
 #include "stages/glue/shrinkwrap.h"
 #include "stages/stages.h"
 
-const uf_port attract_surface_mesh_inputs[] = {
-    {"mesh_in", "mesh", 0, "the surface to move (the punched-out shrinkwrap)"},
-    {"mesh_ref", "mesh", 0, "the surface to attract it to (cMCF_mesh_S)"},
-    {"history", "record", UF_PORT_OPTIONAL, "iterations of the earlier rounds, to append this round's to"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port attract_surface_mesh_outputs[] = {
-    {"mesh", "mesh", 0, "the last iterate"},
-    {"mesh_ref", "mesh", 0, "the reference surface the binary was made from"},
-    {"mesh_initial", "mesh", 0, "the surface the propagation started from"},
-    {"iterations", "record", 0, "the history's iterates followed by this round's"},
-    {NULL, NULL, 0, NULL},
-};
-
 int attract_surface_mesh_run(uf_stage_ctx *sc, uf_error *err) {
     geo_mesh in, ref;
     geo_mesh_init(&in), geo_mesh_init(&ref);

@@ -20,17 +20,6 @@
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/stages.h"
 
-const uf_port compute_mean_curvature_inputs[] = {
-    {"mesh", "mesh", 0, "a closed triangle mesh (S_ref in the seed)"},
-    {NULL, NULL, 0, NULL},
-};
-
-const uf_port compute_mean_curvature_outputs[] = {
-    {"mesh", "mesh", 0, "the input mesh with the vertex scalar named by 'scalar'"},
-    {"H", "record", 0, "H: 1 x n mean curvature per vertex (1/mesh unit)"},
-    {NULL, NULL, 0, NULL},
-};
-
 /* H[nv] of (V, F) with outward faces and k-rings of radius k. */
 static int mean_curvature(const geo_mesh *m, int k, double *H, uf_error *err) {
     int32_t *F = malloc(sizeof *F * 3 * (size_t)(m->nf ? m->nf : 1));

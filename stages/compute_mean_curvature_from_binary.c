@@ -20,20 +20,6 @@
 #include "stages/core/volume/interp3.h"
 #include "stages/stages.h"
 
-const uf_port compute_mean_curvature_from_binary_inputs[] = {
-    {"mesh", "mesh", 0, "the surface, in the voxel coordinates of the binary"},
-    {"binary", "volume", 0, "the solid, in mesh axis order, > 0 inside"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port compute_mean_curvature_from_binary_outputs[] = {
-    {"mesh", "mesh", 0, "the input mesh with vertex scalar 'H' (1/voxel)"},
-    {"surf_H", "record", 0, "surf_H: 1×n mean curvature per vertex (1/voxel)"},
-    {"H_img", "volume", UF_PORT_OPTIONAL, "the smoothed mean curvature volume (float64), with return_H_img"},
-    {"normals", "record", UF_PORT_OPTIONAL, "normals: (3, n0, n1, n2) unit inward normal field, with return_H_img"},
-    {"sdf", "volume", UF_PORT_OPTIONAL, "the signed distance (float64, > 0 inside), with return_H_img"},
-    {NULL, NULL, 0, NULL},
-};
-
 int compute_mean_curvature_from_binary_run(uf_stage_ctx *sc, uf_error *err) {
     /* ---- inputs ---- */
     geo_binary_curvature_opts o = {1.0, 0, 0, 1e-12};

@@ -26,16 +26,6 @@
 #include "stages/core/curvature/cmcf.h"
 #include "stages/stages.h"
 
-const uf_port conformalized_mean_curvature_flow_inputs[] = {
-    {"mesh", "mesh", 0, "the surface to flow (non-zero largest coordinate; degenerate faces need robust_L)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port conformalized_mean_curvature_flow_outputs[] = {
-    {"iterations", "record", 0, "v: vertex positions n×3×(iterations+1), f: faces (int64, 0-based)"},
-    {"measures", "record", 0, "the convergence measures per iteration (gauss_curvature_iter, ...) and V0_max"},
-    {NULL, NULL, 0, NULL},
-};
-
 static int iterations_record(const geo_cmcf_result *r, const geo_mesh *m, geo_record *rec, uf_error *err) {
     size_t dv[3] = {(size_t)m->nv, 3, (size_t)r->n_iter + 1}, df[2] = {(size_t)m->nf, 3};
     int64_t *f = malloc(sizeof *f * 3 * (size_t)m->nf);

@@ -20,16 +20,6 @@
 #include "stages/glue/artifact.h"
 #include "stages/stages.h"
 
-const uf_port curvature_weights_inputs[] = {
-    {"mesh", "mesh", 0, "S_ref with both curvatures as vertex scalars"},
-    {NULL, NULL, 0, NULL},
-};
-
-const uf_port curvature_weights_outputs[] = {
-    {"weights", "record", 0, "weights and weights_proj: 1 x n, values 0, 0.5, 1"},
-    {NULL, NULL, 0, NULL},
-};
-
 static const double *scalar_or_error(const geo_mesh *m, const char *name, const char *param, uf_error *err) {
     const double *h = geo_mesh_scalar(m, name);
     if (!h) {

@@ -18,15 +18,6 @@
 #include "stages/core/curvature/find_peaks.h"
 #include "stages/stages.h"
 
-const uf_port find_all_curvature_cutoff_index_inputs[] = {
-    {"measures", "record", 0, "a record with the curve gauss_curvature_iter (the flow's measures)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port find_all_curvature_cutoff_index_outputs[] = {
-    {"inds", "record", 0, "inds: the change points (int64, ascending); residual: |curve − moving average|"},
-    {NULL, NULL, 0, NULL},
-};
-
 /* The curve as doubles (any real class), or an error naming what is wrong. */
 static double *read_curve(const geo_record *r, size_t *n, uf_error *err) {
     const geo_field *f = geo_record_get(r, "gauss_curvature_iter");

@@ -18,17 +18,6 @@
 #include "stages/core/plot/colormap.h"
 #include "stages/stages.h"
 
-const uf_port get_colors_inputs[] = {
-    {"mesh", "mesh", 0, "mesh with the per-vertex scalar to colour"},
-    {NULL, NULL, 0, NULL},
-};
-
-const uf_port get_colors_outputs[] = {
-    {"mesh", "mesh", 0, "the same mesh with vertex colours uint8(255*rgb), alpha 255"},
-    {"colors", "record", 0, "field colors: nv x 4 double RGBA in [0,1]"},
-    {NULL, NULL, 0, NULL},
-};
-
 /* The scalar divided by scale (caller frees), or NULL with err set. */
 static double *scaled_values(const geo_mesh *m, const char *name, double scale, uf_error *err) {
     const double *h = geo_mesh_scalar(m, name);

@@ -22,15 +22,6 @@
 #include "stages/core/remesh/surface_remesh.h"
 #include "stages/stages.h"
 
-const uf_port incremental_isotropic_remesh_inputs[] = {
-    {"mesh", "mesh", 0, "an oriented 2-manifold triangle mesh (closed or with boundary)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port incremental_isotropic_remesh_outputs[] = {
-    {"mesh", "mesh", 0, "the remeshed surface, same orientation"},
-    {NULL, NULL, 0, NULL},
-};
-
 int incremental_isotropic_remesh_run(uf_stage_ctx *sc, uf_error *err) {
     geo_mesh m, out;
     geo_mesh_init(&m);

@@ -20,16 +20,6 @@
 #include "stages/core/sphere/tutte_sphere.h"
 #include "stages/stages.h"
 
-const uf_port iterative_tutte_spherical_map_inputs[] = {
-    {"mesh", "mesh", 0, "a genus-0 closed surface (S_ref)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port iterative_tutte_spherical_map_outputs[] = {
-    {"mesh", "mesh", 0, "the input with its vertices on the sphere of radius scale (same faces and vertex order)"},
-    {"record", "record", 0, "n_inverted_faces per iteration, n_flips, iteration_seconds"},
-    {NULL, NULL, 0, NULL},
-};
-
 static int clamp(long long v) { return v > 100000 ? 100000 : v < 0 ? 0 : (int)v; }
 
 static int write_record(uf_stage_ctx *sc, const geo_tutte_result *r, uf_error *err) {

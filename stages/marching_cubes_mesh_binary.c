@@ -42,15 +42,6 @@
 #include "stages/core/remesh/surface_remesh.h"
 #include "stages/stages.h"
 
-const uf_port marching_cubes_mesh_binary_inputs[] = {
-    {"binary", "volume", 0, "the object, > 0 inside (any dtype, cast to float64), mesh axis order"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port marching_cubes_mesh_binary_outputs[] = {
-    {"mesh", "mesh", 0, "the surface in voxel index coordinates, faces outward"},
-    {NULL, NULL, 0, NULL},
-};
-
 static int to_double(const geo_volume *v, double **out, uf_error *err) {
     size_t n = geo_volume_count(v);
     double *f = malloc((n ? n : 1) * sizeof *f);

@@ -11,17 +11,6 @@
 #include "stages/glue/binary_curvature_io.h"
 #include "stages/stages.h"
 
-const uf_port mean_curvature_binary_inputs[] = {
-    {"binary", "volume", 0, "the solid, > 0 inside"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port mean_curvature_binary_outputs[] = {
-    {"H", "volume", 0, "mean curvature (float64, 1/voxel, > 0 convex); NaN off the surface shell with mask"},
-    {"normals", "record", 0, "normals: (3, n0, n1, n2) unit inward normal field"},
-    {"sdf", "volume", 0, "the signed distance (float64, > 0 inside)"},
-    {NULL, NULL, 0, NULL},
-};
-
 int mean_curvature_binary_run(uf_stage_ctx *sc, uf_error *err) {
     /* ---- inputs ---- */
     geo_binary_curvature_opts o;

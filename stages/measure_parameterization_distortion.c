@@ -17,16 +17,6 @@
 #include "stages/core/sphere/param_distortion.h"
 #include "stages/stages.h"
 
-const uf_port measure_parameterization_distortion_inputs[] = {
-    {"mesh", "mesh", 0, "the surface (e.g. S_ref)"},
-    {"param", "mesh", 0, "its parameterisation: same faces and vertex order (e.g. a sphere)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port measure_parameterization_distortion_outputs[] = {
-    {"record", "record", 0, "per-face distortion measures and their summaries"},
-    {NULL, NULL, 0, NULL},
-};
-
 static int add_fields(geo_record *rec, const geo_param_distortion *d, uf_error *err) {
     const char *names[7] = {"quasi_conformal_error", "area_distortion", "MIPS", "area_MIPS", "MIPS_plus", "sigma1", "sigma2"};
     const double *rows[7] = {d->stretch, d->area_distortion, d->mips, d->area_mips, d->mips_plus, d->sigma1, d->sigma2};

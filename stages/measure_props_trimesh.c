@@ -16,15 +16,6 @@
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/stages.h"
 
-const uf_port measure_props_trimesh_inputs[] = {
-    {"mesh", "mesh", 0, "the surface to measure"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port measure_props_trimesh_outputs[] = {
-    {"props", "record", 0, "convex, volume, watertight, orientability, euler_number, genus"},
-    {NULL, NULL, 0, NULL},
-};
-
 static geo_record *props_record(const geo_mesh_props *p, uf_error *err) {
     geo_record *r = geo_record_new();
     if (!r) {

@@ -18,17 +18,6 @@
 #include "stages/core/sphere/sphere_rotation.h"
 #include "stages/stages.h"
 
-const uf_port optimize_sphere_rotation_from_weights_inputs[] = {
-    {"sphere_mesh", "mesh", 0, "the equiareal sphere mesh (same vertices as S_ref)"},
-    {"weights", "record", 0, "per-vertex weights and signed weights (curvature_weights)"},
-    {NULL, NULL, 0, NULL},
-};
-
-const uf_port optimize_sphere_rotation_from_weights_outputs[] = {
-    {"rotation", "record", 0, "rot_matrix (4x4), extra_rotate_bool, equiareal_vertices, equiareal_faces"},
-    {NULL, NULL, 0, NULL},
-};
-
 /* The numeric field `name` of r as n doubles (caller frees), or NULL with err set. */
 static double *field_values(const geo_record *r, const char *name, const char *param, int n, uf_error *err) {
     const geo_field *f = geo_record_get(r, name);

@@ -19,12 +19,6 @@
 
 #include <stdlib.h>
 
-const uf_port read_mesh_inputs[] = {{NULL, NULL, 0, NULL}};
-const uf_port read_mesh_outputs[] = {
-    {"mesh", "mesh", 0, "the surface mesh (vertices, triangles, vertex colours if the file has them)"},
-    {NULL, NULL, 0, NULL},
-};
-
 static int count_components(const geo_mesh *m, int *n, uf_error *err) {
     int32_t *label = malloc((size_t)(m->nf ? m->nf : 1) * sizeof *label);
     if (!label) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d faces", m->nf);

@@ -7,30 +7,19 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/c_literal.h"
 #include "stages/lazy.h"
-
-/* s as a C string literal; bytes outside printable ASCII as octal escapes. */
-static void lit(FILE *f, const char *s) {
-    if (!s) { fputs("NULL", f); return; }
-    fputc('"', f);
-    for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
-        if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
-        else if (*c >= 0x20 && *c < 0x7f && *c != '?') fputc(*c, f); /* '?': no trigraphs */
-        else fprintf(f, "\\%03o", *c);
-    }
-    fputc('"', f);
-}
 
 static void ports(FILE *f, const char *name, const uf_port *p) {
     if (!p) return;
     fprintf(f, "static const uf_port %s[] = {\n", name);
     for (; p->name; p++) {
         fputs("    {", f);
-        lit(f, p->name);
+        c_literal(f, p->name);
         fputs(", ", f);
-        lit(f, p->type);
+        c_literal(f, p->type);
         fprintf(f, ", %uu, ", p->flags);
-        lit(f, p->summary);
+        c_literal(f, p->summary);
         fputs("},\n", f);
     }
     fputs("    {NULL, NULL, 0u, NULL},\n};\n", f);
@@ -62,9 +51,9 @@ int main(int argc, char **argv) {
     for (size_t i = 0; i < t.reg.n_stages; i++) {
         const uf_stage *s = &t.reg.stages[i];
         fputs("    {", f);
-        lit(f, s->name);
+        c_literal(f, s->name);
         fprintf(f, ", %d, ", s->version);
-        lit(f, s->summary);
+        c_literal(f, s->summary);
         if (s->inputs) fprintf(f, ", in_%zu", i);
         else fputs(", NULL", f);
         fprintf(f, ", out_%zu, run_%zu},\n", i, i);
@@ -76,7 +65,7 @@ int main(int argc, char **argv) {
         if (m->publish_exts) {
             fprintf(f, "static const char *const exts_%zu[] = {", i);
             for (const char *const *e = m->publish_exts; *e; e++) {
-                lit(f, *e);
+                c_literal(f, *e);
                 fputs(", ", f);
             }
             fputs("NULL};\n", f);
@@ -89,9 +78,9 @@ int main(int argc, char **argv) {
     for (size_t i = 0; i < t.reg.n_formats; i++) {
         const uf_format *m = &t.reg.formats[i];
         fputs("    {", f);
-        lit(f, m->type);
+        c_literal(f, m->type);
         fputs(", ", f);
-        lit(f, m->canonical_ext);
+        c_literal(f, m->canonical_ext);
         if (m->publish_exts) fprintf(f, ", exts_%zu, ", i);
         else fputs(", NULL, ", f);
         if (m->convert) fprintf(f, "convert_%zu},\n", i);
@@ -104,7 +93,7 @@ int main(int argc, char **argv) {
     fputs("const uf_lib_version uf_lazy_libs[] = {\n", f);
     for (size_t i = 0; i < t.libs.n; i++) {
         fputs("    {", f);
-        lit(f, t.libs.libs[i].name);
+        c_literal(f, t.libs.libs[i].name);
         fprintf(f, ", lib_%zu},\n", i);
     }
     if (!t.libs.n) fputs("    {NULL, NULL},\n", f);

@@ -27,16 +27,6 @@
 #include "stages/core/shrinkwrap/punchout.h"
 #include "stages/stages.h"
 
-const uf_port remove_nonshrinkwrap_triangles_inputs[] = {
-    {"mesh_in", "mesh", 0, "the shrinkwrapped surface (voxel coordinates)"},
-    {"mesh_ref", "mesh", 0, "the reference surface it should lie on (the cMCF mesh)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port remove_nonshrinkwrap_triangles_outputs[] = {
-    {"mesh", "mesh", 0, "the wrap with the non-converged parts removed and the holes fan-stitched"},
-    {NULL, NULL, 0, NULL},
-};
-
 static geo_punchout_params read_params(uf_stage_ctx *sc) {
     geo_punchout_params p = geo_punchout_params_default();
     p.q_thresh = uf_param_number(sc, "q_thresh");

@@ -15,18 +15,6 @@
 #include "stages/glue/artifact.h"
 #include "stages/stages.h"
 
-const uf_port savemat_inputs[] = {
-    {"a", "record", UF_PORT_OPTIONAL, "a record whose fields are copied"},
-    {"b", "record", UF_PORT_OPTIONAL, "another record"},
-    {"c", "record", UF_PORT_OPTIONAL, "another record"},
-    {"d", "record", UF_PORT_OPTIONAL, "another record"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port savemat_outputs[] = {
-    {"record", "record", 0, "all the fields, in input order, then the named numbers"},
-    {NULL, NULL, 0, NULL},
-};
-
 static geo_record *copy_record(const geo_record *src, uf_error *err);
 
 /* Element i of the string-array param `name`, or NULL. */

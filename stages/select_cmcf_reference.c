@@ -20,20 +20,6 @@
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/stages.h"
 
-const uf_port select_cmcf_reference_inputs[] = {
-    {"mesh", "mesh", 0, "the surface the flow started from (faces and colours are kept)"},
-    {"iterations", "record", 0, "the flow's iterations (v: n×3×(K+1))"},
-    {"measures", "record", 0, "the flow's measures (gauss_curvature_iter, ...)"},
-    {"inds", "record", 0, "the change points (find_all_curvature_cutoff_index)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port select_cmcf_reference_outputs[] = {
-    {"mesh", "mesh", 0, "cMCF_mesh_S: the input surface at iteration ind"},
-    {"measures", "record", 0, "the measures with ind and inds added"},
-    {"plot", "plot", 0, "the Gaussian-curvature curve with the change points dashed"},
-    {NULL, NULL, 0, NULL},
-};
-
 static const geo_field *field(const geo_record *r, const char *name, geo_class cls, uf_error *err) {
     const geo_field *f = r ? geo_record_get(r, name) : NULL;
     if (!f || f->cls != cls)

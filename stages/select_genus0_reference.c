@@ -24,15 +24,6 @@
 #include "stages/core/remesh/surface_remesh.h"
 #include "stages/stages.h"
 
-const uf_port select_genus0_reference_inputs[] = {
-    {"iterations", "record", 0, "the iterations of shrinkwrap_genus0_basic or of the last punch-out round"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port select_genus0_reference_outputs[] = {
-    {"mesh", "mesh", 0, "the genus-0 reference surface"},
-    {NULL, NULL, 0, NULL},
-};
-
 /* 1 when iterate k is a closed, consistently oriented genus-0 surface. */
 static int is_genus0(const uf_sw_iters *it, size_t k, uf_error *err) {
     if (it->euler[k] != 2 || it->nv[k] == 0) return 0;

@@ -23,18 +23,6 @@
 #include "stages/glue/shrinkwrap.h"
 #include "stages/stages.h"
 
-const uf_port shrinkwrap_genus0_basic_inputs[] = {
-    {"mesh", "mesh", 0, "the surface to wrap (cMCF_mesh_S), in voxel coordinates"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port shrinkwrap_genus0_basic_outputs[] = {
-    {"mesh", "mesh", UF_PORT_OPTIONAL, "the last iterate (absent when skipped)"},
-    {"watertight_in", "mesh", UF_PORT_OPTIONAL, "the input the binary was made from (absent when skipped)"},
-    {"genus0", "mesh", UF_PORT_OPTIONAL, "the genus-0 alpha wrap before subdivision (absent when skipped)"},
-    {"iterations", "record", 0, "chamfer distances, Euler numbers, step sizes and meshes of every iterate"},
-    {NULL, NULL, 0, NULL},
-};
-
 int shrinkwrap_genus0_basic_run(uf_stage_ctx *sc, uf_error *err) {
     geo_mesh in;
     geo_mesh_init(&in);

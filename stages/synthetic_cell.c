@@ -39,13 +39,6 @@
 #include "stages/core/isosurface/marching_cubes.h"
 #include "stages/stages.h"
 
-const uf_port synthetic_cell_outputs[] = {
-    {"binary", "volume", 0, "uint8 0/1 cell volume in mesh axis order, spacing voxel_size"},
-    {"mesh", "mesh", 0, "marching cubes surface of the binary at 0.5, voxel coordinates, outward faces"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port synthetic_cell_inputs[] = {{NULL, NULL, 0, NULL}};
-
 typedef struct cell {
     double r[3], c[3], k, protrusion;
     int nb, nf, nh;

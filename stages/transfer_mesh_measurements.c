@@ -28,19 +28,6 @@
 #include "stages/core/spatial/barycentric.h"
 #include "stages/stages.h"
 
-const uf_port transfer_mesh_measurements_inputs[] = {
-    {"source", "mesh", 0, "the surface carrying the vertex scalars"},
-    {"target", "mesh", 0, "the mesh whose vertices receive them"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port transfer_mesh_measurements_outputs[] = {
-    {"mesh", "mesh", 0, "the target mesh with the transferred vertex scalars"},
-    {"match_params", "record", 0, "tri_id (1×n, source face), barycentric (n×3), distance (1×n)"},
-    {"target_scalars", "record", UF_PORT_OPTIONAL, "one 1×n row per interpolated scalar"},
-    {"target_labels", "record", UF_PORT_OPTIONAL, "one 1×n row per transferred label"},
-    {NULL, NULL, 0, NULL},
-};
-
 static int listed(const cJSON *a, const char *name) {
     const cJSON *e;
     cJSON_ArrayForEach(e, a) if (cJSON_IsString(e) && !strcmp(e->valuestring, name)) return 1;

@@ -13,17 +13,6 @@
 #include "stages/core/sphere/uniform_distortion_flow.h"
 #include "stages/stages.h"
 
-const uf_port uniform_distortion_flow_relax_sphere_inputs[] = {
-    {"mesh", "mesh", 0, "the start sphere (the conformal sphere of Step 2)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port uniform_distortion_flow_relax_sphere_outputs[] = {
-    {"mesh", "mesh", 0, "the relaxed sphere at the picked iteration"},
-    {"record", "record", 0, "area_distortion_iter_curve, min_area_distort, area_distortion_at_min, stop_reason"},
-    {"plot", "plot", 0, "log mean distortion per iteration, the pick dashed"},
-    {NULL, NULL, 0, NULL},
-};
-
 int uniform_distortion_flow_relax_sphere_run(uf_stage_ctx *sc, uf_error *err) {
     geo_adf_opts o;
     geo_mesh s;

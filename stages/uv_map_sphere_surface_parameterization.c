@@ -28,21 +28,6 @@
 #include "stages/stages.h"
 #include "stages/glue/uv_channels.h"
 
-const uf_port uv_map_sphere_surface_parameterization_inputs[] = {
-    {"sphere_mesh", "mesh", 0, "the unit-sphere parameterisation (the rotated equiareal sphere)"},
-    {"surface_mesh", "mesh", 0, "the surface pulled back (S_ref), same vertices as the sphere"},
-    {NULL, NULL, 0, NULL},
-};
-
-const uf_port uv_map_sphere_surface_parameterization_outputs[] = {
-    {"uv_map", "volume", 0, "S_uv: M x W x 3 float64 surface coordinates"},
-    {"match", "record", 0, "uv_map (float32), uv_mesh_match_tri_inds, uv_mesh_match_barycenter_weights"},
-    {"uv_scalars", "volume", UF_PORT_OPTIONAL, "M x W x D float64 interpolated surface_measurements_scalars"},
-    {"image", "image", UF_PORT_OPTIONAL, "uint8 of uv_scalars when D is 1, 3 or 4 (uv_H_color)"},
-    {"uv_labels", "volume", UF_PORT_OPTIONAL, "M x W x D float64 surface_measurements_labels"},
-    {NULL, NULL, 0, NULL},
-};
-
 typedef struct uv_pass { int M, W; double *S, *bary; int32_t *tri; } uv_pass;
 
 static void pass_free(uv_pass *p) {

@@ -16,17 +16,6 @@
 #include "stages/core/isosurface/voxelize.h"
 #include "stages/stages.h"
 
-const uf_port voxelize_image_mesh_pts_inputs[] = {
-    {"mesh", "mesh", 0, "the closed surface mesh, in voxel coordinates"},
-    {"like", "volume", UF_PORT_OPTIONAL, "a volume whose shape is the output's (instead of vol_shape)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port voxelize_image_mesh_pts_outputs[] = {
-    {"binary", "volume", 0, "uint8 0/1 solid, indexed in mesh axis order [x0, x1, x2]"},
-    {"binary_image", "volume", 0, "the same as uint8 0/255 transposed (2,1,0): the seed's mesh_S_binary.tif"},
-    {NULL, NULL, 0, NULL},
-};
-
 static int read_shape(uf_stage_ctx *sc, size_t shape[3], int *have, uf_error *err) {
     *have = 0;
     size_t n = uf_param_array_len(sc, "vol_shape");
