@@ -6,8 +6,10 @@
  * table links its run function) and registers every tests/stages/<name>_test.c.  So this
  * test checks the rest: names sorted and unique; every stage has stages/<name>.c and
  * tests/stages/<name>_test.c; every schema belongs to a stage, and every stage file that
- * defines a run function has a schema; every port has a known artifact type. */
+ * defines a run function has a schema; every port has a known artifact type; README.md's
+ * "## Stages" section names exactly the registered stages. */
 #include <cjson/cJSON.h>
+#include <ctype.h>
 #include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -111,10 +113,67 @@ static void every_stage_file_should_have_a_schema(void) {
     if (d) closedir(d);
 }
 
+/* The text of the section `heading` ("## Stages") of text, up to the next "## ", or NULL. */
+static const char *section(const char *text, const char *heading, size_t *len) {
+    const char *p = text;
+    size_t k = strlen(heading);
+    while ((p = strstr(p, heading)) != NULL && !((p == text || p[-1] == '\n') && p[k] == '\n')) p += k;
+    if (!p) return NULL;
+    p += k;
+    const char *end = strstr(p, "\n## ");
+    *len = end ? (size_t)(end - p) : strlen(p);
+    return p;
+}
+
+/* Whether word w could be a stage name: lower-case letters, digits and '_'. */
+static int stage_like(const char *w) {
+    for (const char *c = w; *c; c++)
+        if (!(islower((unsigned char)*c) || isdigit((unsigned char)*c) || *c == '_')) return 0;
+    return 1;
+}
+
+static void readme_should_name_exactly_the_registered_stages(void) {
+    uf_registry reg;
+    uf_builtin_registry(&reg);
+    char *readme = slurp(uf_test_source_dir(), "README.md");
+    CHECK(readme != NULL);
+    size_t len = 0;
+    const char *sec = readme ? section(readme, "## Stages", &len) : NULL;
+    if (readme && !sec) uf_test_fail_(__FILE__, __LINE__, "README.md has no '## Stages' section");
+    int *named = calloc(reg.n_stages + 1, sizeof *named);
+    CHECK(named != NULL);
+    /* words: runs of letters, digits, '_', '.', '/' and '-' (so that a path is one word and
+     * names no stage), less a sentence's full stop */
+    for (size_t i = 0; sec && named && i < len;) {
+        size_t j = i;
+        while (j < len && (isalnum((unsigned char)sec[j]) || strchr("_./-", sec[j]))) j++;
+        size_t k = j;
+        while (k > i && sec[k - 1] == '.') k--;
+        char w[128];
+        if (k > i && k - i < sizeof w) {
+            memcpy(w, sec + i, k - i);
+            w[k - i] = '\0';
+            const uf_stage *s = stage_like(w) ? uf_registry_stage(&reg, w) : NULL;
+            if (s) named[s - reg.stages] = 1;
+            else if (stage_like(w) && strchr(w, '_'))
+                uf_test_fail_(__FILE__, __LINE__, "README.md's '## Stages' section names '%s', which is not a "
+                              "registered stage", w);
+        }
+        i = j > i ? j : j + 1;
+    }
+    for (size_t i = 0; sec && named && i < reg.n_stages; i++)
+        if (!named[i])
+            uf_test_fail_(__FILE__, __LINE__, "README.md's '## Stages' section does not name the stage '%s'",
+                          reg.stages[i].name);
+    free(named);
+    free(readme);
+}
+
 int main(void) {
     UF_RUN(stages_should_be_sorted_and_unique);
     UF_RUN(every_stage_should_have_schema_stage_file_and_test);
     UF_RUN(every_schema_should_belong_to_a_stage);
     UF_RUN(every_stage_file_should_have_a_schema);
+    UF_RUN(readme_should_name_exactly_the_registered_stages);
     return uf_test_done();
 }
