@@ -1,6 +1,6 @@
 /* stages/attract_surface_mesh.c: stage — a surface pulled onto a reference surface by the
- * shrinkwrap's active contour (meshtools.attract_surface_mesh, spec step1b §5.2): the second
- * half of a punch-out refinement round, after remove_nonshrinkwrap_triangles.
+ * shrinkwrap's active contour (meshtools.attract_surface_mesh): the second half of a
+ * punch-out refinement round, after remove_nonshrinkwrap_triangles.
  *
  * The binary and the chamfer reference come from `mesh_ref`; `mesh_in` itself is propagated
  * (no alpha wrap, no initial subdivision; from the second epoch on it is remeshed and
@@ -8,8 +8,9 @@
  * and are not parameters here.
  * Inputs: mesh_in, mesh_ref, and optionally `history`, the iterations record of the previous
  * round (or of shrinkwrap_genus0_basic): this round's entries are appended to it (round
- * number = the history's last round + 1), the concatenation the seed's loop intends and
- * crashes on (spec §2.5).  Outputs: `mesh` (last iterate), `mesh_ref` (the reference, as
+ * number = the history's last round + 1), the concatenation the seed's loop intends (its
+ * own appends whole lists to flat ones and then raises TypeError; docs/COMPATIBILITY.md,
+ * "The punch-out loop works").  Outputs: `mesh` (last iterate), `mesh_ref` (the reference, as
  * given: the reference's second return value), `mesh_initial` (mesh_in), `iterations`.
  */
 #include <stdlib.h>

@@ -6,8 +6,8 @@
  * mean_curvature_binary with smooth = 1 and mask off, hard-wired as in the reference
  * (stages/core/volume/binary_curvature.h); H is sampled trilinearly at the vertices with 0 outside
  * the grid (RegularGridInterpolator, bounds_error False, fill_value 0).  With invert_H false a
- * convex surface has H > 0 (+1/R on a ball of radius R voxels), whatever the reference's
- * docstring says (spec §3).
+ * convex surface has H > 0 (+1/R on a ball of radius R voxels), as the reference computes it,
+ * although its docstring promises the opposite sign (docs/COMPATIBILITY.md).
  *
  * Outputs: `mesh` (the input mesh with vertex scalar "H"), `surf_H` (record: surf_H, 1×n),
  * and with return_H_img the volumes the reference returns: `H_img`, `normals`, `sdf`.

@@ -1,8 +1,9 @@
 /* stages/conformalized_mean_curvature_flow.c: meshtools.conformalized_mean_curvature_flow —
  * the (conformalized) mean curvature flow of a surface, every iteration kept.
  *
- * The kernel is stages/core/curvature/cmcf.h (reference step0-1 §6: the first step at the scale
- * 1/V0_max, the reference's rescale formula, the NaN break on column 0).  `solver`:
+ * The kernel is stages/core/curvature/cmcf.h, which does as the reference does: the first step
+ * at the scale 1/V0_max, the reference's rescale formula, the NaN break on column 0
+ * (docs/COMPATIBILITY.md).  `solver`:
  * 'cholmod' runs CHOLMOD (simplicial LDLᵀ, NESDIS ordering), analysed once and
  * refactorised every step; 'cholmod-pcg' solves a step by CG preconditioned with the
  * factor of an earlier step, warm-started at U_{k−1}, to a relative residual of 1e-13

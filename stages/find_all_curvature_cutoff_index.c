@@ -5,8 +5,8 @@
  * the moving `avg_fnc` over `winsize` samples on numpy-'reflect' padding, and finds the
  * peaks of the absolute residual with scipy.signal.find_peaks semantics (height ≥
  * min_peak_height, distance min_peak_distance); stages/core/curvature/find_peaks.h has the details.
- * Index k of the result means the mesh after k+1 flow steps (reference §7); the seed's
- * glue (select_cmcf_reference) uses it as Usteps[..., k] all the same.
+ * Index k of the result means the mesh after k+1 flow steps (the flow measures the curve after
+ * each step); the seed's glue (select_cmcf_reference) uses it as Usteps[..., k] all the same.
  *
  * Output `inds`: a record with inds (1×n int64, ascending) and residual (1×K double).
  * Metrics: n_peaks, first (−1 when none).

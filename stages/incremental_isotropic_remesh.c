@@ -1,8 +1,8 @@
 /* stages/incremental_isotropic_remesh.c: stage — isotropic remeshing of a surface (CGAL).
  *
  * u-Unwrap3D: meshtools.incremental_isotropic_remesh(mesh, target_edge_length=None,
- * n_iters=5) (spec step0-1 §10): CGAL::Polygon_mesh_processing::isotropic_remeshing of all
- * faces at target_edge_length — null means igl.avg_edge_length, the mean over the distinct
+ * n_iters=5): CGAL::Polygon_mesh_processing::isotropic_remeshing of all faces at
+ * target_edge_length — null means igl.avg_edge_length, the mean over the distinct
  * undirected edges, which keeps the density and improves the triangles — with
  * number_of_iterations = n_iters and every other parameter at CGAL's default (Botsch &
  * Kobbelt: split > 4/3 L, collapse < 4/5 L, valence flips, one tangential relaxation step,

@@ -3,7 +3,7 @@
  *
  * u-Unwrap3D: meshtools.marching_cubes_mesh_binary(vol, presmooth, contourlevel, remesh,
  * remesh_method, remesh_samples, predecimate, min_mesh_size, keep_largest_only,
- * min_comp_size, split_mesh, upsamplemethod, pad_width) (spec step0-1 §9):
+ * min_comp_size, split_mesh, upsamplemethod, pad_width):
  *   1. presmooth σ (null: none): skimage gaussian = scipy gaussian_filter, mode 'nearest',
  *      truncate 4, then divided by its maximum (an all-zero volume has no surface: error);
  *   2. pad_width zero layers; marching cubes (Lewiner, stages/core/isosurface/marching_cubes.h) at

@@ -3,15 +3,15 @@
  *
  * u-Unwrap3D: meshtools.remove_nonshrinkwrap_triangles(mesh_in, mesh_ref, q_thresh,
  * max_dist_cutoff, sigma_dist_cutoff, sigma_area_cutoff, nearest_k, dilate_voxels,
- * erode_voxels, minsize, maxsize) (spec step1b §5.1), the detector of the seed's punch-out
- * refinement.  Vertices of mesh_in are flagged when their triangles are poor (quality
- * 2·r_in/R_circ < q_thresh), far from the nearest mesh_ref vertex (kd-tree, stages/core/
- * kdtree.h) or large, unless the 11-ring quadric-fit mean curvature is > 0.01 (convex
- * protrusions such as filopodia tips); the flags are filtered by face components and grown
- * into solid voxel regions (stages/core/shrinkwrap/punchout.h).  Faces with a flagged majority
- * go, the largest component stays, and its holes are fan-stitched (stages/core/
- * hole_patch.h), then cleaned as trimesh does.  Coordinates must be in voxels (the voxel
- * step uses unit voxels at integer positions).
+ * erode_voxels, minsize, maxsize), the detector of the seed's punch-out refinement.
+ * Vertices of mesh_in are flagged when their triangles are poor (quality
+ * 2·r_in/R_circ < q_thresh), far from the nearest mesh_ref vertex (kd-tree,
+ * stages/core/spatial/kdtree.h) or large, unless the 11-ring quadric-fit mean curvature is
+ * > 0.01 (convex protrusions such as filopodia tips); the flags are filtered by face
+ * components and grown into solid voxel regions (stages/core/shrinkwrap/punchout.h).  Faces
+ * with a flagged majority go, the largest component stays, and its holes are fan-stitched
+ * (stages/core/mesh/hole_patch.h), then cleaned as trimesh does.  Coordinates must be in
+ * voxels (the voxel step uses unit voxels at integer positions).
  * Differences (docs/COMPATIBILITY.md): maxsize works as documented (voxel regions over
  * maxsize voxels stay on the surface; the reference iterates booleans as label ids); the
  * hole walk splits at pinched vertices and is capped instead of possibly looping forever;

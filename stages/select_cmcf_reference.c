@@ -4,8 +4,10 @@
  * As the notebook: ind = inds[0], or 0 when there is none (the `ind` parameter overrides
  * it); cMCF_mesh_S is the input surface (same faces, same vertex colours) with vertices
  * Usteps[..., ind] — the mesh after ind flow steps, one step before the mesh whose
- * curvature is gauss_curvature_iter[ind] (reference §0.3 pitfall 1; kept as is).  Its
- * Euler number (trimesh's χ, §8) is a metric: the seed shrinkwraps when it is not 2.
+ * curvature is gauss_curvature_iter[ind] (the seed's off-by-one, kept as is so that the
+ * reference shape is the seed's; docs/COMPATIBILITY.md).  Its Euler number (trimesh's
+ * euler_number: referenced vertices - unique edges + faces, on the mesh as it is) is a
+ * metric: the seed shrinkwraps when it is not 2.
  * The figure: ⟨|K|⟩ against 1..K with dashed lines at every index in inds, x limits
  * [0, K], 'Iteration Number' / 'Abs. Gaussian Curvature' (the seed's plot).
  *

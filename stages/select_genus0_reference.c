@@ -1,6 +1,6 @@
 /* stages/select_genus0_reference.c: the seed's glue after the shrinkwrap — pick the genus-0
- * reference S_ref among the shrinkwrap iterates and remesh it isotropically (spec step1b §2
- * steps 5–8).
+ * reference S_ref among the shrinkwrap iterates and remesh it isotropically (what the seed's
+ * Step 1b does after the shrinkwrap and the punch-out rounds).
  *
  * The seed takes all_meshes_iter[argmin(chamfer)] (first minimum) over the basic shrinkwrap
  * and every punch-out round, without checking its topology, then

@@ -1,5 +1,5 @@
 /* stages/shrinkwrap_genus0_basic.c: stage — a genus-0 surface shrink-wrapped onto a surface
- * with handles (meshtools.shrinkwrap_genus0_basic, spec step1b §3).
+ * with handles (meshtools.shrinkwrap_genus0_basic).
  *
  * The seed first checks the Euler number of cMCF_mesh_S and only shrinkwraps when it is not
  * 2; with skip_if_genus0 (default on) this stage does that check itself: a genus-0 input

@@ -3,8 +3,8 @@
  *
  * u-Unwrap3D: meshtools.transfer_mesh_measurements(source_mesh, target_mesh_vertices,
  * source_mesh_vertex_scalars, source_mesh_vertex_labels) → (match_params, target_scalars,
- * target_labels) (spec step0-1 §12).  Every target vertex p is matched to its closest point q
- * on the source surface (unsigned Euclidean, over all triangles: a CGAL AABB tree,
+ * target_labels).  Every target vertex p is matched to its closest point q on the source
+ * surface (unsigned Euclidean, over all triangles: a CGAL AABB tree,
  * stages/cgal/cgal_shim.h), with the face tri_id it lies on and the 'cross' barycentrics of q
  * in that face (spatial/barycentric.h); a scalar is Σ λ_k s(corner k), a label the mode of the
  * three corner labels (ties: the smallest).  Where q is equidistant from several faces
