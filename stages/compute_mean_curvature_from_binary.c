@@ -42,7 +42,7 @@ int compute_mean_curvature_from_binary_run(uf_stage_ctx *sc, uf_error *err) {
         sdf = malloc(n * sizeof *sdf);
     }
     if (!H || !h || (want_img && (!normals || !sdf))) {
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu×%zu×%zu curvature volume", dims[0], dims[1], dims[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu curvature volume", dims[0], dims[1], dims[2]);
         goto done;
     }
 

@@ -27,7 +27,7 @@ int mean_curvature_binary_run(uf_stage_ctx *sc, uf_error *err) {
     size_t n = dims[0] * dims[1] * dims[2];
     double *H = malloc(n * sizeof *H), *normals = malloc(3 * n * sizeof *normals), *sdf = malloc(n * sizeof *sdf);
     if (!H || !normals || !sdf)
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu×%zu×%zu curvature volume", dims[0], dims[1], dims[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu curvature volume", dims[0], dims[1], dims[2]);
     if (!rc) rc = geo_mean_curvature_binary(mask, dims, &o, H, normals, sdf, err);
 
     /* ---- outputs ---- */

@@ -69,7 +69,7 @@ int select_cmcf_reference_run(uf_stage_ctx *sc, uf_error *err) {
     /* ---- compute ---- */
     size_t ni = rc ? 0 : count(fi), steps = 0;
     if (!rc && (v->rank != 3 || v->dims[0] != (size_t)m.nv || v->dims[1] != 3))
-        rc = UF_ERR(err, UF_EINVAL, NULL, "the iterations are not %d×3×K for this mesh", m.nv);
+        rc = UF_ERR(err, UF_EINVAL, NULL, "the iterations are not %d x 3 x K for this mesh", m.nv);
     if (!rc) steps = v->dims[2];
     long long ind = has_ind ? want : ni ? ((const int64_t *)fi->data)[0] : 0;
     if (!rc && (ind < 0 || (size_t)ind >= steps))

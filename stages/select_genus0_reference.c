@@ -52,7 +52,7 @@ static int pick(uf_stage_ctx *sc, const uf_sw_iters *it, size_t *out, uf_error *
     if (best == it->n)
         return UF_ERR(err, UF_EINVAL, NULL,
                       "none of the %zu shrinkwrap iterates is a closed genus-0 surface (the best, iterate %zu, has Euler "
-                      "number %lld): the alpha wrap did not reach genus 0 — raise genus0_alpha_frac or "
+                      "number %lld): the alpha wrap did not reach genus 0; raise genus0_alpha_frac or "
                       "voxelize_dilate_ksize of shrinkwrap_genus0_basic",
                       it->n, seed, (long long)it->euler[seed]);
     uf_warn(sc, "the seed's pick, iterate %zu (chamfer %.6g), has Euler number %lld; taking iterate %zu (chamfer %.6g), "

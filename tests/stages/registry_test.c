@@ -6,8 +6,9 @@
  * table links its run function) and registers every tests/stages/<name>_test.c.  So this
  * test checks the rest: names sorted and unique; every stage has stages/<name>.c and
  * tests/stages/<name>_test.c; every schema belongs to a stage, and every stage file that
- * defines a run function has a schema; every port has a known artifact type; README.md's
- * "## Stages" section names exactly the registered stages. */
+ * defines a run function has a schema; every port has a known artifact type; what the CLI
+ * prints of a stage is ASCII; README.md's "## Stages" section names exactly the registered
+ * stages. */
 #include <cjson/cJSON.h>
 #include <ctype.h>
 #include <dirent.h>
@@ -113,6 +114,32 @@ static void every_stage_file_should_have_a_schema(void) {
     if (d) closedir(d);
 }
 
+/* Index of the first byte of s outside printable ASCII (tabs and newlines allowed), or -1. */
+static long non_ascii(const char *s) {
+    for (const unsigned char *c = (const unsigned char *)s; *c; c++)
+        if ((*c < 0x20 && *c != '\t' && *c != '\n') || *c > 0x7e) return (long)(c - (const unsigned char *)s);
+    return -1;
+}
+
+/* What `unwrapflow stages` and `unwrapflow schema` print (summaries, ports, parameter texts). */
+static void stage_texts_should_be_ascii(void) {
+    uf_registry reg;
+    uf_builtin_registry(&reg);
+    for (size_t i = 0; i < reg.n_stages; i++) {
+        const uf_stage *s = &reg.stages[i];
+        const char *schema = uf_registry_schema(&reg, s->name);
+        long at = schema ? non_ascii(schema) : -1;
+        if (at >= 0)
+            uf_test_fail_(__FILE__, __LINE__, "schemas/%s.json has a byte outside ASCII at offset %ld: "
+                          "user-facing text is ASCII", s->name, at);
+        if (non_ascii(s->summary) >= 0) uf_test_fail_(__FILE__, __LINE__, "the summary of '%s' is not ASCII", s->name);
+        for (int io = 0; io < 2; io++)
+            for (const uf_port *p = io ? s->outputs : s->inputs; p && p->name; p++)
+                if (non_ascii(p->summary) >= 0)
+                    uf_test_fail_(__FILE__, __LINE__, "the summary of port '%s' of '%s' is not ASCII", p->name, s->name);
+    }
+}
+
 /* The text of the section `heading` ("## Stages") of text, up to the next "## ", or NULL. */
 static const char *section(const char *text, const char *heading, size_t *len) {
     const char *p = text;
@@ -174,6 +201,7 @@ int main(void) {
     UF_RUN(every_stage_should_have_schema_stage_file_and_test);
     UF_RUN(every_schema_should_belong_to_a_stage);
     UF_RUN(every_stage_file_should_have_a_schema);
+    UF_RUN(stage_texts_should_be_ascii);
     UF_RUN(readme_should_name_exactly_the_registered_stages);
     return uf_test_done();
 }
