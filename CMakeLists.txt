@@ -86,12 +86,15 @@ add_custom_command(
   COMMAND uf_registry_gen ${CMAKE_BINARY_DIR}/gen/registry_lazy.c
   DEPENDS uf_registry_gen
   COMMENT "generating the executable's stage tables")
+# one target owns the generated file: the executable and lazy_test both compile it, and without
+# an order between them each ran the generator, at the same time in a parallel build
+add_custom_target(uf_registry_lazy DEPENDS ${CMAKE_BINARY_DIR}/gen/registry_lazy.c)
 add_executable(unwrapflow engine/main.c stages/lazy.c ${CMAKE_BINARY_DIR}/gen/registry_lazy.c
                           ${CMAKE_BINARY_DIR}/gen/schemas_embedded.c)
 target_compile_options(unwrapflow PRIVATE ${UF_WARNINGS})
 target_include_directories(unwrapflow PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(unwrapflow PRIVATE uf_engine ${CMAKE_DL_LIBS})
-add_dependencies(unwrapflow unwrapflow_stages)
+add_dependencies(unwrapflow unwrapflow_stages uf_registry_lazy)
 # installed: bin/unwrapflow and lib/unwrapflow/libunwrapflow_stages.so, where the executable
 # looks for its module (stages/lazy.c); the schemas are embedded, so nothing else is needed
 install(TARGETS unwrapflow RUNTIME DESTINATION bin)
