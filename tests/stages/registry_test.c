@@ -59,7 +59,10 @@ static void every_stage_should_have_schema_stage_file_and_test(void) {
         CHECK(s->run != NULL);
         CHECK(s->inputs != NULL && s->outputs != NULL);
         const char *schema = uf_registry_schema(&reg, s->name);
-        if (!schema) { uf_test_fail_(__FILE__, __LINE__, "stage '%s' has no schemas/%s.json", s->name, s->name); continue; }
+        if (!schema) {
+            uf_test_fail_(__FILE__, __LINE__, "stage '%s' has no schemas/%s.json", s->name, s->name);
+            continue;
+        }
         cJSON *j = cJSON_Parse(schema);
         if (!j || !cJSON_IsObject(cJSON_GetObjectItemCaseSensitive(j, "properties")))
             uf_test_fail_(__FILE__, __LINE__, "schema of '%s' is not an object with properties", s->name);
@@ -136,7 +139,8 @@ static void stage_texts_should_be_ascii(void) {
         for (int io = 0; io < 2; io++)
             for (const uf_port *p = io ? s->outputs : s->inputs; p && p->name; p++)
                 if (non_ascii(p->summary) >= 0)
-                    uf_test_fail_(__FILE__, __LINE__, "the summary of port '%s' of '%s' is not ASCII", p->name, s->name);
+                    uf_test_fail_(__FILE__, __LINE__, "the summary of port '%s' of '%s' is not ASCII", p->name,
+                                  s->name);
     }
 }
 
