@@ -3,7 +3,7 @@
  *
  * u-Unwrap3D: meshtools.marching_cubes_mesh_binary(vol, presmooth, contourlevel, remesh,
  * remesh_method, remesh_samples, predecimate, min_mesh_size, keep_largest_only,
- * min_comp_size, split_mesh, upsamplemethod, pad_width) (spec step0-1 §9):
+ * min_comp_size, split_mesh, upsamplemethod, pad_width):
  *   1. presmooth σ (null: none): skimage gaussian = scipy gaussian_filter, mode 'nearest',
  *      truncate 4, then divided by its maximum (an all-zero volume has no surface: error);
  *   2. pad_width zero layers; marching cubes (Lewiner, stages/core/isosurface/marching_cubes.h) at
@@ -41,15 +41,6 @@
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/remesh/surface_remesh.h"
 #include "stages/stages.h"
-
-const uf_port marching_cubes_mesh_binary_inputs[] = {
-    {"binary", "volume", 0, "the object, > 0 inside (any dtype, cast to float64), mesh axis order"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port marching_cubes_mesh_binary_outputs[] = {
-    {"mesh", "mesh", 0, "the surface in voxel index coordinates, faces outward"},
-    {NULL, NULL, 0, NULL},
-};
 
 static int to_double(const geo_volume *v, double **out, uf_error *err) {
     size_t n = geo_volume_count(v);

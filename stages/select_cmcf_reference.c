@@ -4,8 +4,10 @@
  * As the notebook: ind = inds[0], or 0 when there is none (the `ind` parameter overrides
  * it); cMCF_mesh_S is the input surface (same faces, same vertex colours) with vertices
  * Usteps[..., ind] — the mesh after ind flow steps, one step before the mesh whose
- * curvature is gauss_curvature_iter[ind] (reference §0.3 pitfall 1; kept as is).  Its
- * Euler number (trimesh's χ, §8) is a metric: the seed shrinkwraps when it is not 2.
+ * curvature is gauss_curvature_iter[ind] (the seed's off-by-one, kept as is so that the
+ * reference shape is the seed's; docs/COMPATIBILITY.md).  Its Euler number (trimesh's
+ * euler_number: referenced vertices - unique edges + faces, on the mesh as it is) is a
+ * metric: the seed shrinkwraps when it is not 2.
  * The figure: ⟨|K|⟩ against 1..K with dashed lines at every index in inds, x limits
  * [0, K], 'Iteration Number' / 'Abs. Gaussian Curvature' (the seed's plot).
  *
@@ -19,20 +21,6 @@
 #include "stages/core/plot/curve_plot.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/stages.h"
-
-const uf_port select_cmcf_reference_inputs[] = {
-    {"mesh", "mesh", 0, "the surface the flow started from (faces and colours are kept)"},
-    {"iterations", "record", 0, "the flow's iterations (v: n×3×(K+1))"},
-    {"measures", "record", 0, "the flow's measures (gauss_curvature_iter, ...)"},
-    {"inds", "record", 0, "the change points (find_all_curvature_cutoff_index)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port select_cmcf_reference_outputs[] = {
-    {"mesh", "mesh", 0, "cMCF_mesh_S: the input surface at iteration ind"},
-    {"measures", "record", 0, "the measures with ind and inds added"},
-    {"plot", "plot", 0, "the Gaussian-curvature curve with the change points dashed"},
-    {NULL, NULL, 0, NULL},
-};
 
 static const geo_field *field(const geo_record *r, const char *name, geo_class cls, uf_error *err) {
     const geo_field *f = r ? geo_record_get(r, name) : NULL;
@@ -81,7 +69,7 @@ int select_cmcf_reference_run(uf_stage_ctx *sc, uf_error *err) {
     /* ---- compute ---- */
     size_t ni = rc ? 0 : count(fi), steps = 0;
     if (!rc && (v->rank != 3 || v->dims[0] != (size_t)m.nv || v->dims[1] != 3))
-        rc = UF_ERR(err, UF_EINVAL, NULL, "the iterations are not %d×3×K for this mesh", m.nv);
+        rc = UF_ERR(err, UF_EINVAL, NULL, "the iterations are not %d x 3 x K for this mesh", m.nv);
     if (!rc) steps = v->dims[2];
     long long ind = has_ind ? want : ni ? ((const int64_t *)fi->data)[0] : 0;
     if (!rc && (ind < 0 || (size_t)ind >= steps))

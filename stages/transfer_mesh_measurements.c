@@ -3,8 +3,8 @@
  *
  * u-Unwrap3D: meshtools.transfer_mesh_measurements(source_mesh, target_mesh_vertices,
  * source_mesh_vertex_scalars, source_mesh_vertex_labels) → (match_params, target_scalars,
- * target_labels) (spec step0-1 §12).  Every target vertex p is matched to its closest point q
- * on the source surface (unsigned Euclidean, over all triangles: a CGAL AABB tree,
+ * target_labels).  Every target vertex p is matched to its closest point q on the source
+ * surface (unsigned Euclidean, over all triangles: a CGAL AABB tree,
  * stages/cgal/cgal_shim.h), with the face tri_id it lies on and the 'cross' barycentrics of q
  * in that face (spatial/barycentric.h); a scalar is Σ λ_k s(corner k), a label the mode of the
  * three corner labels (ties: the smallest).  Where q is equidistant from several faces
@@ -27,19 +27,6 @@
 #include "stages/glue/artifact.h"
 #include "stages/core/spatial/barycentric.h"
 #include "stages/stages.h"
-
-const uf_port transfer_mesh_measurements_inputs[] = {
-    {"source", "mesh", 0, "the surface carrying the vertex scalars"},
-    {"target", "mesh", 0, "the mesh whose vertices receive them"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port transfer_mesh_measurements_outputs[] = {
-    {"mesh", "mesh", 0, "the target mesh with the transferred vertex scalars"},
-    {"match_params", "record", 0, "tri_id (1×n, source face), barycentric (n×3), distance (1×n)"},
-    {"target_scalars", "record", UF_PORT_OPTIONAL, "one 1×n row per interpolated scalar"},
-    {"target_labels", "record", UF_PORT_OPTIONAL, "one 1×n row per transferred label"},
-    {NULL, NULL, 0, NULL},
-};
 
 static int listed(const cJSON *a, const char *name) {
     const cJSON *e;
