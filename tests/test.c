@@ -51,3 +51,23 @@ char *uf_test_tmpdir(void) {
     if (r) strcpy(r, tmpl);
     return r;
 }
+
+char *uf_test_read_file(const char *path, size_t *n) {
+    FILE *f = fopen(path, "rb");
+    size_t len = 0, cap = 4096, k;
+    char *b = f ? malloc(cap) : NULL;
+    while (b && (k = fread(b + len, 1, cap - len - 1, f)) > 0)
+        if ((len += k) + 1 == cap) {
+            char *bigger = realloc(b, cap *= 2);
+            if (!bigger) free(b);
+            b = bigger;
+        }
+    if (b && ferror(f)) {
+        free(b);
+        b = NULL;
+    }
+    if (f) fclose(f);
+    if (b) b[len] = '\0';
+    if (n) *n = b ? len : 0;
+    return b;
+}

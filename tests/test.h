@@ -22,6 +22,10 @@ const char *uf_test_source_dir(void);
 const char *uf_test_shared_dir(void);
 /* A fresh empty temporary directory for this test (caller frees with free()). */
 char *uf_test_tmpdir(void);
+/* The whole file, NUL-terminated (caller frees with free()), its size without the NUL in *n
+ * (may be NULL); NULL when it cannot be read.  For tests that do not link the engine; the
+ * others use uf_fs_read_all (engine/fs.h). */
+char *uf_test_read_file(const char *path, size_t *n);
 
 #define UF_RUN(fn) uf_test_run_(#fn, fn)
 #define CHECK(c) do { if (!(c)) uf_test_fail_(__FILE__, __LINE__, "check failed: %s", #c); } while (0)

@@ -20,19 +20,6 @@ static char *path_in(const char *dir, const char *name) {
     return p;
 }
 
-static unsigned char *slurp(const char *path, size_t *n) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    unsigned char *b = malloc((size_t)len + 1);
-    *n = fread(b, 1, (size_t)len, f);
-    b[*n] = 0;
-    fclose(f);
-    return b;
-}
-
 /* Every class, an N-d array (0..23 in column-major order), an empty array, a nested struct,
  * a non-ASCII string. */
 static geo_record *sample_record(void) {
@@ -131,7 +118,7 @@ static void two_writes_should_give_identical_bytes_with_a_dateless_header(void) 
     CHECK_OK(geo_record_write_mat(p1, r, &err), &err);
     CHECK_OK(geo_record_write_mat(p2, r, &err), &err);
     size_t n1 = 0, n2 = 0;
-    unsigned char *b1 = slurp(p1, &n1), *b2 = slurp(p2, &n2);
+    char *b1 = uf_test_read_file(p1, &n1), *b2 = uf_test_read_file(p2, &n2);
     CHECK(b1 && b2 && n1 == n2 && n1 > 128 && !memcmp(b1, b2, n1));
     if (b1 && n1 > 128) {
         const char *want = "MATLAB 5.0 MAT-file, written by unwrapflow";
@@ -315,9 +302,9 @@ static void json_should_squeeze_nest_row_major_and_keep_field_order(void) {
     geo_record_add_struct(r, "sub", sub, &err);
     CHECK_OK(geo_record_write_json(p, r, &err), &err);
     size_t n = 0;
-    unsigned char *txt = slurp(p, &n);
-    CHECK(txt && strstr((char *)txt, "\"h\": 0.1,") && strstr((char *)txt, "\"f\": 0.1,"));
-    CHECK(txt && strstr((char *)txt, "[1, 2.5, null, -1e-300]"));
+    char *txt = uf_test_read_file(p, &n);
+    CHECK(txt && strstr(txt, "\"h\": 0.1,") && strstr(txt, "\"f\": 0.1,"));
+    CHECK(txt && strstr(txt, "[1, 2.5, null, -1e-300]"));
     free(txt);
     if (have_python("json")) {
         FILE *fp = fopen(py, "w");
@@ -346,9 +333,9 @@ static void publishing_a_record_as_json_should_match_the_direct_json(void) {
     CHECK_OK(geo_record_write_json(j1, r, &err), &err);
     CHECK_OK(uf_convert_record(m, j2, "json", &err), &err);
     size_t n1 = 0, n2 = 0;
-    unsigned char *b1 = slurp(j1, &n1), *b2 = slurp(j2, &n2);
+    char *b1 = uf_test_read_file(j1, &n1), *b2 = uf_test_read_file(j2, &n2);
     CHECK(b1 && b2 && n1 == n2 && n1 > 100 && !memcmp(b1, b2, n1));
-    CHECK(b1 && strstr((char *)b1, "\"nd\": [\n    [\n      [0.5, 6.5, 12.5, 18.5]") != NULL);
+    CHECK(b1 && strstr(b1, "\"nd\": [\n    [\n      [0.5, 6.5, 12.5, 18.5]") != NULL);
     free(b1);
     free(b2);
     CHECK_INT(uf_convert_record(m, j2, "csv", &err), UF_EINVAL);

@@ -34,20 +34,6 @@ static const char *write_text(const char *name, const char *text) {
     return write_bytes(name, text, strlen(text));
 }
 
-static char *slurp(const char *path, size_t *n) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long sz = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)sz + 1);
-    if (fread(s, 1, (size_t)sz, f) != (size_t)sz) sz = 0;
-    s[sz] = 0;
-    fclose(f);
-    if (n) *n = (size_t)sz;
-    return s;
-}
-
 static const char *data_path(const char *name) {
     static char p[4096];
     snprintf(p, sizeof p, "%s/tests/data/%s", uf_test_source_dir(), name);
@@ -225,7 +211,7 @@ static void obj_writer_should_match_trimesh_export_text(void) {
     memcpy(m.F, F, sizeof F);
     const char *p = tmp_path("w.obj");
     CHECK_OK(geo_mesh_write_obj(p, &m, &err), &err);
-    char *got = slurp(p, NULL);
+    char *got = uf_test_read_file(p, NULL);
     CHECK_STR(got, "# https://github.com/mikedh/trimesh\n"
                    "v 1.50000000 -0.00000000 0.66666667\n"
                    "v 123.45678901 0.00000000 0.00000000\n"
@@ -235,7 +221,7 @@ static void obj_writer_should_match_trimesh_export_text(void) {
     m.rgba = calloc(12, 1);
     m.rgba[0] = 94; m.rgba[1] = 1; m.rgba[2] = 255;
     CHECK_OK(geo_mesh_write_obj(p, &m, &err), &err);
-    got = slurp(p, NULL);
+    got = uf_test_read_file(p, NULL);
     CHECK(got && strstr(got, "v 1.50000000 -0.00000000 0.66666667 0.36862745 0.00392157 1.00000000\n"));
     free(got);
     geo_mesh_free(&m);
@@ -285,7 +271,7 @@ static int cmp_ll(const void *a, const void *b) {
 /* Independent scan of an OFF file: counts and χ = V_referenced − E + F by brute force. */
 static void off_counts(const char *path, int *nv, int *nf, long *chi) {
     size_t n;
-    char *s = slurp(path, &n);
+    char *s = uf_test_read_file(path, &n);
     char *save, *line = strtok_r(s, "\n", &save);
     int state = 0, v = 0, f = 0, iv = 0, jf = 0;
     int (*faces)[3] = NULL;
@@ -502,9 +488,9 @@ static void ply_write_then_read_should_give_back_the_same_mesh_and_bytes(void) {
     CHECK(b.rgba && memcmp(a.rgba, b.rgba, 160) == 0);
     CHECK(b.n_scalars == 1 && geo_mesh_scalar(&b, "H") && memcmp(geo_mesh_scalar(&b, "H"), a.scalars[0], 40 * sizeof(double)) == 0);
     size_t n1, n2;
-    char *s1 = slurp(p, &n1);
+    char *s1 = uf_test_read_file(p, &n1);
     CHECK_OK(geo_mesh_write_ply(tmp_path("rt2.ply"), &b, &err), &err);
-    char *s2 = slurp(tmp_path("rt2.ply"), &n2);
+    char *s2 = uf_test_read_file(tmp_path("rt2.ply"), &n2);
     CHECK(n1 == n2 && memcmp(s1, s2, n1) == 0);
     CHECK_INT(n1, strlen(s1) + 40 * (24 + 4 + 8) + 60 * 13); /* header text, then exactly the rows */
     free(s1); free(s2);
@@ -543,7 +529,7 @@ static void obj_and_off_write_then_read_should_give_back_the_mesh(void) {
 static void obj_real_mesh_should_have_its_line_counts_and_first_vertex(void) {
     const char *p = data_path("lamellipodia_protrusion_01.obj");
     size_t n;
-    char *s = slurp(p, &n);
+    char *s = uf_test_read_file(p, &n);
     int nv = 0, nf = 0;
     double x0[6] = {0};
     for (char *q = s; q && *q; q = strchr(q, '\n') ? strchr(q, '\n') + 1 : NULL) {
@@ -579,7 +565,7 @@ static void publish_conversion_should_write_each_format_from_the_canonical_ply(v
     CHECK_OK(uf_convert_mesh(src, obj, "obj", &err), &err);
     CHECK_OK(geo_mesh_write_obj(direct, &a, &err), &err);
     size_t n1, n2;
-    char *s1 = slurp(obj, &n1), *s2 = slurp(direct, &n2);
+    char *s1 = uf_test_read_file(obj, &n1), *s2 = uf_test_read_file(direct, &n2);
     CHECK(s1 && s2 && n1 == n2 && memcmp(s1, s2, n1) == 0);
     free(s1);
     free(s2);

@@ -15,19 +15,7 @@ static char *path_in(const char *dir, const char *name) {
     return p;
 }
 
-static unsigned char *slurp(const char *path, size_t *n) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    unsigned char *b = malloc((size_t)len + 1);
-    *n = fread(b, 1, (size_t)len, f);
-    fclose(f);
-    return b;
-}
-
-static int contains(const unsigned char *hay, size_t n, const void *needle, size_t m) {
+static int contains(const char *hay, size_t n, const void *needle, size_t m) {
     for (size_t i = 0; i + m <= n; i++)
         if (!memcmp(hay + i, needle, m)) return 1;
     return 0;
@@ -114,7 +102,7 @@ static void two_writes_should_give_identical_bytes(void) {
     CHECK_OK(geo_volume_write_tiff(p1, &v, &err), &err);
     CHECK_OK(geo_volume_write_tiff(p2, &v, &err), &err);
     size_t n1 = 0, n2 = 0;
-    unsigned char *b1 = slurp(p1, &n1), *b2 = slurp(p2, &n2);
+    char *b1 = uf_test_read_file(p1, &n1), *b2 = uf_test_read_file(p2, &n2);
     CHECK(b1 && b2 && n1 == n2 && !memcmp(b1, b2, n1));
     CHECK(b1 && b1[0] == 'I' && b1[1] == 'I' && b1[2] == 42); /* little-endian classic TIFF */
     /* ImageJ reads a stack as one block from the first page's offset: the pixels of all
@@ -137,7 +125,7 @@ static void forced_bigtiff_should_be_bigtiff_and_read_back(void) {
     const geo_tiff_opts o = {.force_bigtiff = 1};
     CHECK_OK(geo_volume_write_tiff_opts(p, &v, &o, &err), &err);
     size_t n = 0;
-    unsigned char *b = slurp(p, &n);
+    char *b = uf_test_read_file(p, &n);
     CHECK(b && n > 16 && b[0] == 'I' && b[1] == 'I' && b[2] == 43 && b[3] == 0 && b[4] == 8);
     free(b);
     CHECK_OK(geo_volume_read_tiff(p, &back, &err), &err);
@@ -266,7 +254,7 @@ static void publishing_a_volume_as_tiff_should_copy_its_bytes(void) {
     CHECK_OK(geo_volume_write_tiff(p, &v, &err), &err);
     CHECK_OK(uf_convert_volume(p, q, "tiff", &err), &err);
     size_t n1 = 0, n2 = 0;
-    unsigned char *b1 = slurp(p, &n1), *b2 = slurp(q, &n2);
+    char *b1 = uf_test_read_file(p, &n1), *b2 = uf_test_read_file(q, &n2);
     CHECK(b1 && b2 && n1 == n2 && !memcmp(b1, b2, n1));
     free(b1);
     free(b2);

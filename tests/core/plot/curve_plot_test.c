@@ -10,20 +10,6 @@
 
 #include "tests/test.h"
 
-static char *slurp(const char *p, long *n) {
-    FILE *f = fopen(p, "rb");
-    *n = -1;
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    *n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)*n + 1);
-    if (fread(s, 1, (size_t)*n, f) != (size_t)*n) *n = -1;
-    s[*n > 0 ? *n : 0] = 0;
-    fclose(f);
-    return s;
-}
-
 static void svg_is_deterministic_and_png_round_trips(void) {
     double x[30], y[30], marks[2] = {6, 20};
     for (int k = 0; k < 30; k++) x[k] = k + 1, y[k] = 1e-3 * exp(-k / 5.0);
@@ -36,14 +22,14 @@ static void svg_is_deterministic_and_png_round_trips(void) {
     uf_error_clear(&err);
     CHECK_OK(geo_curve_plot_svg(a, &p, &err), &err);
     CHECK_OK(geo_curve_plot_svg(b, &p, &err), &err);
-    long na, nb;
-    char *sa = slurp(a, &na), *sb = slurp(b, &nb);
-    CHECK(sa && sb && na > 1000 && na == nb && !memcmp(sa, sb, (size_t)na));
+    size_t na, nb;
+    char *sa = uf_test_read_file(a, &na), *sb = uf_test_read_file(b, &nb);
+    CHECK(sa && sb && na > 1000 && na == nb && !memcmp(sa, sb, na));
     CHECK(sa && strstr(sa, "<svg") && strstr(sa, "unwrapflow-curve-plot"));
     CHECK_OK(geo_curve_plot_png(pa, &p, 2.0, &err), &err);
     CHECK_OK(geo_curve_plot_svg_to_png(a, pb, 2.0, &err), &err);
-    char *qa = slurp(pa, &na), *qb = slurp(pb, &nb);
-    CHECK(qa && qb && na > 1000 && na == nb && !memcmp(qa, qb, (size_t)na));
+    char *qa = uf_test_read_file(pa, &na), *qb = uf_test_read_file(pb, &nb);
+    CHECK(qa && qb && na > 1000 && na == nb && !memcmp(qa, qb, na));
     CHECK(qa && !memcmp(qa, "\x89PNG", 4));
     free(sa), free(sb), free(qa), free(qb);
     FILE *f = fopen(b, "w");
