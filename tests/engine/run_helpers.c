@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "engine/fs.h"
 #include "tests/engine/test_stages.h"
 
 void th_write(const char *path, const char *text) {
@@ -15,17 +16,8 @@ void th_write(const char *path, const char *text) {
 }
 
 char *th_read(const char *path) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 1024, n = 0, k;
-    char *b = malloc(cap);
-    while (b && (k = fread(b + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (n + 1 >= cap) b = realloc(b, cap *= 2);
-    }
-    fclose(f);
-    if (b) b[n] = '\0';
-    return b;
+    uf_error err = {0};
+    return uf_fs_read_all(path, NULL, NULL, &err);
 }
 
 int th_count(const char *counter, const char *tag) {

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "engine/fs.h"
 #include "engine/yaml_doc.h"
 #include "tests/engine/workflow_fixture.h"
 #include "tests/test.h"
@@ -200,16 +201,13 @@ static void every_schema_in_the_schemas_folder_should_compile(void) {
         char file[8192], name[256];
         snprintf(file, sizeof file, "%s/%s", path, e->d_name);
         snprintf(name, sizeof name, "%.*s", (int)(len - 5), e->d_name);
-        FILE *f = fopen(file, "rb");
-        static char text[1 << 16];
-        size_t k = f ? fread(text, 1, sizeof text - 1, f) : 0;
-        if (f) fclose(f);
-        text[k] = '\0';
         uf_error err;
         uf_error_clear(&err);
-        uf_schema *s = uf_schema_compile(name, text, &err);
+        char *text = uf_fs_read_all(file, NULL, NULL, &err);
+        uf_schema *s = text ? uf_schema_compile(name, text, &err) : NULL;
         if (!s) uf_test_fail_(__FILE__, __LINE__, "%s: %s", e->d_name, err.msg);
         uf_schema_free(s);
+        free(text);
         n++;
     }
     closedir(d);

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "engine/fs.h"
 #include "engine/stage.h"
 
 static int count_run(uf_stage_ctx *sc, uf_error *err) {
@@ -21,19 +22,11 @@ static int count_run(uf_stage_ctx *sc, uf_error *err) {
     return 0;
 }
 
+/* The file's bytes (NULL, n = 0, when path is NULL or unreadable). */
 static char *read_file(const char *path, size_t *n) {
+    uf_error err = {0};
     *n = 0;
-    FILE *f = path ? fopen(path, "rb") : NULL;
-    if (!f) return NULL;
-    size_t cap = 256;
-    char *b = malloc(cap);
-    size_t k;
-    while (b && (k = fread(b + *n, 1, cap - *n, f)) > 0) {
-        *n += k;
-        if (*n == cap) b = realloc(b, cap *= 2);
-    }
-    fclose(f);
-    return b;
+    return path ? uf_fs_read_all(path, n, NULL, &err) : NULL;
 }
 
 static int write_out(uf_stage_ctx *sc, const char *a, size_t na, const char *b, size_t nb, uf_error *err) {
