@@ -1,69 +1,39 @@
-/* tests/stages/conformalized_mean_curvature_flow_test.c: the stage through its run function
- * and a real stage context on the oracle's input meshes (read from their .obj, faces in
- * file order): the two MAT records as the seed saves them (names, order, classes, shapes),
- * agreement with u-Unwrap3D's iterations (1e-6 relative) and measures, every `solver`
- * value, the metrics, and a flow of zero iterations. */
-#include <cjson/cJSON.h>
+/* tests/stages/conformalized_mean_curvature_flow_test.c: the stage on the stage harness on the
+ * oracle's input meshes (read from their .obj, faces in file order): the two MAT records as
+ * the seed saves them (names, order, classes, shapes), agreement with u-Unwrap3D's
+ * iterations (1e-6 relative) and measures, every `solver` value, the metrics, and a flow of
+ * zero iterations. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include "engine/stagectx.h"
-#include "stages/core/io/mat_io.h"
-#include "stages/core/io/mesh_io.h"
-#include "stages/stages.h"
-#include "tests/core/cmcf_oracle.h"
-#include "tests/test.h"
-
 #include <unistd.h>
 
-static const uf_stage kStage = {"conformalized_mean_curvature_flow", 1, "test",
-                                conformalized_mean_curvature_flow_inputs,
-                                conformalized_mean_curvature_flow_outputs,
-                                conformalized_mean_curvature_flow_run};
+#include "tests/core/cmcf_oracle.h"
+#include "tests/stages/stage_harness.h"
+#include "tests/test.h"
 
 typedef struct outcome {
-    int rc;
+    uf_harness h;
     geo_record *it, *ms;
-    cJSON *metrics;
 } outcome;
 
-static outcome run(const char *mesh_ply, int max_iter, const char *solver, char *dir) {
-    outcome o = {0, NULL, NULL, NULL};
-    uf_error err;
-    uf_error_clear(&err);
-    char p_it[4096], p_ms[4096];
-    snprintf(p_it, sizeof p_it, "%s/it.mat", dir);
-    snprintf(p_ms, sizeof p_ms, "%s/ms.mat", dir);
-    remove(p_it), remove(p_ms);
-    cJSON *params = cJSON_CreateObject();
-    cJSON_AddNumberToObject(params, "max_iter", max_iter);
-    cJSON_AddNumberToObject(params, "delta", 1e-4);
-    cJSON_AddBoolToObject(params, "rescale_output", 1);
-    cJSON_AddBoolToObject(params, "conformalize", 1);
-    cJSON_AddBoolToObject(params, "robust_L", 0);
-    cJSON_AddNumberToObject(params, "mollify_factor", 1e-5);
-    cJSON_AddStringToObject(params, "solver", solver);
-    const char *ins[1] = {mesh_ply};
-    char *outs[2] = {p_it, p_ms};
-    uf_stage_ctx sc;
-    CHECK_OK(uf_stage_ctx_init(&sc, &kStage, params, ins, outs, NULL, -1, &err), &err);
-    o.rc = conformalized_mean_curvature_flow_run(&sc, &err);
-    if (!o.rc) {
-        o.it = geo_record_read_mat(p_it, &err);
-        o.ms = geo_record_read_mat(p_ms, &err);
-        CHECK(o.it && o.ms);
-        o.metrics = cJSON_Duplicate(sc.metrics, 1);
+static void run(outcome *o, const char *mesh_ply, int max_iter, const char *solver) {
+    char params[512];
+    snprintf(params, sizeof params, "{\"max_iter\": %d, \"delta\": 1e-4, \"rescale_output\": true, \"conformalize\": true, "
+             "\"robust_L\": false, \"mollify_factor\": 1e-5, \"solver\": \"%s\"}", max_iter, solver);
+    uf_harness_run(&o->h, "conformalized_mean_curvature_flow", params, (const char *const[]){"mesh", mesh_ply, NULL});
+    o->it = o->ms = NULL;
+    if (!o->h.rc) {
+        o->it = uf_harness_read_record(&o->h, "iterations");
+        o->ms = uf_harness_read_record(&o->h, "measures");
+        CHECK(o->it && o->ms);
     }
-    uf_stage_ctx_free(&sc);
-    cJSON_Delete(params);
-    return o;
 }
 
 static void outcome_free(outcome *o) {
     geo_record_free(o->it), geo_record_free(o->ms);
-    cJSON_Delete(o->metrics);
+    uf_harness_free(&o->h);
 }
 
 static const geo_field *get(const geo_record *r, size_t i, const char *name, geo_class cls) {
@@ -100,8 +70,9 @@ static void check_against_oracle(const char *name, const char *solver) {
         free(dir);
         return;
     }
-    outcome o = run(ply, 50, solver, dir);
-    CHECK_INT(o.rc, 0);
+    outcome o;
+    run(&o, ply, 50, solver);
+    CHECK_INT(o.h.rc, 0);
     snprintf(mat, sizeof mat, "%s/reference/oracle/%s/step1_cMCF.mat", uf_test_shared_dir(), name);
     size_t n = 0, d[3];
     double *U = ox_read(mat, "Usteps", &n, d);
@@ -128,10 +99,9 @@ static void check_against_oracle(const char *name, const char *solver) {
             CHECK_NEAR(((const double *)mf->data)[k], ref[k], 1e-8 * fabs(ref[k]) + 1e-12);
         free(ref);
     }
-    const cJSON *s = cJSON_GetObjectItemCaseSensitive(o.metrics, "solver");
-    CHECK(cJSON_IsString(s) && strstr(s->valuestring, solver) && strstr(s->valuestring, "cholmod"));
-    const cJSON *it = cJSON_GetObjectItemCaseSensitive(o.metrics, "iterations");
-    CHECK(cJSON_IsNumber(it) && it->valuedouble == 50);
+    const char *s = uf_harness_metric_string(&o.h, "solver");
+    CHECK(s && strstr(s, solver) && strstr(s, "cholmod"));
+    CHECK(uf_harness_metric(&o.h, "iterations") == 50);
     free(U);
     outcome_free(&o);
     remove(ply);
@@ -156,20 +126,22 @@ static void every_solver_name_runs_and_zero_iterations_keep_the_input(void) {
     }
     const char *solvers[] = {"scipy", "cholmod", "cholmod-pcg"};
     for (int k = 0; k < 3; k++) {
-        outcome o = run(ply, 2, solvers[k], dir);
-        CHECK_INT(o.rc, 0);
+        outcome o;
+        run(&o, ply, 2, solvers[k]);
+        CHECK_INT(o.h.rc, 0);
         const geo_field *v = get(o.it, 0, "v", GEO_CLASS_DOUBLE);
         CHECK(v && v->dims[2] == 3);
         outcome_free(&o);
     }
-    outcome o = run(ply, 0, "pardiso", dir);
-    CHECK_INT(o.rc, 0);
+    outcome o;
+    run(&o, ply, 0, "pardiso");
+    CHECK_INT(o.h.rc, 0);
     const geo_field *v = get(o.it, 0, "v", GEO_CLASS_DOUBLE), *g = get(o.ms, 2, "gauss_curvature_iter", GEO_CLASS_DOUBLE);
     CHECK(v && v->dims[2] == 1);
     CHECK(g && g->dims[1] == 0);
     outcome_free(&o);
-    o = run(ply, 1, "mkl", dir);
-    CHECK(o.rc == UF_EINVAL);
+    run(&o, ply, 1, "mkl");
+    CHECK(o.h.rc == UF_EINVAL);
     outcome_free(&o);
     remove(ply);
     rmdir(dir);

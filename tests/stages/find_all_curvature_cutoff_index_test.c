@@ -1,6 +1,6 @@
-/* tests/stages/find_all_curvature_cutoff_index_test.c: the stage on the oracle's curves
- * (change points exactly u-Unwrap3D's), on hand curves for avg_fnc and absval, and its
- * record (inds int64 1×n, residual 1×K) and metrics. */
+/* tests/stages/find_all_curvature_cutoff_index_test.c: the stage on the stage harness, on the
+ * oracle's curves (change points exactly u-Unwrap3D's), on hand curves for avg_fnc and absval,
+ * and its record (inds int64 1×n, residual 1×K) and metrics. */
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
@@ -8,41 +8,27 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "engine/stagectx.h"
-#include "stages/core/io/mat_io.h"
-#include "stages/stages.h"
 #include "tests/core/cmcf_oracle.h"
+#include "tests/stages/stage_harness.h"
 #include "tests/test.h"
-
-static const uf_stage kStage = {"find_all_curvature_cutoff_index", 1, "test",
-                                find_all_curvature_cutoff_index_inputs,
-                                find_all_curvature_cutoff_index_outputs,
-                                find_all_curvature_cutoff_index_run};
 
 /* runs on curve x; returns the inds (count in *n, −1 on failure) and the residual in res */
 static int run(const double *x, int n, const char *avg, int absval, int winsize, double *res, int *inds) {
-    char *dir = uf_test_tmpdir(), pin[4096], pout[4096];
+    char *dir = uf_test_tmpdir(), pin[4096], params[512];
     snprintf(pin, sizeof pin, "%s/in.mat", dir);
-    snprintf(pout, sizeof pout, "%s/out.mat", dir);
     uf_error err;
     uf_error_clear(&err);
     geo_record *in = geo_record_new();
     CHECK_OK(geo_record_add_row(in, "gauss_curvature_iter", x, (size_t)n, &err), &err);
     CHECK_OK(geo_record_write_mat(pin, in, &err), &err);
     geo_record_free(in);
-    cJSON *params = cJSON_CreateObject();
-    cJSON_AddStringToObject(params, "avg_fnc", avg);
-    cJSON_AddBoolToObject(params, "absval", absval);
-    cJSON_AddNumberToObject(params, "winsize", winsize);
-    cJSON_AddNumberToObject(params, "min_peak_height", 1e-7);
-    cJSON_AddNumberToObject(params, "min_peak_distance", 5);
-    const char *ins[1] = {pin};
-    char *outs[1] = {pout};
-    uf_stage_ctx sc;
-    CHECK_OK(uf_stage_ctx_init(&sc, &kStage, params, ins, outs, NULL, -1, &err), &err);
-    int rc = find_all_curvature_cutoff_index_run(&sc, &err), np = -1;
-    CHECK_OK(rc, &err);
-    geo_record *out = rc ? NULL : geo_record_read_mat(pout, &err);
+    snprintf(params, sizeof params, "{\"avg_fnc\": \"%s\", \"absval\": %s, \"winsize\": %d, \"min_peak_height\": 1e-7, "
+             "\"min_peak_distance\": 5}", avg, absval ? "true" : "false", winsize);
+    uf_harness h;
+    int np = -1, rc = uf_harness_run(&h, "find_all_curvature_cutoff_index", params,
+                                     (const char *const[]){"measures", pin, NULL});
+    CHECK_OK(rc, &h.err);
+    geo_record *out = rc ? NULL : uf_harness_read_record(&h, "inds");
     if (out) {
         CHECK_INT(out->n, 2);
         const geo_field *fi = geo_record_get(out, "inds"), *fr = geo_record_get(out, "residual");
@@ -53,13 +39,12 @@ static int run(const double *x, int n, const char *avg, int absval, int winsize,
             for (int k = 0; k < np; k++) inds[k] = (int)((const int64_t *)fi->data)[k];
             memcpy(res, fr->data, sizeof *res * (size_t)n);
         }
-        const cJSON *m = cJSON_GetObjectItemCaseSensitive(sc.metrics, "n_peaks");
+        const cJSON *m = cJSON_GetObjectItemCaseSensitive(uf_harness_metrics(&h), "n_peaks");
         CHECK(cJSON_IsNumber(m) && m->valuedouble == np);
     }
     geo_record_free(out);
-    uf_stage_ctx_free(&sc);
-    cJSON_Delete(params);
-    remove(pin), remove(pout), rmdir(dir);
+    uf_harness_free(&h);
+    remove(pin), rmdir(dir);
     free(dir);
     return np;
 }

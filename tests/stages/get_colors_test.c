@@ -1,42 +1,14 @@
-/* tests/stages/get_colors_test.c: the get_colors stage run through its context, as the
- * engine's child process runs it: params from the schema's defaults plus overrides, a PLY
- * mesh in, a coloured PLY mesh and a MAT record out. */
+/* tests/stages/get_colors_test.c: the get_colors stage on the stage harness, as the engine's
+ * child process runs it: params from the schema's defaults plus overrides, a PLY mesh in, a
+ * coloured PLY mesh and a MAT record out. */
 #include <cjson/cJSON.h>
 #include <stdlib.h>
 
-#include "engine/schema.h"
-#include "engine/stagectx.h"
 #include "stages/core/plot/colormap.h"
-#include "stages/core/io/mat_io.h"
-#include "stages/core/io/mesh_io.h"
-#include "stages/stages.h"
+#include "tests/stages/stage_harness.h"
 #include "tests/test.h"
 
-static const uf_stage kStage = {"get_colors", 1, "colour a mesh", get_colors_inputs,
-                                get_colors_outputs, get_colors_run};
-
-/* The schema's defaults (params object; caller frees with cJSON_Delete). */
-static cJSON *default_params(void) {
-    char path[4096];
-    snprintf(path, sizeof path, "%s/schemas/get_colors.json", uf_test_source_dir());
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    static char text[1 << 16];
-    size_t n = fread(text, 1, sizeof text - 1, f);
-    fclose(f);
-    text[n] = 0;
-    uf_error err = {0};
-    uf_schema *s = uf_schema_compile("get_colors", text, &err);
-    CHECK_OK(s ? 0 : err.code, &err);
-    cJSON *p = s ? uf_schema_apply(s, NULL, NULL, uf_test_source_dir(), &err) : NULL;
-    CHECK_OK(p ? 0 : err.code, &err);
-    uf_schema_free(s);
-    return p;
-}
-
-static void set_number(cJSON *p, const char *name, double v) {
-    cJSON_ReplaceItemInObjectCaseSensitive(p, name, cJSON_CreateNumber(v));
-}
+static char g_in[4096]; /* test-only: the input mesh, written by main */
 
 /* Six vertices (two triangles) whose H, divided by the voxel size 0.16, is one of the
  * spec's verification values (§4): 0, -1, +1, NaN, +7, and a value whose t·256 is 127.9999. */
@@ -60,33 +32,17 @@ static int write_mesh(const char *path) {
     return rc;
 }
 
-static int run(cJSON *params, const char *in, const char *out_mesh, const char *out_rec, uf_error *err) {
-    uf_stage_ctx sc;
-    const char *inputs[1] = {in};
-    char *outputs[2] = {(char *)out_mesh, (char *)out_rec};
-    int rc = uf_stage_ctx_init(&sc, &kStage, params, inputs, outputs, NULL, -1, err);
-    if (!rc) rc = get_colors_run(&sc, err);
-    uf_stage_ctx_free(&sc);
-    return rc;
+static void run(uf_harness *h, const char *params) {
+    uf_harness_run(h, "get_colors", params, (const char *const[]){"mesh", g_in, NULL});
 }
 
 static void the_seeds_call_should_give_the_spec_colours_on_mesh_and_record(void) {
-    char *dir = uf_test_tmpdir(), in[1024], om[1024], orr[1024];
-    snprintf(in, sizeof in, "%s/in.ply", dir);
-    snprintf(om, sizeof om, "%s/out.ply", dir);
-    snprintf(orr, sizeof orr, "%s/colors.mat", dir);
-    if (write_mesh(in)) return;
-    cJSON *p = default_params();
-    if (!p) return;
-    CHECK_STR(cJSON_GetObjectItem(p, "colormap")->valuestring, "Spectral_r");
-    set_number(p, "scale", 0.16);
-    set_number(p, "vmin", -1);
-    set_number(p, "vmax", 1);
-    uf_error err = {0};
-    CHECK_OK(run(p, in, om, orr, &err), &err);
+    uf_harness h;
+    run(&h, "{\"scale\": 0.16, \"vmin\": -1, \"vmax\": 1}");
+    CHECK_STR(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(h.params, "colormap")), "Spectral_r");
+    CHECK_OK(h.rc, &h.err);
     geo_mesh m;
-    geo_mesh_init(&m);
-    CHECK_OK(geo_mesh_read_ply(om, &m, &err), &err);
+    uf_harness_read_mesh(&h, "mesh", &m);
     const int want[6][3] = {{254, 254, 189}, {94, 79, 162}, {158, 1, 66},
                             {0, 0, 0},       {158, 1, 66},  {254, 254, 190}};
     CHECK(m.rgba != NULL && m.nv == 6);
@@ -95,8 +51,7 @@ static void the_seeds_call_should_give_the_spec_colours_on_mesh_and_record(void)
         CHECK_INT(m.rgba[4 * i + 3], 255);
     }
     CHECK(geo_mesh_scalar(&m, "H") != NULL); /* the scalar travels on */
-    geo_record *r = geo_record_read_mat(orr, &err);
-    CHECK_OK(r ? 0 : err.code, &err);
+    geo_record *r = uf_harness_read_record(&h, "colors");
     const geo_field *f = r ? geo_record_get(r, "colors") : NULL;
     CHECK(f && f->cls == GEO_CLASS_DOUBLE && f->rank == 2 && f->dims[0] == 6 && f->dims[1] == 4);
     if (f && m.rgba) {
@@ -110,24 +65,16 @@ static void the_seeds_call_should_give_the_spec_colours_on_mesh_and_record(void)
     }
     geo_record_free(r);
     geo_mesh_free(&m);
-    cJSON_Delete(p);
-    free(dir);
+    uf_harness_free(&h);
 }
 
 static void defaults_should_autoscale_and_bg_label_should_blank(void) {
-    char *dir = uf_test_tmpdir(), in[1024], om[1024], orr[1024];
-    snprintf(in, sizeof in, "%s/in.ply", dir);
-    snprintf(om, sizeof om, "%s/out.ply", dir);
-    snprintf(orr, sizeof orr, "%s/colors.mat", dir);
-    if (write_mesh(in)) return;
-    cJSON *p = default_params();
-    if (!p) return;
-    cJSON_ReplaceItemInObjectCaseSensitive(p, "colormap", cJSON_CreateString("viridis"));
-    set_number(p, "bg_label", 0.0);
-    uf_error err = {0};
-    CHECK_OK(run(p, in, om, orr, &err), &err);
-    geo_record *r = geo_record_read_mat(orr, &err);
+    uf_harness h;
+    run(&h, "{\"colormap\": \"viridis\", \"bg_label\": 0.0}");
+    CHECK_OK(h.rc, &h.err);
+    geo_record *r = uf_harness_read_record(&h, "colors");
     const geo_field *f = r ? geo_record_get(r, "colors") : NULL;
+    uf_error err = {0};
     geo_colormap vir;
     geo_colormap_get("viridis", &vir, &err);
     if (f) {
@@ -140,44 +87,27 @@ static void defaults_should_autoscale_and_bg_label_should_blank(void) {
         }
     }
     geo_record_free(r);
-    cJSON_Delete(p);
-    free(dir);
+    uf_harness_free(&h);
 }
 
 static void a_missing_scalar_or_inverted_limits_should_fail_clearly(void) {
-    char *dir = uf_test_tmpdir(), in[1024], om[1024], orr[1024];
-    snprintf(in, sizeof in, "%s/in.ply", dir);
-    snprintf(om, sizeof om, "%s/out.ply", dir);
-    snprintf(orr, sizeof orr, "%s/colors.mat", dir);
-    if (write_mesh(in)) return;
-    cJSON *p = default_params();
-    if (!p) return;
-    cJSON_ReplaceItemInObjectCaseSensitive(p, "scalar", cJSON_CreateString("K"));
-    uf_error err = {0};
-    CHECK_INT(run(p, in, om, orr, &err), UF_EINVAL);
-    CHECK(strstr(err.msg, "'K'") != NULL);
-    CHECK(strstr(err.hint, "'H'") != NULL);
-    cJSON_ReplaceItemInObjectCaseSensitive(p, "scalar", cJSON_CreateString("H"));
-    set_number(p, "vmin", 2);
-    set_number(p, "vmax", 1);
-    uf_error_clear(&err);
-    CHECK_INT(run(p, in, om, orr, &err), UF_EINVAL);
-    CHECK(strstr(err.msg, "vmin") != NULL);
-    cJSON_Delete(p);
-    free(dir);
+    uf_harness h;
+    run(&h, "{\"scalar\": \"K\"}");
+    CHECK_INT(h.rc, UF_EINVAL);
+    CHECK(strstr(h.err.msg, "'K'") != NULL);
+    CHECK(strstr(h.err.hint, "'H'") != NULL);
+    uf_harness_free(&h);
+    run(&h, "{\"scalar\": \"H\", \"vmin\": 2, \"vmax\": 1}");
+    CHECK_INT(h.rc, UF_EINVAL);
+    CHECK(strstr(h.err.msg, "vmin") != NULL);
+    uf_harness_free(&h);
 }
 
 /* The schema's colormap enum lists exactly the names the colormap module knows. */
 static void the_schema_enum_should_list_every_supported_colormap(void) {
-    char path[4096];
-    snprintf(path, sizeof path, "%s/schemas/get_colors.json", uf_test_source_dir());
-    FILE *f = fopen(path, "rb");
-    CHECK(f != NULL);
-    if (!f) return;
-    static char text[1 << 16];
-    size_t n = fread(text, 1, sizeof text - 1, f);
-    fclose(f);
-    text[n] = 0;
+    const char *text = uf_harness_schema("get_colors");
+    CHECK(text != NULL);
+    if (!text) return;
     cJSON *j = cJSON_Parse(text);
     const cJSON *e = cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "properties"),
                                                              "colormap"), "enum");
@@ -194,6 +124,10 @@ static void the_schema_enum_should_list_every_supported_colormap(void) {
 }
 
 int main(void) {
+    char *dir = uf_test_tmpdir();
+    snprintf(g_in, sizeof g_in, "%s/in.ply", dir);
+    free(dir);
+    if (write_mesh(g_in)) return uf_test_done();
     UF_RUN(the_seeds_call_should_give_the_spec_colours_on_mesh_and_record);
     UF_RUN(defaults_should_autoscale_and_bg_label_should_blank);
     UF_RUN(a_missing_scalar_or_inverted_limits_should_fail_clearly);

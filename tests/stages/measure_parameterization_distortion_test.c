@@ -5,12 +5,13 @@
  * other faces are refused. */
 #include <math.h>
 
-#include "stages/stages.h"
 #include "tests/core/sphere_fixtures.h"
-#include "tests/stages/sphere_stage_fixture.h"
+#include "tests/stages/stage_harness.h"
+#include "tests/stages/uv_fixtures.h"
 
-static const uf_stage kStage = {"measure_parameterization_distortion", 1, "test", measure_parameterization_distortion_inputs,
-                                measure_parameterization_distortion_outputs, measure_parameterization_distortion_run};
+static void run(uf_harness *h, const char *mesh, const char *param) {
+    uf_harness_run(h, "measure_parameterization_distortion", "{}", (const char *const[]){"mesh", mesh, "param", param, NULL});
+}
 
 static void reference_spheres_give_the_reference_area_distortions(void) {
     double *V; int32_t *F; int nv, nf, n2;
@@ -21,32 +22,37 @@ static void reference_spheres_give_the_reference_area_distortions(void) {
     double *S = sf_read_rows(p2, "sphere_vertices", &n2), *E = sf_read_rows(p3, "equiareal_vertices", &n2);
     size_t nc = 0, d[3];
     double *curve = ox_read(p3, "area_distortion_iter_curve", &nc, d);
-    geo_mesh mr = ss_mesh(V, nv, F, nf), ms = ss_mesh(S, nv, F, nf), me = ss_mesh(E, nv, F, nf);
-    const geo_mesh *a[] = {&mr, &ms, NULL}, *b[] = {&mr, &me, NULL};
-    ss_run R = ss_go(&kStage, "{}", a);
+    char *dir = uf_test_tmpdir(), pr[4200], ps[4200], pe[4200];
+    uv_ply(pr, sizeof pr, dir, "sref.ply", V, nv, F, nf);
+    uv_ply(ps, sizeof ps, dir, "conformal.ply", S, nv, F, nf);
+    uv_ply(pe, sizeof pe, dir, "equiareal.ply", E, nv, F, nf);
+    uf_harness R;
+    run(&R, pr, ps);
     CHECK_OK(R.rc, &R.err);
-    CHECK_NEAR(ss_metric(&R, "mean_area_distortion"), curve[0], 1e-12);
-    CHECK(ss_metric(&R, "mean_quasi_conformal_error") >= 1);
-    CHECK(ss_metric(&R, "mean_MIPS") >= 2);
-    uf_error err;
-    geo_record *rec = geo_record_read_mat(R.out[0], &err);
+    CHECK_NEAR(uf_harness_metric(&R, "mean_area_distortion"), curve[0], 1e-12);
+    CHECK(uf_harness_metric(&R, "mean_quasi_conformal_error") >= 1);
+    CHECK(uf_harness_metric(&R, "mean_MIPS") >= 2);
+    geo_record *rec = uf_harness_read_record(&R, "record");
     const geo_field *q = rec ? geo_record_get(rec, "quasi_conformal_error") : NULL, *ang = rec ? geo_record_get(rec, "angle_distortion") : NULL;
     CHECK(q && q->dims[1] == (size_t)nf && ang && ang->dims[0] == (size_t)nf && ang->dims[1] == 3);
-    printf("  conformal sphere: qc %.5f, area %.5f, MIPS %.5f, |angle| %.3f deg\n", ss_metric(&R, "mean_quasi_conformal_error"),
-           ss_metric(&R, "mean_area_distortion"), ss_metric(&R, "mean_MIPS"), ss_metric(&R, "mean_abs_angle_distortion"));
+    printf("  conformal sphere: qc %.5f, area %.5f, MIPS %.5f, |angle| %.3f deg\n",
+           uf_harness_metric(&R, "mean_quasi_conformal_error"), uf_harness_metric(&R, "mean_area_distortion"),
+           uf_harness_metric(&R, "mean_MIPS"), uf_harness_metric(&R, "mean_abs_angle_distortion"));
     geo_record_free(rec);
-    ss_free(&R);
-    R = ss_go(&kStage, "{}", b);
+    uf_harness_free(&R);
+    run(&R, pr, pe);
     CHECK_OK(R.rc, &R.err);
-    CHECK_NEAR(ss_metric(&R, "mean_area_distortion"), curve[12], 1e-12);
-    printf("  equiareal sphere: qc %.5f, area %.5f\n", ss_metric(&R, "mean_quasi_conformal_error"), ss_metric(&R, "mean_area_distortion"));
-    ss_free(&R);
-    me.F[0] = me.F[1];
-    R = ss_go(&kStage, "{}", b);
+    CHECK_NEAR(uf_harness_metric(&R, "mean_area_distortion"), curve[12], 1e-12);
+    printf("  equiareal sphere: qc %.5f, area %.5f\n", uf_harness_metric(&R, "mean_quasi_conformal_error"),
+           uf_harness_metric(&R, "mean_area_distortion"));
+    uf_harness_free(&R);
+    F[0] = F[1];
+    uv_ply(pe, sizeof pe, dir, "equiareal.ply", E, nv, F, nf);
+    run(&R, pr, pe);
     CHECK_INT(R.rc, UF_EINVAL);
-    ss_free(&R);
-    geo_mesh_free(&mr), geo_mesh_free(&ms), geo_mesh_free(&me);
-    free(S), free(E), free(curve), free(V), free(F);
+    uf_harness_free(&R);
+    uv_remove_dir(dir);
+    free(dir), free(S), free(E), free(curve), free(V), free(F);
 }
 
 int main(void) {

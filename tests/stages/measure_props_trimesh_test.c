@@ -1,31 +1,16 @@
-/* tests/stages/measure_props_trimesh_test.c: the measure_props_trimesh stage through its
- * run function and a real stage context: the MAT record (keys, order, classes), the
- * metrics, and the clean / main_component parameters on meshes of known topology. */
+/* tests/stages/measure_props_trimesh_test.c: the measure_props_trimesh stage on the stage
+ * harness: the MAT record (keys, order, classes), the metrics, and the clean / main_component
+ * parameters on meshes of known topology. */
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "engine/stagectx.h"
-#include "stages/core/io/mat_io.h"
-#include "stages/core/io/mesh_io.h"
-#include "stages/stages.h"
+#include "tests/stages/stage_harness.h"
 #include "tests/test.h"
 
-static const uf_stage kStage = {"measure_props_trimesh", 1, "test", measure_props_trimesh_inputs,
-                                measure_props_trimesh_outputs, measure_props_trimesh_run};
-
-static char *g_dir; /* test-only */
-
-static const char *path_in(const char *name) {
-    static char ring[8][4096]; /* a few live paths at once */
-    static int next;
-    char *p = ring[next++ % 8];
-    if (!g_dir) g_dir = uf_test_tmpdir();
-    snprintf(p, sizeof ring[0], "%s/%s", g_dir, name);
-    return p;
-}
+static char g_in[4096]; /* test-only: the input of the current run, in a folder made by main */
 
 typedef struct props { int convex, volume, watertight, orientability; long long euler; double genus; int ok; } props;
 
@@ -79,21 +64,14 @@ static props run(const geo_mesh *m, int main_component, int clean) {
     memset(&p, 0, sizeof p);
     uf_error err;
     uf_error_clear(&err);
-    char in[4096], out[4096];
-    snprintf(in, sizeof in, "%s", path_in("in.ply"));
-    snprintf(out, sizeof out, "%s", path_in("props.mat"));
-    remove(out);
-    CHECK_OK(geo_mesh_write_ply(in, m, &err), &err);
-    cJSON *params = cJSON_CreateObject();
-    cJSON_AddBoolToObject(params, "main_component", main_component);
-    cJSON_AddBoolToObject(params, "clean", clean);
-    const char *ins[1] = {in};
-    char *outs[1] = {out};
-    uf_stage_ctx sc;
-    CHECK_OK(uf_stage_ctx_init(&sc, &kStage, params, ins, outs, NULL, -1, &err), &err);
-    int rc = measure_props_trimesh_run(&sc, &err);
-    CHECK_OK(rc, &err);
-    geo_record *r = rc ? NULL : geo_record_read_mat(out, &err);
+    CHECK_OK(geo_mesh_write_ply(g_in, m, &err), &err);
+    char params[128];
+    snprintf(params, sizeof params, "{\"main_component\": %s, \"clean\": %s}", main_component ? "true" : "false",
+             clean ? "true" : "false");
+    uf_harness h;
+    int rc = uf_harness_run(&h, "measure_props_trimesh", params, (const char *const[]){"mesh", g_in, NULL});
+    CHECK_OK(rc, &h.err);
+    geo_record *r = rc ? NULL : uf_harness_read_record(&h, "props");
     if (r) {
         CHECK_INT(r->n, 6);
         p.convex = field_logical(r, 0, "convex");
@@ -108,18 +86,18 @@ static props run(const geo_mesh *m, int main_component, int clean) {
         }
         p.ok = 1;
         /* the metrics say the same */
-        const cJSON *mv = cJSON_GetObjectItemCaseSensitive(sc.metrics, "volume");
-        const cJSON *me = cJSON_GetObjectItemCaseSensitive(sc.metrics, "euler_number");
-        const cJSON *mg = cJSON_GetObjectItemCaseSensitive(sc.metrics, "genus");
+        const cJSON *metrics = uf_harness_metrics(&h);
+        const cJSON *mv = cJSON_GetObjectItemCaseSensitive(metrics, "volume");
+        const cJSON *me = cJSON_GetObjectItemCaseSensitive(metrics, "euler_number");
+        const cJSON *mg = cJSON_GetObjectItemCaseSensitive(metrics, "genus");
         CHECK(cJSON_IsBool(mv) && cJSON_IsTrue(mv) == p.volume);
         CHECK(cJSON_IsNumber(me) && me->valuedouble == (double)p.euler);
         CHECK(cJSON_IsNumber(mg) && mg->valuedouble == p.genus);
-        CHECK(cJSON_GetArraySize(sc.metrics) == 6);
+        CHECK(cJSON_GetArraySize(metrics) == 6);
     } else
-        uf_test_fail_(__FILE__, __LINE__, "cannot read the props record: %s", err.msg);
+        uf_test_fail_(__FILE__, __LINE__, "cannot read the props record: %s", h.err.msg);
     geo_record_free(r);
-    uf_stage_ctx_free(&sc);
-    cJSON_Delete(params);
+    uf_harness_free(&h);
     return p;
 }
 
@@ -187,6 +165,9 @@ static void real_knot_should_be_a_genus_one_volume(void) {
 }
 
 int main(void) {
+    char *dir = uf_test_tmpdir();
+    snprintf(g_in, sizeof g_in, "%s/in.ply", dir);
+    free(dir);
     UF_RUN(icosphere_should_report_a_convex_genus_zero_volume);
     UF_RUN(reversed_icosphere_should_be_a_volume_only_after_clean);
     UF_RUN(torus_should_have_genus_one);

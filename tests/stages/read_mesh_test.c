@@ -1,27 +1,13 @@
-/* tests/stages/read_mesh_test.c: the read_mesh stage through its run function and a real
- * stage context (engine/stagectx.h): params, the canonical PLY output and the metrics.
- * Expected values come from the meshes' construction (§1 verification list) or from the
- * files' own headers. */
-#include <cjson/cJSON.h>
+/* tests/stages/read_mesh_test.c: the read_mesh stage on the stage harness: params, the
+ * canonical PLY output and the metrics.  Expected values come from the meshes' construction
+ * (§1 verification list) or from the files' own headers. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "engine/stagectx.h"
-#include "stages/core/io/mat_io.h"
-#include "stages/core/io/mesh_io.h"
 #include "stages/core/mesh/mesh_topology.h"
-#include "stages/stages.h"
+#include "tests/stages/stage_harness.h"
 #include "tests/test.h"
-
-static const uf_stage kStage = {"read_mesh", 1, "test", read_mesh_inputs, read_mesh_outputs, read_mesh_run};
-
-typedef struct run_result {
-    int rc;
-    uf_error err;
-    geo_mesh mesh;
-    double n_vertices, n_faces, n_components;
-} run_result;
 
 static char *g_dir; /* test-only */
 
@@ -41,40 +27,15 @@ static const char *write_text(const char *name, const char *text) {
     return p;
 }
 
-static double metric(const uf_stage_ctx *sc, const char *name) {
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(sc->metrics, name);
-    return cJSON_IsNumber(v) ? v->valuedouble : -1;
-}
-
-static run_result run(const char *meshfile_arg, int keep_largest, int process, int validate) {
-    char meshfile[4096]; /* path_in's buffer is reused below */
-    snprintf(meshfile, sizeof meshfile, "%s", meshfile_arg);
-    run_result r;
-    memset(&r, 0, sizeof r);
-    geo_mesh_init(&r.mesh);
-    cJSON *params = cJSON_CreateObject();
-    cJSON_AddStringToObject(params, "meshfile", meshfile);
-    cJSON_AddBoolToObject(params, "keep_largest_only", keep_largest);
-    cJSON_AddBoolToObject(params, "process", process);
-    cJSON_AddBoolToObject(params, "validate", validate);
-    char out[4096];
-    snprintf(out, sizeof out, "%s", path_in("out.ply"));
-    remove(out);
-    char *outs[1] = {out};
-    uf_stage_ctx sc;
-    CHECK_OK(uf_stage_ctx_init(&sc, &kStage, params, NULL, outs, NULL, -1, &r.err), &r.err);
-    r.rc = read_mesh_run(&sc, &r.err);
-    if (r.rc == 0) {
-        uf_error e2;
-        uf_error_clear(&e2);
-        CHECK_OK(geo_mesh_read_ply(out, &r.mesh, &e2), &e2);
-        r.n_vertices = metric(&sc, "n_vertices");
-        r.n_faces = metric(&sc, "n_faces");
-        r.n_components = metric(&sc, "n_components");
-    }
-    uf_stage_ctx_free(&sc);
-    cJSON_Delete(params);
-    return r;
+/* Runs read_mesh on `meshfile` into h (free with uf_harness_free) and, when it succeeds, reads
+ * its mesh into m (always initialised; free with geo_mesh_free). */
+static void run(uf_harness *h, geo_mesh *m, const char *meshfile, int keep_largest, int process, int validate) {
+    char params[4400];
+    snprintf(params, sizeof params, "{\"meshfile\": \"%s\", \"keep_largest_only\": %s, \"process\": %s, \"validate\": %s}",
+             meshfile, keep_largest ? "true" : "false", process ? "true" : "false", validate ? "true" : "false");
+    uf_harness_run(h, "read_mesh", params, NULL);
+    geo_mesh_init(m);
+    if (h->rc == 0) uf_harness_read_mesh(h, "mesh", m);
 }
 
 static const char kTetraBipyramid[] =
@@ -84,50 +45,62 @@ static const char kTetraBipyramid[] =
     "f 5 6 8\nf 6 7 8\nf 7 5 8\nf 6 5 9\nf 7 6 9\nf 5 7 9\n";
 
 static void keep_largest_only_should_return_the_bipyramid(void) {
-    run_result r = run(write_text("tb.obj", kTetraBipyramid), 1, 0, 0);
-    CHECK_OK(r.rc, &r.err);
-    CHECK_INT(r.mesh.nv, 5);
-    CHECK_INT(r.mesh.nf, 6);
-    CHECK(r.mesh.nv == 5 && r.mesh.V[0] == 5);
-    CHECK_NEAR(r.n_vertices, 5, 0);
-    CHECK_NEAR(r.n_faces, 6, 0);
-    CHECK_NEAR(r.n_components, 2, 0);
-    geo_mesh_free(&r.mesh);
-    r = run(path_in("tb.obj"), 0, 0, 0); /* the default keeps everything */
-    CHECK_OK(r.rc, &r.err);
-    CHECK_INT(r.mesh.nv, 9);
-    CHECK_INT(r.mesh.nf, 10);
-    CHECK_NEAR(r.n_components, 2, 0);
-    geo_mesh_free(&r.mesh);
+    uf_harness h;
+    geo_mesh m;
+    run(&h, &m, write_text("tb.obj", kTetraBipyramid), 1, 0, 0);
+    CHECK_OK(h.rc, &h.err);
+    CHECK_INT(m.nv, 5);
+    CHECK_INT(m.nf, 6);
+    CHECK(m.nv == 5 && m.V[0] == 5);
+    CHECK_NEAR(uf_harness_metric(&h, "n_vertices"), 5, 0);
+    CHECK_NEAR(uf_harness_metric(&h, "n_faces"), 6, 0);
+    CHECK_NEAR(uf_harness_metric(&h, "n_components"), 2, 0);
+    geo_mesh_free(&m);
+    uf_harness_free(&h);
+    run(&h, &m, path_in("tb.obj"), 0, 0, 0); /* the default keeps everything */
+    CHECK_OK(h.rc, &h.err);
+    CHECK_INT(m.nv, 9);
+    CHECK_INT(m.nf, 10);
+    CHECK_NEAR(uf_harness_metric(&h, "n_components"), 2, 0);
+    geo_mesh_free(&m);
+    uf_harness_free(&h);
 }
 
 static void process_should_merge_the_duplicated_vertex_that_the_default_keeps(void) {
     /* a square of two triangles whose shared corner (1,0,0) is written twice */
     const char *p = write_text("dup.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\nf 4 5 3\n");
-    run_result r = run(p, 0, 0, 0);
-    CHECK_OK(r.rc, &r.err);
-    CHECK_INT(r.mesh.nv, 5);
-    CHECK_NEAR(r.n_components, 2, 0); /* no shared edge until the vertices are merged */
-    geo_mesh_free(&r.mesh);
-    r = run(p, 0, 1, 0);
-    CHECK_OK(r.rc, &r.err);
-    CHECK_INT(r.mesh.nv, 4);
-    CHECK_NEAR(r.n_components, 1, 0);
-    geo_mesh_free(&r.mesh);
+    uf_harness h;
+    geo_mesh m;
+    run(&h, &m, p, 0, 0, 0);
+    CHECK_OK(h.rc, &h.err);
+    CHECK_INT(m.nv, 5);
+    CHECK_NEAR(uf_harness_metric(&h, "n_components"), 2, 0); /* no shared edge until the vertices are merged */
+    geo_mesh_free(&m);
+    uf_harness_free(&h);
+    run(&h, &m, p, 0, 1, 0);
+    CHECK_OK(h.rc, &h.err);
+    CHECK_INT(m.nv, 4);
+    CHECK_NEAR(uf_harness_metric(&h, "n_components"), 1, 0);
+    geo_mesh_free(&m);
+    uf_harness_free(&h);
 }
 
 static void validate_should_orient_an_inside_out_tetrahedron_outward(void) {
     const char *p = write_text("inv.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 4 2\nf 1 3 4\nf 2 4 3\nf 2 4 3\n");
-    run_result r = run(p, 0, 0, 0);
-    CHECK_OK(r.rc, &r.err);
-    CHECK_INT(r.mesh.nf, 5);
-    CHECK(geo_signed_volume(r.mesh.V, r.mesh.F, r.mesh.nf) < 0);
-    geo_mesh_free(&r.mesh);
-    r = run(p, 0, 0, 1);
-    CHECK_OK(r.rc, &r.err);
-    CHECK_INT(r.mesh.nf, 4); /* the duplicate face is gone */
-    CHECK_NEAR(geo_signed_volume(r.mesh.V, r.mesh.F, r.mesh.nf), 1.0 / 6.0, 1e-15);
-    geo_mesh_free(&r.mesh);
+    uf_harness h;
+    geo_mesh m;
+    run(&h, &m, p, 0, 0, 0);
+    CHECK_OK(h.rc, &h.err);
+    CHECK_INT(m.nf, 5);
+    CHECK(geo_signed_volume(m.V, m.F, m.nf) < 0);
+    geo_mesh_free(&m);
+    uf_harness_free(&h);
+    run(&h, &m, p, 0, 0, 1);
+    CHECK_OK(h.rc, &h.err);
+    CHECK_INT(m.nf, 4); /* the duplicate face is gone */
+    CHECK_NEAR(geo_signed_volume(m.V, m.F, m.nf), 1.0 / 6.0, 1e-15);
+    geo_mesh_free(&m);
+    uf_harness_free(&h);
 }
 
 static void real_mesh_should_keep_its_header_counts_and_components(void) {
@@ -138,30 +111,39 @@ static void real_mesh_should_keep_its_header_counts_and_components(void) {
     int nv = -1, nf = -1;
     if (!f || fscanf(f, "%15s %d %d", kw, &nv, &nf) != 3) uf_test_fail_(__FILE__, __LINE__, "cannot read %s", p);
     if (f) fclose(f);
-    run_result r = run(p, 0, 0, 0);
-    CHECK_OK(r.rc, &r.err);
-    CHECK_INT(r.mesh.nv, nv);
-    CHECK_INT(r.mesh.nf, nf);
-    CHECK_NEAR(r.n_components, 3, 0);
-    geo_mesh_free(&r.mesh);
-    r = run(p, 1, 0, 0);
-    CHECK_OK(r.rc, &r.err);
-    CHECK(r.mesh.nv < nv && r.mesh.nv > nv / 3);
-    geo_mesh_free(&r.mesh);
+    uf_harness h;
+    geo_mesh m;
+    run(&h, &m, p, 0, 0, 0);
+    CHECK_OK(h.rc, &h.err);
+    CHECK_INT(m.nv, nv);
+    CHECK_INT(m.nf, nf);
+    CHECK_NEAR(uf_harness_metric(&h, "n_components"), 3, 0);
+    geo_mesh_free(&m);
+    uf_harness_free(&h);
+    run(&h, &m, p, 1, 0, 0);
+    CHECK_OK(h.rc, &h.err);
+    CHECK(m.nv < nv && m.nv > nv / 3);
+    geo_mesh_free(&m);
+    uf_harness_free(&h);
 }
 
 static void bad_file_should_fail_with_its_name_and_line(void) {
     char p[4096];
     snprintf(p, sizeof p, "%s", write_text("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n"));
-    run_result r = run(p, 1, 0, 0);
-    CHECK_INT(r.rc, UF_EINVAL);
-    CHECK_STR(r.err.where.file, p);
-    CHECK_INT(r.err.where.line, 4);
-    r = run(write_text("nofaces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n"), 0, 0, 0);
-    CHECK_INT(r.rc, UF_EINVAL);
-    CHECK(strstr(r.err.msg, "no faces") != NULL);
-    r = run(path_in("missing.obj"), 0, 0, 0);
-    CHECK_INT(r.rc, UF_EIO);
+    uf_harness h;
+    geo_mesh m;
+    run(&h, &m, p, 1, 0, 0);
+    CHECK_INT(h.rc, UF_EINVAL);
+    CHECK_STR(h.err.where.file, p);
+    CHECK_INT(h.err.where.line, 4);
+    uf_harness_free(&h);
+    run(&h, &m, write_text("nofaces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n"), 0, 0, 0);
+    CHECK_INT(h.rc, UF_EINVAL);
+    CHECK(strstr(h.err.msg, "no faces") != NULL);
+    uf_harness_free(&h);
+    run(&h, &m, path_in("missing.obj"), 0, 0, 0);
+    CHECK_INT(h.rc, UF_EIO);
+    uf_harness_free(&h);
 }
 
 /* A face rotated so that its smallest corner comes first (orientation kept). */
@@ -193,23 +175,30 @@ static void output_should_match_u_unwrap3d_oracle_on(const char *name) {
     CHECK(ref != NULL);
     if (!ref) return;
     const geo_field *V = geo_record_get(ref, "vertices"), *F = geo_record_get(ref, "faces");
-    run_result r = run(obj, 1, 0, 0); /* the seed's read_mesh(meshfile, keep_largest_only=True) */
-    CHECK_OK(r.rc, &r.err);
+    uf_harness h;
+    geo_mesh m;
+    run(&h, &m, obj, 1, 0, 0); /* the seed's read_mesh(meshfile, keep_largest_only=True) */
+    CHECK_OK(h.rc, &h.err);
     CHECK(V && F && V->cls == GEO_CLASS_DOUBLE && F->cls == GEO_CLASS_INT64);
-    if (r.rc || !V || !F || V->cls != GEO_CLASS_DOUBLE || F->cls != GEO_CLASS_INT64) { geo_record_free(ref); return; }
+    if (h.rc || !V || !F || V->cls != GEO_CLASS_DOUBLE || F->cls != GEO_CLASS_INT64) {
+        geo_record_free(ref);
+        geo_mesh_free(&m);
+        uf_harness_free(&h);
+        return;
+    }
     size_t nv = V->dims[0], nf = F->dims[0];
-    CHECK_INT(r.mesh.nv, nv);
-    CHECK_INT(r.mesh.nf, nf);
-    if ((size_t)r.mesh.nv == nv && (size_t)r.mesh.nf == nf) {
+    CHECK_INT(m.nv, nv);
+    CHECK_INT(m.nf, nf);
+    if ((size_t)m.nv == nv && (size_t)m.nf == nf) {
         const double *rv = V->data;
         size_t same = 0;
         for (size_t i = 0; i < nv; i++)
-            for (int j = 0; j < 3; j++) same += r.mesh.V[3 * i + j] == rv[i + nv * j]; /* MAT is column-major */
+            for (int j = 0; j < 3; j++) same += m.V[3 * i + j] == rv[i + nv * j]; /* MAT is column-major */
         CHECK_INT(same, 3 * nv); /* the same vertices, bit for bit, in the same order */
         tri *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
         const int64_t *rf = F->data;
         for (size_t i = 0; i < nf; i++) {
-            a[i] = rotated(r.mesh.F[3 * i], r.mesh.F[3 * i + 1], r.mesh.F[3 * i + 2]);
+            a[i] = rotated(m.F[3 * i], m.F[3 * i + 1], m.F[3 * i + 2]);
             b[i] = rotated(rf[i], rf[i + nf], rf[i + 2 * nf]);
         }
         qsort(a, nf, sizeof *a, cmp_tri);
@@ -219,7 +208,8 @@ static void output_should_match_u_unwrap3d_oracle_on(const char *name) {
         free(b);
     }
     geo_record_free(ref);
-    geo_mesh_free(&r.mesh);
+    geo_mesh_free(&m);
+    uf_harness_free(&h);
 }
 
 static void output_should_match_u_unwrap3d_on_blobby_and_knot(void) {

@@ -2,55 +2,33 @@
  * `ind` parameter), cMCF_mesh_S = the input's faces and colours at Usteps[..., ind], the
  * measures record extended by ind and inds (int64), the Euler number metric, and an SVG
  * figure that is byte-identical across runs. */
-#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
-#include "engine/stagectx.h"
-#include "stages/core/io/mat_io.h"
-#include "stages/core/io/mesh_io.h"
-#include "stages/stages.h"
 #include "tests/core/cmcf_fixtures.h"
+#include "tests/stages/stage_harness.h"
 #include "tests/test.h"
-
-static const uf_stage kStage = {"select_cmcf_reference", 1, "test", select_cmcf_reference_inputs,
-                                select_cmcf_reference_outputs, select_cmcf_reference_run};
 
 enum { K = 12 };
 
 typedef struct result {
-    int rc;
+    uf_harness h;
     geo_mesh mesh;
     geo_record *ms;
-    cJSON *metrics;
     char *svg;
-    long svg_len;
 } result;
 
-static char *slurp(const char *p, long *n) {
-    FILE *f = fopen(p, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    *n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)*n + 1);
-    if (fread(s, 1, (size_t)*n, f) != (size_t)*n) *n = -1;
-    s[*n > 0 ? *n : 0] = 0;
-    fclose(f);
-    return s;
-}
-
 /* the flow's fake iterations: slice k = (1 + k/10)·V */
-static result run(const fx_mesh *fm, const int64_t *inds, int ni, int ind_param) {
-    result R;
-    memset(&R, 0, sizeof R);
-    geo_mesh_init(&R.mesh);
-    char *dir = uf_test_tmpdir(), p[7][4096];
-    const char *names[7] = {"in.ply", "it.mat", "ms.mat", "inds.mat", "out.ply", "out.mat", "out.svg"};
-    for (int k = 0; k < 7; k++) snprintf(p[k], sizeof p[k], "%s/%s", dir, names[k]);
+static void run(result *R, const fx_mesh *fm, const int64_t *inds, int ni, int ind_param) {
+    R->ms = NULL;
+    R->svg = NULL;
+    geo_mesh_init(&R->mesh);
+    char *dir = uf_test_tmpdir(), p[4][4096];
+    const char *names[4] = {"in.ply", "it.mat", "ms.mat", "inds.mat"};
+    for (int k = 0; k < 4; k++) snprintf(p[k], sizeof p[k], "%s/%s", dir, names[k]);
     uf_error err;
     uf_error_clear(&err);
     geo_mesh m;
@@ -79,60 +57,45 @@ static result run(const fx_mesh *fm, const int64_t *inds, int ni, int ind_param)
     CHECK_OK(geo_record_write_mat(p[3], ir, &err), &err);
     geo_record_free(it), geo_record_free(ms), geo_record_free(ir);
     free(v);
-    cJSON *params = cJSON_CreateObject();
-    if (ind_param >= 0) cJSON_AddNumberToObject(params, "ind", ind_param);
-    else cJSON_AddNullToObject(params, "ind");
-    const char *ins[4] = {p[0], p[1], p[2], p[3]};
-    char *outs[3] = {p[4], p[5], p[6]};
-    uf_stage_ctx sc;
-    CHECK_OK(uf_stage_ctx_init(&sc, &kStage, params, ins, outs, NULL, -1, &err), &err);
-    R.rc = select_cmcf_reference_run(&sc, &err);
-    if (!R.rc) {
-        CHECK_OK(geo_mesh_read_ply(p[4], &R.mesh, &err), &err);
-        R.ms = geo_record_read_mat(p[5], &err);
-        R.metrics = cJSON_Duplicate(sc.metrics, 1);
-        R.svg = slurp(p[6], &R.svg_len);
+    char params[64];
+    if (ind_param >= 0) snprintf(params, sizeof params, "{\"ind\": %d}", ind_param);
+    else snprintf(params, sizeof params, "{\"ind\": null}");
+    const char *ins[] = {"mesh", p[0], "iterations", p[1], "measures", p[2], "inds", p[3], NULL};
+    uf_harness_run(&R->h, "select_cmcf_reference", params, ins);
+    if (!R->h.rc) {
+        uf_harness_read_mesh(&R->h, "mesh", &R->mesh);
+        R->ms = uf_harness_read_record(&R->h, "measures");
+        R->svg = uf_harness_read_bytes(&R->h, "plot", NULL);
         /* the figure is the same bytes when drawn again */
-        uf_stage_ctx sc2;
-        CHECK_OK(uf_stage_ctx_init(&sc2, &kStage, params, ins, outs, NULL, -1, &err), &err);
-        CHECK_OK(select_cmcf_reference_run(&sc2, &err), &err);
-        long n2 = 0;
-        char *again = slurp(p[6], &n2);
-        CHECK(again && n2 == R.svg_len && !memcmp(again, R.svg, (size_t)n2));
-        free(again);
-        uf_stage_ctx_free(&sc2);
+        uf_harness again;
+        CHECK_OK(uf_harness_run(&again, "select_cmcf_reference", params, ins), &again.err);
+        CHECK(uf_harness_same_bytes(&R->h, &again, "plot"));
+        uf_harness_free(&again);
         /* the mesh keeps the input's faces and colours */
-        CHECK_INT(R.mesh.nf, m.nf);
-        CHECK(R.mesh.rgba && !memcmp(R.mesh.rgba, m.rgba, 4 * (size_t)m.nv));
-        CHECK(!memcmp(R.mesh.F, m.F, sizeof(int32_t) * 3 * (size_t)m.nf));
+        CHECK_INT(R->mesh.nf, m.nf);
+        CHECK(R->mesh.rgba && !memcmp(R->mesh.rgba, m.rgba, 4 * (size_t)m.nv));
+        CHECK(!memcmp(R->mesh.F, m.F, sizeof(int32_t) * 3 * (size_t)m.nf));
     }
-    uf_stage_ctx_free(&sc);
-    cJSON_Delete(params);
     geo_mesh_free(&m);
-    for (int k = 0; k < 7; k++) remove(p[k]);
+    for (int k = 0; k < 4; k++) remove(p[k]);
     rmdir(dir);
     free(dir);
-    return R;
 }
 
 static void result_free(result *R) {
     geo_mesh_free(&R->mesh);
     geo_record_free(R->ms);
-    cJSON_Delete(R->metrics);
     free(R->svg);
-}
-
-static double metric(const result *R, const char *name) {
-    const cJSON *m = cJSON_GetObjectItemCaseSensitive(R->metrics, name);
-    return cJSON_IsNumber(m) ? m->valuedouble : cJSON_IsBool(m) ? cJSON_IsTrue(m) : NAN;
+    uf_harness_free(&R->h);
 }
 
 static void reference_mesh_is_iteration_inds0_with_measures_extended(void) {
     double c[3] = {50, 60, 70};
     fx_mesh fm = fx_icosphere(1, 10, c);
     int64_t inds[2] = {3, 9};
-    result R = run(&fm, inds, 2, -1);
-    CHECK_INT(R.rc, 0);
+    result R;
+    run(&R, &fm, inds, 2, -1);
+    CHECK_INT(R.h.rc, 0);
     for (int i = 0; i < fm.nv && R.mesh.V; i++)
         for (int d = 0; d < 3; d++) CHECK_NEAR(R.mesh.V[3 * i + d], 1.3 * fm.V[3 * i + d], 1e-12);
     CHECK(R.ms && R.ms->n == 5);
@@ -144,9 +107,9 @@ static void reference_mesh_is_iteration_inds0_with_measures_extended(void) {
         CHECK(R.ms->fields[4].cls == GEO_CLASS_INT64 && R.ms->fields[4].dims[1] == 2);
         CHECK(((const int64_t *)R.ms->fields[4].data)[1] == 9);
     }
-    CHECK_NEAR(metric(&R, "ind"), 3, 0);
-    CHECK_NEAR(metric(&R, "euler_number"), 2, 0);
-    CHECK_NEAR(metric(&R, "genus0"), 1, 0);
+    CHECK_NEAR(uf_harness_metric(&R.h, "ind"), 3, 0);
+    CHECK_NEAR(uf_harness_metric(&R.h, "euler_number"), 2, 0);
+    CHECK_NEAR(uf_harness_metric(&R.h, "genus0"), 1, 0);
     CHECK(R.svg && strstr(R.svg, "<svg") && strstr(R.svg, "<path"));
     result_free(&R);
     fx_free(&fm);
@@ -155,19 +118,20 @@ static void reference_mesh_is_iteration_inds0_with_measures_extended(void) {
 static void no_change_point_gives_iteration_zero_and_ind_overrides(void) {
     double c[3] = {50, 60, 70};
     fx_mesh fm = fx_torus(10, 6, 20, 5, c);
-    result R = run(&fm, NULL, 0, -1);
-    CHECK_INT(R.rc, 0);
+    result R;
+    run(&R, &fm, NULL, 0, -1);
+    CHECK_INT(R.h.rc, 0);
     for (int i = 0; i < fm.nv && R.mesh.V; i++) CHECK_NEAR(R.mesh.V[3 * i], fm.V[3 * i], 1e-12);
-    CHECK_NEAR(metric(&R, "euler_number"), 0, 0);
-    CHECK_NEAR(metric(&R, "genus0"), 0, 0);
+    CHECK_NEAR(uf_harness_metric(&R.h, "euler_number"), 0, 0);
+    CHECK_NEAR(uf_harness_metric(&R.h, "genus0"), 0, 0);
     result_free(&R);
     int64_t inds[1] = {2};
-    R = run(&fm, inds, 1, 5);
-    CHECK_INT(R.rc, 0);
+    run(&R, &fm, inds, 1, 5);
+    CHECK_INT(R.h.rc, 0);
     for (int i = 0; i < fm.nv && R.mesh.V; i++) CHECK_NEAR(R.mesh.V[3 * i], 1.5 * fm.V[3 * i], 1e-12);
     result_free(&R);
-    R = run(&fm, inds, 1, K + 1);
-    CHECK(R.rc == UF_EINVAL);
+    run(&R, &fm, inds, 1, K + 1);
+    CHECK(R.h.rc == UF_EINVAL);
     result_free(&R);
     fx_free(&fm);
 }

@@ -1,4 +1,4 @@
-/* tests/stages/synthetic_cell_test.c: the synthetic_cell stage run through its context.
+/* tests/stages/synthetic_cell_test.c: the synthetic_cell stage on the stage harness.
  *
  * Topology of the surface it writes: closed, consistently wound outward, Euler number 2
  * without handles and 2 - 2g with g tunnels (counted on the written mesh, not from the
@@ -6,72 +6,12 @@
  * reads back as 0/1 with the voxel size as spacing; the same params give the same bytes;
  * bad params are clear errors.
  */
-#include <cjson/cJSON.h>
 #include <stdlib.h>
 
-#include "engine/schema.h"
-#include "engine/stagectx.h"
-#include "stages/core/io/mesh_io.h"
-#include "stages/core/io/tiff_io.h"
-#include "stages/stages.h"
+#include "tests/stages/stage_harness.h"
 #include "tests/test.h"
 
-static const uf_stage kStage = {"synthetic_cell", 1, "a synthetic cell", synthetic_cell_inputs,
-                                synthetic_cell_outputs, synthetic_cell_run};
-
-static cJSON *params(const char *overrides) {
-    char path[4096];
-    snprintf(path, sizeof path, "%s/schemas/synthetic_cell.json", uf_test_source_dir());
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    static char text[1 << 16];
-    size_t n = fread(text, 1, sizeof text - 1, f);
-    fclose(f);
-    text[n] = 0;
-    uf_error err = {0};
-    uf_schema *s = uf_schema_compile("synthetic_cell", text, &err);
-    CHECK_OK(s ? 0 : err.code, &err);
-    cJSON *p = s ? uf_schema_apply(s, NULL, NULL, uf_test_source_dir(), &err) : NULL;
-    CHECK_OK(p ? 0 : err.code, &err);
-    uf_schema_free(s);
-    cJSON *o = cJSON_Parse(overrides);
-    for (cJSON *it = o ? o->child : NULL; p && it; it = it->next)
-        cJSON_ReplaceItemInObjectCaseSensitive(p, it->string, cJSON_Duplicate(it, 1));
-    cJSON_Delete(o);
-    return p;
-}
-
-typedef struct result {
-    char dir[1024], vol[1100], mesh[1100];
-    int rc;
-    uf_error err;
-} result;
-
-static void run(const char *overrides, result *r) {
-    char *dir = uf_test_tmpdir();
-    snprintf(r->dir, sizeof r->dir, "%s", dir);
-    free(dir);
-    snprintf(r->vol, sizeof r->vol, "%s/binary.tif", r->dir);
-    snprintf(r->mesh, sizeof r->mesh, "%s/mesh.ply", r->dir);
-    cJSON *p = params(overrides);
-    if (!p) {
-        r->rc = UF_EIO;
-        return;
-    }
-    uf_stage_ctx sc;
-    char *outputs[2] = {r->vol, r->mesh};
-    uf_error_clear(&r->err);
-    r->rc = uf_stage_ctx_init(&sc, &kStage, p, NULL, outputs, NULL, -1, &r->err);
-    if (!r->rc) r->rc = synthetic_cell_run(&sc, &r->err);
-    uf_stage_ctx_free(&sc);
-    cJSON_Delete(p);
-}
-
-static void done(result *r) {
-    char cmd[1200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", r->dir);
-    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", r->dir);
-}
+static void run(uf_harness *h, const char *params) { uf_harness_run(h, "synthetic_cell", params, NULL); }
 
 typedef struct dedge { int32_t a, b; } dedge;
 
@@ -135,16 +75,13 @@ static int caps_beyond(const geo_mesh *m, const double c[3], double rad) {
 }
 
 static void blebbed_ball_should_be_closed_genus_0_with_every_bleb_visible(void) {
-    result r;
-    run("{\"body_radii\": [20, 20, 20], \"bleb_radii\": [6, 6, 6, 6, 6, 6, 6, 6], \"padding\": 4, \"seed\": 3}", &r);
-    CHECK_OK(r.rc, &r.err);
+    uf_harness h;
+    run(&h, "{\"body_radii\": [20, 20, 20], \"bleb_radii\": [6, 6, 6, 6, 6, 6, 6, 6], \"padding\": 4, \"seed\": 3}");
+    CHECK_OK(h.rc, &h.err);
     geo_mesh m;
-    geo_mesh_init(&m);
     geo_volume v;
-    geo_volume_init(&v);
-    uf_error err = {0};
-    CHECK_OK(geo_mesh_read_ply(r.mesh, &m, &err), &err);
-    CHECK_OK(geo_volume_read_tiff(r.vol, &v, &err), &err);
+    uf_harness_read_mesh(&h, "mesh", &m);
+    uf_harness_read_volume(&h, "binary", &v);
     CHECK(closed_and_oriented(&m));
     CHECK_INT(euler(&m), 2);
     CHECK(signed_volume(&m) > 0); /* outward */
@@ -162,35 +99,31 @@ static void blebbed_ball_should_be_closed_genus_0_with_every_bleb_visible(void) 
     CHECK_INT(caps_beyond(&m, cc, 20 + 6), 8);
     geo_mesh_free(&m);
     geo_volume_free(&v);
-    done(&r);
+    uf_harness_free(&h);
 }
 
 static void handles_should_give_euler_number_two_minus_two_g(void) {
     for (int g = 1; g <= 3; g++) {
         char o[256];
         snprintf(o, sizeof o, "{\"body_radii\": [18, 26, 24], \"n_blebs\": 6, \"n_handles\": %d, \"padding\": 3, \"seed\": %d}", g, 10 + g);
-        result r;
-        run(o, &r);
-        CHECK_OK(r.rc, &r.err);
+        uf_harness h;
+        run(&h, o);
+        CHECK_OK(h.rc, &h.err);
         geo_mesh m;
-        geo_mesh_init(&m);
-        uf_error err = {0};
-        CHECK_OK(geo_mesh_read_ply(r.mesh, &m, &err), &err);
+        uf_harness_read_mesh(&h, "mesh", &m);
         CHECK(closed_and_oriented(&m));
         CHECK_INT(euler(&m), 2 - 2 * g);
         geo_mesh_free(&m);
-        done(&r);
+        uf_harness_free(&h);
     }
 }
 
 static void filopodia_should_keep_genus_0_and_reach_out(void) {
-    result r;
-    run("{\"body_radii\": [16, 16, 16], \"n_blebs\": 4, \"n_filopodia\": 5, \"filopodium_length\": 10, \"padding\": 3, \"seed\": 5}", &r);
-    CHECK_OK(r.rc, &r.err);
+    uf_harness h;
+    run(&h, "{\"body_radii\": [16, 16, 16], \"n_blebs\": 4, \"n_filopodia\": 5, \"filopodium_length\": 10, \"padding\": 3, \"seed\": 5}");
+    CHECK_OK(h.rc, &h.err);
     geo_mesh m;
-    geo_mesh_init(&m);
-    uf_error err = {0};
-    CHECK_OK(geo_mesh_read_ply(r.mesh, &m, &err), &err);
+    uf_harness_read_mesh(&h, "mesh", &m);
     CHECK(closed_and_oriented(&m));
     CHECK_INT(euler(&m), 2);
     double far = 0, c = 0;
@@ -202,46 +135,37 @@ static void filopodia_should_keep_genus_0_and_reach_out(void) {
     }
     CHECK(far > 16 + 8); /* a filopodium tip, beyond any bleb of radius <= 9 at 0.6 */
     geo_mesh_free(&m);
-    done(&r);
-}
-
-static int same_file(const char *a, const char *b) {
-    FILE *f = fopen(a, "rb"), *g = fopen(b, "rb");
-    int same = f && g, x, y;
-    while (same && (x = fgetc(f)) != EOF) same = (y = fgetc(g)) == x;
-    if (same) same = fgetc(g) == EOF;
-    if (f) fclose(f);
-    if (g) fclose(g);
-    return same;
+    uf_harness_free(&h);
 }
 
 static void same_params_should_give_the_same_bytes(void) {
     const char *o = "{\"body_radii\": [14, 16, 15], \"n_blebs\": 5, \"n_handles\": 1, \"padding\": 2, \"seed\": 77}";
-    result a, b, c;
-    run(o, &a);
-    run(o, &b);
-    run("{\"body_radii\": [14, 16, 15], \"n_blebs\": 5, \"n_handles\": 1, \"padding\": 2, \"seed\": 78}", &c);
+    uf_harness a, b, c;
+    run(&a, o);
+    run(&b, o);
+    run(&c, "{\"body_radii\": [14, 16, 15], \"n_blebs\": 5, \"n_handles\": 1, \"padding\": 2, \"seed\": 78}");
     CHECK_OK(a.rc, &a.err);
     CHECK_OK(b.rc, &b.err);
-    CHECK(same_file(a.vol, b.vol));
-    CHECK(same_file(a.mesh, b.mesh));
-    CHECK(!same_file(a.mesh, c.mesh)); /* the seed matters */
-    done(&a);
-    done(&b);
-    done(&c);
+    CHECK_OK(c.rc, &c.err);
+    CHECK(uf_harness_same_bytes(&a, &b, "binary"));
+    CHECK(uf_harness_same_bytes(&a, &b, "mesh"));
+    CHECK(!uf_harness_same_bytes(&a, &c, "mesh")); /* the seed matters */
+    uf_harness_free(&a);
+    uf_harness_free(&b);
+    uf_harness_free(&c);
 }
 
 static void bad_params_should_be_clear_errors(void) {
-    result r;
-    run("{\"bleb_radius\": [9, 5]}", &r);
-    CHECK(r.rc == UF_EINVAL && strstr(r.err.msg, "bleb_radius"));
-    done(&r);
-    run("{\"n_handles\": 6, \"handle_radius\": 9}", &r);
-    CHECK(r.rc == UF_EINVAL && strstr(r.err.msg, "handle"));
-    done(&r);
-    run("{\"body_radii\": [10, 10, 10], \"bleb_radii\": [9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9]}", &r);
-    CHECK(r.rc == UF_EINVAL && strstr(r.err.msg, "bleb"));
-    done(&r);
+    uf_harness h;
+    run(&h, "{\"bleb_radius\": [9, 5]}");
+    CHECK(h.rc == UF_EINVAL && strstr(h.err.msg, "bleb_radius"));
+    uf_harness_free(&h);
+    run(&h, "{\"n_handles\": 6, \"handle_radius\": 9}");
+    CHECK(h.rc == UF_EINVAL && strstr(h.err.msg, "handle"));
+    uf_harness_free(&h);
+    run(&h, "{\"body_radii\": [10, 10, 10], \"bleb_radii\": [9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9]}");
+    CHECK(h.rc == UF_EINVAL && strstr(h.err.msg, "bleb"));
+    uf_harness_free(&h);
 }
 
 int main(void) {

@@ -5,12 +5,9 @@
 #include <math.h>
 
 #include "stages/core/sphere/tutte_sphere.h"
-#include "stages/stages.h"
 #include "tests/core/sphere_fixtures.h"
-#include "tests/stages/sphere_stage_fixture.h"
-
-static const uf_stage kStage = {"uniform_distortion_flow_relax_sphere", 1, "test", uniform_distortion_flow_relax_sphere_inputs,
-                                uniform_distortion_flow_relax_sphere_outputs, uniform_distortion_flow_relax_sphere_run};
+#include "tests/stages/stage_harness.h"
+#include "tests/stages/uv_fixtures.h"
 
 static double area(const double *V, const int32_t *t) {
     const double *a = V + 3 * t[0], *b = V + 3 * t[1], *c = V + 3 * t[2];
@@ -30,23 +27,26 @@ static void conformal_sphere_of_an_ellipsoid_relaxes_towards_uniform_areas(void)
     double s = 0, m = 0;
     for (int f = 0; f < nf; f++) s += area(t.U, F + 3 * f);
     for (int f = 0; f < nf; f++) m += (s / nf) / area(t.U, F + 3 * f);
-    geo_mesh ms = ss_mesh(t.U, nv, F, nf);
-    const geo_mesh *ins[] = {&ms, NULL};
-    ss_run R = ss_go(&kStage, "{\"max_iter\": 200, \"stepsize\": 1}", ins);
+    char *dir = uf_test_tmpdir(), ps[4200];
+    uf_harness R;
+    uf_harness_run(&R, "uniform_distortion_flow_relax_sphere", "{\"max_iter\": 200, \"stepsize\": 1}",
+                   (const char *const[]){"mesh", uv_ply(ps, sizeof ps, dir, "sphere.ply", t.U, nv, F, nf), NULL});
     CHECK_OK(R.rc, &R.err);
-    CHECK_NEAR(ss_metric(&R, "distortion_first"), m / nf, 1e-12);
-    CHECK_NEAR(ss_metric(&R, "found_minimum"), 1, 0);
-    CHECK(ss_metric(&R, "distortion_at_min") < ss_metric(&R, "distortion_first"));
+    CHECK_NEAR(uf_harness_metric(&R, "distortion_first"), m / nf, 1e-12);
+    CHECK_NEAR(uf_harness_metric(&R, "found_minimum"), 1, 0);
+    CHECK(uf_harness_metric(&R, "distortion_at_min") < uf_harness_metric(&R, "distortion_first"));
     geo_mesh out;
-    geo_mesh_init(&out);
-    CHECK_OK(geo_mesh_read_ply(R.out[0], &out, &err), &err);
+    uf_harness_read_mesh(&R, "mesh", &out);
     CHECK_INT(geo_count_inverted_faces(out.V, F, nf, 0), 0);
     double worst = 0;
     for (int i = 0; i < out.nv; i++) worst = fmax(worst, fabs(sqrt(out.V[3 * i] * out.V[3 * i] + out.V[3 * i + 1] * out.V[3 * i + 1] + out.V[3 * i + 2] * out.V[3 * i + 2]) - 1));
     CHECK(worst < 1e-12);
-    printf("  uniform: %.5f -> %.5f at %g\n", ss_metric(&R, "distortion_first"), ss_metric(&R, "distortion_at_min"), ss_metric(&R, "min_area_distort"));
-    ss_free(&R);
-    geo_mesh_free(&out), geo_mesh_free(&ms);
+    printf("  uniform: %.5f -> %.5f at %g\n", uf_harness_metric(&R, "distortion_first"),
+           uf_harness_metric(&R, "distortion_at_min"), uf_harness_metric(&R, "min_area_distort"));
+    uf_harness_free(&R);
+    geo_mesh_free(&out);
+    uv_remove_dir(dir);
+    free(dir);
     geo_tutte_result_free(&t);
     free(V), free(F);
 }

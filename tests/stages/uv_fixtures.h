@@ -1,6 +1,7 @@
-/* tests/stages/uv_fixtures.h: shared fixtures of the Step 4 stage tests — the blobby_vox
- * oracle (S_ref, the equiareal sphere before and after rotation, H_S, H_Sref, weights) as
- * PLY and MAT inputs in a temporary folder.  Header-only (static functions). */
+/* tests/stages/uv_fixtures.h: shared fixtures of the Step 2-4 stage tests — meshes given as
+ * arrays written as PLY inputs, and the blobby_vox oracle (S_ref, the equiareal sphere
+ * before and after rotation, H_S, H_Sref, weights) as PLY and MAT inputs in a temporary
+ * folder.  Header-only (static functions). */
 #ifndef UF_TESTS_STAGES_UV_FIXTURES_H
 #define UF_TESTS_STAGES_UV_FIXTURES_H
 
@@ -8,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "engine/fs.h"
 #include "stages/core/plot/colormap.h"
 #include "stages/core/io/mat_io.h"
 #include "stages/core/io/mesh_io.h"
@@ -22,12 +24,14 @@ typedef struct uv_oracle {
     char sref_ply[4200], sphere_ply[4200], sphere_rot_ply[4200], weights_mat[4200];
 } uv_oracle;
 
+/* Removes a temporary folder and everything in it. */
+static inline void uv_remove_dir(const char *dir) {
+    uf_error err = {0};
+    if (uf_fs_remove_tree(dir, &err)) fprintf(stderr, "%s\n", err.msg);
+}
+
 static inline void uv_oracle_free(uv_oracle *o) {
-    if (o->dir[0]) {
-        char cmd[4300];
-        snprintf(cmd, sizeof cmd, "rm -rf '%s'", o->dir);
-        if (system(cmd) != 0) { /* best effort */ }
-    }
+    if (o->dir[0]) uv_remove_dir(o->dir);
     free(o->Sref), free(o->sphere), free(o->sphere_rot), free(o->H_S), free(o->H_Sref), free(o->weights), free(o->F);
     memset(o, 0, sizeof *o);
 }
@@ -50,6 +54,15 @@ static inline int uv_write_mesh(const char *path, const double *V, int nv, const
     }
     geo_mesh_free(&m);
     return rc;
+}
+
+/* Writes V, F as the PLY file <dir>/<name> (failing the test when it cannot); returns its
+ * path, kept in `path` (n bytes). */
+static inline const char *uv_ply(char *path, size_t n, const char *dir, const char *name, const double *V, int nv,
+                                 const int32_t *F, int nf) {
+    snprintf(path, n, "%s/%s", dir, name);
+    CHECK_INT(uv_write_mesh(path, V, nv, F, nf, NULL, NULL, NULL), 0);
+    return path;
 }
 
 static inline double *uv_read_row(const char *path, const char *name, int n) {
