@@ -42,8 +42,7 @@ static void compare(const char *name) {
 
     /* vertices in the same order as the reference's read_mesh */
     geo_mesh m;
-    geo_mesh_init(&m);
-    CHECK_OK(geo_mesh_read_ply(uf_harness_output(&cu, "mesh"), &m, &err), &err);
+    uf_harness_read_mesh(&cu, "mesh", &m);
     const geo_field *fv = geo_record_get(ov, "vertices");
     CHECK(fv && (int)fv->dims[0] == m.nv);
     double dv = 0;
@@ -53,8 +52,7 @@ static void compare(const char *name) {
 
     /* the binary, voxel for voxel */
     geo_volume img;
-    geo_volume_init(&img);
-    CHECK_OK(geo_volume_read_tiff(uf_harness_output(&vx, "binary_image"), &img, &err), &err);
+    uf_harness_read_volume(&vx, "binary_image", &img);
     const geo_field *fs = geo_record_get(ob, "shape"), *fb = geo_record_get(ob, "binary");
     size_t diff = 0, n = geo_volume_count(&img), ones = 0;
     if (fs && fb && img.data) {

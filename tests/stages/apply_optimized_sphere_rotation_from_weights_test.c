@@ -15,8 +15,7 @@ static double *rotated(const char *params, const char *const *in, int nv) {
     double *V = NULL;
     geo_mesh m;
     geo_mesh_init(&m);
-    uf_error err = {0};
-    if (!h.rc && !geo_mesh_read_ply(uf_harness_output(&h, "mesh"), &m, &err) && m.nv == nv) {
+    if (!h.rc && !uf_harness_read_mesh(&h, "mesh", &m) && m.nv == nv) {
         V = malloc(sizeof *V * 3 * (size_t)nv);
         memcpy(V, m.V, sizeof *V * 3 * (size_t)nv);
     }

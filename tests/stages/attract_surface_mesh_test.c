@@ -34,7 +34,7 @@ static void a_larger_sphere_should_be_pulled_onto_the_reference(void) {
     CHECK_INT(uf_harness_run(&h, "attract_surface_mesh", kParams,
                              (const char *const[]){"mesh_in", g_in, "mesh_ref", g_ref, NULL}), 0);
     if (h.rc) { printf("  stage error: %s\n", h.err.msg); uf_harness_free(&h); return; }
-    geo_record *r = sw_read_record(uf_harness_output(&h, "iterations"));
+    geo_record *r = uf_harness_read_record(&h, "iterations");
     uf_sw_iters it = {0};
     uf_error err = {0};
     if (r) CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
@@ -46,20 +46,22 @@ static void a_larger_sphere_should_be_pulled_onto_the_reference(void) {
     /* the attractor is the binary's boundary, ~0.6 voxel outside the R = 20 reference
      * (dilate 2 / erode 2, spec §4.1), and the vertices oscillate by ±lr/2 about it */
     geo_mesh last, in, ref, ini;
-    sw_read(uf_harness_output(&h, "mesh"), &last);
+    uf_harness_read_mesh(&h, "mesh", &last);
     check_closed_mesh(&last, 2, 1);
     CHECK(fabs(mean_radius(&last) - 20.6) < 1.0);
-    sw_read(g_in, &in), sw_read(uf_harness_output(&h, "mesh_initial"), &ini);
+    geo_mesh_init(&in);
+    CHECK_OK(geo_mesh_read_ply(g_in, &in, &err), &err);
+    uf_harness_read_mesh(&h, "mesh_initial", &ini);
     CHECK_INT(in.nv, ini.nv);
     if (in.nv == ini.nv) CHECK(memcmp(in.V, ini.V, sizeof *in.V * 3 * (size_t)in.nv) == 0);
-    sw_read(uf_harness_output(&h, "mesh_ref"), &ref);
+    uf_harness_read_mesh(&h, "mesh_ref", &ref);
     CHECK_INT(ref.nv, 2562);
     /* a second round appends to the first */
     uf_harness h2;
     CHECK_INT(uf_harness_run(&h2, "attract_surface_mesh", kParams,
                              (const char *const[]){"mesh_in", uf_harness_output(&h, "mesh"), "mesh_ref", g_ref,
                                                    "history", uf_harness_output(&h, "iterations"), NULL}), 0);
-    geo_record *r2 = sw_read_record(uf_harness_output(&h2, "iterations"));
+    geo_record *r2 = uf_harness_read_record(&h2, "iterations");
     uf_sw_iters it2 = {0};
     if (r2) CHECK_OK(uf_sw_iters_view(r2, &it2, &err), &err);
     CHECK_INT(it2.n, 6);
@@ -82,7 +84,7 @@ static void a_larger_sphere_should_be_pulled_onto_the_reference(void) {
     CHECK_INT(uf_harness_run(&s, "select_genus0_reference", "{}",
                              (const char *const[]){"iterations", uf_harness_output(&h2, "iterations"), NULL}), 0);
     geo_mesh fin;
-    sw_read(uf_harness_output(&s, "mesh"), &fin);
+    uf_harness_read_mesh(&s, "mesh", &fin);
     check_closed_mesh(&fin, 2, 1);
     geo_mesh_free(&fin), geo_mesh_free(&last), geo_mesh_free(&in), geo_mesh_free(&ref), geo_mesh_free(&ini);
     geo_record_free(r), geo_record_free(r2);
@@ -97,7 +99,7 @@ static void curvature_weighting_should_still_pull_the_sphere_in(void) {
                              (const char *const[]){"mesh_in", g_in, "mesh_ref", g_ref, NULL}), 0);
     CHECK(uf_harness_metric(&h, "chamfer_best") < uf_harness_metric(&h, "chamfer_first"));
     geo_mesh last;
-    sw_read(uf_harness_output(&h, "mesh"), &last);
+    uf_harness_read_mesh(&h, "mesh", &last);
     check_closed_mesh(&last, 2, 1);
     geo_mesh_free(&last);
     uf_harness_free(&h);
@@ -128,12 +130,12 @@ static void a_punch_out_round_should_chain_after_the_shrinkwrap(void) {
               0);
     if (pu.rc) printf("  stage error: %s\n", pu.err.msg);
     geo_mesh p;
-    sw_read(uf_harness_output(&pu, "mesh"), &p);
+    uf_harness_read_mesh(&pu, "mesh", &p);
     check_closed_mesh(&p, 2, 1);
     CHECK_INT(uf_harness_run(&at, "attract_surface_mesh", kParams,
                              (const char *const[]){"mesh_in", uf_harness_output(&pu, "mesh"), "mesh_ref", g_knot,
                                                    "history", uf_harness_output(&sw, "iterations"), NULL}), 0);
-    geo_record *r = sw_read_record(uf_harness_output(&at, "iterations"));
+    geo_record *r = uf_harness_read_record(&at, "iterations");
     uf_sw_iters it = {0};
     uf_error err = {0};
     if (r) CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
@@ -142,7 +144,7 @@ static void a_punch_out_round_should_chain_after_the_shrinkwrap(void) {
     CHECK_INT(uf_harness_run(&se, "select_genus0_reference", "{}",
                              (const char *const[]){"iterations", uf_harness_output(&at, "iterations"), NULL}), 0);
     geo_mesh fin;
-    sw_read(uf_harness_output(&se, "mesh"), &fin);
+    uf_harness_read_mesh(&se, "mesh", &fin);
     check_closed_mesh(&fin, 2, 1);
     geo_mesh_free(&p), geo_mesh_free(&fin);
     geo_record_free(r);

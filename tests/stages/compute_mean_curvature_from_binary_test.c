@@ -52,11 +52,8 @@ static void sphere_should_have_H_one_over_R_and_invert_should_negate(void) {
     CHECK_OK(a.rc, &a.err);
     CHECK_OK(b.rc, &b.err);
     geo_mesh ma, mb;
-    geo_mesh_init(&ma);
-    geo_mesh_init(&mb);
-    uf_error err = {0};
-    CHECK_OK(geo_mesh_read_ply(uf_harness_output(&a, "mesh"), &ma, &err), &err);
-    CHECK_OK(geo_mesh_read_ply(uf_harness_output(&b, "mesh"), &mb, &err), &err);
+    uf_harness_read_mesh(&a, "mesh", &ma);
+    uf_harness_read_mesh(&b, "mesh", &mb);
     const double *ha = geo_mesh_scalar(&ma, "H"), *hb = geo_mesh_scalar(&mb, "H");
     CHECK(ha && hb);
     if (ha && hb) {
@@ -68,7 +65,7 @@ static void sphere_should_have_H_one_over_R_and_invert_should_negate(void) {
         for (int i = 0; i < ma.nv; i++) same &= hb[i] == -ha[i];
         CHECK(same);
     }
-    geo_record *r = geo_record_read_mat(uf_harness_output(&a, "surf_H"), &err);
+    geo_record *r = uf_harness_read_record(&a, "surf_H");
     const geo_field *f = r ? geo_record_get(r, "surf_H") : NULL;
     CHECK(f && f->dims[0] == 1 && (int)f->dims[1] == ma.nv);
     CHECK(uf_harness_output(&a, "H_img") == NULL);
@@ -85,11 +82,8 @@ static void return_H_img_should_write_the_volumes(void) {
     uf_harness_run(&h, "compute_mean_curvature_from_binary", "{\"invert_H\": false}", in);
     CHECK_OK(h.rc, &h.err);
     geo_volume H, sdf;
-    geo_volume_init(&H);
-    geo_volume_init(&sdf);
-    uf_error err = {0};
-    CHECK_OK(geo_volume_read_tiff(uf_harness_output(&h, "H_img"), &H, &err), &err);
-    CHECK_OK(geo_volume_read_tiff(uf_harness_output(&h, "sdf"), &sdf, &err), &err);
+    uf_harness_read_volume(&h, "H_img", &H);
+    uf_harness_read_volume(&h, "sdf", &sdf);
     CHECK(H.dtype == GEO_F64 && sdf.dtype == GEO_F64);
     /* the centre is inside: sdf > 0 there; a corner is outside: sdf < 0 */
     if (sdf.data) {
@@ -98,7 +92,7 @@ static void return_H_img_should_write_the_volumes(void) {
         CHECK(s[(45 * n1 + 47) * n2 + 49] > 0);
         CHECK(s[0] < 0);
     }
-    geo_record *r = geo_record_read_mat(uf_harness_output(&h, "normals"), &err);
+    geo_record *r = uf_harness_read_record(&h, "normals");
     const geo_field *f = r ? geo_record_get(r, "normals") : NULL;
     CHECK(f && f->rank == 4 && f->dims[0] == 3 && f->dims[1] == H.dims[0] && f->dims[3] == H.dims[2]);
     geo_record_free(r);

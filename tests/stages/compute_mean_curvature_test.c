@@ -27,12 +27,11 @@ static double *sphere_H(int flip, const char *params, int *nv_out, const char *s
     double *H = NULL;
     geo_mesh m;
     geo_mesh_init(&m);
-    uf_error err = {0};
-    if (!h.rc && !geo_mesh_read_ply(uf_harness_output(&h, "mesh"), &m, &err)) {
+    if (!h.rc && !uf_harness_read_mesh(&h, "mesh", &m)) {
         const double *s = geo_mesh_scalar(&m, scalar);
         CHECK(s != NULL);
         if (s) H = malloc(sizeof *H * (size_t)nv), memcpy(H, s, sizeof *H * (size_t)nv);
-        geo_record *r = geo_record_read_mat(uf_harness_output(&h, "H"), &err);
+        geo_record *r = uf_harness_read_record(&h, "H");
         const geo_field *f = r ? geo_record_get(r, "H") : NULL;
         CHECK(f && f->dims[0] == 1 && f->dims[1] == (size_t)nv);
         if (f && H) CHECK(!memcmp(f->data, H, sizeof *H * (size_t)nv));
@@ -76,8 +75,7 @@ static void the_oracle_H_Sref_should_be_reproduced(void) {
     uf_harness h;
     uf_harness_run(&h, "compute_mean_curvature", "{\"radius\": 5}", in);
     CHECK_OK(h.rc, &h.err);
-    uf_error err = {0};
-    geo_record *r = h.rc ? NULL : geo_record_read_mat(uf_harness_output(&h, "H"), &err);
+    geo_record *r = h.rc ? NULL : uf_harness_read_record(&h, "H");
     const geo_field *f = r ? geo_record_get(r, "H") : NULL;
     if (f) {
         const double *H = f->data;

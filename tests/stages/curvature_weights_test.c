@@ -17,8 +17,7 @@ static void write_four(const char *path, const double *a, const double *b, const
 }
 
 static double *weights_of(const uf_harness *h, const char *field) {
-    uf_error err = {0};
-    geo_record *r = geo_record_read_mat(uf_harness_output(h, "weights"), &err);
+    geo_record *r = uf_harness_read_record(h, "weights");
     const geo_field *f = r ? geo_record_get(r, field) : NULL;
     double *w = NULL;
     if (f && f->dims[0] == 1) {

@@ -44,10 +44,7 @@ static int run(const char *path, const char *params, geo_mesh *out, uf_harness *
     const char *in[] = {"mesh", path, NULL};
     uf_harness_run(h, "incremental_isotropic_remesh", params, in);
     geo_mesh_init(out);
-    if (h->rc == 0) {
-        uf_error err = {0};
-        CHECK_OK(geo_mesh_read_ply(uf_harness_output(h, "mesh"), out, &err), &err);
-    }
+    if (h->rc == 0) uf_harness_read_mesh(h, "mesh", out);
     return h->rc;
 }
 
@@ -115,32 +112,15 @@ static void knot_should_stay_genus_one_and_keep_its_orientation(void) {
     uf_harness_free(&h);
 }
 
-static char *slurp(const char *path, long *n) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    *n = ftell(f);
-    rewind(f);
-    char *b = malloc((size_t)*n + 1);
-    if (b && fread(b, 1, (size_t)*n, f) != (size_t)*n) { free(b); b = NULL; }
-    fclose(f);
-    return b;
-}
-
 static void same_input_should_give_the_same_bytes(void) {
-    char *bytes[2] = {NULL, NULL};
-    long n[2] = {0, 0};
+    geo_mesh m[2];
+    uf_harness h[2];
+    for (int r = 0; r < 2; r++) CHECK_OK(run(g_knot, "{\"target_edge_length\": 0.05}", &m[r], &h[r]), &h[r].err);
+    CHECK(uf_harness_same_bytes(&h[0], &h[1], "mesh"));
     for (int r = 0; r < 2; r++) {
-        geo_mesh m;
-        uf_harness h;
-        CHECK_OK(run(g_knot, "{\"target_edge_length\": 0.05}", &m, &h), &h.err);
-        if (h.rc == 0) bytes[r] = slurp(uf_harness_output(&h, "mesh"), &n[r]);
-        geo_mesh_free(&m);
-        uf_harness_free(&h);
+        geo_mesh_free(&m[r]);
+        uf_harness_free(&h[r]);
     }
-    CHECK(bytes[0] && bytes[1] && n[0] == n[1] && memcmp(bytes[0], bytes[1], (size_t)n[0]) == 0);
-    free(bytes[0]);
-    free(bytes[1]);
 }
 
 static void non_manifold_input_should_be_an_error(void) {

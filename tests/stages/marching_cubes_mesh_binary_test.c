@@ -68,10 +68,7 @@ static int run(const char *binary, const char *params, geo_mesh *m, uf_harness *
     const char *in[] = {"binary", binary, NULL};
     uf_harness_run(h, "marching_cubes_mesh_binary", params, in);
     geo_mesh_init(m);
-    if (h->rc == 0) {
-        uf_error err = {0};
-        CHECK_OK(geo_mesh_read_ply(uf_harness_output(h, "mesh"), m, &err), &err);
-    }
+    if (h->rc == 0) uf_harness_read_mesh(h, "mesh", m);
     return h->rc;
 }
 

@@ -35,9 +35,7 @@ static void defaults_should_mask_off_the_shell_and_give_unit_normals(void) {
     uf_harness_run(&h, "mean_curvature_binary", "{}", in);
     CHECK_OK(h.rc, &h.err);
     geo_volume H;
-    geo_volume_init(&H);
-    uf_error err = {0};
-    CHECK_OK(geo_volume_read_tiff(uf_harness_output(&h, "H"), &H, &err), &err);
+    uf_harness_read_volume(&h, "H", &H);
     const double *v = H.data;
     if (v) {
         CHECK(isnan(v[0]));
@@ -45,7 +43,7 @@ static void defaults_should_mask_off_the_shell_and_give_unit_normals(void) {
         double s = v[(30 * N + 20) * N + 20]; /* on the surface, x0 = 30.2 */
         CHECK(s > 0 && fabs(s * 10 - 1) < 0.2);
     }
-    geo_record *r = geo_record_read_mat(uf_harness_output(&h, "normals"), &err);
+    geo_record *r = uf_harness_read_record(&h, "normals");
     const geo_field *f = r ? geo_record_get(r, "normals") : NULL;
     CHECK(f && f->rank == 4);
     if (f) {
@@ -66,9 +64,7 @@ static void no_mask_should_keep_every_value_finite(void) {
     uf_harness_run(&h, "mean_curvature_binary", "{\"smooth\": 1, \"mask\": false, \"smooth_gradient\": 2}", in);
     CHECK_OK(h.rc, &h.err);
     geo_volume H;
-    geo_volume_init(&H);
-    uf_error err = {0};
-    CHECK_OK(geo_volume_read_tiff(uf_harness_output(&h, "H"), &H, &err), &err);
+    uf_harness_read_volume(&h, "H", &H);
     size_t bad = 0;
     for (size_t i = 0; H.data && i < geo_volume_count(&H); i++) bad += !isfinite(((double *)H.data)[i]);
     CHECK_INT(bad, 0);

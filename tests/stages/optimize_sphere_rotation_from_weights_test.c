@@ -20,8 +20,7 @@ static void the_oracle_rotation_should_be_reproduced(void) {
     sf_oracle_path(p4, sizeof p4, "step4_uv.mat");
     size_t n, d[3];
     double *Ro = ox_read(p4, "rot_matrix", &n, d);
-    uf_error err = {0};
-    geo_record *r = h.rc ? NULL : geo_record_read_mat(uf_harness_output(&h, "rotation"), &err);
+    geo_record *r = h.rc ? NULL : uf_harness_read_record(&h, "rotation");
     const geo_field *fr = r ? geo_record_get(r, "rot_matrix") : NULL, *fe = r ? geo_record_get(r, "extra_rotate_bool") : NULL;
     CHECK(fr && fe && Ro);
     if (fr && fe && Ro) {

@@ -57,10 +57,7 @@ static int run(const char *wrap, const char *ref, geo_mesh *out, uf_harness *h) 
     const char *in[] = {"mesh_in", wrap, "mesh_ref", ref, NULL};
     uf_harness_run(h, "remove_nonshrinkwrap_triangles", "{}", in);
     geo_mesh_init(out);
-    if (h->rc == 0) {
-        uf_error err = {0};
-        CHECK_OK(geo_mesh_read_ply(uf_harness_output(h, "mesh"), out, &err), &err);
-    }
+    if (h->rc == 0) uf_harness_read_mesh(h, "mesh", out);
     return h->rc;
 }
 

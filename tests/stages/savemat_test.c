@@ -32,8 +32,7 @@ static void seed_curvature_stats_should_have_the_three_fields(void) {
     uf_harness_run(&h, "savemat",
                    "{\"names\": [\"voxel_size\"], \"values\": [0.16], \"rename\": [\"colors=surf_H_colors\"]}", in);
     CHECK_OK(h.rc, &h.err);
-    uf_error err = {0};
-    geo_record *r = geo_record_read_mat(uf_harness_output(&h, "record"), &err);
+    geo_record *r = uf_harness_read_record(&h, "record");
     CHECK(r && r->n == 3);
     if (r && r->n == 3) {
         CHECK_STR(r->fields[0].name, "surf_H");

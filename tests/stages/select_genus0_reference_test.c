@@ -53,14 +53,14 @@ static void the_closest_genus0_iterate_should_be_picked_first_on_ties(void) {
     CHECK_NEAR(uf_harness_metric(&h, "picked_iterate"), 1, 0);
     CHECK_NEAR(uf_harness_metric(&h, "fallback"), 0, 0);
     geo_mesh m;
-    sw_read(uf_harness_output(&h, "mesh"), &m);
+    uf_harness_read_mesh(&h, "mesh", &m);
     CHECK_INT(m.nv, ms[1].nv);
     if (m.nv == ms[1].nv) CHECK(memcmp(m.V, ms[1].V, sizeof(double) * 3 * (size_t)m.nv) == 0);
     geo_mesh_free(&m);
     uf_harness_free(&h);
     /* remeshed: still a closed genus-0 surface of about the same density */
     CHECK_INT(run(p, "{}", &h), 0);
-    sw_read(uf_harness_output(&h, "mesh"), &m);
+    uf_harness_read_mesh(&h, "mesh", &m);
     check_closed_mesh(&m, 2, 1);
     CHECK(m.nv > ms[1].nv / 2 && m.nv < ms[1].nv * 2);
     geo_mesh_free(&m);

@@ -1,6 +1,7 @@
 /* tests/stages/shrinkwrap_fixtures.h: inputs for the shrinkwrap stage tests — a genus-0
- * sphere, the genus-1 knot (tests/data/knot.off) scaled into voxel units, and readers for the
- * stages' outputs.  Static functions, included by each shrinkwrap stage test. */
+ * sphere and the genus-1 knot (tests/data/knot.off) scaled into voxel units, as PLY files
+ * (the stages' outputs are read back with the stage harness's readers).  Static functions,
+ * included by each shrinkwrap stage test. */
 #ifndef UF_TESTS_STAGES_SHRINKWRAP_FIXTURES_H
 #define UF_TESTS_STAGES_SHRINKWRAP_FIXTURES_H
 
@@ -36,21 +37,6 @@ static inline void sw_write_knot(const char *path, double s, double t) {
     for (int i = 0; i < 3 * m.nv; i++) m.V[i] = s * m.V[i] + t;
     CHECK_OK(geo_mesh_write_ply(path, &m, &err), &err);
     geo_mesh_free(&m);
-}
-
-static inline void sw_read(const char *path, geo_mesh *m) {
-    geo_mesh_init(m);
-    uf_error err = {0};
-    CHECK(path != NULL);
-    if (path) CHECK_OK(geo_mesh_read_ply(path, m, &err), &err);
-}
-
-static inline geo_record *sw_read_record(const char *path) {
-    uf_error err = {0};
-    CHECK(path != NULL);
-    geo_record *r = path ? geo_record_read_mat(path, &err) : NULL;
-    if (path && !r) uf_test_fail_(__FILE__, __LINE__, "cannot read %s: %s", path, err.msg);
-    return r;
 }
 
 #endif

@@ -29,7 +29,7 @@ static void a_genus0_input_should_pass_through_untouched(void) {
     CHECK(uf_harness_output(&h, "genus0") == NULL);
     CHECK(uf_harness_output(&h, "watertight_in") == NULL);
     CHECK_NEAR(uf_harness_metric(&h, "skipped"), 1, 0);
-    geo_record *r = sw_read_record(uf_harness_output(&h, "iterations"));
+    geo_record *r = uf_harness_read_record(&h, "iterations");
     uf_sw_iters it = {0};
     uf_error err = {0};
     if (r) CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
@@ -41,8 +41,9 @@ static void a_genus0_input_should_pass_through_untouched(void) {
     CHECK_INT(uf_harness_run(&s, "select_genus0_reference", "{}",
                              (const char *const[]){"iterations", uf_harness_output(&h, "iterations"), NULL}), 0);
     geo_mesh a, b;
-    sw_read(g_sphere, &a);
-    sw_read(uf_harness_output(&s, "mesh"), &b);
+    geo_mesh_init(&a);
+    CHECK_OK(geo_mesh_read_ply(g_sphere, &a, &err), &err);
+    uf_harness_read_mesh(&s, "mesh", &b);
     CHECK_INT(a.nv, b.nv);
     CHECK_INT(a.nf, b.nf);
     if (a.nv == b.nv && a.nf == b.nf) {
@@ -62,11 +63,11 @@ static void a_genus1_knot_should_become_a_close_genus0_surface(void) {
     CHECK_NEAR(uf_harness_metric(&h, "euler_number_in"), 0, 0);
     CHECK_NEAR(uf_harness_metric(&h, "genus0_reached"), 1, 0);
     geo_mesh g0, last, in;
-    sw_read(uf_harness_output(&h, "genus0"), &g0);
-    sw_read(uf_harness_output(&h, "mesh"), &last);
-    sw_read(uf_harness_output(&h, "watertight_in"), &in);
+    uf_harness_read_mesh(&h, "genus0", &g0);
+    uf_harness_read_mesh(&h, "mesh", &last);
+    uf_harness_read_mesh(&h, "watertight_in", &in);
     check_closed_mesh(&g0, 2, 1);
-    geo_record *r = sw_read_record(uf_harness_output(&h, "iterations"));
+    geo_record *r = uf_harness_read_record(&h, "iterations");
     uf_sw_iters it = {0};
     uf_error err = {0};
     if (r) CHECK_OK(uf_sw_iters_view(r, &it, &err), &err);
@@ -105,7 +106,7 @@ static void a_genus1_knot_should_become_a_close_genus0_surface(void) {
     CHECK_INT(uf_harness_run(&s, "select_genus0_reference", "{}",
                              (const char *const[]){"iterations", uf_harness_output(&h, "iterations"), NULL}), 0);
     geo_mesh fin;
-    sw_read(uf_harness_output(&s, "mesh"), &fin);
+    uf_harness_read_mesh(&s, "mesh", &fin);
     check_closed_mesh(&fin, 2, 1);
     CHECK_NEAR(uf_harness_metric(&s, "picked_iterate"), (double)best, 0);
     CHECK_NEAR(uf_harness_metric(&s, "fallback"), 0, 0);
@@ -122,7 +123,7 @@ static void a_sphere_should_be_wrapped_when_skip_is_off(void) {
     CHECK_INT(uf_harness_run(&h, "shrinkwrap_genus0_basic", p, (const char *const[]){"mesh", g_sphere, NULL}), 0);
     CHECK_NEAR(uf_harness_metric(&h, "skipped"), 0, 0);
     geo_mesh m;
-    sw_read(uf_harness_output(&h, "mesh"), &m);
+    uf_harness_read_mesh(&h, "mesh", &m);
     check_closed_mesh(&m, 2, 1);
     geo_mesh_free(&m);
     uf_harness_free(&h);
@@ -147,9 +148,9 @@ static void an_open_surface_should_be_made_watertight_with_make_manifold(void) {
     if (h.rc) printf("  stage error: %s\n", h.err.msg);
     CHECK_NEAR(uf_harness_metric(&h, "made_watertight"), 1, 0);
     geo_mesh w, last;
-    sw_read(uf_harness_output(&h, "watertight_in"), &w);
+    uf_harness_read_mesh(&h, "watertight_in", &w);
     check_closed_mesh(&w, 2, 1);
-    sw_read(uf_harness_output(&h, "mesh"), &last);
+    uf_harness_read_mesh(&h, "mesh", &last);
     check_closed_mesh(&last, 2, 1);
     /* the results are in the input's frame: the last iterate surrounds the sphere's centre */
     double c[3] = {0, 0, 0};

@@ -63,12 +63,10 @@ static void linear_function_should_transfer_exactly_through_closest_points(void)
     uf_harness_run(&h, "transfer_mesh_measurements", "{\"labels\": [\"region\"]}", in);
     CHECK_OK(h.rc, &h.err);
     geo_mesh m;
-    geo_mesh_init(&m);
-    uf_error err = {0};
-    CHECK_OK(geo_mesh_read_ply(uf_harness_output(&h, "mesh"), &m, &err), &err);
+    uf_harness_read_mesh(&h, "mesh", &m);
     const double *s = geo_mesh_scalar(&m, "s"), *lab = geo_mesh_scalar(&m, "region");
     CHECK(s && lab && m.nv == g_target.nv);
-    geo_record *r = geo_record_read_mat(uf_harness_output(&h, "match_params"), &err);
+    geo_record *r = uf_harness_read_record(&h, "match_params");
     const geo_field *tri = r ? geo_record_get(r, "tri_id") : NULL, *bc = r ? geo_record_get(r, "barycentric") : NULL;
     CHECK(tri && bc && tri->dims[1] == (size_t)m.nv && bc->dims[0] == (size_t)m.nv && bc->dims[1] == 3);
     if (s && lab && tri && bc) {
@@ -100,9 +98,9 @@ static void linear_function_should_transfer_exactly_through_closest_points(void)
         CHECK(label_ok);
         CHECK_NEAR(uf_harness_metric(&h, "max_distance"), kPush, 1e-9);
     }
-    geo_record *ts = geo_record_read_mat(uf_harness_output(&h, "target_scalars"), &err);
+    geo_record *ts = uf_harness_read_record(&h, "target_scalars");
     CHECK(ts && geo_record_get(ts, "s") && !geo_record_get(ts, "region"));
-    geo_record *tl = geo_record_read_mat(uf_harness_output(&h, "target_labels"), &err);
+    geo_record *tl = uf_harness_read_record(&h, "target_labels");
     CHECK(tl && geo_record_get(tl, "region"));
     geo_record_free(ts);
     geo_record_free(tl);

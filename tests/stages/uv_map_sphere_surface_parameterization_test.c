@@ -33,8 +33,8 @@ static void the_seed_call_should_reproduce_the_oracle(void) {
     const geo_field *col = orc ? geo_record_get(orc, "uv_H_color") : NULL;
     geo_volume uv, sc, img;
     geo_volume_init(&uv), geo_volume_init(&sc), geo_volume_init(&img);
-    if (!h.rc && Suv && HS && col && !geo_volume_read_tiff(uf_harness_output(&h, "uv_map"), &uv, &err) &&
-        !geo_volume_read_tiff(uf_harness_output(&h, "uv_scalars"), &sc, &err) &&
+    if (!h.rc && Suv && HS && col && !uf_harness_read_volume(&h, "uv_map", &uv) &&
+        !uf_harness_read_volume(&h, "uv_scalars", &sc) &&
         !geo_image_read_tiff(uf_harness_output(&h, "image"), &img, &err)) {
         const int M = 256, W = 230;
         CHECK(uv.dims[0] == 256 && uv.dims[1] == 230 && uv.dims[2] == 3);
@@ -84,7 +84,7 @@ static void the_seed_call_should_reproduce_the_oracle(void) {
     const char *in3[] = {"a", m, "b", uf_harness_output(&h2, "rotation"), "c", o.weights_mat, NULL};
     uf_harness_run(&h3, "savemat", "{}", in3);
     CHECK_OK(h3.rc, &h3.err);
-    geo_record *r = h3.rc ? NULL : geo_record_read_mat(uf_harness_output(&h3, "record"), &err);
+    geo_record *r = h3.rc ? NULL : uf_harness_read_record(&h3, "record");
     const char *want[] = {"uv_map", "uv_mesh_match_tri_inds", "uv_mesh_match_barycenter_weights", "rot_matrix",
                           "extra_rotate_bool", "equiareal_vertices", "equiareal_faces", "weights", "weights_proj"};
     CHECK(r && r->n == 9);
@@ -130,9 +130,8 @@ static void widths_should_follow_h_opt_and_the_switch(void) {
     CHECK(isnan(uf_harness_metric(&h, "h_opt")));
     geo_volume s, l;
     geo_volume_init(&s), geo_volume_init(&l);
-    uf_error err = {0};
-    if (!h.rc && !geo_volume_read_tiff(uf_harness_output(&h, "uv_scalars"), &s, &err) &&
-        !geo_volume_read_tiff(uf_harness_output(&h, "uv_labels"), &l, &err)) {
+    if (!h.rc && !uf_harness_read_volume(&h, "uv_scalars", &s) &&
+        !uf_harness_read_volume(&h, "uv_labels", &l)) {
         const double *x = s.data, *y = l.data;
         double m = 0;
         int bad = 0;

@@ -34,11 +34,9 @@ static void seed_params_should_give_the_reference_binary_and_its_image(void) {
     uf_harness_run(&h, "voxelize_image_mesh_pts", "{\"pad\": 25, \"dilate_ksize\": 2, \"erode_ksize\": 2}", in);
     CHECK_OK(h.rc, &h.err);
     geo_volume b, img;
-    geo_volume_init(&b);
-    geo_volume_init(&img);
     uf_error err = {0};
-    CHECK_OK(geo_volume_read_tiff(uf_harness_output(&h, "binary"), &b, &err), &err);
-    CHECK_OK(geo_volume_read_tiff(uf_harness_output(&h, "binary_image"), &img, &err), &err);
+    uf_harness_read_volume(&h, "binary", &b);
+    uf_harness_read_volume(&h, "binary_image", &img);
     CHECK_INT(b.dims[0], 105);
     CHECK_INT(b.dims[1], 115);
     CHECK_INT(b.dims[2], 125);
