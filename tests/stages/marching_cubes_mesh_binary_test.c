@@ -142,15 +142,17 @@ static void synthetic_cell_with_a_handle_should_give_euler_zero(void) {
                    "{\"body_radii\": [16, 14, 13], \"n_blebs\": 4, \"bleb_radius\": [3, 5], \"n_handles\": 1, "
                    "\"handle_radius\": 4, \"padding\": 6, \"seed\": 3}", kNone);
     CHECK_OK(c.rc, &c.err);
+    if (c.rc) {
+        uf_harness_free(&c);
+        return;
+    }
     geo_mesh m;
     uf_harness h;
-    if (c.rc == 0 &&
-        run(uf_harness_output(&c, "binary"), "{\"remesh\": true, \"remesh_method\": \"CGAL\", \"remesh_samples\": 0.5, "
-                                              "\"min_mesh_size\": 4000}", &m, &h) == 0) {
+    CHECK_OK(run(uf_harness_output(&c, "binary"), "{\"remesh\": true, \"remesh_method\": \"CGAL\", \"remesh_samples\": 0.5, "
+                                                   "\"min_mesh_size\": 4000}", &m, &h), &h.err);
+    if (h.rc == 0) {
         check_surface(&m, 0);
         CHECK(m.nv >= 4000);
-    } else {
-        CHECK_OK(h.rc, &h.err);
     }
     geo_mesh_free(&m);
     uf_harness_free(&h);
