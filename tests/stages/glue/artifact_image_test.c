@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "engine/fs.h"
 #include "stages/glue/artifact.h"
 #include "tests/core/pycheck.h"
 #include "tests/test.h"
@@ -15,18 +16,6 @@ static void make_image(geo_volume *v, size_t H, size_t W, size_t C) {
     CHECK_OK(geo_volume_alloc(v, H, W, C, GEO_U8, &err), &err);
     uint8_t *p = v->data;
     for (size_t k = 0; k < H * W * C; k++) p[k] = (uint8_t)(k * 37 + k / 7);
-}
-
-static long read_file(const char *path, unsigned char **buf) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return -1;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    *buf = malloc((size_t)n + 1);
-    if (fread(*buf, 1, (size_t)n, f) != (size_t)n) n = -1;
-    fclose(f);
-    return n;
 }
 
 static void images_should_round_trip_and_publish_as_png(void) {
@@ -57,11 +46,11 @@ static void images_should_round_trip_and_publish_as_png(void) {
         CHECK(png_image_finish_read(&im, NULL, px, 0, NULL));
         CHECK(!memcmp(px, v.data, 7 * 11 * chans[t]));
         free(px);
-        unsigned char *a = NULL, *b = NULL;
-        long na = read_file(png, &a), nb = read_file(png2, &b);
-        CHECK(na > 0 && na == nb && !memcmp(a, b, (size_t)na));
+        size_t na = 0, nb = 0;
+        char *a = uf_fs_read_all(png, &na, NULL, &err), *b = uf_fs_read_all(png2, &nb, NULL, &err);
+        CHECK(a && b && na > 0 && na == nb && !memcmp(a, b, na));
         int has_time = 0;
-        for (long k = 0; k + 4 <= na; k++) has_time |= !memcmp(a + k, "tIME", 4);
+        for (size_t k = 0; a && k + 4 <= na; k++) has_time |= !memcmp(a + k, "tIME", 4);
         CHECK(!has_time);
         free(a), free(b);
         geo_volume_free(&v);
