@@ -18,17 +18,21 @@ function(uf_add_library name)
   endif()
 endfunction()
 
-# uf_add_area(AREA [DEPS lib...] [TEST_LIBS lib...]): the kernel library uf_<AREA> from every
-# stages/core/<AREA>/*.c, and one test per tests/core/<AREA>/*_test.c (the test's name is
-# its file's stem), linked with the library, TEST_LIBS and the test kit.
+# uf_add_area(AREA [LIBRARY name] [DEPS lib...] [TEST_LIBS lib...]): the kernel library
+# uf_<AREA> (or LIBRARY, where uf_<AREA> is taken) from every stages/core/<AREA>/*.c, and one
+# test per tests/core/<AREA>/*_test.c (the test's name is its file's stem), linked with the
+# library, TEST_LIBS and the test kit.
 function(uf_add_area area)
-  cmake_parse_arguments(A "" "" "DEPS;TEST_LIBS" ${ARGN})
+  cmake_parse_arguments(A "" "LIBRARY" "DEPS;TEST_LIBS" ${ARGN})
+  if(NOT A_LIBRARY)
+    set(A_LIBRARY uf_${area})
+  endif()
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/stages/core/${area}/*.c)
-  uf_add_library(uf_${area} KERNEL SOURCES ${srcs} DEPS ${A_DEPS})
+  uf_add_library(${A_LIBRARY} KERNEL SOURCES ${srcs} DEPS ${A_DEPS})
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/core/${area}/*_test.c)
   foreach(t ${tests})
     get_filename_component(name ${t} NAME_WE)
-    uf_add_test(${name} SOURCES ${t} LIBS uf_${area} ${A_TEST_LIBS})
+    uf_add_test(${name} SOURCES ${t} LIBS ${A_LIBRARY} ${A_TEST_LIBS})
   endforeach()
 endfunction()
 

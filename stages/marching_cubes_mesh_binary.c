@@ -37,6 +37,7 @@
 #include "stages/glue/artifact.h"
 #include "stages/core/volume/gaussian.h"
 #include "stages/core/isosurface/marching_cubes.h"
+#include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_repair.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/remesh/surface_remesh.h"

@@ -12,6 +12,7 @@
  * (logical), euler_number (int64) and genus (double); the same six as metrics.
  */
 #include "stages/glue/artifact.h"
+#include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_repair.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/stages.h"

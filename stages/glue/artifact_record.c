@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "stages/core/io/mat_io.h"
+#include "stages/core/io/record_json.h"
 
 int uf_convert_record(const char *src, const char *dst, const char *ext, uf_error *err) {
     if (strcmp(ext, "json"))

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 
 #include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_repair.h"
 #include "stages/core/mesh/mesh_topology.h"
 

@@ -14,6 +14,7 @@
 #include <omp.h>
 #endif
 
+#include "stages/core/base/face_measures.h"
 #include "stages/core/curvature/curvature_measures.h"
 #include "stages/core/sparse/robust_laplacian.h"
 

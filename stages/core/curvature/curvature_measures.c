@@ -21,6 +21,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/vec3.h"
+
 static const double kPi = 3.1415926535897932384626433832795;
 
 /* The corner angle at y between x and z is 2·atan(|û−ŵ| / |û+ŵ|).  Per face, the three unit
@@ -79,10 +81,8 @@ void geo_vertex_normals(const double *V, int nv, const int32_t *F, int nf, doubl
         const double *a = V + 3 * t[0], *b = V + 3 * t[1], *c = V + 3 * t[2];
         double e1[3], e2[3], n[3];
         for (int d = 0; d < 3; d++) e1[d] = b[d] - a[d], e2[d] = c[d] - a[d];
-        n[0] = e1[1] * e2[2] - e1[2] * e2[1];
-        n[1] = e1[2] * e2[0] - e1[0] * e2[2];
-        n[2] = e1[0] * e2[1] - e1[1] * e2[0];
-        double r = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        geo_vec3_cross(e1, e2, n);
+        double r = geo_vec3_norm(n);
         if (r == 0.0) continue;
         /* weight: the projected doubled area (libigl doublearea), r = v0−v2, s = v1−v2 */
         double rr[3], ss[3], A2 = 0;
@@ -238,10 +238,8 @@ static double tangent_frame(const vnode *P, int i, int q, double ex[3], double e
     for (int d = 0; d < 3; d++) ex[d] = t[d] - dn * n[d], len += ex[d] * ex[d];
     len = sqrt(len);
     for (int d = 0; d < 3; d++) ex[d] /= len;
-    ey[0] = n[1] * ex[2] - n[2] * ex[1];
-    ey[1] = n[2] * ex[0] - n[0] * ex[2];
-    ey[2] = n[0] * ex[1] - n[1] * ex[0];
-    double ly = sqrt(ey[0] * ey[0] + ey[1] * ey[1] + ey[2] * ey[2]);
+    geo_vec3_cross(n, ex, ey);
+    double ly = geo_vec3_norm(ey);
     for (int d = 0; d < 3; d++) ey[d] /= ly;
     return len;
 }

@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/vec3.h"
 #include "stages/core/curvature/curvature_measures.h"
 #include "stages/core/sparse/laplacian.h"
 
@@ -121,8 +122,8 @@ static void vertex_curvature(const double *V, const double *N, const geo_csc *ad
     len = sqrt(len);
     if (!(len > 0)) return;
     for (int d = 0; d < 3; d++) ex[d] /= len;
-    ey[0] = n[1] * ex[2] - n[2] * ex[1], ey[1] = n[2] * ex[0] - n[0] * ex[2], ey[2] = n[0] * ex[1] - n[1] * ex[0];
-    double ly = sqrt(ey[0] * ey[0] + ey[1] * ey[1] + ey[2] * ey[2]);
+    geo_vec3_cross(n, ex, ey);
+    double ly = geo_vec3_norm(ey);
     for (int d = 0; d < 3; d++) ey[d] /= ly;
     double s = ldexp(1.0, ilogb(len * radius)), is = 1.0 / s;
     double S4[5] = {0}, S3[4] = {0}, S2[3] = {0}, W[5] = {0}; /* u⁴..v⁴, u³..v³, u²,uv,v², rhs */

@@ -17,11 +17,5 @@ geo_record *geo_record_read_mat(const char *path, uf_error *err);
  * strings as miUTF8 (as scipy), others as UTF-16 (MATLAB's char).  A partial file is
  * removed on failure. */
 int geo_record_write_mat(const char *path, const geo_record *r, uf_error *err);
-/* A record as JSON text (for publish .json), keys in field order, two-space indent:
- * singleton dimensions squeezed as scipy.io.loadmat(squeeze_me=True) (1×1 → number, 1×n
- * → flat list), other arrays nested row-major (outer list over the first dimension),
- * doubles in uf_json_number's canonical form, NaN/inf as null, logical as true/false,
- * strings as strings, structs as objects.  Deterministic and locale-independent. */
-int geo_record_write_json(const char *path, const geo_record *r, uf_error *err);
 
 #endif

@@ -13,7 +13,7 @@
  *     true/false; NaN and infinities as null (JSON has no form for them);
  *   - strings with JSON escapes for '"', '\\' and control characters; structs as objects.
  */
-#include "stages/core/io/mat_io.h"
+#include "stages/core/io/record_json.h"
 
 #include <errno.h>
 #include <inttypes.h>

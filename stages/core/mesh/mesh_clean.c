@@ -5,11 +5,13 @@
  * Both steps run when either flag is set, as trimesh's constructor calls process() for
  * `process or validate`.
  */
+#include "stages/core/mesh/mesh_clean.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/mesh/mesh_repair.h"
+#include "stages/core/base/vec3.h"
 #include "stages/core/mesh/mesh_topology.h"
 
 /* Keeps face f where keep[f]; face order is kept. */
@@ -53,9 +55,9 @@ static int drop_duplicate_and_degenerate(geo_mesh *m, uf_error *err) {
         const double *p0 = m->V + 3 * (size_t)m->F[3 * f], *p1 = m->V + 3 * (size_t)m->F[3 * f + 1],
                      *p2 = m->V + 3 * (size_t)m->F[3 * f + 2];
         double a[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]}, b[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-        double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-        double cr = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-        double la = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), lb = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+        double c[3];
+        geo_vec3_cross(a, b, c);
+        double cr = geo_vec3_norm(c), la = geo_vec3_norm(a), lb = geo_vec3_norm(b);
         double ha = la > 0 ? cr / la : 0, hb = lb > 0 ? cr / lb : 0;
         if (!(ha > 1e-8 && hb > 1e-8)) keep[f] = 0;
     }

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/vec3.h"
 #include "stages/core/mesh/mesh_topology.h"
 
 int geo_mesh_submesh(const geo_mesh *m, const int32_t *faces, int n, geo_mesh *out, uf_error *err) {
@@ -225,10 +226,8 @@ int geo_mesh_fill_holes(geo_mesh *m, int *added, uf_error *err) {
             f[2] = keep ? d : a;
             double n[3], *p0 = m->V + 3 * (size_t)f[0], *p1 = m->V + 3 * (size_t)f[1], *p2 = m->V + 3 * (size_t)f[2];
             double u[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]}, w[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-            n[0] = u[1] * w[2] - u[2] * w[1];
-            n[1] = u[2] * w[0] - u[0] * w[2];
-            n[2] = u[0] * w[1] - u[1] * w[0];
-            if (sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) > 1e-13) n_new++; /* zero-area faces dropped */
+            geo_vec3_cross(u, w, n);
+            if (geo_vec3_norm(n) > 1e-13) n_new++; /* zero-area faces dropped */
         }
     }
     if (!rc && n_new) {
@@ -333,5 +332,43 @@ int geo_mesh_largest_component(const geo_mesh *m, geo_mesh *out, int *n_componen
     free(sel);
     free(label);
     if (rc) geo_mesh_free(out);
+    return rc;
+}
+
+int geo_mesh_largest_watertight(const geo_mesh *m, geo_mesh *out, int *n_components, int *n_watertight,
+                                uf_error *err) {
+    size_t nf = (size_t)m->nf, nv = (size_t)m->nv;
+    int nc = 0, nw = 0, best = -1, best_nv = 0;
+    int32_t *label = malloc((nf ? nf : 1) * sizeof *label), *order = malloc((nf ? nf : 1) * sizeof *order);
+    int32_t *sub = malloc(3 * (nf ? nf : 1) * sizeof *sub);
+    int *start = NULL, *cursor = NULL, *stamp = calloc(nv ? nv : 1, sizeof *stamp);
+    int rc = label && order && sub && stamp ? 0 : UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the components");
+    if (!rc) rc = geo_face_components(m->F, m->nf, label, &nc, err);
+    if (!rc && (!(start = calloc((size_t)nc + 1, sizeof *start)) || !(cursor = malloc(((size_t)nc + 1) * sizeof *cursor))))
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the components");
+    if (!rc) { /* faces grouped by component, ascending within each (counting sort) */
+        for (size_t f = 0; f < nf; f++) start[label[f] + 1]++;
+        for (int c = 0; c < nc; c++) start[c + 1] += start[c];
+        memcpy(cursor, start, (size_t)nc * sizeof *cursor);
+        for (size_t f = 0; f < nf; f++) order[cursor[label[f]]++] = (int32_t)f;
+    }
+    for (int c = 0; !rc && c < nc; c++) {
+        int a = start[c], b = start[c + 1], cnv = 0;
+        if (b - a < 4) continue;
+        for (int k = a; k < b; k++) memcpy(sub + 3 * (size_t)(k - a), m->F + 3 * (size_t)order[k], 3 * sizeof *sub);
+        geo_edge_stats es;
+        if ((rc = geo_edge_stats_compute(sub, b - a, &es, err)) != 0) break;
+        if (!es.watertight) continue;
+        nw++;
+        for (int k = 0; k < 3 * (b - a); k++)
+            if (stamp[sub[k]] != c + 1) stamp[sub[k]] = c + 1, cnv++;
+        if (cnv > best_nv) best = c, best_nv = cnv;
+    }
+    if (!rc && best < 0)
+        rc = UF_ERR(err, UF_ENUMERIC, NULL, "the alpha wrap has no watertight component (%d components)", nc);
+    if (!rc) rc = geo_mesh_submesh(m, order + start[best], start[best + 1] - start[best], out, err);
+    if (n_components) *n_components = nc;
+    if (n_watertight) *n_watertight = nw;
+    free(label), free(order), free(sub), free(start), free(cursor), free(stamp);
     return rc;
 }

@@ -1,5 +1,6 @@
-/* stages/core/mesh/mesh_repair.h: trimesh's mesh-changing operations — split into components
- * with fill_holes, and the Trimesh(process, validate) clean-up (reference §13).
+/* stages/core/mesh/mesh_repair.h: trimesh's mesh-changing operations — sub-meshes, split into
+ * components (the largest, or the largest watertight one) and fill_holes (reference §13).
+ * The Trimesh(process, validate) clean-up is in mesh_clean.h.
  *
  * Deliberate difference (docs/COMPATIBILITY.md): faces keep their ascending original order
  * everywhere; trimesh permutes a component's faces with numpy's unstable argsort.  Where
@@ -7,7 +8,8 @@
  * the walk here starts at the lowest face index and visits neighbours in ascending order.
  *
  * All functions take a valid mesh (geo_mesh_check) and fill a caller-owned output (freed
- * first, left empty on failure) or change the mesh in place; errors are UF_ENOMEM.
+ * first, left empty on failure) or change the mesh in place; errors are UF_ENOMEM unless
+ * said otherwise.
  */
 #ifndef UF_STAGES_CORE_MESH_MESH_REPAIR_H
 #define UF_STAGES_CORE_MESH_MESH_REPAIR_H
@@ -34,16 +36,13 @@ int geo_mesh_fill_holes(geo_mesh *m, int *added, uf_error *err);
  * component.  *n_components = number of face components of m (may be NULL). */
 int geo_mesh_largest_component(const geo_mesh *m, geo_mesh *out, int *n_components, uf_error *err);
 
-/* Trimesh(V, F, process, validate) in place (§13.2); nothing when both are 0.
- *   validate: keep the first of every face with the same sorted corners and drop
- *             degenerate faces (with a = v1−v0, b = v2−v0: |a×b|/|a| ≤ 1e-8 or
- *             |a×b|/|b| ≤ 1e-8); fix_winding (breadth-first over the adjacency, reversing
- *             a face whose shared edge runs the same way as its parent's); then, on a
- *             watertight mesh, fix_inversion: one body with negative signed volume is
- *             reversed whole, several bodies per face component.
- *   then (process or validate, as trimesh): drop vertices with non-finite coordinates and
- *             their faces; merge the referenced vertices whose round(v·1e8) agree, the
- *             first occurrence kept, in order; unreferenced vertices are dropped. */
-int geo_mesh_clean(geo_mesh *m, int process, int validate, uf_error *err);
+/* The component with the most vertices (the first, by lowest face index, on a tie) among
+ * the watertight face components with ≥ 4 faces (trimesh split(only_watertight), with the
+ * adjacency of mesh_topology.h), its vertices in ascending original order: the alpha wraps'
+ * pick (stages/core/shrinkwrap/alphawrap_genus0.h).  *n_components / *n_watertight (may be
+ * NULL) = the face components and the watertight ones among them.  UF_ENUMERIC when there
+ * is none (the message names the alpha wrap, its callers' input). */
+int geo_mesh_largest_watertight(const geo_mesh *m, geo_mesh *out, int *n_components, int *n_watertight,
+                                uf_error *err);
 
 #endif

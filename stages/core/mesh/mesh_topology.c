@@ -11,6 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/dsu.h"
+#include "stages/core/base/vec3.h"
+
 typedef struct face_edge {
     uint64_t key;    /* (min << 32) | max */
     int32_t face;
@@ -139,29 +142,16 @@ int geo_euler_number(const int32_t *F, int nf, int nv, long long *chi, uf_error 
     return 0;
 }
 
-/* Union-find with path halving; the root of a set is its smallest member. */
-static int32_t uf_find(int32_t *p, int32_t x) {
-    while (p[x] != x) { p[x] = p[p[x]]; x = p[x]; }
-    return x;
-}
-
-static void uf_union(int32_t *p, int32_t a, int32_t b) {
-    a = uf_find(p, a);
-    b = uf_find(p, b);
-    if (a < b) p[b] = a;
-    else if (b < a) p[a] = b;
-}
-
 int geo_body_count(const int32_t *F, int nf, int nv, int *count, uf_error *err) {
     int32_t *p = malloc((size_t)(nv ? nv : 1) * sizeof *p);
     if (!p) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d vertices", nv);
-    for (int i = 0; i < nv; i++) p[i] = i;
+    geo_dsu_init(p, nv);
     for (int f = 0; f < nf; f++) {
-        uf_union(p, F[3 * f], F[3 * f + 1]);
-        uf_union(p, F[3 * f], F[3 * f + 2]);
+        geo_dsu_union(p, F[3 * f], F[3 * f + 1]);
+        geo_dsu_union(p, F[3 * f], F[3 * f + 2]);
     }
     int n = 0;
-    for (int i = 0; i < nv; i++) n += uf_find(p, i) == i;
+    for (int i = 0; i < nv; i++) n += geo_dsu_find(p, i) == i;
     free(p);
     *count = n;
     return 0;
@@ -183,12 +173,12 @@ int geo_face_components(const int32_t *F, int nf, int32_t *labels, int *n_compon
     if (rc) return rc;
     int32_t *p = malloc((size_t)(nf ? nf : 1) * sizeof *p);
     if (!p) { free(pairs); free(edges); return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d faces", nf); }
-    for (int f = 0; f < nf; f++) p[f] = f;
-    for (int i = 0; i < np; i++) uf_union(p, pairs[2 * i], pairs[2 * i + 1]);
+    geo_dsu_init(p, nf);
+    for (int i = 0; i < np; i++) geo_dsu_union(p, pairs[2 * i], pairs[2 * i + 1]);
     /* roots are the smallest face of their set, so first-seen order = lowest-face order */
     int n = 0;
     for (int f = 0; f < nf; f++) {
-        int32_t r = uf_find(p, f);
+        int32_t r = geo_dsu_find(p, f);
         labels[f] = r == f ? n++ : labels[r];
     }
     free(p);
@@ -198,11 +188,11 @@ int geo_face_components(const int32_t *F, int nf, int32_t *labels, int *n_compon
     return 0;
 }
 
-static void cross3(const double *a, const double *b, const double *c, double *n) {
-    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    n[0] = u[1] * w[2] - u[2] * w[1];
-    n[1] = u[2] * w[0] - u[0] * w[2];
-    n[2] = u[0] * w[1] - u[1] * w[0];
+/* n = (b − a)×(c − a) */
+static void face_normal(const double *a, const double *b, const double *c, double *n) {
+    double u[3], w[3];
+    geo_vec3_sub(b, a, u), geo_vec3_sub(c, a, w);
+    geo_vec3_cross(u, w, n);
 }
 
 /* The bounding-box diagonal of the referenced vertices (trimesh's mesh.scale). */
@@ -235,10 +225,9 @@ static int is_convex_with(const double *V, int nv, const int32_t *F, int nf, con
     for (int i = 0; i < np; i++) {
         const int32_t *A = F + 3 * (size_t)pairs[2 * i], *B = F + 3 * (size_t)pairs[2 * i + 1];
         double nA[3], nB[3];
-        cross3(V + 3 * (size_t)A[0], V + 3 * (size_t)A[1], V + 3 * (size_t)A[2], nA);
-        cross3(V + 3 * (size_t)B[0], V + 3 * (size_t)B[1], V + 3 * (size_t)B[2], nB);
-        double lA = sqrt(nA[0] * nA[0] + nA[1] * nA[1] + nA[2] * nA[2]);
-        double lB = sqrt(nB[0] * nB[0] + nB[1] * nB[1] + nB[2] * nB[2]);
+        face_normal(V + 3 * (size_t)A[0], V + 3 * (size_t)A[1], V + 3 * (size_t)A[2], nA);
+        face_normal(V + 3 * (size_t)B[0], V + 3 * (size_t)B[1], V + 3 * (size_t)B[2], nB);
+        double lA = geo_vec3_norm(nA), lB = geo_vec3_norm(nB);
         if (!(lA / 2 > 1e-13 && lB / 2 > 1e-13)) continue;
         int32_t u = edges[2 * i], w = edges[2 * i + 1], other = -1;
         for (int j = 0; j < 3; j++)

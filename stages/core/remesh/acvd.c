@@ -15,6 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/vec3.h"
+
 typedef struct acvd {
     int nv, ne, k;
     int *start, *cnt;   /* neighbour lists: nb[start[i] .. start[i]+cnt[i]) */
@@ -72,8 +74,9 @@ static int build(acvd *a, const double *V, int nv, const int32_t *F, int nf, uf_
         const double *p0 = V + 3 * F[3 * f], *p1 = V + 3 * F[3 * f + 1], *p2 = V + 3 * F[3 * f + 2];
         double e0[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
         double e1[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-        double x = e0[1] * e1[2] - e0[2] * e1[1], y = e0[2] * e1[0] - e0[0] * e1[2], z = e0[0] * e1[1] - e0[1] * e1[0];
-        double area = 0.5 * sqrt(x * x + y * y + z * z);
+        double x[3];
+        geo_vec3_cross(e0, e1, x);
+        double area = 0.5 * geo_vec3_norm(x);
         for (int j = 0; j < 3; j++) a->w[F[3 * f + j]] += area;
     }
     for (int i = 0; i < nv; i++)
@@ -297,9 +300,7 @@ static void face_normal(const double *V, const int32_t *t, double n[3]) {
     const double *p0 = V + 3 * t[0], *p1 = V + 3 * t[1], *p2 = V + 3 * t[2];
     double e0[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
     double e1[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-    n[0] = e0[1] * e1[2] - e0[2] * e1[1];
-    n[1] = e0[2] * e1[0] - e0[0] * e1[2];
-    n[2] = e0[0] * e1[1] - e0[1] * e1[0];
+    geo_vec3_cross(e0, e1, n);
 }
 
 static int cmp_row_bytes(const void *pa, const void *pb) { return memcmp(pa, pb, 3 * sizeof(int32_t)); }

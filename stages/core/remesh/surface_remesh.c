@@ -7,7 +7,10 @@
 #include <string.h>
 
 #include "stages/cgal/cgal_shim.h"
+#include "stages/core/base/dsu.h"
+#include "stages/core/base/vec3.h"
 #include "stages/core/remesh/acvd.h"
+#include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_repair.h"
 #include "stages/core/mesh/mesh_topology.h"
 
@@ -86,9 +89,9 @@ done:
 static int degenerate(const double *V, const int32_t *t) {
     const double *p = V + 3 * t[0], *q = V + 3 * t[1], *r = V + 3 * t[2];
     double a[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, b[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
-    double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    double cn = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    double an = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), bn = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+    double c[3];
+    geo_vec3_cross(a, b, c);
+    double cn = geo_vec3_norm(c), an = geo_vec3_norm(a), bn = geo_vec3_norm(b);
     return !(an > 0 && bn > 0 && cn / an > 1e-8 && cn / bn > 1e-8);
 }
 
@@ -199,12 +202,6 @@ int geo_mesh_separate_coincident_vertices(geo_mesh *m, double step, int *n_moved
     return 0;
 }
 
-/* union-find with path halving */
-static int32_t uf_find(int32_t *p, int32_t x) {
-    while (p[x] != x) x = p[x] = p[p[x]];
-    return x;
-}
-
 int geo_mesh_split_nonmanifold_vertices(geo_mesh *m, int *n_split, uf_error *err) {
     if (n_split) *n_split = 0;
     size_t n3 = 3 * (size_t)m->nf;
@@ -213,7 +210,7 @@ int geo_mesh_split_nonmanifold_vertices(geo_mesh *m, int *n_split, uf_error *err
     int32_t *par = malloc((n3 + 1) * sizeof *par), *root_v = NULL, *copy = NULL;
     int64_t *key = malloc((2 * n3 + 1) * sizeof *key);
     if (!par || !key) { free(par); free(key); return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d faces", m->nf); }
-    for (size_t c = 0; c < n3; c++) par[c] = (int32_t)c;
+    geo_dsu_init(par, (int32_t)n3);
     /* each face edge (a, b) of face f gives two corner keys: (edge, corner of a) and (edge, corner of b) */
     for (size_t c = 0; c < n3; c++) {
         size_t f = c / 3, j = c % 3, c2 = 3 * f + (j + 1) % 3;
@@ -240,10 +237,7 @@ int geo_mesh_split_nonmanifold_vertices(geo_mesh *m, int *n_split, uf_error *err
                 size_t cp = s ? 3 * fp + (p % 3 + 1) % 3 : p;
                 for (int t = 0; t < 3; t++) {
                     size_t cq = 3 * fq + (size_t)t;
-                    if (m->F[cq] == m->F[cp]) {
-                        int32_t x = uf_find(par, (int32_t)cp), y = uf_find(par, (int32_t)cq);
-                        if (x != y) par[x] = y;
-                    }
+                    if (m->F[cq] == m->F[cp]) geo_dsu_union(par, (int32_t)cp, (int32_t)cq);
                 }
             }
         }
@@ -258,7 +252,7 @@ int geo_mesh_split_nonmanifold_vertices(geo_mesh *m, int *n_split, uf_error *err
     for (size_t c = 0; c < n3; c++) copy[c] = -1;
     int extra = 0;
     for (size_t c = 0; c < n3; c++) {
-        int32_t v = m->F[c], root = uf_find(par, (int32_t)c);
+        int32_t v = m->F[c], root = geo_dsu_find(par, (int32_t)c);
         if (root_v[v] < 0) root_v[v] = root;
         else if (root_v[v] != root && copy[root] < 0) copy[root] = m->nv + extra++;
     }
@@ -278,7 +272,7 @@ int geo_mesh_split_nonmanifold_vertices(geo_mesh *m, int *n_split, uf_error *err
             else m->scalars[s] = x;
         }
         for (size_t c = 0; !rc && c < n3; c++) {
-            int32_t root = uf_find(par, (int32_t)c), v = m->F[c];
+            int32_t root = geo_dsu_find(par, (int32_t)c), v = m->F[c];
             if (copy[root] < 0 || copy[root] == v) continue;
             int32_t w = copy[root];
             if (w >= m->nv) { /* fill the copy once */

@@ -22,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/face_measures.h"
 #include "stages/core/shrinkwrap/attract_field.h"
 #include "stages/core/sparse/sparse.h"
 

@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include "stages/cgal/cgal_shim.h"
-#include "stages/core/sparse/laplacian.h"
+#include "stages/core/base/face_measures.h"
 #include "stages/core/mesh/mesh_repair.h"
 #include "stages/core/mesh/mesh_topology.h"
 
@@ -101,44 +101,6 @@ static int wrap_test(void *user, double alpha, int *pass, uf_error *err) {
         w->last_alpha = NAN;
     }
     return 0;
-}
-
-int geo_mesh_largest_watertight(const geo_mesh *m, geo_mesh *out, int *n_components, int *n_watertight,
-                                uf_error *err) {
-    size_t nf = (size_t)m->nf, nv = (size_t)m->nv;
-    int nc = 0, nw = 0, best = -1, best_nv = 0;
-    int32_t *label = malloc((nf ? nf : 1) * sizeof *label), *order = malloc((nf ? nf : 1) * sizeof *order);
-    int32_t *sub = malloc(3 * (nf ? nf : 1) * sizeof *sub);
-    int *start = NULL, *cursor = NULL, *stamp = calloc(nv ? nv : 1, sizeof *stamp);
-    int rc = label && order && sub && stamp ? 0 : UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the components");
-    if (!rc) rc = geo_face_components(m->F, m->nf, label, &nc, err);
-    if (!rc && (!(start = calloc((size_t)nc + 1, sizeof *start)) || !(cursor = malloc(((size_t)nc + 1) * sizeof *cursor))))
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the components");
-    if (!rc) { /* faces grouped by component, ascending within each (counting sort) */
-        for (size_t f = 0; f < nf; f++) start[label[f] + 1]++;
-        for (int c = 0; c < nc; c++) start[c + 1] += start[c];
-        memcpy(cursor, start, (size_t)nc * sizeof *cursor);
-        for (size_t f = 0; f < nf; f++) order[cursor[label[f]]++] = (int32_t)f;
-    }
-    for (int c = 0; !rc && c < nc; c++) {
-        int a = start[c], b = start[c + 1], cnv = 0;
-        if (b - a < 4) continue;
-        for (int k = a; k < b; k++) memcpy(sub + 3 * (size_t)(k - a), m->F + 3 * (size_t)order[k], 3 * sizeof *sub);
-        geo_edge_stats es;
-        if ((rc = geo_edge_stats_compute(sub, b - a, &es, err)) != 0) break;
-        if (!es.watertight) continue;
-        nw++;
-        for (int k = 0; k < 3 * (b - a); k++)
-            if (stamp[sub[k]] != c + 1) stamp[sub[k]] = c + 1, cnv++;
-        if (cnv > best_nv) best = c, best_nv = cnv;
-    }
-    if (!rc && best < 0)
-        rc = UF_ERR(err, UF_ENUMERIC, NULL, "the alpha wrap has no watertight component (%d components)", nc);
-    if (!rc) rc = geo_mesh_submesh(m, order + start[best], start[best + 1] - start[best], out, err);
-    if (n_components) *n_components = nc;
-    if (n_watertight) *n_watertight = nw;
-    free(label), free(order), free(sub), free(start), free(cursor), free(stamp);
-    return rc;
 }
 
 int geo_alphawrap_genus0(const double *P, int n, double alpha_min, double alpha_max, double offset, double tol,

@@ -1,6 +1,7 @@
 /* stages/core/shrinkwrap/alphawrap_genus0.h: u-Unwrap3D's alphawrap_genus0 — the alpha wrap of a point
  * set at the smallest alpha its top-down bisection finds with an Euler-2 wrap (spec step1b
- * §4.3), and the largest watertight component of a wrap.
+ * §4.3), then the largest watertight component of that wrap (geo_mesh_largest_watertight,
+ * stages/core/mesh/mesh_repair.h).
  *
  * The bisection, exactly as the reference (only the upper end is ever tested):
  *     lo = alpha_min, hi = alpha_max, a_last = hi
@@ -48,13 +49,6 @@ typedef struct geo_alphawrap_info {
     int n_watertight;       /* of which watertight with ≥ 4 faces (trimesh split(only_watertight)) */
     long long euler;        /* Euler number of the returned mesh */
 } geo_alphawrap_info;
-
-/* The component with the most vertices (the first, by lowest face index, on a tie) among
- * the watertight face components with ≥ 4 faces (mesh_topology.h adjacency), vertices in
- * ascending original order.  *n_components / *n_watertight may be NULL.  UF_ENUMERIC when
- * there is none. */
-int geo_mesh_largest_watertight(const geo_mesh *m, geo_mesh *out, int *n_components, int *n_watertight,
-                                uf_error *err);
 
 /* alphawrap_genus0(points, max_factor, offset, tol) with the interval [alpha_min,
  * alpha_max] given (the reference: 2·avg edge length, max_factor·mean extent): the

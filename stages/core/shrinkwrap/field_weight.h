@@ -17,12 +17,6 @@
 
 #include "base/error.h"
 
-/* numpy.percentile(x, p) with the default linear method, on a copy (x is not changed).
- * n ≥ 1, 0 ≤ p ≤ 100.  Returns 0 or UF_ENOMEM. */
-int geo_percentile(const double *x, size_t n, double p, double *out, uf_error *err);
-/* The same for np percentiles p[0..m-1] at once, from one copy of x. */
-int geo_percentiles(const double *x, size_t n, const double *p, size_t m, double *out, uf_error *err);
-
 /* Weights field by the normalised |H| of sdf as above.  Returns 0; UF_EINVAL for an axis
  * shorter than 2; UF_ENOMEM. */
 int geo_curvature_weight_field(const double *sdf, const size_t dims[3], double *field, uf_error *err);

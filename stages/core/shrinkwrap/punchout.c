@@ -14,8 +14,9 @@
 #include <string.h>
 #include <time.h>
 
+#include "stages/core/base/face_measures.h"
 #include "stages/core/mesh/hole_patch.h"
-#include "stages/core/sparse/laplacian.h"
+#include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_repair.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/curvature/principal_curvature.h"
@@ -25,24 +26,6 @@ geo_punchout_params geo_punchout_params_default(void) {
                                  .sigma_area_cutoff = 2, .dilate_voxels = 3, .erode_voxels = 1,
                                  .close_voxels = 1, .minsize = 10, .maxsize = -1, .curvature_radius = 11,
                                  .protect_curvature = 0.01};
-}
-
-static double edge_len(const double *a, const double *b) {
-    double x = b[0] - a[0], y = b[1] - a[1], z = b[2] - a[2];
-    return sqrt(x * x + y * y + z * z);
-}
-
-/* r_in = A/s, R = abc/(4A), A² = s(s−a)(s−b)(s−c)  ⇒  2 r_in/R = 8(s−a)(s−b)(s−c)/(abc) */
-void geo_triangle_quality(const double *V, const int32_t *F, int nf, double *q) {
-    for (int f = 0; f < nf; f++) {
-        const int32_t *t = F + 3 * (size_t)f;
-        double a = edge_len(V + 3 * (size_t)t[1], V + 3 * (size_t)t[2]);
-        double b = edge_len(V + 3 * (size_t)t[2], V + 3 * (size_t)t[0]);
-        double c = edge_len(V + 3 * (size_t)t[0], V + 3 * (size_t)t[1]);
-        double s = 0.5 * (a + b + c), abc = a * b * c;
-        double x = abc > 0 ? 8 * (s - a) * (s - b) * (s - c) / abc : 0;
-        q[f] = x > 0 ? x : 0;
-    }
 }
 
 /* out[i] = mean of val over the faces at i (count[i] faces; NaN when none) */

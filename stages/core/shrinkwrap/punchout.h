@@ -68,9 +68,6 @@ typedef struct geo_punchout_stats {
     double curvature_seconds; /* wall time of step 1 */
 } geo_punchout_stats;
 
-/* Face quality q[nf] as in step 2. */
-void geo_triangle_quality(const double *V, const int32_t *F, int nf, double *q);
-
 /* Steps 1–7; dist[nv] as in step 3; flag[nv] caller-allocated; st may be NULL.
  * Errors: UF_EINVAL (an empty mesh, a parameter out of range, a grid over 2³¹ voxels or
  * negative extent), UF_ENOMEM. */

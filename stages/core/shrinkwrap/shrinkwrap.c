@@ -23,6 +23,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "stages/core/base/face_measures.h"
 #include "stages/core/shrinkwrap/active_contour.h"
 #include "stages/core/shrinkwrap/alphawrap_genus0.h"
 #include "stages/core/shrinkwrap/attract_field.h"
@@ -30,7 +31,6 @@
 #include "stages/core/spatial/kdtree.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/remesh/surface_remesh.h"
-#include "stages/core/sphere/tutte_sphere.h"
 #include "stages/core/remesh/upsample.h"
 #include "stages/core/isosurface/voxelize.h"
 

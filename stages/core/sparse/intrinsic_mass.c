@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/sparse/laplacian.h"
+#include "stages/core/base/face_measures.h"
 
 struct geo_intrinsic {
     int nv, nh;

@@ -10,25 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void geo_csc_free(geo_csc *A) {
-    if (!A) return;
-    free(A->p);
-    free(A->i);
-    free(A->x);
-    memset(A, 0, sizeof *A);
-}
-
-void geo_csc_mul(const geo_csc *A, const double *x, double *y) {
-    for (int r = 0; r < A->n; r++) y[r] = 0.0;
-    for (int j = 0; j < A->n; j++)
-        for (int k = A->p[j]; k < A->p[j + 1]; k++) y[A->i[k]] += A->x[k] * x[j];
-}
-
-int geo_csc_finite(const geo_csc *A) {
-    for (int k = 0; k < A->p[A->n]; k++)
-        if (!isfinite(A->x[k])) return 0;
-    return 1;
-}
+#include "stages/core/base/face_measures.h"
 
 static int cmp_int(const void *a, const void *b) {
     int x = *(const int *)a, y = *(const int *)b;
@@ -109,16 +91,6 @@ static int locate(const geo_csc *A, int r, int j) {
     return lo;
 }
 
-double geo_doublearea_heron(double l0, double l1, double l2) {
-    double a = l0, b = l1, c = l2, t;
-    if (a < b) t = a, a = b, b = t;
-    if (b < c) t = b, b = c, c = t;
-    if (a < b) t = a, a = b, b = t;
-    double arg = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
-    double A2 = 2.0 * 0.25 * sqrt(arg);
-    return isnan(A2) ? 0.0 : A2;
-}
-
 static double dist2(const double *p, const double *q) {
     double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
     return dx * dx + dy * dy + dz * dz;
@@ -160,18 +132,5 @@ void geo_massmatrix_barycentric(const double *V, int nv, const int32_t *F, int n
                                          sqrt(dist2(V + 3 * t[2], V + 3 * t[0])),
                                          sqrt(dist2(V + 3 * t[0], V + 3 * t[1])));
         for (int c = 0; c < 3; c++) M[t[c]] += A2 / 6.0;
-    }
-}
-
-void geo_doublearea(const double *V, const int32_t *F, int nf, double *A2) {
-    for (int f = 0; f < nf; f++) {
-        const double *v0 = V + 3 * F[3 * f], *v1 = V + 3 * F[3 * f + 1], *v2 = V + 3 * F[3 * f + 2];
-        double r[3], s[3], sum = 0.0;
-        for (int d = 0; d < 3; d++) r[d] = v0[d] - v2[d], s[d] = v1[d] - v2[d];
-        for (int d = 0; d < 3; d++) {
-            double c = r[d] * s[(d + 1) % 3] - r[(d + 1) % 3] * s[d];
-            sum += c * c;
-        }
-        A2[f] = sqrt(sum);
     }
 }

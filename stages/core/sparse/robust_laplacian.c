@@ -16,6 +16,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/face_measures.h"
+#include "stages/core/base/vec3.h"
+
 typedef struct cover {
     int nh;
     int *vert, *twin;
@@ -38,24 +41,18 @@ static int cmp_ref(const void *a, const void *b) {
     return (x->f > y->f) - (x->f < y->f);
 }
 
-static void sub3(const double *a, const double *b, double *o) { o[0] = a[0] - b[0], o[1] = a[1] - b[1], o[2] = a[2] - b[2]; }
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static void cross3(const double *a, const double *b, double *o) {
-    o[0] = a[1] * b[2] - a[2] * b[1], o[1] = a[2] * b[0] - a[0] * b[2], o[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* angle of face f's third vertex about the axis lo→hi, measured from the first face of the
  * group (reference direction r0); set per group in build_cover */
 static double angle_about(const double *V, int lo, int hi, int w, const double *r0) {
     double ax[3], d[3], b2[3];
-    sub3(V + 3 * hi, V + 3 * lo, ax);
-    double al = sqrt(dot3(ax, ax));
+    geo_vec3_sub(V + 3 * hi, V + 3 * lo, ax);
+    double al = geo_vec3_norm(ax);
     if (al > 0) ax[0] /= al, ax[1] /= al, ax[2] /= al;
-    sub3(V + 3 * w, V + 3 * lo, d);
-    double t = dot3(d, ax);
+    geo_vec3_sub(V + 3 * w, V + 3 * lo, d);
+    double t = geo_vec3_dot(d, ax);
     d[0] -= t * ax[0], d[1] -= t * ax[1], d[2] -= t * ax[2];
-    cross3(ax, r0, b2);
-    return atan2(dot3(d, b2), dot3(d, r0));
+    geo_vec3_cross(ax, r0, b2);
+    return atan2(geo_vec3_dot(d, b2), geo_vec3_dot(d, r0));
 }
 
 static int build_cover(const double *V, const int32_t *F, int nf, double eps, cover *c) {
@@ -74,10 +71,10 @@ static int build_cover(const double *V, const int32_t *F, int nf, double eps, co
         for (int k = 0; k < 3; k++) {
             c->vert[6 * f + k] = t[k], c->vert[6 * f + 3 + k] = back[k];
             double d[3];
-            sub3(V + 3 * t[(k + 1) % 3], V + 3 * t[k], d);
-            c->len[6 * f + k] = sqrt(dot3(d, d)) + eps;
-            sub3(V + 3 * back[(k + 1) % 3], V + 3 * back[k], d);
-            c->len[6 * f + 3 + k] = sqrt(dot3(d, d)) + eps;
+            geo_vec3_sub(V + 3 * t[(k + 1) % 3], V + 3 * t[k], d);
+            c->len[6 * f + k] = geo_vec3_norm(d) + eps;
+            geo_vec3_sub(V + 3 * back[(k + 1) % 3], V + 3 * back[k], d);
+            c->len[6 * f + 3 + k] = geo_vec3_norm(d) + eps;
             int a = t[k], b = t[(k + 1) % 3];
             R[3 * f + k] = (edge_ref){a < b ? a : b, a < b ? b : a, f, k, 0.0};
         }
@@ -88,16 +85,16 @@ static int build_cover(const double *V, const int32_t *F, int nf, double eps, co
         for (e = s + 1; e < 3 * nf && R[e].lo == R[s].lo && R[e].hi == R[s].hi; e++) {}
         if (e - s >= 3) {
             double ax[3], d[3], r0[3] = {0, 0, 0};
-            sub3(V + 3 * R[s].hi, V + 3 * R[s].lo, ax);
-            double al = sqrt(dot3(ax, ax));
+            geo_vec3_sub(V + 3 * R[s].hi, V + 3 * R[s].lo, ax);
+            double al = geo_vec3_norm(ax);
             if (al > 0) ax[0] /= al, ax[1] /= al, ax[2] /= al;
-            for (int g = s; g < e && dot3(r0, r0) == 0; g++) {
+            for (int g = s; g < e && geo_vec3_dot(r0, r0) == 0; g++) {
                 int w = F[3 * R[g].f + (R[g].e + 2) % 3];
-                sub3(V + 3 * w, V + 3 * R[g].lo, d);
-                double tt = dot3(d, ax);
+                geo_vec3_sub(V + 3 * w, V + 3 * R[g].lo, d);
+                double tt = geo_vec3_dot(d, ax);
                 for (int q = 0; q < 3; q++) r0[q] = d[q] - tt * ax[q];
             }
-            double rl = sqrt(dot3(r0, r0));
+            double rl = geo_vec3_norm(r0);
             if (rl > 0) r0[0] /= rl, r0[1] /= rl, r0[2] /= rl;
             for (int g = s; g < e; g++)
                 R[g].theta = angle_about(V, R[g].lo, R[g].hi, F[3 * R[g].f + (R[g].e + 2) % 3], r0);
@@ -217,15 +214,15 @@ int geo_robust_laplacian_stats(const double *V, int nv, const int32_t *F, int nf
         for (int k = P.p[j]; k < P.p[j + 1]; k++)
             if (P.i[k] > j) {
                 double d[3];
-                sub3(V + 3 * P.i[k], V + 3 * j, d);
-                sum += sqrt(dot3(d, d)), ne++;
+                geo_vec3_sub(V + 3 * P.i[k], V + 3 * j, d);
+                sum += geo_vec3_norm(d), ne++;
             }
     double delta = ne ? mollify_factor * sum / (double)ne : 0.0, eps = 0.0;
     for (int f = 0; f < nf; f++) {
         double l[3], d[3];
         for (int k = 0; k < 3; k++) {
-            sub3(V + 3 * F[3 * f + (k + 1) % 3], V + 3 * F[3 * f + k], d);
-            l[k] = sqrt(dot3(d, d));
+            geo_vec3_sub(V + 3 * F[3 * f + (k + 1) % 3], V + 3 * F[3 * f + k], d);
+            l[k] = geo_vec3_norm(d);
         }
         for (int k = 0; k < 3; k++) eps = fmax(eps, l[k] - l[(k + 1) % 3] - l[(k + 2) % 3] + delta);
     }

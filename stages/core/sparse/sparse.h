@@ -16,7 +16,7 @@
 #define UF_STAGES_CORE_SPARSE_SPARSE_H
 
 #include "base/error.h"
-#include "stages/core/sparse/laplacian.h"
+#include "stages/core/sparse/csc.h"
 
 typedef enum geo_ordering {
     GEO_ORDER_AMD = 0,

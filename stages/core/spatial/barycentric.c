@@ -3,23 +3,17 @@
 
 #include <stddef.h>
 
-static void cross3(const double *u, const double *v, double *o) {
-    o[0] = u[1] * v[2] - u[2] * v[1];
-    o[1] = u[2] * v[0] - u[0] * v[2];
-    o[2] = u[0] * v[1] - u[1] * v[0];
-}
-
-static double dot3(const double *u, const double *v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
+#include "stages/core/base/vec3.h"
 
 void geo_barycentric_cross(const double a[3], const double b[3], const double c[3], const double q[3], double lam[3]) {
     double e1[3], e2[3], w[3], n[3], t[3];
     for (int k = 0; k < 3; k++) e1[k] = b[k] - a[k], e2[k] = c[k] - a[k], w[k] = q[k] - a[k];
-    cross3(e1, e2, n);
-    double nn = dot3(n, n);
-    cross3(e1, w, t);
-    lam[2] = dot3(t, n) / nn;
-    cross3(w, e2, t);
-    lam[1] = dot3(t, n) / nn;
+    geo_vec3_cross(e1, e2, n);
+    double nn = geo_vec3_dot(n, n);
+    geo_vec3_cross(e1, w, t);
+    lam[2] = geo_vec3_dot(t, n) / nn;
+    geo_vec3_cross(w, e2, t);
+    lam[1] = geo_vec3_dot(t, n) / nn;
     lam[0] = 1 - lam[1] - lam[2];
 }
 

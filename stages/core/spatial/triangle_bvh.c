@@ -13,6 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/vec3.h"
+
 enum { LEAF_SIZE = 4, STACK_MAX = 128 };
 static const double kZero = 1e-13; /* trimesh tol.zero */
 
@@ -111,10 +113,8 @@ int geo_tri_bvh_build(const double *V, int nv, const int32_t *F, int nf, geo_tri
         for (int c = 0; c < 3; c++) memcpy(t + 3 * c, V + 3 * (size_t)F[3 * (size_t)f + c], 3 * sizeof *t);
         double e0[3], e1[3];
         for (int d = 0; d < 3; d++) e0[d] = t[3 + d] - t[d], e1[d] = t[6 + d] - t[3 + d];
-        nn[0] = e0[1] * e1[2] - e0[2] * e1[1];
-        nn[1] = e0[2] * e1[0] - e0[0] * e1[2];
-        nn[2] = e0[0] * e1[1] - e0[1] * e1[0];
-        double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+        geo_vec3_cross(e0, e1, nn);
+        double len = geo_vec3_norm(nn);
         for (int d = 0; d < 3; d++) nn[d] = len > 1e-13 ? nn[d] / len : 0.0;
         out->order[f] = f;
         for (int d = 0; d < 3; d++) tmp[f].c[d] = t[d] + t[3 + d] + t[6 + d];

@@ -15,6 +15,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "stages/core/base/face_measures.h"
+#include "stages/core/base/vec3.h"
 #include "stages/core/sparse/laplacian.h"
 #include "stages/core/sparse/robust_laplacian.h"
 #include "stages/core/sparse/mass_laplacian_solve.h"
@@ -84,8 +86,8 @@ static void face_geometry(work *w, const double *V) {
         const double *p0 = V + 3 * (size_t)w->F[3 * f], *p1 = V + 3 * (size_t)w->F[3 * f + 1], *p2 = V + 3 * (size_t)w->F[3 * f + 2];
         double a[3], b[3], x[3];
         for (int d = 0; d < 3; d++) a[d] = p1[d] - p0[d], b[d] = p2[d] - p0[d];
-        x[0] = a[1] * b[2] - a[2] * b[1], x[1] = a[2] * b[0] - a[0] * b[2], x[2] = a[0] * b[1] - a[1] * b[0];
-        double n = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        geo_vec3_cross(a, b, x);
+        double n = geo_vec3_norm(x);
         w->dblA[f] = n;
         for (int d = 0; d < 3; d++) w->fn[3 * f + d] = n > 0 ? x[d] / n : 0.0;
     }
@@ -126,12 +128,12 @@ static void face_gradient(const double *V, const int32_t *t, const double *s, do
     const double *p0 = V + 3 * (size_t)t[0], *p1 = V + 3 * (size_t)t[1], *p2 = V + 3 * (size_t)t[2];
     double e21[3], e02[3], e10[3], u[3];
     for (int d = 0; d < 3; d++) e21[d] = p2[d] - p1[d], e02[d] = p0[d] - p2[d], e10[d] = p1[d] - p0[d];
-    u[0] = e21[1] * e02[2] - e21[2] * e02[1], u[1] = e21[2] * e02[0] - e21[0] * e02[2], u[2] = e21[0] * e02[1] - e21[1] * e02[0];
-    double A2 = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    geo_vec3_cross(e21, e02, u);
+    double A2 = geo_vec3_norm(u);
     for (int d = 0; d < 3; d++) u[d] /= A2;
-    double a = s[t[1]] - s[t[0]], b = s[t[2]] - s[t[0]], m = 0;
-    double x1[3] = {u[1] * e02[2] - u[2] * e02[1], u[2] * e02[0] - u[0] * e02[2], u[0] * e02[1] - u[1] * e02[0]};
-    double x2[3] = {u[1] * e10[2] - u[2] * e10[1], u[2] * e10[0] - u[0] * e10[2], u[0] * e10[1] - u[1] * e10[0]};
+    double a = s[t[1]] - s[t[0]], b = s[t[2]] - s[t[0]], m = 0, x1[3], x2[3];
+    geo_vec3_cross(u, e02, x1);
+    geo_vec3_cross(u, e10, x2);
     for (int d = 0; d < 3; d++) g[d] = (a * x1[d] + b * x2[d]) / A2, m += g[d] * g[d];
     *mag = sqrt(m);
 }
@@ -442,14 +444,9 @@ int geo_area_distortion_flow(const double *Vsphere, const double *Vref, int nv, 
     if (rc) return rc;
     double *r = malloc(sizeof *r * (size_t)nf), A = 0;
     if (!r) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d faces", nf);
-    for (int f = 0; f < nf; f++) {
-        const double *p0 = Vref + 3 * (size_t)F[3 * f], *p1 = Vref + 3 * (size_t)F[3 * f + 1], *p2 = Vref + 3 * (size_t)F[3 * f + 2];
-        double a[3], b[3];
-        for (int d = 0; d < 3; d++) a[d] = p1[d] - p0[d], b[d] = p2[d] - p0[d];
-        double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2], z = a[0] * b[1] - a[1] * b[0];
-        r[f] = sqrt(x * x + y * y + z * z);
+    geo_doublearea_cross(Vref, F, nf, r);
+    for (int f = 0; f < nf; f++)
         if (!isnan(r[f])) A += r[f];
-    }
     A *= 0.5;
     for (int f = 0; f < nf; f++) r[f] /= A;
     rc = geo_distortion_flow(Vsphere, nv, F, nf, r, o, out, err);

@@ -12,6 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/vec3.h"
+
 void geo_param_distortion_free(geo_param_distortion *d) {
     if (!d) return;
     free(d->sigma1), free(d->sigma2), free(d->stretch), free(d->area_distortion);
@@ -22,11 +24,11 @@ void geo_param_distortion_free(geo_param_distortion *d) {
 /* Flat edge matrix (ax, bx, by) of face t, and its area |a×b|/2. */
 static double flatten(const double *V, const int32_t *t, double s, double e[3]) {
     const double *p0 = V + 3 * (size_t)t[0], *p1 = V + 3 * (size_t)t[1], *p2 = V + 3 * (size_t)t[2];
-    double a[3], b[3];
+    double a[3], b[3], x[3];
     for (int d = 0; d < 3; d++) a[d] = (p1[d] - p0[d]) * s, b[d] = (p2[d] - p0[d]) * s;
-    double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2], z = a[0] * b[1] - a[1] * b[0];
-    double la = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), cr = sqrt(x * x + y * y + z * z);
-    e[0] = la, e[1] = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / la, e[2] = cr / la;
+    geo_vec3_cross(a, b, x);
+    double la = geo_vec3_norm(a), cr = geo_vec3_norm(x);
+    e[0] = la, e[1] = geo_vec3_dot(a, b) / la, e[2] = cr / la;
     return 0.5 * cr;
 }
 

@@ -7,23 +7,8 @@
 #include <stddef.h>
 #include <string.h>
 
-/* LAPACK (Fortran), with gfortran's hidden string lengths. */
-extern void dsyevd_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda,
-                    double *w, double *work, const int *lwork, int *iwork, const int *liwork,
-                    int *info, size_t jobz_len, size_t uplo_len);
-
-int geo_symmetric_eig3(const double C[9], double lam[3], double E[9], uf_error *err) {
-    /* column-major copy; C is symmetric, so only the lower triangle matters ('L') */
-    double a[9], work[64];
-    int iwork[32], n = 3, lda = 3, lwork = 64, liwork = 32, info = 0;
-    for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++) a[c * 3 + r] = C[r * 3 + c];
-    dsyevd_("V", "L", &n, a, &lda, lam, work, &lwork, iwork, &liwork, &info, 1, 1);
-    if (info != 0) return UF_ERR(err, UF_ENUMERIC, NULL, "the 3x3 eigen-decomposition failed (dsyevd info %d)", info);
-    for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++) E[r * 3 + c] = a[c * 3 + r];
-    return 0;
-}
+#include "stages/core/base/eig3.h"
+#include "stages/core/base/vec3.h"
 
 static double det3(const double m[9]) {
     return m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
@@ -36,8 +21,9 @@ void geo_fix_improper_rotation(double E[9]) {
         if (!(E[k * 3 + k] >= 0))
             for (int r = 0; r < 3; r++) E[r * 3 + k] = -E[r * 3 + k];
     double a[3] = {E[0], E[3], E[6]}, b[3] = {E[1], E[4], E[7]};
-    double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    double len = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) + 1e-12;
+    double c[3];
+    geo_vec3_cross(a, b, c);
+    double len = geo_vec3_norm(c) + 1e-12;
     for (int r = 0; r < 3; r++) E[r * 3 + 2] = c[r] / len;
 }
 
@@ -49,10 +35,10 @@ int geo_sphere_rotation_optimize(const double *V, int nv, const int32_t *F, int 
     double atot = 0, mu[3] = {0, 0, 0}, wsum = 0;
     for (int f = 0; f < nf; f++) {
         const double *p0 = V + 3 * (size_t)F[3 * f], *p1 = V + 3 * (size_t)F[3 * f + 1], *p2 = V + 3 * (size_t)F[3 * f + 2];
-        double r[3], s[3];
+        double r[3], s[3], x[3];
         for (int d = 0; d < 3; d++) r[d] = p0[d] - p2[d], s[d] = p1[d] - p2[d];
-        double x = r[1] * s[2] - r[2] * s[1], y = r[2] * s[0] - r[0] * s[2], z = r[0] * s[1] - r[1] * s[0];
-        atot += sqrt(x * x + y * y + z * z);
+        geo_vec3_cross(r, s, x);
+        atot += geo_vec3_norm(x);
     }
     double sxx[3][3] = {{0}}, sq[3] = {0, 0, 0};
     /* per-face area fraction and weight, recomputed in each pass (cheap; keeps memory O(1)) */
@@ -60,10 +46,10 @@ int geo_sphere_rotation_optimize(const double *V, int nv, const int32_t *F, int 
         for (int f = 0; f < nf; f++) {
             const int32_t *t = F + 3 * f;
             const double *p0 = V + 3 * (size_t)t[0], *p1 = V + 3 * (size_t)t[1], *p2 = V + 3 * (size_t)t[2];
-            double r[3], s[3], b[3];
+            double r[3], s[3], b[3], x[3];
             for (int d = 0; d < 3; d++) r[d] = p0[d] - p2[d], s[d] = p1[d] - p2[d], b[d] = (p0[d] + p1[d] + p2[d]) / 3.0;
-            double x = r[1] * s[2] - r[2] * s[1], y = r[2] * s[0] - r[0] * s[2], z = r[0] * s[1] - r[1] * s[0];
-            double af = sqrt(x * x + y * y + z * z) / atot;
+            geo_vec3_cross(r, s, x);
+            double af = geo_vec3_norm(x) / atot;
             double om = af * ((w[t[0]] + w[t[1]] + w[t[2]]) / 3.0);
             if (pass == 0) {
                 for (int d = 0; d < 3; d++) mu[d] += b[d] * af;

@@ -36,10 +36,6 @@ int geo_sphere_rotation_optimize(const double *V, int nv, const int32_t *F, int 
                                  const double *w, const double *sigma, double R[9], int *extra,
                                  uf_error *err);
 
-/* The eigen-decomposition used above, exposed for tests: eigenvalues ascending in lam[3],
- * eigenvectors as the columns of E[9] (row-major), as numpy.linalg.eigh(C). */
-int geo_symmetric_eig3(const double C[9], double lam[3], double E[9], uf_error *err);
-
 /* Steps 5–7 from the eigenvectors sorted ascending (the columns of E, row-major). */
 void geo_sphere_rotation_from_axes(const double E[9], const double *V, int nv, const double *sigma,
                                    double R[9], int *extra);

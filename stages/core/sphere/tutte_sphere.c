@@ -16,6 +16,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "stages/core/base/face_measures.h"
+#include "stages/core/base/vec3.h"
 #include "stages/core/sparse/intrinsic_mass.h"
 #include "stages/core/sparse/laplacian.h"
 #include "stages/core/mesh/mesh_topology.h"
@@ -26,25 +28,6 @@ static double now(void) {
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-/* c = Σ_f dblA_f·b_f / Σ_f dblA_f with libigl's projected doubled area (the ½ cancels);
- * a face whose term is NaN is skipped, as nansum does. */
-void geo_surface_centroid(const double *V, const int32_t *F, int nf, double c[3]) {
-    double s[3] = {0, 0, 0}, w = 0;
-    for (int f = 0; f < nf; f++) {
-        const double *p0 = V + 3 * (size_t)F[3 * f], *p1 = V + 3 * (size_t)F[3 * f + 1], *p2 = V + 3 * (size_t)F[3 * f + 2];
-        double r[3], q[3];
-        for (int d = 0; d < 3; d++) r[d] = p0[d] - p2[d], q[d] = p1[d] - p2[d];
-        double x = r[1] * q[2] - r[2] * q[1], y = r[2] * q[0] - r[0] * q[2], z = r[0] * q[1] - r[1] * q[0];
-        double a = sqrt(x * x + y * y + z * z);
-        if (!isnan(a)) w += a;
-        for (int d = 0; d < 3; d++) {
-            double t = a * (p0[d] + p1[d] + p2[d]) / 3.0;
-            if (!isnan(t)) s[d] += t;
-        }
-    }
-    for (int d = 0; d < 3; d++) c[d] = s[d] / w;
 }
 
 void geo_sphere_project(double *V, int nv, const int32_t *F, int nf, double scale, double eps, int centre) {
@@ -65,7 +48,7 @@ int geo_count_inverted_faces(const double *U, const int32_t *F, int nf, int flip
         const double *p0 = U + 3 * (size_t)F[3 * f], *p1 = U + 3 * (size_t)F[3 * f + 1], *p2 = U + 3 * (size_t)F[3 * f + 2];
         double a[3], b[3], x[3], bc = 0, nx = 0;
         for (int d = 0; d < 3; d++) a[d] = p1[d] - p0[d], b[d] = p2[d] - p0[d];
-        x[0] = a[1] * b[2] - a[2] * b[1], x[1] = a[2] * b[0] - a[0] * b[2], x[2] = a[0] * b[1] - a[1] * b[0];
+        geo_vec3_cross(a, b, x);
         for (int d = 0; d < 3; d++) nx += x[d] * x[d];
         nx = sqrt(nx);
         if (!(nx > 1e-13)) continue;

@@ -21,10 +21,6 @@
 
 #include "base/error.h"
 
-/* P3: the area-weighted surface centroid c = Σ A_f b_f / Σ A_f (libigl doublearea areas,
- * barycenters b_f), NaN terms skipped (nansum).  c[3]. */
-void geo_surface_centroid(const double *V, const int32_t *F, int nf, double c[3]);
-
 /* Reprojection onto the sphere: V ← scale·(V − c)/(|V − c| + eps), c the centroid above
  * (of the current V) when `centre`, else 0. */
 void geo_sphere_project(double *V, int nv, const int32_t *F, int nf, double scale, double eps, int centre);

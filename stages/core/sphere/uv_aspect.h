@@ -29,9 +29,4 @@ double geo_uv_beltrami_score(const double *S, int M, int w);
 int geo_uv_beltrami_opt(const double *S, int M, int n, double lo, double hi, double *h_opt,
                         int *n_evals, uf_error *err);
 
-/* scipy.optimize.fminbound on a generic function, exposed for tests. */
-typedef double (*geo_scalar_fn)(double x, void *ctx);
-double geo_fminbound(geo_scalar_fn f, void *ctx, double lo, double hi, double xatol, int maxfun,
-                     int *n_evals);
-
 #endif

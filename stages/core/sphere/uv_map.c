@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/vec3.h"
+
 /* numpy.linspace(start, stop, n)[i] */
 static double linspace_at(double start, double stop, int n, int i) {
     if (i == n - 1) return stop;
@@ -24,14 +26,6 @@ void geo_uv_grid(int M, int W, double *g) {
     }
 }
 
-static void cross3(const double a[3], const double b[3], double o[3]) {
-    o[0] = a[1] * b[2] - a[2] * b[1];
-    o[1] = a[2] * b[0] - a[0] * b[2];
-    o[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
 void geo_uv_match(const geo_tri_bvh *bvh, const double *Q, size_t nq, int32_t *tri, double *bary) {
     for (size_t k = 0; k < nq; k++) {
         double c[3];
@@ -39,12 +33,12 @@ void geo_uv_match(const geo_tri_bvh *bvh, const double *Q, size_t nq, int32_t *t
         const double *P = bvh->tri + 9 * (size_t)t;
         double e0[3], e1[3], w[3], n[3], x[3];
         for (int d = 0; d < 3; d++) e0[d] = P[3 + d] - P[d], e1[d] = P[6 + d] - P[d], w[d] = c[d] - P[d];
-        cross3(e0, e1, n);
-        double nn = dot3(n, n);
-        cross3(e0, w, x);
-        double b2 = dot3(x, n) / nn;
-        cross3(w, e1, x);
-        double b1 = dot3(x, n) / nn;
+        geo_vec3_cross(e0, e1, n);
+        double nn = geo_vec3_dot(n, n);
+        geo_vec3_cross(e0, w, x);
+        double b2 = geo_vec3_dot(x, n) / nn;
+        geo_vec3_cross(w, e1, x);
+        double b1 = geo_vec3_dot(x, n) / nn;
         tri[k] = t;
         bary[3 * k] = 1.0 - b1 - b2, bary[3 * k + 1] = b1, bary[3 * k + 2] = b2;
     }

@@ -19,19 +19,9 @@
 #include <omp.h>
 #endif
 
-enum { BLOCK = 8 }; /* lines gathered together in pass 2: 8 doubles = one cache line */
+#include "stages/core/volume/volume.h"
 
-static int count_voxels(const size_t dims[3], size_t *n, uf_error *err) {
-    size_t c = 1;
-    for (int d = 0; d < 3; d++) {
-        if (dims[d] == 0) return UF_ERR(err, UF_EINVAL, NULL, "volume dimension %d is zero", d);
-        if (c > SIZE_MAX / dims[d] / sizeof(double))
-            return UF_ERR(err, UF_ENOMEM, NULL, "volume %zux%zux%zu is too large", dims[0], dims[1], dims[2]);
-        c *= dims[d];
-    }
-    *n = c;
-    return 0;
-}
+enum { BLOCK = 8 }; /* lines gathered together in pass 2: 8 doubles = one cache line */
 
 /* Lower envelope of parabolas, one line:
  *     D[p] = min over q with finite f[q] of  f[q] + (s·(p − q))²,   p, q = 0 … n−1
@@ -220,7 +210,7 @@ static int edt_run(const uint8_t *in, const size_t dims[3], const double *sampli
                    double *out, uf_error *err) {
     /* check inputs */
     size_t n = 0;
-    int rc = count_voxels(dims, &n, err);
+    int rc = geo_volume_dims_count(dims, &n, err);
     if (rc) return rc;
     double s[3] = {1.0, 1.0, 1.0};
     for (int d = 0; sampling && d < 3; d++) {

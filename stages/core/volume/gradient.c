@@ -10,13 +10,13 @@
 #include <math.h>
 #include <stdint.h>
 
+#include "stages/core/volume/volume.h"
+
 static int check(const size_t dims[3], const double *spacing, int need_axis, uf_error *err) {
-    size_t c = 1;
+    size_t n;
+    int rc = geo_volume_dims_count(dims, &n, err);
+    if (rc) return rc;
     for (int d = 0; d < 3; d++) {
-        if (dims[d] == 0) return UF_ERR(err, UF_EINVAL, NULL, "volume dimension %d is zero", d);
-        if (c > SIZE_MAX / dims[d] / sizeof(double))
-            return UF_ERR(err, UF_ENOMEM, NULL, "volume %zux%zux%zu is too large", dims[0], dims[1], dims[2]);
-        c *= dims[d];
         if ((need_axis < 0 || need_axis == d) && dims[d] < 2)
             return UF_ERR(err, UF_EINVAL, NULL,
                           "axis %d has %zu sample; the gradient needs at least 2 (numpy edge_order 1)", d, dims[d]);

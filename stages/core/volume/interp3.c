@@ -8,6 +8,8 @@
 #include <math.h>
 #include <stdint.h>
 
+#include "stages/core/volume/volume.h"
+
 /* One point; the caller has dealt with bounds and NaN. */
 static double sample(const double *vol, const size_t dims[3], const double x[3]) {
     size_t lo[3], hi[3];
@@ -49,13 +51,9 @@ static int outside(const size_t dims[3], const double x[3], int *axis) {
 int geo_interp3_linear(const double *vol, const size_t dims[3], const double *pts, size_t npts, int bounds_error,
                        const double *fill_value, double *out, uf_error *err) {
     /* check inputs */
-    size_t c = 1;
-    for (int d = 0; d < 3; d++) {
-        if (dims[d] == 0) return UF_ERR(err, UF_EINVAL, NULL, "volume dimension %d is zero", d);
-        if (c > SIZE_MAX / dims[d] / sizeof(double))
-            return UF_ERR(err, UF_ENOMEM, NULL, "volume %zux%zux%zu is too large", dims[0], dims[1], dims[2]);
-        c *= dims[d];
-    }
+    size_t n;
+    int rc = geo_volume_dims_count(dims, &n, err);
+    if (rc) return rc;
     if (bounds_error)
         for (size_t k = 0; k < npts; k++) {
             int axis;

@@ -64,6 +64,18 @@ int geo_volume_bytes(size_t n0, size_t n1, size_t n2, geo_dtype t, size_t *bytes
     return 0;
 }
 
+int geo_volume_dims_count(const size_t dims[3], size_t *n, uf_error *err) {
+    size_t c = 1;
+    for (int d = 0; d < 3; d++) {
+        if (dims[d] == 0) return UF_ERR(err, UF_EINVAL, NULL, "volume dimension %d is zero", d);
+        if (c > SIZE_MAX / dims[d] / sizeof(double))
+            return UF_ERR(err, UF_ENOMEM, NULL, "volume %zux%zux%zu is too large", dims[0], dims[1], dims[2]);
+        c *= dims[d];
+    }
+    *n = c;
+    return 0;
+}
+
 int geo_volume_alloc(geo_volume *v, size_t n0, size_t n1, size_t n2, geo_dtype t, uf_error *err) {
     size_t bytes = 0, mem;
     geo_volume_free(v);

@@ -37,6 +37,10 @@ void geo_volume_init(geo_volume *v);
 void geo_volume_free(geo_volume *v);
 /* *bytes = n0*n1*n2*size(t), or UF_EINVAL for a zero dim, UF_ENOMEM when it overflows. */
 int geo_volume_bytes(size_t n0, size_t n1, size_t n2, geo_dtype t, size_t *bytes, uf_error *err);
+/* The check the double-valued grid kernels (edt, gradient, interp3) make of a bare dims[3]:
+ * *n = dims[0]*dims[1]*dims[2], or UF_EINVAL when an axis is zero, UF_ENOMEM when n doubles
+ * would not fit in a size_t. */
+int geo_volume_dims_count(const size_t dims[3], size_t *n, uf_error *err);
 /* Allocates a zeroed volume (after freeing what v held), spacing (1,1,1). */
 int geo_volume_alloc(geo_volume *v, size_t n0, size_t n1, size_t n2, geo_dtype t, uf_error *err);
 /* Number of elements (0 for an empty volume). */

@@ -5,6 +5,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#include "stages/core/io/record_json.h"
 #include "stages/glue/artifact.h"
 #include "tests/test.h"
 

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "stages/core/io/mesh_io.h"
+#include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_repair.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "tests/test.h"

@@ -5,7 +5,7 @@
 
 #include "stages/core/remesh/acvd.h"
 #include "stages/core/mesh/mesh.h"
-#include "stages/core/mesh/mesh_repair.h"
+#include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "tests/core/icosphere.h"
 #include "tests/core/pycheck.h"

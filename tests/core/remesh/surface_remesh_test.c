@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stages/core/mesh/mesh_repair.h"
+#include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/remesh/surface_remesh.h"
 #include "tests/test.h"

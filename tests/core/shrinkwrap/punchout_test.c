@@ -10,9 +10,10 @@
 #include <omp.h>
 #endif
 
+#include "stages/core/base/face_measures.h"
 #include "stages/core/curvature/curvature_measures.h"
 #include "stages/core/mesh/hole_patch.h"
-#include "stages/core/mesh/mesh_repair.h"
+#include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/shrinkwrap/punchout.h"
 #include "stages/core/curvature/principal_curvature.h"

@@ -5,6 +5,7 @@
 
 #include <stdlib.h>
 
+#include "stages/core/base/face_measures.h"
 #include "tests/core/cmcf_fixtures.h"
 #include "tests/test.h"
 

@@ -6,6 +6,7 @@
 
 #include <stdlib.h>
 
+#include "stages/core/sparse/laplacian.h"
 #include "tests/core/cmcf_fixtures.h"
 #include "tests/test.h"
 

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "stages/core/base/eig3.h"
 #include "stages/core/io/mat_io.h"
 #include "tests/core/pycheck.h"
 #include "tests/core/sphere_fixtures.h"

@@ -4,6 +4,7 @@
  * rule, and agreement with u-Unwrap3D's own output on blobby_vox's S_ref. */
 #include "stages/core/sphere/tutte_sphere.h"
 
+#include "stages/core/base/face_measures.h"
 #include "stages/core/sparse/intrinsic_mass.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/sparse/robust_laplacian.h"

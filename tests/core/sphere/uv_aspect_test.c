@@ -1,6 +1,6 @@
-/* tests/core/sphere/uv_aspect_test.c: the Beltrami aspect ratio — fminbound, the skimage resize
- * and the whole search against scipy/skimage (via /usr/bin/python3), and the analytic
- * optimum of a plane map. */
+/* tests/core/sphere/uv_aspect_test.c: the Beltrami aspect ratio — the skimage resize and the
+ * whole search against scipy/skimage (via /usr/bin/python3), and the analytic optimum of a
+ * plane map.  Its minimiser is tested in tests/core/base/fminbound_test.c. */
 #include "stages/core/sphere/uv_aspect.h"
 
 #include <math.h>
@@ -10,19 +10,6 @@
 #include "stages/core/sphere/uv_map.h"
 #include "tests/core/pycheck.h"
 #include "tests/test.h"
-
-static double wiggle(double x, void *ctx) {
-    (void)ctx;
-    return (x - 1.3) * (x - 1.3) + 0.1 * sin(5 * x);
-}
-
-static void fminbound_should_find_a_parabola_minimum(void) {
-    int n = 0;
-    double x = geo_fminbound(wiggle, NULL, 0.1, 5, 1e-5, 500, &n);
-    /* f'(x) = 2(x − 1.3) + 0.5 cos 5x = 0 near 1.3 */
-    CHECK_NEAR(2 * (x - 1.3) + 0.5 * cos(5 * x), 0, 1e-4);
-    CHECK(n > 3 && n < 50);
-}
 
 /* A plane map S(i, j) = (a·j, b·i, 0) resized to width w has μ = 0 when the resized
  * column step a·n/w equals the row step b, i.e. at h = w/M = a·n/(b·M). */
@@ -90,7 +77,6 @@ static void the_search_should_match_scipy_and_skimage(void) {
 }
 
 int main(void) {
-    UF_RUN(fminbound_should_find_a_parabola_minimum);
     UF_RUN(a_plane_map_should_be_optimal_at_its_true_aspect);
     UF_RUN(the_search_should_match_scipy_and_skimage);
     return uf_test_done();
