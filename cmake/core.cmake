@@ -3,7 +3,7 @@
 # A kernel library links uf_base, the areas below it and third-party libraries; never the
 # engine.  stages/core/base is uf_corebase (uf_base is the top-level base/): the small
 # helpers several areas share (vectors, union-find, face measures, percentiles, fminbound,
-# the 3x3 eigenproblem by LAPACK).
+# the 3x3 eigenproblem by LAPACK, the clocks).
 uf_add_area(base LIBRARY uf_corebase DEPS uf_base ${LAPACK_LIBRARY})
 uf_add_area(mesh DEPS uf_corebase TEST_LIBS uf_io)
 uf_add_area(volume DEPS uf_base TEST_LIBS uf_isosurface uf_io)

@@ -9,11 +9,11 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
+#include "stages/core/base/clock.h"
 #include "stages/core/base/face_measures.h"
 #include "stages/core/curvature/curvature_measures.h"
 #include "stages/core/sparse/robust_laplacian.h"
@@ -40,20 +40,6 @@ void geo_cmcf_result_free(geo_cmcf_result *r) {
     free(r->gauss_curvature_iter), free(r->mean_curvature_iter), free(r->max_curvature_iter);
     free(r->canonical_c_all), free(r->canonical_area_all), free(r->flow_d_all);
     memset(r, 0, sizeof *r);
-}
-
-/* CPU time of the calling thread (robust to a loaded machine; the measures may run on another
- * thread than the solve), and wall time */
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double wall(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 static int same_pattern(const geo_csc *a, const geo_csc *b) {
@@ -113,7 +99,7 @@ static int alloc_result(geo_cmcf_result *r, int nv, int max_iter) {
 /* One step's linear solve: W (column-major) from B with A already set in the solver. */
 static int solve_step(work *w, int k, int nv, const geo_cmcf_opts *o, geo_cmcf_result *r,
                       int *need_factor, uf_error *err) {
-    double t0 = now();
+    double t0 = geo_thread_cpu_seconds();
     int rc = 0;
     if (o->solver == GEO_CMCF_PCG && !*need_factor) {
         /* warm start by an explicit Euler predictor, W₀ = U + δ·M⁻¹·L·U (column-major): the
@@ -129,20 +115,20 @@ static int solve_step(work *w, int k, int nv, const geo_cmcf_opts *o, geo_cmcf_r
         rc = geo_spd_pcg(w->s, w->B, 3, w->W, o->pcg_tol, 4 * o->pcg_refactor + 20, &e2);
         int its = geo_spd_get_stats(w->s).pcg_iterations;
         r->cg_iterations += its;
-        r->t_solve += now() - t0;
+        r->t_solve += geo_thread_cpu_seconds() - t0;
         if (!rc) {
             if (its > o->pcg_refactor) *need_factor = 1;
             return 0;
         }
         *need_factor = 1; /* CG failed: fall through to a fresh factorisation */
     }
-    t0 = now();
+    t0 = geo_thread_cpu_seconds();
     uf_error e2;
     uf_error_clear(&e2);
     rc = geo_spd_factor(w->s, &e2);
-    r->t_factor += now() - t0;
+    r->t_factor += geo_thread_cpu_seconds() - t0;
     r->refactorisations++;
-    t0 = now();
+    t0 = geo_thread_cpu_seconds();
     if (rc == UF_ENUMERIC) { /* not positive definite: LU as the reference's PARDISO/SuperLU */
         r->lu_steps++;
         rc = geo_spd_solve_lu(w->s, w->B, 3, w->W, err);
@@ -154,7 +140,7 @@ static int solve_step(work *w, int k, int nv, const geo_cmcf_opts *o, geo_cmcf_r
         rc = geo_spd_solve(w->s, w->B, 3, w->W, err);
         *need_factor = o->solver == GEO_CMCF_PCG ? k < 2 : 1;
     }
-    r->t_solve += now() - t0;
+    r->t_solve += geo_thread_cpu_seconds() - t0;
     return rc;
 }
 
@@ -162,7 +148,7 @@ static int solve_step(work *w, int k, int nv, const geo_cmcf_opts *o, geo_cmcf_r
  * the quadric fits (when o->measures) and mean |K| of the angle defects. */
 static int measure_step(mslot *m, const work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, int j,
                         geo_cmcf_result *out) {
-    double t0 = now();
+    double t0 = geo_thread_cpu_seconds();
     int nv = out->nv;
     if (o->measures) {
         int rc = geo_mean_curvature_quadric(m->U, nv, F, nf, &w->adj, &w->rings, m->h, &m->err);
@@ -174,7 +160,7 @@ static int measure_step(mslot *m, const work *w, const int32_t *F, int nf, const
     }
     geo_gaussian_curvature(m->U, nv, F, nf, m->K);
     out->gauss_curvature_iter[j] = geo_nanmean_abs(m->K, nv);
-    m->t += now() - t0;
+    m->t += geo_thread_cpu_seconds() - t0;
     return 0;
 }
 
@@ -227,7 +213,7 @@ static int flow_loop(work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, 
             rc = UF_ERR(err, UF_ECANCEL, NULL, "cancelled at step %d", k);
             break;
         }
-        t0 = now();
+        t0 = geo_thread_cpu_seconds();
         memcpy(w->Uprev, w->U, sizeof(double) * n3);
         if (!o->conformalize && k > 1) {
             if (o->robust_L) {
@@ -254,7 +240,7 @@ static int flow_loop(work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, 
         geo_spd_set(w->s, w->M, -o->delta, &w->L);
         for (int i = 0; i < nv; i++)
             for (int d = 0; d < 3; d++) w->B[(size_t)d * nv + i] = w->M[i] * w->U[3 * i + d];
-        out->t_assembly += now() - t0;
+        out->t_assembly += geo_thread_cpu_seconds() - t0;
         if ((rc = solve_step(w, k, nv, o, out, &need_factor, err))) break;
         int has_nan = 0;
         for (int i = 0; i < nv; i++) has_nan |= isnan(w->W[i]); /* column 0 only, as the reference */
@@ -267,7 +253,7 @@ static int flow_loop(work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, 
             out->stopped_on_nan = 1;
             break;
         }
-        t0 = now();
+        t0 = geo_thread_cpu_seconds();
         for (int i = 0; i < nv; i++)
             for (int d = 0; d < 3; d++) w->X[3 * i + d] = w->W[(size_t)d * nv + i];
         geo_doublearea(w->X, F, nf, w->A2);
@@ -291,7 +277,7 @@ static int flow_loop(work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, 
         out->flow_d_all[j] = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
         for (int d = 0; d < 3; d++) out->canonical_c_all[3 * j + d] = c[d];
         out->canonical_area_all[j] = area;
-        out->t_assembly += now() - t0;
+        out->t_assembly += geo_thread_cpu_seconds() - t0;
         if ((rc = launch_measures(w, F, nf, o, j, out, err))) break;
         for (int d = 0; d < 3; d++) c_acc[d] += c[d];
         s_acc *= sq;
@@ -347,7 +333,7 @@ int geo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_cmcf_o
     }
     out->V0_max = vmax;
     for (size_t k = 0; k < n3; k++) w.U[k] = V[k] / vmax;
-    double t0 = now();
+    double t0 = geo_thread_cpu_seconds();
     if ((rc = laplacian_of(V, nv, F, nf, o, &w.L, w.M, err))) goto fail;
     if (!geo_csc_finite(&w.L)) {
         rc = UF_ERR(err, UF_EINVAL, NULL, "the cotangent Laplacian is not finite: the mesh has degenerate "
@@ -367,10 +353,10 @@ int geo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_cmcf_o
         rc = err->code;
         goto fail;
     }
-    out->t_setup = now() - t0;
+    out->t_setup = geo_thread_cpu_seconds() - t0;
     for (int i = 0; i < nv; i++)
         for (int d = 0; d < 3; d++) out->Usteps[(size_t)d * nv + i] = w.U[3 * i + d];
-    double tw = wall();
+    double tw = geo_wall_seconds();
     /* two threads when there are: the solve of step k+1 and the measures of step k at once */
 #ifdef _OPENMP
     int nt = omp_get_max_threads() > 1 ? 2 : 1;
@@ -378,7 +364,7 @@ int geo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_cmcf_o
 #pragma omp master
 #endif
     rc = flow_loop(&w, F, nf, o, &so, out, err);
-    out->t_wall = wall() - tw;
+    out->t_wall = geo_wall_seconds() - tw;
     if (rc) goto fail;
     if (!o->rescale_output && out->n_iter > 0) {
         double s1 = sqrt(out->canonical_area_all[0]);

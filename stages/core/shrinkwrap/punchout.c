@@ -12,8 +12,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "stages/core/base/clock.h"
 #include "stages/core/base/face_measures.h"
 #include "stages/core/mesh/hole_patch.h"
 #include "stages/core/mesh/mesh_clean.h"
@@ -46,12 +46,6 @@ static void nan_mean_std(const double *x, int n, double *mean, double *std) {
     for (int i = 0; i < n; i++)
         if (!isnan(x[i])) ss += (x[i] - *mean) * (x[i] - *mean);
     *std = c ? sqrt(ss / c) : NAN;
-}
-
-static double now_seconds(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 /* Step 1: prot[i] = H_i > protect_curvature with outward faces. */
@@ -127,9 +121,9 @@ int geo_punchout_detect(const geo_mesh *m, const double *dist, const geo_punchou
     double *Av = malloc(((size_t)nv + 1) * sizeof *Av);
     int *cnt = malloc(((size_t)nv + 1) * sizeof *cnt);
     if (!prot || !qf || !qv || !Av || !cnt) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d vertices", nv);
-    double t0 = now_seconds();
+    double t0 = geo_wall_seconds();
     if (!rc) rc = protected_vertices(m, p, prot, err);
-    st->curvature_seconds = now_seconds() - t0;
+    st->curvature_seconds = geo_wall_seconds() - t0;
     if (!rc) {
         geo_triangle_quality(m->V, m->F, nf, qf);
         average_onto_vertices(m->F, nf, nv, qf, cnt, qv);

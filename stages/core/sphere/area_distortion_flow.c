@@ -13,20 +13,14 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "stages/core/base/clock.h"
 #include "stages/core/base/face_measures.h"
 #include "stages/core/base/vec3.h"
 #include "stages/core/sparse/laplacian.h"
 #include "stages/core/sparse/robust_laplacian.h"
 #include "stages/core/sparse/mass_laplacian_solve.h"
 #include "stages/core/sphere/tutte_sphere.h"
-
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 geo_adf_opts geo_adf_defaults(void) {
     geo_adf_opts o;
@@ -311,11 +305,11 @@ static int assemble(solver *sv, work *w, const double *V, const geo_adf_opts *o,
 /* One update v → v_{k+1} in place; 0, 1 (non-finite: stop), 2 (solve failed: stop), or an
  * error code. */
 static int update(solver *sv, work *w, double *V, const geo_adf_opts *o, int first, geo_adf_result *r, uf_error *err) {
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     if (advection(w, V, o->smooth_iters)) return 1;
     int keep_factor = sv->fixed && !first && sv->ss.have_factor;
     int rc = keep_factor ? 0 : assemble(sv, w, V, o, first, err);
-    double t1 = now();
+    double t1 = geo_wall_seconds();
     if (rc) return rc;
     for (int i = 0; i < w->nv; i++)
         for (int d = 0; d < 3; d++) {
@@ -327,13 +321,13 @@ static int update(solver *sv, work *w, double *V, const geo_adf_opts *o, int fir
     uf_error e2 = {0};
     int src = keep_factor ? geo_spd_solve(sv->ss.s, w->B, 3, sv->X, &e2)
                           : geo_sphere_solve(&sv->ss, w->m, -o->delta, &sv->L, w->B, sv->X, &e2);
-    double t2 = now();
+    double t2 = geo_wall_seconds();
     if (src) return 2;
     for (int i = 0; i < w->nv; i++)
         for (int d = 0; d < 3; d++) V[3 * (size_t)i + d] = sv->X[(size_t)d * w->nv + i];
     geo_sphere_project(V, w->nv, w->F, w->nf, o->scale, 0.0, 1);
     for (size_t k = 0; k < 3 * (size_t)w->nv; k++) if (!isfinite(V[k])) return 1;
-    r->t_assembly += t1 - t0, r->t_solve += t2 - t1, r->t_other += now() - t2;
+    r->t_assembly += t1 - t0, r->t_solve += t2 - t1, r->t_other += geo_wall_seconds() - t2;
     return 0;
 }
 
@@ -368,7 +362,7 @@ int geo_distortion_flow(const double *V0, int nv, const int32_t *F, int nf, cons
     memset(r, 0, sizeof *r);
     int rc = check(nv, F, nf, o, err);
     if (rc) return rc;
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     work w;
     solver sv = {{0}, {0}, o->conformalize, NULL, NULL};
     size_t n3 = 3 * (size_t)nv;
@@ -383,13 +377,13 @@ int geo_distortion_flow(const double *V0, int nv, const int32_t *F, int nf, cons
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d vertices", nv);
     double *V = r->V_last;
     if (!rc) memcpy(V, V0, sizeof(double) * n3);
-    r->t_setup = now() - t0;
+    r->t_setup = geo_wall_seconds() - t0;
     for (int k = 0; !rc && k < o->max_iter; k++) {
         if (o->cancelled && o->cancelled(o->user)) {
             rc = UF_ERR(err, UF_ECANCEL, NULL, "cancelled at iteration %d", k);
             break;
         }
-        double ti = now();
+        double ti = geo_wall_seconds();
         face_geometry(&w, V);
         vertex_normals(&w);
         double c = face_distortion(&w, ref_frac);
@@ -414,7 +408,7 @@ int geo_distortion_flow(const double *V0, int nv, const int32_t *F, int nf, cons
             memcpy(V, prev, sizeof(double) * n3);
             break;
         }
-        r->iter_seconds[r->n_updates++] = now() - ti;
+        r->iter_seconds[r->n_updates++] = geo_wall_seconds() - ti;
         if (o->progress) o->progress(o->user, (double)(k + 1) / o->max_iter);
     }
     if (!rc && r->pick < 0) { /* no rise: the last measured state (the curve's minimum so far) */

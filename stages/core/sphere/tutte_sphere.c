@@ -14,8 +14,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "stages/core/base/clock.h"
 #include "stages/core/base/face_measures.h"
 #include "stages/core/base/vec3.h"
 #include "stages/core/sparse/intrinsic_mass.h"
@@ -23,12 +23,6 @@
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/sparse/robust_laplacian.h"
 #include "stages/core/sparse/mass_laplacian_solve.h"
-
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 void geo_sphere_project(double *V, int nv, const int32_t *F, int nf, double scale, double eps, int centre) {
     double c[3] = {0, 0, 0};
@@ -123,17 +117,17 @@ static int robust_mass(geo_intrinsic *g, const double *U, int nv, const int32_t 
 static int iterate(double *U, int nv, const int32_t *F, int nf, const geo_tutte_opts *o, geo_sphere_solver *ss,
                    geo_intrinsic *g, const geo_csc *Lu, double *M, double *B, double *X, geo_tutte_result *r,
                    uf_error *err) {
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     int rc = robust_mass(g, U, nv, F, nf, o->mollify_factor, M, &r->n_flips[r->n_iter], err);
     if (rc) return rc;
-    double t1 = now();
+    double t1 = geo_wall_seconds();
     for (int i = 0; i < nv; i++)
         for (int d = 0; d < 3; d++) {
             B[(size_t)d * nv + i] = M[i] * U[3 * (size_t)i + d];
             X[(size_t)d * nv + i] = U[3 * (size_t)i + d]; /* the PCG guess */
         }
     rc = geo_sphere_solve(ss, M, -o->deltaL, Lu, B, X, err);
-    double t2 = now();
+    double t2 = geo_wall_seconds();
     if (rc) return rc;
     for (int i = 0; i < nv; i++)
         for (int d = 0; d < 3; d++) U[3 * (size_t)i + d] = X[(size_t)d * nv + i];
@@ -141,7 +135,7 @@ static int iterate(double *U, int nv, const int32_t *F, int nf, const geo_tutte_
     for (size_t k = 0; k < 3 * (size_t)nv; k++)
         if (!isfinite(U[k])) return UF_ERR(err, UF_ENUMERIC, NULL, "the sphere became non-finite at iteration %d", r->n_iter);
     r->n_inverted[r->n_iter] = geo_count_inverted_faces(U, F, nf, r->input_inverted);
-    double t3 = now();
+    double t3 = geo_wall_seconds();
     r->t_mass += t1 - t0, r->t_solve += t2 - t1, r->t_other += t3 - t2;
     r->iter_seconds[r->n_iter] = t3 - t0;
     r->n_iter++;
@@ -153,7 +147,7 @@ int geo_tutte_sphere(const double *V, int nv, const int32_t *F, int nf, const ge
     memset(out, 0, sizeof *out);
     int rc = check_inputs(nv, F, nf, o, err);
     if (rc) return rc;
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     out->nv = nv;
     out->U = malloc(sizeof *out->U * 3 * (size_t)nv);
     out->n_inverted = calloc((size_t)o->max_iter, sizeof *out->n_inverted);
@@ -185,7 +179,7 @@ int geo_tutte_sphere(const double *V, int nv, const int32_t *F, int nf, const ge
         g = geo_intrinsic_new(F, nf, nv, &e2);
         out->tufted_cover = g == NULL;
     }
-    out->t_setup = now() - t0;
+    out->t_setup = geo_wall_seconds() - t0;
     /* step 4: iterate until count 0 after min_iter, or max_iter */
     for (int ii = 0; !rc && ii < o->max_iter; ii++) {
         if (o->cancelled && o->cancelled(o->user)) rc = UF_ERR(err, UF_ECANCEL, NULL, "cancelled at iteration %d", ii);
