@@ -59,7 +59,7 @@ static int subdivide(geo_mesh *m, uf_error *err) {
 
 static void run(const char *label, const geo_mesh *m, int iters, geo_cmcf_solver s, geo_ordering o,
                 int super, const geo_cmcf_result *ref) {
-    geo_cmcf_opts op = geo_cmcf_defaults();
+    geo_cmcf_opts op = geo_cmcf_opts_default();
     op.max_iter = iters, op.delta = 1e-4, op.solver = s, op.ordering = o, op.supernodal = super;
     geo_cmcf_result r;
     uf_error err;
@@ -85,7 +85,7 @@ static void bench_mesh(const char *label, const geo_mesh *m, int iters, int quic
         run(label, m, iters, m->nv >= 20000 ? GEO_CMCF_PCG : GEO_CMCF_CHOLMOD, GEO_ORDER_NESDIS, 0, NULL);
         return;
     }
-    geo_cmcf_opts op = geo_cmcf_defaults();
+    geo_cmcf_opts op = geo_cmcf_opts_default();
     op.max_iter = iters, op.delta = 1e-4;
     geo_cmcf_result ref;
     uf_error err;

@@ -47,8 +47,7 @@ int main(int argc, char **argv) {
     geo_euler_number(in.F, in.nf, in.nv, &chi, &err);
     printf("%s: %d vertices, %d faces, Euler %lld\n", path, in.nv, in.nf, chi);
 
-    geo_shrinkwrap_opts o;
-    geo_shrinkwrap_opts_default(&o);
+    geo_shrinkwrap_opts o = geo_shrinkwrap_opts_default();
     o.use_GVF = 1, o.GVF_mu = 0.01, o.GVF_iterations = 15;
     o.voxelize_padsize = 50, o.voxelize_dilate_ksize = 3, o.voxelize_erode_ksize = 2, o.extra_pad = 25;
     o.genus0_alpha_frac = 0.15, o.genus0_alpha_auto = 1, o.genus0_offset = 0.1, o.genus0_tol = 1e-3;

@@ -87,7 +87,7 @@ static void bench(const char *label, const geo_mesh *m, int relax_max, int fixed
                   double ref_relax, double ref_relax_it) {
     uf_error err;
     uf_error_clear(&err);
-    geo_tutte_opts to = geo_tutte_defaults();
+    geo_tutte_opts to = geo_tutte_opts_default();
     to.min_iter = 5;
     geo_tutte_result t;
     double t0 = now();
@@ -101,7 +101,7 @@ static void bench(const char *label, const geo_mesh *m, int relax_max, int fixed
            t.t_solve / t.n_iter, t.t_other / t.n_iter, t.factorisations, t.cg_iterations, (tt - t.t_setup) / t.n_iter);
     if (ref_tutte > 0) printf("  | ref %.4f s (%.4f s/it): %.1fx", ref_tutte, ref_tutte_it, ref_tutte / tt);
     printf("\n");
-    geo_adf_opts ao = geo_adf_defaults();
+    geo_adf_opts ao = geo_adf_opts_default();
     ao.max_iter = relax_max, ao.delta = 0.1, ao.stepsize = 1;
     geo_adf_result a;
     t0 = now();
@@ -160,7 +160,7 @@ int main(int argc, char **argv) {
         else if (geo_euler_number(c.F, c.nf, c.nv, &chi, &err) || chi != 2)
             printf("cell: Euler number %lld, not genus 0 (the seed shrinkwraps it first): skipped\n", chi);
         else {
-            geo_cmcf_opts co = geo_cmcf_defaults();
+            geo_cmcf_opts co = geo_cmcf_opts_default();
             co.max_iter = cell_steps, co.measures = 0;
             geo_cmcf_result r;
             double t0 = now();

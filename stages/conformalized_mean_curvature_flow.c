@@ -78,7 +78,7 @@ static int parse_solver(const char *s, int nv, geo_cmcf_opts *o, uf_error *err) 
 
 int conformalized_mean_curvature_flow_run(uf_stage_ctx *sc, uf_error *err) {
     /* ---- inputs ---- */
-    geo_cmcf_opts o = geo_cmcf_defaults();
+    geo_cmcf_opts o = geo_cmcf_opts_default();
     long long max_iter = uf_param_int(sc, "max_iter");
     o.max_iter = max_iter > 100000 ? 100000 : (int)max_iter;
     o.delta = uf_param_number(sc, "delta");

@@ -50,7 +50,7 @@ static int write_record(uf_stage_ctx *sc, const geo_tutte_result *r, uf_error *e
 
 int iterative_tutte_spherical_map_run(uf_stage_ctx *sc, uf_error *err) {
     /* ---- inputs ---- */
-    geo_tutte_opts o = geo_tutte_defaults();
+    geo_tutte_opts o = geo_tutte_opts_default();
     o.deltaL = uf_param_number(sc, "deltaL");
     o.min_iter = clamp(uf_param_int(sc, "min_iter"));
     o.max_iter = clamp(uf_param_int(sc, "max_iter"));

@@ -37,8 +37,8 @@ const uf_port remove_nonshrinkwrap_triangles_outputs[] = {
     {NULL, NULL, 0, NULL},
 };
 
-static geo_punchout_params read_params(uf_stage_ctx *sc) {
-    geo_punchout_params p = geo_punchout_params_default();
+static geo_punchout_opts read_params(uf_stage_ctx *sc) {
+    geo_punchout_opts p = geo_punchout_opts_default();
     p.q_thresh = uf_param_number(sc, "q_thresh");
     p.max_dist_cutoff = uf_param_number(sc, "max_dist_cutoff");
     p.sigma_dist_cutoff = uf_param_number(sc, "sigma_dist_cutoff");
@@ -76,7 +76,7 @@ int remove_nonshrinkwrap_triangles_run(uf_stage_ctx *sc, uf_error *err) {
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d vertices", w.nv);
         goto done;
     }
-    geo_punchout_params p = read_params(sc);
+    geo_punchout_opts p = read_params(sc);
     geo_punchout_stats st;
     geo_repair_stats rs;
     if ((rc = nearest_distances(&w, &ref, d, err)) || (rc = geo_punchout_detect(&w, d, &p, flag, &st, err)) ||

@@ -55,8 +55,7 @@ static int read_shape(uf_stage_ctx *sc, size_t shape[3], int *have, uf_error *er
 
 int voxelize_image_mesh_pts_run(uf_stage_ctx *sc, uf_error *err) {
     /* ---- inputs ---- */
-    geo_voxelize_opts o;
-    geo_voxelize_opts_default(&o);
+    geo_voxelize_opts o = geo_voxelize_opts_default();
     o.pad = (int)uf_param_int(sc, "pad");
     o.dilate_ksize = (int)uf_param_int(sc, "dilate_ksize");
     o.erode_ksize = uf_param_is_null(sc, "erode_ksize") ? -1 : (int)uf_param_int(sc, "erode_ksize");

@@ -13,7 +13,7 @@ static int clamp_int(long long v) { return v > 1000000 ? 1000000 : v < 0 ? 0 : (
 
 int uf_distortion_flow_params(uf_stage_ctx *sc, geo_adf_opts *o, uf_error *err) {
     (void)err; /* every value is already checked by the schema */
-    *o = geo_adf_defaults();
+    *o = geo_adf_opts_default();
     o->max_iter = clamp_int(uf_param_int(sc, "max_iter"));
     o->smooth_iters = clamp_int(uf_param_int(sc, "smooth_iters"));
     o->delta = uf_param_number(sc, "delta");

@@ -9,7 +9,7 @@
 static int clamp_int(long long v) { return v > 100000000 ? 100000000 : v < 0 ? 0 : (int)v; }
 
 int uf_shrinkwrap_params(uf_stage_ctx *sc, int attract, geo_shrinkwrap_opts *o, uf_error *err) {
-    geo_shrinkwrap_opts_default(o);
+    *o = geo_shrinkwrap_opts_default();
     o->use_GVF = uf_param_bool(sc, "use_GVF");
     o->GVF_mu = uf_param_number(sc, "GVF_mu");
     o->GVF_iterations = clamp_int(uf_param_int(sc, "GVF_iterations"));

@@ -25,8 +25,7 @@ static void setup(void) {
     make_icosphere(4, kR, c, &m.V, &m.nv, &m.F, &m.nf);
     /* one vertex far outside the grid: H must be 0 there (fill_value 0) */
     m.V[0] = -5;
-    geo_voxelize_opts o;
-    geo_voxelize_opts_default(&o);
+    geo_voxelize_opts o = geo_voxelize_opts_default();
     o.pad = 25; o.dilate_ksize = 2; o.erode_ksize = 2;
     geo_volume b;
     geo_volume_init(&b);

@@ -22,7 +22,7 @@ static double area(const double *V, const int32_t *t) {
 static void conformal_sphere_of_an_ellipsoid_relaxes_towards_uniform_areas(void) {
     double *V; int32_t *F; int nv, nf;
     sf_ellipsoid(3, 3, 1.5, 1, &V, &nv, &F, &nf);
-    geo_tutte_opts o = geo_tutte_defaults();
+    geo_tutte_opts o = geo_tutte_opts_default();
     o.min_iter = 5;
     geo_tutte_result t;
     uf_error err;

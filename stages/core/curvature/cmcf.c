@@ -18,7 +18,7 @@
 #include "stages/core/curvature/curvature_measures.h"
 #include "stages/core/sparse/robust_laplacian.h"
 
-geo_cmcf_opts geo_cmcf_defaults(void) {
+geo_cmcf_opts geo_cmcf_opts_default(void) {
     geo_cmcf_opts o;
     memset(&o, 0, sizeof o);
     o.max_iter = 50;

@@ -50,7 +50,7 @@ typedef struct geo_cmcf_opts {
 
 /* The reference's defaults for the seed (max_iter 50, δ 1e-4, rescale, conformalize,
  * cotangent L, mollify 1e-5), our direct CHOLMOD path with NESDIS ordering. */
-geo_cmcf_opts geo_cmcf_defaults(void);
+geo_cmcf_opts geo_cmcf_opts_default(void);
 
 typedef struct geo_cmcf_result {
     int nv, n_iter;             /* completed steps K */

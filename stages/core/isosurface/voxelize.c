@@ -16,14 +16,9 @@
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/volume/morphology.h"
 
-void geo_voxelize_opts_default(geo_voxelize_opts *o) {
-    o->pad = 50;
-    o->dilate_ksize = 3;
-    o->erode_ksize = 1;
-    o->vol_shape = NULL;
-    o->upsample_iters_max = 10;
-    o->pitch = 2;
-    o->tol_pad = 5;
+geo_voxelize_opts geo_voxelize_opts_default(void) {
+    return (geo_voxelize_opts){.pad = 50, .dilate_ksize = 3, .erode_ksize = 1, .vol_shape = NULL,
+                               .upsample_iters_max = 10, .pitch = 2, .tol_pad = 5};
 }
 
 /* What one recursion pass does with each centroid P (already + 0.5). */

@@ -40,8 +40,8 @@ typedef struct geo_voxelize_info {
     double mesh_volume;      /* |signed volume| of the mesh, 0 when it is not watertight */
 } geo_voxelize_info;
 
-/* Fills o with the reference's defaults. */
-void geo_voxelize_opts_default(geo_voxelize_opts *o);
+/* The reference's defaults. */
+geo_voxelize_opts geo_voxelize_opts_default(void);
 
 /* Voxelises (V nv×3, F nf×3) into *out (malloc'ed n0·n1·n2 bytes of 0/1, C order; caller
  * frees with free()), dims receiving the shape.  info may be NULL.  Returns 0; UF_EINVAL

@@ -26,14 +26,9 @@
 #include "stages/core/shrinkwrap/attract_field.h"
 #include "stages/core/sparse/sparse.h"
 
-void geo_active_contour_opts_default(geo_active_contour_opts *o) {
-    o->niters = 10;
-    o->step_size = 1.0;
-    o->alpha = 0.1;
-    o->beta = 0.5;
-    o->gamma = 1.0;
-    o->conformalize = 0;
-    o->deltaL = 5e-4;
+geo_active_contour_opts geo_active_contour_opts_default(void) {
+    return (geo_active_contour_opts){.niters = 10, .step_size = 1.0, .alpha = 0.1, .beta = 0.5, .gamma = 1.0,
+                                     .conformalize = 0, .deltaL = 5e-4};
 }
 
 static int check_opts(const geo_active_contour_opts *o, uf_error *err) {

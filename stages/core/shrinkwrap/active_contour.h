@@ -33,7 +33,8 @@ typedef struct geo_active_contour_opts {
     double deltaL;     /* default 5e-4, conformalize only */
 } geo_active_contour_opts;
 
-void geo_active_contour_opts_default(geo_active_contour_opts *o);
+/* The reference's defaults, as above. */
+geo_active_contour_opts geo_active_contour_opts_default(void);
 
 /* Runs the flow from V0 (nv×3) on faces F through field (interleaved, dims, see
  * attract_field.h; sampled by geo_field_sample) and writes the last positions into U

@@ -29,13 +29,15 @@
 #include "stages/core/volume/gaussian.h"
 #include "stages/core/volume/gradient.h"
 
-void geo_attract_field_opts_default(geo_attract_field_opts *o) {
-    memset(o, 0, sizeof *o);
-    o->use_GVF = 1;
-    o->GVF_mu = 0.01;
-    o->GVF_iterations = 10;
-    o->smooth_sigma = 1.0;
-    o->renormalize = 1;
+geo_attract_field_opts geo_attract_field_opts_default(void) {
+    geo_attract_field_opts o;
+    memset(&o, 0, sizeof o);
+    o.use_GVF = 1;
+    o.GVF_mu = 0.01;
+    o.GVF_iterations = 10;
+    o.smooth_sigma = 1.0;
+    o.renormalize = 1;
+    return o;
 }
 
 /* ---- the mirror boundary of GVF_diffuse3D ----------------------------------------------
@@ -310,8 +312,8 @@ static void normalise(double *const g[3], int gvf_entry, double *const dst[3], d
 
 int geo_attract_field(const uint8_t *binary, const size_t dims[3], const geo_attract_field_opts *o, double *field,
                       double *sdf, uf_error *err) {
-    geo_attract_field_opts defaults;
-    if (!o) geo_attract_field_opts_default(&defaults), o = &defaults;
+    geo_attract_field_opts defaults = geo_attract_field_opts_default();
+    if (!o) o = &defaults;
     size_t n = 0;
     int rc = check_args(binary, dims, o, &n, err);
     if (rc) return rc;

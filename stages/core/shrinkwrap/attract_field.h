@@ -44,7 +44,8 @@ typedef struct geo_attract_field_opts {
     void *user;
 } geo_attract_field_opts;
 
-void geo_attract_field_opts_default(geo_attract_field_opts *o);
+/* The reference's defaults, as above (hooks NULL). */
+geo_attract_field_opts geo_attract_field_opts_default(void);
 
 /* Computes the field of binary (bytes, non-zero = foreground, dims[0]·dims[1]·dims[2], C
  * order) into field (caller-allocated, 3·N doubles, layout above); sdf (N doubles, the sdf

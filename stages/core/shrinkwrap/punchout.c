@@ -21,8 +21,8 @@
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/curvature/principal_curvature.h"
 
-geo_punchout_params geo_punchout_params_default(void) {
-    return (geo_punchout_params){.q_thresh = 0.1, .max_dist_cutoff = 1.25, .sigma_dist_cutoff = 2,
+geo_punchout_opts geo_punchout_opts_default(void) {
+    return (geo_punchout_opts){.q_thresh = 0.1, .max_dist_cutoff = 1.25, .sigma_dist_cutoff = 2,
                                  .sigma_area_cutoff = 2, .dilate_voxels = 3, .erode_voxels = 1,
                                  .close_voxels = 1, .minsize = 10, .maxsize = -1, .curvature_radius = 11,
                                  .protect_curvature = 0.01};
@@ -49,7 +49,7 @@ static void nan_mean_std(const double *x, int n, double *mean, double *std) {
 }
 
 /* Step 1: prot[i] = H_i > protect_curvature with outward faces. */
-static int protected_vertices(const geo_mesh *m, const geo_punchout_params *p, uint8_t *prot, uf_error *err) {
+static int protected_vertices(const geo_mesh *m, const geo_punchout_opts *p, uint8_t *prot, uf_error *err) {
     size_t n3 = 3 * (size_t)m->nf;
     int32_t *F = malloc((n3 + 1) * sizeof *F);
     double *k1 = malloc(((size_t)m->nv + 1) * sizeof *k1), *k2 = malloc(((size_t)m->nv + 1) * sizeof *k2);
@@ -91,7 +91,7 @@ static int component_filter(const geo_mesh *m, int minsize, uint8_t *flag, uf_er
     return rc;
 }
 
-static int check_params(const geo_punchout_params *p, uf_error *err) {
+static int check_opts(const geo_punchout_opts *p, uf_error *err) {
     if (!(p->q_thresh >= 0) || !isfinite(p->q_thresh))
         return UF_ERR(err, UF_EINVAL, NULL, "'q_thresh' must be finite and ≥ 0, got '%g'", p->q_thresh);
     if (!isfinite(p->max_dist_cutoff) || !isfinite(p->sigma_dist_cutoff) || !isfinite(p->sigma_area_cutoff) ||
@@ -106,14 +106,14 @@ static int check_params(const geo_punchout_params *p, uf_error *err) {
     return 0;
 }
 
-int geo_punchout_detect(const geo_mesh *m, const double *dist, const geo_punchout_params *p, uint8_t *flag,
+int geo_punchout_detect(const geo_mesh *m, const double *dist, const geo_punchout_opts *p, uint8_t *flag,
                         geo_punchout_stats *st, uf_error *err) {
     geo_punchout_stats dummy;
     if (!st) st = &dummy;
     memset(st, 0, sizeof *st);
     if (m->nv == 0 || m->nf == 0)
         return UF_ERR(err, UF_EINVAL, NULL, "the mesh is empty (%d vertices, %d faces)", m->nv, m->nf);
-    int rc = check_params(p, err);
+    int rc = check_opts(p, err);
     if (rc) return rc;
     int nv = m->nv, nf = m->nf;
     uint8_t *prot = malloc((size_t)nv + 1);

@@ -42,7 +42,7 @@
 
 #include "stages/core/mesh/mesh.h"
 
-typedef struct geo_punchout_params {
+typedef struct geo_punchout_opts {
     double q_thresh;          /* 0.1 */
     double max_dist_cutoff;   /* 1.25 (the seed; reference default 1.5) */
     double sigma_dist_cutoff; /* 2 */
@@ -54,10 +54,10 @@ typedef struct geo_punchout_params {
     long long maxsize;        /* < 0: no limit */
     int curvature_radius;     /* 11 */
     double protect_curvature; /* 0.01 */
-} geo_punchout_params;
+} geo_punchout_opts;
 
 /* The seed's values, as above. */
-geo_punchout_params geo_punchout_params_default(void);
+geo_punchout_opts geo_punchout_opts_default(void);
 
 typedef struct geo_punchout_stats {
     int n_rule_flagged;       /* after step 5 */
@@ -71,11 +71,11 @@ typedef struct geo_punchout_stats {
 /* Steps 1–7; dist[nv] as in step 3; flag[nv] caller-allocated; st may be NULL.
  * Errors: UF_EINVAL (an empty mesh, a parameter out of range, a grid over 2³¹ voxels or
  * negative extent), UF_ENOMEM. */
-int geo_punchout_detect(const geo_mesh *m, const double *dist, const geo_punchout_params *p, uint8_t *flag,
+int geo_punchout_detect(const geo_mesh *m, const double *dist, const geo_punchout_opts *p, uint8_t *flag,
                         geo_punchout_stats *st, uf_error *err);
 
 /* Step 7 alone (called by geo_punchout_detect): flag is read and overwritten. */
-int geo_punchout_voxels(const double *V, int nv, const geo_punchout_params *p, uint8_t *flag, uf_error *err);
+int geo_punchout_voxels(const double *V, int nv, const geo_punchout_opts *p, uint8_t *flag, uf_error *err);
 
 typedef struct geo_repair_stats {
     int faces_removed;        /* by the flag majority */

@@ -67,7 +67,7 @@ static int cross_op(uint8_t **in, uint8_t **out, const size_t d[3], int erode, i
     return rc;
 }
 
-int geo_punchout_voxels(const double *V, int nv, const geo_punchout_params *p, uint8_t *flag, uf_error *err) {
+int geo_punchout_voxels(const double *V, int nv, const geo_punchout_opts *p, uint8_t *flag, uf_error *err) {
     if (nv <= 0) return UF_ERR(err, UF_EINVAL, NULL, "the mesh has no vertices");
     long long pad = 3LL * p->dilate_voxels, dim[3];
     double mx[3] = {V[0], V[1], V[2]};

@@ -34,30 +34,35 @@
 #include "stages/core/remesh/upsample.h"
 #include "stages/core/isosurface/voxelize.h"
 
-void geo_shrinkwrap_opts_default(geo_shrinkwrap_opts *o) {
-    memset(o, 0, sizeof *o);
-    o->use_GVF = 1;
-    o->GVF_mu = 0.01;
-    o->GVF_iterations = 10;
-    o->voxelize_padsize = 25;
-    o->voxelize_dilate_ksize = 3;
-    o->voxelize_erode_ksize = 3;
-    o->extra_pad = 25;
-    o->genus0_alpha_frac = 0.1;
-    o->genus0_alpha_auto = 0;
-    o->genus0_offset = 0.1;
-    o->genus0_tol = 0.1;
-    o->total_shrinkwrap_iters = 100;
-    o->decay_rate = 1.0;
-    o->remesh_iters = 10;
-    o->min_size = 80000;
-    o->upsample = 1;
-    o->min_lr = 0.24;
-    o->deltaL = 5e-4;
-    o->watertight_fraction = 0.1;
-    o->alpha = 0.2;
-    o->beta = 0.5;
-    o->keep_all_meshes = 1;
+geo_shrinkwrap_opts geo_shrinkwrap_opts_default(void) {
+    const geo_attract_field_opts fo = geo_attract_field_opts_default();
+    const geo_active_contour_opts ao = geo_active_contour_opts_default();
+    geo_shrinkwrap_opts o;
+    memset(&o, 0, sizeof o);
+    o.use_GVF = fo.use_GVF;
+    o.GVF_mu = fo.GVF_mu;
+    o.GVF_iterations = fo.GVF_iterations;
+    o.voxelize_padsize = 25;
+    o.voxelize_dilate_ksize = 3;
+    o.voxelize_erode_ksize = 3;
+    o.extra_pad = 25;
+    o.genus0_alpha_frac = 0.1;
+    o.genus0_alpha_auto = 0;
+    o.genus0_offset = 0.1;
+    o.genus0_tol = 0.1;
+    o.total_shrinkwrap_iters = 100;
+    o.decay_rate = 1.0;
+    o.remesh_iters = 10;
+    o.conformalize = ao.conformalize;
+    o.min_size = 80000;
+    o.upsample = 1;
+    o.min_lr = 0.24;
+    o.deltaL = ao.deltaL;
+    o.watertight_fraction = 0.1;
+    o.alpha = 0.2; /* the shrinkwrap's own: the contour's default is 0.1 */
+    o.beta = ao.beta;
+    o.keep_all_meshes = 1;
+    return o;
 }
 
 void geo_shrinkwrap_result_init(geo_shrinkwrap_result *r) {
@@ -154,8 +159,7 @@ static void report(const geo_shrinkwrap_opts *o, double f) {
 static int make_field(const geo_mesh *src, const geo_shrinkwrap_opts *o, int renormalize, double **field,
                       geo_shrinkwrap_result *r, uf_error *err) {
     double t0 = geo_wall_seconds();
-    geo_voxelize_opts vo;
-    geo_voxelize_opts_default(&vo);
+    geo_voxelize_opts vo = geo_voxelize_opts_default();
     vo.pad = o->voxelize_padsize, vo.dilate_ksize = o->voxelize_dilate_ksize, vo.erode_ksize = o->voxelize_erode_ksize;
     uint8_t *bin = NULL, *padded = NULL;
     size_t d[3], *D = r->vol_dims, e = (size_t)o->extra_pad;
@@ -176,8 +180,7 @@ static int make_field(const geo_mesh *src, const geo_shrinkwrap_opts *o, int ren
     report(o, 0.02);
 
     t0 = geo_wall_seconds();
-    geo_attract_field_opts fo;
-    geo_attract_field_opts_default(&fo);
+    geo_attract_field_opts fo = geo_attract_field_opts_default();
     fo.use_GVF = o->use_GVF, fo.GVF_mu = o->GVF_mu, fo.GVF_iterations = o->GVF_iterations;
     fo.renormalize = renormalize;
     fo.progress = o->progress ? field_progress : NULL;
@@ -240,8 +243,7 @@ static int epochs(geo_mesh *w, const double *R, int nR, const double *field, con
     rc = geo_chamfer_distance(w->V, (size_t)w->nv, NULL, R, (size_t)nR, tR, &r->chamfer[0], err);
     r->t_chamfer += geo_wall_seconds() - t0;
     if (!rc) rc = record(r, 0, w, e_p, o->keep_all_meshes, err);
-    geo_active_contour_opts ao;
-    geo_active_contour_opts_default(&ao);
+    geo_active_contour_opts ao = geo_active_contour_opts_default();
     ao.niters = o->remesh_iters, ao.alpha = o->alpha, ao.beta = o->beta, ao.gamma = 1;
     ao.conformalize = o->conformalize, ao.deltaL = o->deltaL;
     for (int e = 0; !rc && e < E; e++) {

@@ -69,8 +69,10 @@ typedef struct geo_shrinkwrap_opts {
     void *user;
 } geo_shrinkwrap_opts;
 
-/* shrinkwrap_genus0_basic's defaults (attract_surface_mesh's differ only in use_GVF = 0). */
-void geo_shrinkwrap_opts_default(geo_shrinkwrap_opts *o);
+/* shrinkwrap_genus0_basic's defaults (attract_surface_mesh's differ only in use_GVF = 0);
+ * the field's (use_GVF, GVF_mu, GVF_iterations) are geo_attract_field_opts_default's and
+ * the contour's (conformalize, deltaL, beta) geo_active_contour_opts_default's. */
+geo_shrinkwrap_opts geo_shrinkwrap_opts_default(void);
 
 typedef struct geo_shrinkwrap_result {
     geo_mesh last;        /* mesh_iter[-1] */

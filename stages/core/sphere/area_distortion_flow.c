@@ -22,7 +22,7 @@
 #include "stages/core/sparse/mass_laplacian_solve.h"
 #include "stages/core/sphere/tutte_sphere.h"
 
-geo_adf_opts geo_adf_defaults(void) {
+geo_adf_opts geo_adf_opts_default(void) {
     geo_adf_opts o;
     memset(&o, 0, sizeof o);
     o.max_iter = 50, o.delta = 0.1, o.stepsize = 0.1, o.scale = 1.0, o.mollify_factor = 1e-5;

@@ -52,7 +52,7 @@ typedef struct geo_adf_opts {
     void *user;
 } geo_adf_opts;
 
-geo_adf_opts geo_adf_defaults(void);
+geo_adf_opts geo_adf_opts_default(void);
 
 typedef enum geo_adf_stop {
     GEO_ADF_STOP_RISE = 0,   /* the curve rose (first local minimum found) */

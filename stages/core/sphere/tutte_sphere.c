@@ -52,7 +52,7 @@ int geo_count_inverted_faces(const double *U, const int32_t *F, int nf, int flip
     return count;
 }
 
-geo_tutte_opts geo_tutte_defaults(void) {
+geo_tutte_opts geo_tutte_opts_default(void) {
     geo_tutte_opts o;
     memset(&o, 0, sizeof o);
     o.deltaL = 5e-3, o.min_iter = 10, o.max_iter = 25, o.mollify_factor = 1e-5, o.scale = 1.0;

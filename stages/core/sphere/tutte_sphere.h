@@ -42,7 +42,7 @@ typedef struct geo_tutte_opts {
     void *user;
 } geo_tutte_opts;
 
-geo_tutte_opts geo_tutte_defaults(void);
+geo_tutte_opts geo_tutte_opts_default(void);
 
 typedef struct geo_tutte_result {
     int nv, n_iter;        /* iterations run */

@@ -36,7 +36,7 @@ static double slice_radius(const geo_cmcf_result *r, int k, double c[3], double 
 static void sphere_stays_a_centred_sphere_with_the_reference_radii(void) {
     double c0[3] = {50, 60, 70};
     fx_mesh m = fx_icosphere(4, 30, c0);
-    geo_cmcf_opts o = geo_cmcf_defaults();
+    geo_cmcf_opts o = geo_cmcf_opts_default();
     o.max_iter = 10;
     geo_cmcf_result r;
     uf_error err;
@@ -78,7 +78,7 @@ static void sphere_stays_a_centred_sphere_with_the_reference_radii(void) {
 static void zero_iterations_return_the_input(void) {
     double c0[3] = {50, 60, 70};
     fx_mesh m = fx_icosphere(2, 30, c0);
-    geo_cmcf_opts o = geo_cmcf_defaults();
+    geo_cmcf_opts o = geo_cmcf_opts_default();
     o.max_iter = 0;
     geo_cmcf_result r;
     uf_error err;
@@ -94,7 +94,7 @@ static void zero_iterations_return_the_input(void) {
 static void plain_mcf_and_unrescaled_output_follow_the_reference_formulas(void) {
     double c0[3] = {50, 60, 70};
     fx_mesh m = fx_icosphere(3, 30, c0);
-    geo_cmcf_opts o = geo_cmcf_defaults();
+    geo_cmcf_opts o = geo_cmcf_opts_default();
     o.max_iter = 4;
     geo_cmcf_result a, b, c;
     uf_error err;
@@ -122,7 +122,7 @@ static void degenerate_faces_fail_with_a_hint_and_run_with_robust_L(void) {
     /* collapse one vertex onto a neighbour: two faces get zero area */
     int v = m.F[0], w = m.F[1];
     for (int d = 0; d < 3; d++) m.V[3 * v + d] = m.V[3 * w + d];
-    geo_cmcf_opts o = geo_cmcf_defaults();
+    geo_cmcf_opts o = geo_cmcf_opts_default();
     o.max_iter = 3;
     geo_cmcf_result r;
     uf_error err;
@@ -159,7 +159,7 @@ static void check_oracle(const char *name, geo_cmcf_solver solver) {
         for (int k = 0; k < 3; k++) V[3 * i + k] = U[i + (size_t)nv * k];
     for (int i = 0; i < m; i++)
         for (int k = 0; k < 3; k++) F[3 * i + k] = (int32_t)Ff[i + (size_t)m * k];
-    geo_cmcf_opts o = geo_cmcf_defaults();
+    geo_cmcf_opts o = geo_cmcf_opts_default();
     o.solver = solver;
     geo_cmcf_result r;
     uf_error err;
@@ -230,7 +230,7 @@ static void one_and_two_threads_give_the_same_bytes(void) {
     fx_mesh m = fx_icosphere(4, 30, c); /* 2562 vertices, made lumpy so that every measure varies */
     for (int i = 0; i < m.nv; i++)
         for (int d = 0; d < 3; d++) m.V[3 * i + d] += 3.0 * sin(0.7 * m.V[3 * i + (d + 1) % 3]);
-    geo_cmcf_opts o = geo_cmcf_defaults();
+    geo_cmcf_opts o = geo_cmcf_opts_default();
     o.max_iter = 12;
     geo_cmcf_result r1, r2;
     uf_error err;

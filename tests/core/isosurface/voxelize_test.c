@@ -13,8 +13,7 @@ static void run_ico(int levels, double R, const double c[3], int pad, int dil, i
     int32_t *F;
     int nv, nf;
     make_icosphere(levels, R, c, &V, &nv, &F, &nf);
-    geo_voxelize_opts o;
-    geo_voxelize_opts_default(&o);
+    geo_voxelize_opts o = geo_voxelize_opts_default();
     o.pad = pad;
     o.dilate_ksize = dil;
     o.erode_ksize = ero;
@@ -94,8 +93,7 @@ static void smaller_erosion_should_keep_every_centroid_voxel(void) {
     int32_t *F;
     int nv, nf;
     make_icosphere(3, 12, c, &V, &nv, &F, &nf);
-    geo_voxelize_opts o;
-    geo_voxelize_opts_default(&o);
+    geo_voxelize_opts o = geo_voxelize_opts_default();
     o.pad = 10; o.dilate_ksize = 3; o.erode_ksize = 2;
     uint8_t *B = NULL;
     size_t dims[3];
@@ -123,8 +121,7 @@ static void mesh_outside_the_grid_should_be_an_error(void) {
     double *V; int32_t *F; int nv, nf;
     const double c2[3] = {30, 30, 30};
     make_icosphere(3, 12, c2, &V, &nv, &F, &nf);
-    geo_voxelize_opts o;
-    geo_voxelize_opts_default(&o);
+    geo_voxelize_opts o = geo_voxelize_opts_default();
     size_t shape[3] = {40, 40, 40};
     o.vol_shape = shape;
     uf_error e2 = {0};
@@ -138,8 +135,7 @@ static void mesh_outside_the_grid_should_be_an_error(void) {
 }
 
 static void empty_mesh_and_bad_options_should_be_errors(void) {
-    geo_voxelize_opts o;
-    geo_voxelize_opts_default(&o);
+    geo_voxelize_opts o = geo_voxelize_opts_default();
     uint8_t *B = NULL;
     size_t dims[3];
     uf_error err = {0};

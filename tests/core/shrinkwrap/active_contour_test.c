@@ -62,8 +62,7 @@ static void system_is_symmetric_spd_and_maps_ones_to_gamma(void) {
     if (n != 162) return;
     uf_error err;
     uf_error_clear(&err);
-    geo_active_contour_opts o;
-    geo_active_contour_opts_default(&o);
+    geo_active_contour_opts o = geo_active_contour_opts_default();
     o.gamma = 2.0;
     geo_csc S = {0}, L = {0};
     CHECK_OK(geo_active_contour_system(s.V, n, s.F, s.nf, &o, &S, &err), &err);
@@ -139,8 +138,7 @@ static void constant_field_translates_and_zero_field_only_smooths(void) {
     double *U0 = malloc(sizeof *U0 * 3 * (size_t)n), *U1 = malloc(sizeof *U1 * 3 * (size_t)n);
     uf_error err;
     uf_error_clear(&err);
-    geo_active_contour_opts o;
-    geo_active_contour_opts_default(&o);
+    geo_active_contour_opts o = geo_active_contour_opts_default();
     o.step_size = 0.7;
     CHECK_OK(geo_active_contour(s.V, n, s.F, s.nf, f0, dims, &o, U0, &err), &err);
     CHECK_OK(geo_active_contour(s.V, n, s.F, s.nf, f1, dims, &o, U1, &err), &err);
@@ -180,8 +178,7 @@ static void replica_wraps_a_voxelised_sphere_as_the_spec_reports(void) {
     uf_error err;
     uf_error_clear(&err);
     size_t shape[3] = {128, 128, 128}, dims[3];
-    geo_voxelize_opts vo;
-    geo_voxelize_opts_default(&vo);
+    geo_voxelize_opts vo = geo_voxelize_opts_default();
     vo.erode_ksize = 2;
     vo.vol_shape = shape;
     uint8_t *bin = NULL;
@@ -192,8 +189,7 @@ static void replica_wraps_a_voxelised_sphere_as_the_spec_reports(void) {
     /* spec §4.1: the binary's boundary lies ≈ 1.5–1.7 voxels outside the input (41.75 for a
      * finer, 0.76-voxel-edge input; this one has ≈ 1.3-voxel edges) */
     CHECK(req - 40 > 1.45 && req - 40 < 1.8);
-    geo_attract_field_opts ao;
-    geo_attract_field_opts_default(&ao);
+    geo_attract_field_opts ao = geo_attract_field_opts_default();
     ao.GVF_iterations = 15;
     double *field = malloc(sizeof *field * 3 * N);
     CHECK_OK(geo_attract_field(bin, dims, &ao, field, NULL, &err), &err);
@@ -201,8 +197,7 @@ static void replica_wraps_a_voxelised_sphere_as_the_spec_reports(void) {
     double c0 = 0, c1 = 0;
     CHECK_OK(geo_chamfer_distance(wrap.V, (size_t)wrap.nv, NULL, ref.V, (size_t)ref.nv, NULL, &c0, &err), &err);
     CHECK_NEAR(c0, 1.26, 0.02);
-    geo_active_contour_opts o;
-    geo_active_contour_opts_default(&o);
+    geo_active_contour_opts o = geo_active_contour_opts_default();
     double *U = malloc(sizeof *U * 3 * (size_t)wrap.nv);
     CHECK_OK(geo_active_contour(wrap.V, wrap.nv, wrap.F, wrap.nf, field, dims, &o, U, &err), &err);
     CHECK_OK(geo_chamfer_distance(U, (size_t)wrap.nv, NULL, ref.V, (size_t)ref.nv, NULL, &c1, &err), &err);
@@ -233,8 +228,7 @@ static void degenerate_triangle_is_a_numeric_error_not_nan(void) {
     for (int k = 0; k < 3 * s.nv; k++) U[k] = -7;
     uf_error err;
     uf_error_clear(&err);
-    geo_active_contour_opts o;
-    geo_active_contour_opts_default(&o);
+    geo_active_contour_opts o = geo_active_contour_opts_default();
     CHECK_INT(geo_active_contour(s.V, s.nv, s.F, s.nf, f, dims, &o, U, &err), UF_ENUMERIC);
     CHECK(strstr(err.msg, "degenerate") != NULL);
     int untouched = 1;
@@ -256,8 +250,7 @@ static void conformalized_flow_keeps_a_sphere_a_sphere(void) {
     double *U0 = malloc(sizeof *U0 * 3 * (size_t)n), *U1 = malloc(sizeof *U1 * 3 * (size_t)n);
     uf_error err;
     uf_error_clear(&err);
-    geo_active_contour_opts o;
-    geo_active_contour_opts_default(&o);
+    geo_active_contour_opts o = geo_active_contour_opts_default();
     o.conformalize = 1;
     CHECK_OK(geo_active_contour(s.V, n, s.F, s.nf, f0, dims, &o, U0, &err), &err);
     double cen[3], r, r0, rmin = INFINITY, rmax = 0;
@@ -293,8 +286,7 @@ static void output_may_alias_input_and_runs_repeat_exactly(void) {
     double *f = constant_field(64, v), *U = malloc(sizeof *U * 3 * (size_t)n);
     uf_error err;
     uf_error_clear(&err);
-    geo_active_contour_opts o;
-    geo_active_contour_opts_default(&o);
+    geo_active_contour_opts o = geo_active_contour_opts_default();
     CHECK_OK(geo_active_contour(s.V, n, s.F, s.nf, f, dims, &o, U, &err), &err);
     CHECK_OK(geo_active_contour(s.V, n, s.F, s.nf, f, dims, &o, s.V, &err), &err);
     CHECK(memcmp(U, s.V, sizeof *U * 3 * (size_t)n) == 0);
@@ -308,7 +300,7 @@ static void bad_options_and_faces_are_refused(void) {
     size_t dims[3] = {4, 4, 4}, zdims[3] = {4, 0, 4};
     uf_error err;
     geo_active_contour_opts o, bad;
-    geo_active_contour_opts_default(&o);
+    o = geo_active_contour_opts_default();
     double *vals[] = {&bad.alpha, &bad.beta, &bad.gamma, &bad.step_size};
     double badv[] = {-1, -1, 0, NAN};
     for (int k = 0; k < 4; k++) {
@@ -398,8 +390,7 @@ static void benchmark_a_90k_vertex_flow_when_asked(void) {
     }
     uf_error err;
     uf_error_clear(&err);
-    geo_active_contour_opts o;
-    geo_active_contour_opts_default(&o);
+    geo_active_contour_opts o = geo_active_contour_opts_default();
     geo_csc S = {0};
     double t0 = now(), u0 = cpu();
     CHECK_OK(geo_active_contour_system(s.V, n, s.F, s.nf, &o, &S, &err), &err);

@@ -18,8 +18,7 @@
 #include "tests/test.h"
 
 static geo_attract_field_opts seed_opts(void) {
-    geo_attract_field_opts o;
-    geo_attract_field_opts_default(&o);
+    geo_attract_field_opts o = geo_attract_field_opts_default();
     o.GVF_iterations = 15; /* the seed's shrinkwrap call; μ 0.01, σ 1, renormalise */
     return o;
 }
@@ -151,8 +150,7 @@ static void field_should_match_the_reference_semantics_in_numpy_and_scipy(void) 
     CHECK_INT(pycheck_read(dir, "s.f8", sref, n * sizeof *sref), 0);
     uf_error err = {0};
     for (int c = 0; c < ncase; c++) {
-        geo_attract_field_opts o;
-        geo_attract_field_opts_default(&o);
+        geo_attract_field_opts o = geo_attract_field_opts_default();
         o.use_GVF = cases[c].gvf, o.GVF_iterations = cases[c].iters, o.renormalize = cases[c].renorm;
         o.GVF_mu = cases[c].mu, o.smooth_sigma = cases[c].sigma;
         double *want_sdf = c % 2 ? NULL : sdf; /* without an sdf buffer the field keeps it in its scratch */

@@ -329,7 +329,7 @@ static void detector_should_punch_out_the_membrane_and_repair_a_sphere(void) {
     double *d = malloc(sizeof *d * wrap.nv);
     uint8_t *flag = malloc(wrap.nv);
     nearest_brute(&wrap, &ref, d);
-    geo_punchout_params p = geo_punchout_params_default();
+    geo_punchout_opts p = geo_punchout_opts_default();
     geo_punchout_stats st;
     uf_error err = {0};
     CHECK_OK(geo_punchout_detect(&wrap, d, &p, flag, &st, &err), &err);
@@ -387,7 +387,7 @@ static void voxel_cleanup_should_equal_scipy_and_skimage(void) {
             flag[i] |= sqrt(s) < c[k][3];
         }
     }
-    geo_punchout_params p = geo_punchout_params_default();
+    geo_punchout_opts p = geo_punchout_opts_default();
     uf_error err = {0};
     memcpy(got, flag, N);
     CHECK_OK(geo_punchout_voxels(V, N, &p, got, &err), &err);
@@ -432,7 +432,7 @@ static void convex_vertices_should_be_protected_from_the_distance_rule(void) {
     double *d = malloc(sizeof *d * m.nv);
     uint8_t *flag = malloc(m.nv);
     for (int i = 0; i < m.nv; i++) d[i] = m.V[3 * i + 2] > kC[2] + 10 ? 50 : 0; /* far: a cap */
-    geo_punchout_params p = geo_punchout_params_default();
+    geo_punchout_opts p = geo_punchout_opts_default();
     geo_punchout_stats st;
     uf_error err = {0};
     for (int flip = 0; flip < 2; flip++) {
@@ -448,7 +448,7 @@ static void convex_vertices_should_be_protected_from_the_distance_rule(void) {
 static void empty_mesh_should_be_an_error(void) {
     geo_mesh m;
     geo_mesh_init(&m);
-    geo_punchout_params p = geo_punchout_params_default();
+    geo_punchout_opts p = geo_punchout_opts_default();
     uint8_t flag[1];
     double d[1] = {0};
     uf_error err = {0};

@@ -92,7 +92,7 @@ static double winding(const geo_mesh *m, const double p[3]) {
 
 /* reduced seed parameters (§3.1 'seed' column, smaller grid margins, sizes and epochs) */
 static void test_opts(geo_shrinkwrap_opts *o) {
-    geo_shrinkwrap_opts_default(o);
+    *o = geo_shrinkwrap_opts_default();
     o->GVF_iterations = 15;
     o->voxelize_padsize = 15, o->voxelize_erode_ksize = 2, o->extra_pad = 15;
     o->genus0_alpha_frac = 0.15, o->genus0_alpha_auto = 1, o->genus0_tol = 0.02;

@@ -37,7 +37,7 @@ static void first_rise_is_the_first_strict_increase(void) {
 
 /* the conformal sphere of an ellipsoid as the start, the ellipsoid as S_ref */
 static void start_sphere(const double *V, int nv, const int32_t *F, int nf, double **S) {
-    geo_tutte_opts o = geo_tutte_defaults();
+    geo_tutte_opts o = geo_tutte_opts_default();
     o.min_iter = 5;
     geo_tutte_result r;
     uf_error err = {0};
@@ -50,7 +50,7 @@ static void ellipsoid_relaxes_monotonically_to_an_equiareal_minimum(void) {
     double *V, *S; int32_t *F; int nv, nf;
     sf_ellipsoid(3, 2, 1, 1, &V, &nv, &F, &nf);
     start_sphere(V, nv, F, nf, &S);
-    geo_adf_opts o = geo_adf_defaults();
+    geo_adf_opts o = geo_adf_opts_default();
     o.max_iter = 200, o.stepsize = 1;
     geo_adf_result r;
     uf_error err = {0};
@@ -85,7 +85,7 @@ static void too_few_iterations_pick_the_last_measured_state(void) {
     double *V, *S; int32_t *F; int nv, nf;
     sf_ellipsoid(2, 3, 1.5, 1, &V, &nv, &F, &nf);
     start_sphere(V, nv, F, nf, &S);
-    geo_adf_opts o = geo_adf_defaults();
+    geo_adf_opts o = geo_adf_opts_default();
     o.max_iter = 2, o.stepsize = 1;
     geo_adf_result r;
     uf_error err = {0};
@@ -103,7 +103,7 @@ static void too_few_iterations_pick_the_last_measured_state(void) {
 static void uniform_flow_on_the_icosahedron_stays_put_without_nan(void) {
     double *V; int32_t *F; int nv, nf;
     sf_ellipsoid(0, 1, 1, 1, &V, &nv, &F, &nf);
-    geo_adf_opts o = geo_adf_defaults();
+    geo_adf_opts o = geo_adf_opts_default();
     o.max_iter = 5, o.run_to_max_iter = 1;
     geo_adf_result r;
     uf_error err = {0};
@@ -119,7 +119,7 @@ static void uniform_flow_equalises_sphere_face_areas(void) {
     double *V, *S; int32_t *F; int nv, nf;
     sf_ellipsoid(3, 2, 1, 1, &V, &nv, &F, &nf);
     start_sphere(V, nv, F, nf, &S);
-    geo_adf_opts o = geo_adf_defaults();
+    geo_adf_opts o = geo_adf_opts_default();
     o.max_iter = 100, o.stepsize = 1;
     geo_adf_result r;
     uf_error err = {0};
@@ -148,7 +148,7 @@ static void agrees_with_the_reference_on_blobby_vox(void) {
     size_t nc = 0, d[3], nd = 0, np = 0;
     double *curve = ox_read(p3, "area_distortion_iter_curve", &nc, d), *dmin = ox_read(p3, "area_distortion_at_min", &nd, d);
     double *pick = ox_read(p3, "min_area_distort", &np, d);
-    geo_adf_opts o = geo_adf_defaults();
+    geo_adf_opts o = geo_adf_opts_default();
     o.max_iter = 500, o.stepsize = 1, o.delta = 0.1;
     geo_adf_result r;
     uf_error err = {0};
@@ -173,7 +173,7 @@ static void every_option_runs_and_relaxes(void) {
     double *V, *S; int32_t *F; int nv, nf;
     sf_ellipsoid(3, 2, 1, 1, &V, &nv, &F, &nf);
     start_sphere(V, nv, F, nf, &S);
-    geo_adf_opts base = geo_adf_defaults();
+    geo_adf_opts base = geo_adf_opts_default();
     base.max_iter = 60, base.stepsize = 1;
     geo_adf_result r0, r;
     uf_error err = {0};
@@ -225,12 +225,12 @@ static void shared_genus0_meshes_map_and_relax_without_inversions(void) {
         geo_mesh_init(&m);
         uf_error err = {0};
         if (geo_mesh_read(p, &m, &err)) { uf_test_skip("shared meshes absent"); return; }
-        geo_tutte_opts to = geo_tutte_defaults();
+        geo_tutte_opts to = geo_tutte_opts_default();
         to.min_iter = 5;
         geo_tutte_result t;
         CHECK_OK(geo_tutte_sphere(m.V, m.nv, m.F, m.nf, &to, &t, &err), &err);
         CHECK_INT(t.n_inverted[t.n_iter - 1], 0);
-        geo_adf_opts o = geo_adf_defaults();
+        geo_adf_opts o = geo_adf_opts_default();
         o.max_iter = 500, o.stepsize = 1;
         geo_adf_result r;
         CHECK_OK(geo_area_distortion_flow(t.U, m.V, m.nv, m.F, m.nf, &o, &r, &err), &err);

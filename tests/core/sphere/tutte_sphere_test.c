@@ -13,7 +13,7 @@
 static void regular_icosahedron_is_a_fixed_point_with_six_clean_iterations(void) {
     double *V; int32_t *F; int nv, nf;
     sf_ellipsoid(0, 1, 1, 1, &V, &nv, &F, &nf);
-    geo_tutte_opts o = geo_tutte_defaults();
+    geo_tutte_opts o = geo_tutte_opts_default();
     o.min_iter = 5;
     geo_tutte_result r;
     uf_error err = {0};
@@ -44,7 +44,7 @@ static void ellipsoid_maps_to_the_centred_sphere_without_inversions(void) {
     double *V; int32_t *F; int nv, nf;
     sf_ellipsoid(3, 3, 1.5, 1, &V, &nv, &F, &nf);
     for (int i = 0; i < nv; i++) V[3 * i] += 7, V[3 * i + 2] -= 2; /* off-centre */
-    geo_tutte_opts o = geo_tutte_defaults();
+    geo_tutte_opts o = geo_tutte_opts_default();
     o.min_iter = 5, o.scale = 2.5;
     geo_tutte_result r;
     uf_error err = {0};
@@ -82,7 +82,7 @@ static void flipping_the_faces_gives_the_same_sphere_and_counts(void) {
     sf_ellipsoid(3, 2, 1, 1, &V, &nv, &F, &nf);
     int32_t *G = malloc(sizeof *G * 3 * nf);
     for (int f = 0; f < nf; f++) G[3 * f] = F[3 * f], G[3 * f + 1] = F[3 * f + 2], G[3 * f + 2] = F[3 * f + 1];
-    geo_tutte_opts o = geo_tutte_defaults();
+    geo_tutte_opts o = geo_tutte_opts_default();
     geo_tutte_result a, b;
     uf_error err = {0};
     CHECK_OK(geo_tutte_sphere(V, nv, F, nf, &o, &a, &err), &err);
@@ -98,7 +98,7 @@ static void flipping_the_faces_gives_the_same_sphere_and_counts(void) {
 static void stop_rule_runs_min_iter_plus_one_and_max_iter_caps(void) {
     double *V; int32_t *F; int nv, nf;
     sf_ellipsoid(2, 1.5, 1, 1, &V, &nv, &F, &nf);
-    geo_tutte_opts o = geo_tutte_defaults(); /* min_iter 10 */
+    geo_tutte_opts o = geo_tutte_opts_default(); /* min_iter 10 */
     geo_tutte_result r;
     uf_error err = {0};
     CHECK_OK(geo_tutte_sphere(V, nv, F, nf, &o, &r, &err), &err);
@@ -126,7 +126,7 @@ static void agrees_with_the_reference_on_blobby_vox(void) {
     double *U = sf_read_rows(p, "sphere_vertices", &n2);
     size_t nc = 0, dc[3];
     double *cnt = ox_read(p, "n_inverted_faces", &nc, dc);
-    geo_tutte_opts o = geo_tutte_defaults();
+    geo_tutte_opts o = geo_tutte_opts_default();
     o.min_iter = 5;
     geo_tutte_result r;
     uf_error err = {0};

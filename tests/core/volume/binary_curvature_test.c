@@ -20,8 +20,7 @@ static hstats voxelized_sphere_H(double R, const double c[3]) {
     int32_t *F;
     int nv, nf;
     make_icosphere(4, R, c, &V, &nv, &F, &nf);
-    geo_voxelize_opts o;
-    geo_voxelize_opts_default(&o);
+    geo_voxelize_opts o = geo_voxelize_opts_default();
     o.pad = 25; o.dilate_ksize = 2; o.erode_ksize = 2;
     uint8_t *B = NULL;
     size_t dims[3];
