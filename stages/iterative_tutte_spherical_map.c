@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "stages/glue/artifact.h"
+#include "stages/glue/params.h"
 #include "stages/core/sphere/tutte_sphere.h"
 #include "stages/stages.h"
 
@@ -29,8 +30,6 @@ const uf_port iterative_tutte_spherical_map_outputs[] = {
     {"record", "record", 0, "n_inverted_faces per iteration, n_flips, iteration_seconds"},
     {NULL, NULL, 0, NULL},
 };
-
-static int clamp(long long v) { return v > 100000 ? 100000 : v < 0 ? 0 : (int)v; }
 
 static int write_record(uf_stage_ctx *sc, const geo_tutte_result *r, uf_error *err) {
     size_t K = (size_t)r->n_iter, dims[2] = {1, K};
@@ -52,8 +51,8 @@ int iterative_tutte_spherical_map_run(uf_stage_ctx *sc, uf_error *err) {
     /* ---- inputs ---- */
     geo_tutte_opts o = geo_tutte_opts_default();
     o.deltaL = uf_param_number(sc, "deltaL");
-    o.min_iter = clamp(uf_param_int(sc, "min_iter"));
-    o.max_iter = clamp(uf_param_int(sc, "max_iter"));
+    o.min_iter = uf_param_count(sc, "min_iter", 100000); /* the schema bounds both to 1e5 */
+    o.max_iter = uf_param_count(sc, "max_iter", 100000);
     o.mollify_factor = uf_param_number(sc, "mollify_factor");
     o.scale = uf_param_number(sc, "scale");
     o.progress = uf_progress_hook, o.cancelled = uf_cancelled_hook, o.user = sc;

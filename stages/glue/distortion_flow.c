@@ -7,15 +7,15 @@
 #include <string.h>
 
 #include "stages/glue/artifact.h"
+#include "stages/glue/params.h"
 #include "stages/core/plot/curve_plot.h"
-
-static int clamp_int(long long v) { return v > 1000000 ? 1000000 : v < 0 ? 0 : (int)v; }
 
 int uf_distortion_flow_params(uf_stage_ctx *sc, geo_adf_opts *o, uf_error *err) {
     (void)err; /* every value is already checked by the schema */
     *o = geo_adf_opts_default();
-    o->max_iter = clamp_int(uf_param_int(sc, "max_iter"));
-    o->smooth_iters = clamp_int(uf_param_int(sc, "smooth_iters"));
+    /* the schemas bound both, max_iter to 1e6 and smooth_iters to 1e4: the clamps never act */
+    o->max_iter = uf_param_count(sc, "max_iter", 1000000);
+    o->smooth_iters = uf_param_count(sc, "smooth_iters", 1000000);
     o->delta = uf_param_number(sc, "delta");
     o->stepsize = uf_param_number(sc, "stepsize");
     o->stepsize_N = uf_param_number(sc, "stepsize_N");

@@ -6,18 +6,21 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int clamp_int(long long v) { return v > 100000000 ? 100000000 : v < 0 ? 0 : (int)v; }
+#include "stages/glue/params.h"
+
+/* the schemas give these counts no maximum: clamped, as always, so that a huge value fits an int */
+enum { MAX_COUNT = 100000000 };
 
 int uf_shrinkwrap_params(uf_stage_ctx *sc, int attract, geo_shrinkwrap_opts *o, uf_error *err) {
     *o = geo_shrinkwrap_opts_default();
     o->use_GVF = uf_param_bool(sc, "use_GVF");
     o->GVF_mu = uf_param_number(sc, "GVF_mu");
-    o->GVF_iterations = clamp_int(uf_param_int(sc, "GVF_iterations"));
-    o->voxelize_padsize = clamp_int(uf_param_int(sc, "voxelize_padsize"));
-    o->voxelize_dilate_ksize = clamp_int(uf_param_int(sc, "voxelize_dilate_ksize"));
+    o->GVF_iterations = uf_param_count(sc, "GVF_iterations", MAX_COUNT);
+    o->voxelize_padsize = uf_param_count(sc, "voxelize_padsize", MAX_COUNT);
+    o->voxelize_dilate_ksize = uf_param_count(sc, "voxelize_dilate_ksize", MAX_COUNT);
     o->voxelize_erode_ksize =
-        uf_param_is_null(sc, "voxelize_erode_ksize") ? -1 : clamp_int(uf_param_int(sc, "voxelize_erode_ksize"));
-    o->extra_pad = clamp_int(uf_param_int(sc, "extra_pad"));
+        uf_param_is_null(sc, "voxelize_erode_ksize") ? -1 : uf_param_count(sc, "voxelize_erode_ksize", MAX_COUNT);
+    o->extra_pad = uf_param_count(sc, "extra_pad", MAX_COUNT);
     if (!attract) {
         o->genus0_alpha_frac = uf_param_number(sc, "genus0_alpha_frac");
         o->genus0_alpha_auto = uf_param_bool(sc, "genus0_alpha_auto");
@@ -26,11 +29,11 @@ int uf_shrinkwrap_params(uf_stage_ctx *sc, int attract, geo_shrinkwrap_opts *o, 
         o->make_manifold = uf_param_bool(sc, "make_manifold");
         o->watertight_fraction = uf_param_number(sc, "watertight_fraction");
     }
-    o->total_shrinkwrap_iters = clamp_int(uf_param_int(sc, "total_shrinkwrap_iters"));
+    o->total_shrinkwrap_iters = uf_param_count(sc, "total_shrinkwrap_iters", MAX_COUNT);
     o->decay_rate = uf_param_number(sc, "decay_rate");
-    o->remesh_iters = clamp_int(uf_param_int(sc, "remesh_iters"));
+    o->remesh_iters = uf_param_count(sc, "remesh_iters", MAX_COUNT);
     o->conformalize = uf_param_bool(sc, "conformalize");
-    o->min_size = clamp_int((long long)uf_param_number(sc, "min_size")); /* the seed passes 40e3 */
+    o->min_size = (int)uf_param_number(sc, "min_size"); /* the schemas bound it to [0, 1e8]; the seed passes 40e3 */
     o->upsample = uf_param_number(sc, "upsample");
     o->min_lr = uf_param_number(sc, "min_lr");
     o->deltaL = uf_param_number(sc, "deltaL");

@@ -1,0 +1,17 @@
+/* stages/glue/params.h: reading stage parameters into the plain types the kernels take.
+ *
+ * The schema has already checked every value against its type and range (engine/schema.h)
+ * when a stage runs; what is left is the conversion.  A count is an integer parameter the
+ * kernel takes as an int: uf_param_count clamps it to [0, max] so that a value the schema
+ * does not bound above cannot overflow the int.  Where the schema's own range lies inside
+ * [0, max] the clamp never acts.
+ */
+#ifndef UF_STAGES_GLUE_PARAMS_H
+#define UF_STAGES_GLUE_PARAMS_H
+
+#include "engine/stage.h"
+
+/* The integer parameter `name` clamped to [0, max] (max ≥ 0). */
+int uf_param_count(const uf_stage_ctx *sc, const char *name, int max);
+
+#endif
