@@ -199,13 +199,80 @@ static int launch_measures(work *w, const int32_t *F, int nf, const geo_cmcf_opt
     return 0;
 }
 
+/* Step k's system: L (rebuilt on U_{k-1} for plain MCF, k > 1) and the mass M of U_{k-1}
+ * into the solver as diag(M) − δL, and the right-hand sides B = M·U_{k-1} (column-major).
+ * A rebuilt robust L with a new pattern gets a new solver (*need_factor = 1). */
+static int assemble_step(work *w, int k, const int32_t *F, int nf, const geo_cmcf_opts *o, const geo_spd_opts *so,
+                         geo_cmcf_result *out, int *need_factor, uf_error *err) {
+    int nv = out->nv, rc;
+    double t0 = geo_thread_cpu_seconds();
+    memcpy(w->Uprev, w->U, sizeof(double) * 3 * (size_t)nv);
+    if (!o->conformalize && k > 1) {
+        if (o->robust_L) {
+            if ((rc = geo_robust_laplacian(w->U, nv, F, nf, o->mollify_factor, &w->Lnext, w->M, err))) return rc;
+            if (!same_pattern(&w->L, &w->Lnext)) {
+                geo_spd_free(w->s);
+                if (!(w->s = geo_spd_new(&w->Lnext, so, err))) return err->code;
+                *need_factor = 1;
+            }
+            geo_csc t = w->L;
+            w->L = w->Lnext, w->Lnext = t;
+        } else {
+            geo_cotmatrix_values(w->U, F, nf, &w->L);
+            geo_massmatrix_barycentric(w->U, nv, F, nf, w->M);
+        }
+    } else if (o->robust_L) {
+        if ((rc = geo_robust_laplacian(w->U, nv, F, nf, o->mollify_factor, &w->Lnext, w->M, err))) return rc;
+    } else {
+        geo_massmatrix_barycentric(w->U, nv, F, nf, w->M);
+    }
+    geo_spd_set(w->s, w->M, -o->delta, &w->L);
+    for (int i = 0; i < nv; i++)
+        for (int d = 0; d < 3; d++) w->B[(size_t)d * nv + i] = w->M[i] * w->U[3 * i + d];
+    out->t_assembly += geo_thread_cpu_seconds() - t0;
+    return 0;
+}
+
+/* Step k = j+1 after the solve: X = W row-major, its area-weighted centroid c and area,
+ * U = (X − c)/√area, and the flow distance Σ_d (Σ_i (U−U_prev)·M·(U−U_prev))² into slot j
+ * of out; *sq = √area. */
+static void normalise_step(work *w, const int32_t *F, int nf, int j, geo_cmcf_result *out, double c[3],
+                           double *sq) {
+    int nv = out->nv;
+    double t0 = geo_thread_cpu_seconds();
+    for (int i = 0; i < nv; i++)
+        for (int d = 0; d < 3; d++) w->X[3 * i + d] = w->W[(size_t)d * nv + i];
+    geo_doublearea(w->X, F, nf, w->A2);
+    double area = 0;
+    c[0] = c[1] = c[2] = 0;
+    for (int f = 0; f < nf; f++) area += 0.5 * w->A2[f];
+    for (int f = 0; f < nf; f++) {
+        double wt = 0.5 * w->A2[f] / area;
+        for (int d = 0; d < 3; d++) {
+            double bc = (w->X[3 * F[3 * f] + d] + w->X[3 * F[3 * f + 1] + d] + w->X[3 * F[3 * f + 2] + d]) / 3.0;
+            c[d] += wt * bc;
+        }
+    }
+    double g[3] = {0, 0, 0};
+    *sq = sqrt(area);
+    for (int i = 0; i < nv; i++)
+        for (int d = 0; d < 3; d++) {
+            w->U[3 * i + d] = (w->X[3 * i + d] - c[d]) / *sq;
+            double e = w->U[3 * i + d] - w->Uprev[3 * i + d];
+            g[d] += e * w->M[i] * e;
+        }
+    out->flow_d_all[j] = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+    for (int d = 0; d < 3; d++) out->canonical_c_all[3 * j + d] = c[d];
+    out->canonical_area_all[j] = area;
+    out->t_assembly += geo_thread_cpu_seconds() - t0;
+}
+
 /* Steps 1..max_iter.  Returns 0 (also when stopped on NaN) or the first error; every
  * measures task has finished on return. */
 static int flow_loop(work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, const geo_spd_opts *so,
                      geo_cmcf_result *out, uf_error *err) {
     int nv = out->nv, rc = 0;
     size_t n3 = 3 * (size_t)nv;
-    double t0;
     double c_acc[3] = {0, 0, 0}, s_acc = 1.0;
     int need_factor = 1;
     for (int k = 1; k <= o->max_iter; k++) {
@@ -213,34 +280,7 @@ static int flow_loop(work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, 
             rc = UF_ERR(err, UF_ECANCEL, NULL, "cancelled at step %d", k);
             break;
         }
-        t0 = geo_thread_cpu_seconds();
-        memcpy(w->Uprev, w->U, sizeof(double) * n3);
-        if (!o->conformalize && k > 1) {
-            if (o->robust_L) {
-                if ((rc = geo_robust_laplacian(w->U, nv, F, nf, o->mollify_factor, &w->Lnext, w->M, err))) break;
-                if (!same_pattern(&w->L, &w->Lnext)) {
-                    geo_spd_free(w->s);
-                    if (!(w->s = geo_spd_new(&w->Lnext, so, err))) {
-                        rc = err->code;
-                        break;
-                    }
-                    need_factor = 1;
-                }
-                geo_csc t = w->L;
-                w->L = w->Lnext, w->Lnext = t;
-            } else {
-                geo_cotmatrix_values(w->U, F, nf, &w->L);
-                geo_massmatrix_barycentric(w->U, nv, F, nf, w->M);
-            }
-        } else if (o->robust_L) {
-            if ((rc = geo_robust_laplacian(w->U, nv, F, nf, o->mollify_factor, &w->Lnext, w->M, err))) break;
-        } else {
-            geo_massmatrix_barycentric(w->U, nv, F, nf, w->M);
-        }
-        geo_spd_set(w->s, w->M, -o->delta, &w->L);
-        for (int i = 0; i < nv; i++)
-            for (int d = 0; d < 3; d++) w->B[(size_t)d * nv + i] = w->M[i] * w->U[3 * i + d];
-        out->t_assembly += geo_thread_cpu_seconds() - t0;
+        if ((rc = assemble_step(w, k, F, nf, o, so, out, &need_factor, err))) break;
         if ((rc = solve_step(w, k, nv, o, out, &need_factor, err))) break;
         int has_nan = 0;
         for (int i = 0; i < nv; i++) has_nan |= isnan(w->W[i]); /* column 0 only, as the reference */
@@ -253,31 +293,9 @@ static int flow_loop(work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, 
             out->stopped_on_nan = 1;
             break;
         }
-        t0 = geo_thread_cpu_seconds();
-        for (int i = 0; i < nv; i++)
-            for (int d = 0; d < 3; d++) w->X[3 * i + d] = w->W[(size_t)d * nv + i];
-        geo_doublearea(w->X, F, nf, w->A2);
-        double area = 0, c[3] = {0, 0, 0};
-        for (int f = 0; f < nf; f++) area += 0.5 * w->A2[f];
-        for (int f = 0; f < nf; f++) {
-            double wt = 0.5 * w->A2[f] / area;
-            for (int d = 0; d < 3; d++) {
-                double bc = (w->X[3 * F[3 * f] + d] + w->X[3 * F[3 * f + 1] + d] + w->X[3 * F[3 * f + 2] + d]) / 3.0;
-                c[d] += wt * bc;
-            }
-        }
-        double sq = sqrt(area), g[3] = {0, 0, 0};
-        for (int i = 0; i < nv; i++)
-            for (int d = 0; d < 3; d++) {
-                w->U[3 * i + d] = (w->X[3 * i + d] - c[d]) / sq;
-                double e = w->U[3 * i + d] - w->Uprev[3 * i + d];
-                g[d] += e * w->M[i] * e;
-            }
         int j = k - 1;
-        out->flow_d_all[j] = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-        for (int d = 0; d < 3; d++) out->canonical_c_all[3 * j + d] = c[d];
-        out->canonical_area_all[j] = area;
-        out->t_assembly += geo_thread_cpu_seconds() - t0;
+        double c[3], sq;
+        normalise_step(w, F, nf, j, out, c, &sq);
         if ((rc = launch_measures(w, F, nf, o, j, out, err))) break;
         for (int d = 0; d < 3; d++) c_acc[d] += c[d];
         s_acc *= sq;
@@ -298,6 +316,45 @@ static int flow_loop(work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, 
     return rc;
 }
 
+/* The flow's buffers and its result arrays; 0 or UF_ENOMEM. */
+static int work_alloc(work *w, int nv, int nf, const geo_cmcf_opts *o, geo_cmcf_result *out, uf_error *err) {
+    size_t n3 = 3 * (size_t)nv;
+    w->U = malloc(sizeof(double) * n3), w->Uprev = malloc(sizeof(double) * n3);
+    w->W = malloc(sizeof(double) * n3), w->B = malloc(sizeof(double) * n3);
+    w->X = malloc(sizeof(double) * n3), w->M = malloc(sizeof(double) * (size_t)nv);
+    w->A2 = malloc(sizeof(double) * (size_t)nf);
+    int slots_ok = 1;
+    for (int q = 0; q < MEASURE_SLOTS; q++) {
+        mslot *m = &w->ms[q];
+        m->U = malloc(sizeof(double) * n3), m->h = malloc(sizeof(double) * (size_t)nv);
+        m->K = malloc(sizeof(double) * (size_t)nv);
+        slots_ok &= m->U && m->h && m->K;
+    }
+    if (!w->U || !w->Uprev || !w->W || !w->B || !w->X || !w->M || !w->A2 || !slots_ok ||
+        !alloc_result(out, nv, o->max_iter))
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the flow of %d vertices", nv);
+    return 0;
+}
+
+/* L₀ and M₀ of the input V (checked finite and positive), the mesh adjacency and its
+ * k-rings for the measures, and the solver with the pattern of L₀ analysed. */
+static int flow_setup(work *w, const double *V, int nv, const int32_t *F, int nf, const geo_cmcf_opts *o,
+                      const geo_spd_opts *so, uf_error *err) {
+    int rc;
+    if ((rc = laplacian_of(V, nv, F, nf, o, &w->L, w->M, err))) return rc;
+    if (!geo_csc_finite(&w->L))
+        return UF_ERR(err, UF_EINVAL, NULL, "the cotangent Laplacian is not finite: the mesh has degenerate "
+                      "(zero-area) faces; set 'robust_L: true'");
+    for (int i = 0; i < nv; i++)
+        if (!(w->M[i] > 0))
+            return UF_ERR(err, UF_EINVAL, NULL, "vertex %d has zero mass (it is in no face, or only in "
+                          "zero-area faces); remove unreferenced vertices or set 'robust_L: true'", i);
+    if ((rc = geo_laplacian_pattern(nv, F, nf, &w->adj, err))) return rc;
+    if (o->measures && (rc = geo_krings_build(&w->adj, 5, &w->rings, err))) return rc;
+    if (!(w->s = geo_spd_new(&w->L, so, err))) return err->code;
+    return 0;
+}
+
 int geo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_cmcf_opts *o,
              geo_cmcf_result *out, uf_error *err) {
     memset(out, 0, sizeof *out);
@@ -306,22 +363,8 @@ int geo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_cmcf_o
     work w;
     memset(&w, 0, sizeof w);
     size_t n3 = 3 * (size_t)nv;
-    w.U = malloc(sizeof(double) * n3), w.Uprev = malloc(sizeof(double) * n3);
-    w.W = malloc(sizeof(double) * n3), w.B = malloc(sizeof(double) * n3);
-    w.X = malloc(sizeof(double) * n3), w.M = malloc(sizeof(double) * (size_t)nv);
-    w.A2 = malloc(sizeof(double) * (size_t)nf);
-    int rc = 0, slots_ok = 1;
-    for (int q = 0; q < MEASURE_SLOTS; q++) {
-        mslot *m = &w.ms[q];
-        m->U = malloc(sizeof(double) * n3), m->h = malloc(sizeof(double) * (size_t)nv);
-        m->K = malloc(sizeof(double) * (size_t)nv);
-        slots_ok &= m->U && m->h && m->K;
-    }
-    if (!w.U || !w.Uprev || !w.W || !w.B || !w.X || !w.M || !w.A2 || !slots_ok ||
-        !alloc_result(out, nv, o->max_iter)) {
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the flow of %d vertices", nv);
-        goto fail;
-    }
+    int rc = work_alloc(&w, nv, nf, o, out, err);
+    if (rc) goto fail;
     out->nv = nv;
     /* V0_max: the largest coordinate value, signed, over all entries */
     double vmax = -INFINITY;
@@ -334,25 +377,8 @@ int geo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_cmcf_o
     out->V0_max = vmax;
     for (size_t k = 0; k < n3; k++) w.U[k] = V[k] / vmax;
     double t0 = geo_thread_cpu_seconds();
-    if ((rc = laplacian_of(V, nv, F, nf, o, &w.L, w.M, err))) goto fail;
-    if (!geo_csc_finite(&w.L)) {
-        rc = UF_ERR(err, UF_EINVAL, NULL, "the cotangent Laplacian is not finite: the mesh has degenerate "
-                    "(zero-area) faces; set 'robust_L: true'");
-        goto fail;
-    }
-    for (int i = 0; i < nv; i++)
-        if (!(w.M[i] > 0)) {
-            rc = UF_ERR(err, UF_EINVAL, NULL, "vertex %d has zero mass (it is in no face, or only in "
-                        "zero-area faces); remove unreferenced vertices or set 'robust_L: true'", i);
-            goto fail;
-        }
-    if ((rc = geo_laplacian_pattern(nv, F, nf, &w.adj, err))) goto fail;
-    if (o->measures && (rc = geo_krings_build(&w.adj, 5, &w.rings, err))) goto fail;
     geo_spd_opts so = {o->ordering, o->supernodal};
-    if (!(w.s = geo_spd_new(&w.L, &so, err))) {
-        rc = err->code;
-        goto fail;
-    }
+    if ((rc = flow_setup(&w, V, nv, F, nf, o, &so, err))) goto fail;
     out->t_setup = geo_thread_cpu_seconds() - t0;
     for (int i = 0; i < nv; i++)
         for (int d = 0; d < 3; d++) out->Usteps[(size_t)d * nv + i] = w.U[3 * i + d];

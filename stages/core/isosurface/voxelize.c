@@ -103,18 +103,17 @@ too_big:
     return UF_ERR(err, UF_ENOMEM, NULL, "a %zu×%zu×%zu volume does not fit in memory", n[0], n[1], n[2]);
 }
 
-int geo_voxelize_mesh(const double *V, int nv, const int32_t *F, int nf, const geo_voxelize_opts *o,
-                      uint8_t **out, size_t dims[3], geo_voxelize_info *info, uf_error *err) {
-    /* ---- check inputs ---- */
-    *out = NULL;
+static int check_opts(int nv, int nf, const geo_voxelize_opts *o, uf_error *err) {
     if (nv <= 0 || nf <= 0) return UF_ERR(err, UF_EINVAL, NULL, "cannot voxelize an empty mesh");
     if (o->dilate_ksize < 1)
         return UF_ERR(err, UF_EINVAL, NULL, "dilate_ksize must be at least 1, got %d", o->dilate_ksize);
     if (o->pad < 0 || o->tol_pad < 0 || o->upsample_iters_max < 0 || !(o->pitch > 0))
         return UF_ERR(err, UF_EINVAL, NULL, "pad, tol_pad and upsample_iters_max must be ≥ 0 and pitch > 0");
+    return 0;
+}
 
-    /* ---- subdivision rounds: k = min(rint(log2(ℓ/dilate/2)), cap) when factor ≥ pitch/2 ---- */
-    double lmax = max_edge_length(V, F, nf);
+/* Subdivision rounds: k = min(rint(log2(ℓ/dilate/2)), cap) when factor ≥ pitch/2, else 0. */
+static int subdivision_rounds(double lmax, const geo_voxelize_opts *o) {
     double factor = lmax / o->dilate_ksize / 2;
     int k = 0;
     if (factor >= o->pitch / 2) {
@@ -122,40 +121,108 @@ int geo_voxelize_mesh(const double *V, int nv, const int32_t *F, int nf, const g
         k = lk < 0 ? 0 : (int)lk;
         if (k > o->upsample_iters_max) k = o->upsample_iters_max;
     }
+    return k;
+}
 
-    /* ---- shape ---- */
-    raster r;
-    memset(&r, 0, sizeof r);
-    for (int d = 0; d < 3; d++) { r.pmax[d] = -INFINITY; r.pmin[d] = INFINITY; }
-    pass(&r, V, F, nf, k);
-    size_t shape[3];
+/* The grid shape from the centroids' extent r->pmin/pmax (or vol_shape); errors when the
+ * grid would clip the mesh. */
+static int grid_shape(const raster *r, const geo_voxelize_opts *o, size_t shape[3], uf_error *err) {
     for (int d = 0; d < 3; d++) {
         /* clipping changes a voxel only for P ≤ −1 (below) or P ≥ S (above) */
-        if (r.pmin[d] <= -1)
+        if (r->pmin[d] <= -1)
             return UF_ERR(err, UF_EINVAL, NULL,
                           "the mesh reaches coordinate %.3g on axis %d, below the grid (voxel 0 is at 0); "
-                          "translate the mesh to non-negative coordinates", r.pmin[d] - 0.5, d);
+                          "translate the mesh to non-negative coordinates", r->pmin[d] - 0.5, d);
         if (o->vol_shape) {
             shape[d] = o->vol_shape[d];
             if (shape[d] == 0) return UF_ERR(err, UF_EINVAL, NULL, "vol_shape has a zero size on axis %d", d);
-            if (r.pmax[d] >= (double)shape[d])
+            if (r->pmax[d] >= (double)shape[d])
                 return UF_ERR(err, UF_EINVAL, NULL,
                               "the mesh does not fit vol_shape: it reaches %.3g on axis %d, the grid ends at %zu; "
-                              "give a larger vol_shape or leave it null", r.pmax[d] - 0.5, d, shape[d] - 1);
+                              "give a larger vol_shape or leave it null", r->pmax[d] - 0.5, d, shape[d] - 1);
         } else {
-            double s = floor(r.pmax[d]) + o->pad;
+            double s = floor(r->pmax[d]) + o->pad;
             if (!(s >= 1) || s > 1e9) return UF_ERR(err, UF_EINVAL, NULL, "cannot size the grid on axis %d", d);
             shape[d] = (size_t)s;
         }
     }
+    return 0;
+}
 
-    /* ---- rasterise the centroids into the padded grid ---- */
-    size_t total = 0;
+/* Dilate by ball(dilate_ksize), fill holes, erode by ball(erode_ksize) (skimage: erosion
+ * reads 1 outside the array), on the padded grid: *a is the input and, on return, the
+ * result; *b is scratch (the two may be swapped). */
+static int close_shell(uint8_t **a, uint8_t **b, const size_t padded[3], const geo_voxelize_opts *o, uf_error *err) {
+    int rmax = o->dilate_ksize > o->erode_ksize ? o->dilate_ksize : o->erode_ksize, rc = 0;
+    size_t bn = 2 * (size_t)rmax + 1;
+    uint8_t *ball = malloc(bn * bn * bn);
+    if (!ball) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
+    size_t sd[3];
+    sd[0] = sd[1] = sd[2] = 2 * (size_t)o->dilate_ksize + 1;
+    if ((rc = geo_ball(o->dilate_ksize, ball, err)) ||
+        (rc = geo_binary_dilation(*a, padded, ball, sd, 1, 0, *b, err)) ||
+        (rc = geo_binary_fill_holes(*b, padded, 6, *a, err)))
+        goto done;
+    if (o->erode_ksize >= 0) {
+        sd[0] = sd[1] = sd[2] = 2 * (size_t)o->erode_ksize + 1;
+        if ((rc = geo_ball(o->erode_ksize, ball, err)) ||
+            (rc = geo_binary_erosion(*a, padded, ball, sd, 1, 1, *b, err)))
+            goto done;
+        uint8_t *t = *a; *a = *b; *b = t;
+    }
+done:
+    free(ball);
+    return rc;
+}
+
+/* Copies the shape[0]×shape[1]×shape[2] interior of the padded grid a (tol_pad tp cropped
+ * from every side) into b; returns the number of foreground voxels. */
+static size_t crop(const uint8_t *a, const size_t padded[3], const size_t shape[3], size_t tp, uint8_t *b) {
+    size_t n_fg = 0;
+    for (size_t i0 = 0; i0 < shape[0]; i0++)
+        for (size_t i1 = 0; i1 < shape[1]; i1++) {
+            const uint8_t *src = a + ((i0 + tp) * padded[1] + (i1 + tp)) * padded[2] + tp;
+            uint8_t *dst = b + (i0 * shape[1] + i1) * shape[2];
+            memcpy(dst, src, shape[2]);
+            for (size_t i2 = 0; i2 < shape[2]; i2++) n_fg += dst[i2];
+        }
+    return n_fg;
+}
+
+/* Did the shell close?  *mvol = the enclosed volume of a watertight mesh (0 otherwise); an
+ * error when the solid holds less than half of it. */
+static int check_closed(const double *V, const int32_t *F, int nf, size_t n_fg, double lmax,
+                        const geo_voxelize_opts *o, double *mvol, uf_error *err) {
+    geo_edge_stats es;
+    *mvol = 0;
+    if (geo_edge_stats_compute(F, nf, &es, err) == 0 && es.watertight) *mvol = fabs(geo_signed_volume(V, F, nf));
+    if (*mvol > 27 && (double)n_fg < 0.5 * *mvol)
+        return UF_ERR(err, UF_EINVAL, NULL,
+                      "the voxelized shell did not close: %zu voxels are solid but the mesh encloses %.0f; "
+                      "the largest edge (%.3g) is too long for dilate_ksize %d: increase dilate_ksize, "
+                      "or lower pitch (now %g) so that the mesh is subdivided more",
+                      n_fg, *mvol, lmax, o->dilate_ksize, o->pitch);
+    return 0;
+}
+
+int geo_voxelize_mesh(const double *V, int nv, const int32_t *F, int nf, const geo_voxelize_opts *o,
+                      uint8_t **out, size_t dims[3], geo_voxelize_info *info, uf_error *err) {
+    *out = NULL;
+    int rc = check_opts(nv, nf, o, err);
+    if (rc) return rc;
+    double lmax = max_edge_length(V, F, nf);
+    int k = subdivision_rounds(lmax, o);
+
+    /* the first pass finds the centroids' extent, the second draws them into the padded grid */
+    raster r;
+    memset(&r, 0, sizeof r);
+    for (int d = 0; d < 3; d++) { r.pmax[d] = -INFINITY; r.pmin[d] = INFINITY; }
+    pass(&r, V, F, nf, k);
+    size_t shape[3], total = 0;
+    if ((rc = grid_shape(&r, o, shape, err))) return rc;
     for (int d = 0; d < 3; d++) r.padded[d] = shape[d] + 2 * (size_t)o->tol_pad;
     if (volume_bytes(r.padded, &total, err)) return err->code;
     uint8_t *a = calloc(total, 1), *b = malloc(total);
-    uint8_t *ball = NULL;
-    int rc = 0;
     if (!a || !b) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu-voxel volume", total); goto done; }
     r.draw = 1;
     r.shape = shape;
@@ -164,47 +231,10 @@ int geo_voxelize_mesh(const double *V, int nv, const int32_t *F, int nf, const g
     r.count = 0;
     pass(&r, V, F, nf, k);
 
-    /* ---- dilate, fill holes, erode (skimage: erosion reads 1 outside the array) ---- */
-    int rmax = o->dilate_ksize > o->erode_ksize ? o->dilate_ksize : o->erode_ksize;
-    size_t bn = 2 * (size_t)rmax + 1;
-    ball = malloc(bn * bn * bn);
-    if (!ball) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory"); goto done; }
-    size_t sd[3];
-    sd[0] = sd[1] = sd[2] = 2 * (size_t)o->dilate_ksize + 1;
-    if ((rc = geo_ball(o->dilate_ksize, ball, err)) ||
-        (rc = geo_binary_dilation(a, r.padded, ball, sd, 1, 0, b, err)) ||
-        (rc = geo_binary_fill_holes(b, r.padded, 6, a, err)))
-        goto done;
-    if (o->erode_ksize >= 0) {
-        sd[0] = sd[1] = sd[2] = 2 * (size_t)o->erode_ksize + 1;
-        if ((rc = geo_ball(o->erode_ksize, ball, err)) ||
-            (rc = geo_binary_erosion(a, r.padded, ball, sd, 1, 1, b, err)))
-            goto done;
-        uint8_t *t = a; a = b; b = t;
-    }
-
-    /* ---- crop tol_pad from every side (into b) ---- */
-    size_t tp = (size_t)o->tol_pad, n_fg = 0;
-    for (size_t i0 = 0; i0 < shape[0]; i0++)
-        for (size_t i1 = 0; i1 < shape[1]; i1++) {
-            const uint8_t *src = a + ((i0 + tp) * r.padded[1] + (i1 + tp)) * r.padded[2] + tp;
-            uint8_t *dst = b + (i0 * shape[1] + i1) * shape[2];
-            memcpy(dst, src, shape[2]);
-            for (size_t i2 = 0; i2 < shape[2]; i2++) n_fg += dst[i2];
-        }
-
-    /* ---- did the shell close?  compare with the enclosed volume of a watertight mesh ---- */
-    geo_edge_stats es;
-    double mvol = 0;
-    if (geo_edge_stats_compute(F, nf, &es, err) == 0 && es.watertight) mvol = fabs(geo_signed_volume(V, F, nf));
-    if (mvol > 27 && (double)n_fg < 0.5 * mvol) {
-        rc = UF_ERR(err, UF_EINVAL, NULL,
-                    "the voxelized shell did not close: %zu voxels are solid but the mesh encloses %.0f; "
-                    "the largest edge (%.3g) is too long for dilate_ksize %d: increase dilate_ksize, "
-                    "or lower pitch (now %g) so that the mesh is subdivided more",
-                    n_fg, mvol, lmax, o->dilate_ksize, o->pitch);
-        goto done;
-    }
+    if ((rc = close_shell(&a, &b, r.padded, o, err))) goto done;
+    size_t n_fg = crop(a, r.padded, shape, (size_t)o->tol_pad, b);
+    double mvol;
+    if ((rc = check_closed(V, F, nf, n_fg, lmax, o, &mvol, err))) goto done;
     if (info) {
         info->upsample_iters = k;
         info->max_edge_length = lmax;
@@ -218,6 +248,5 @@ int geo_voxelize_mesh(const double *V, int nv, const int32_t *F, int nf, const g
 done:
     free(a);
     free(b);
-    free(ball);
     return rc;
 }

@@ -202,15 +202,13 @@ int geo_mesh_separate_coincident_vertices(geo_mesh *m, double step, int *n_moved
     return 0;
 }
 
-int geo_mesh_split_nonmanifold_vertices(geo_mesh *m, int *n_split, uf_error *err) {
-    if (n_split) *n_split = 0;
+/* Joins in par (a union-find over the corners c = 3f + j) the corners of one vertex whose
+ * faces share an edge (the vertex and another) used by exactly two faces: each set is then
+ * one fan of its vertex. */
+static int join_fans(const geo_mesh *m, int32_t *par, uf_error *err) {
     size_t n3 = 3 * (size_t)m->nf;
-    /* corners c = 3f + j; corners of one vertex are joined when their faces share an edge
-     * (the vertex and another) used by exactly two faces */
-    int32_t *par = malloc((n3 + 1) * sizeof *par), *root_v = NULL, *copy = NULL;
     int64_t *key = malloc((2 * n3 + 1) * sizeof *key);
-    if (!par || !key) { free(par); free(key); return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d faces", m->nf); }
-    geo_dsu_init(par, (int32_t)n3);
+    if (!key) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d faces", m->nf);
     /* each face edge (a, b) of face f gives two corner keys: (edge, corner of a) and (edge, corner of b) */
     for (size_t c = 0; c < n3; c++) {
         size_t f = c / 3, j = c % 3, c2 = 3 * f + (j + 1) % 3;
@@ -222,7 +220,7 @@ int geo_mesh_split_nonmanifold_vertices(geo_mesh *m, int *n_split, uf_error *err
     /* sort edge records (edge key, face edge index) */
     typedef struct { int64_t e; int32_t c; } rec;
     rec *r = malloc((n3 + 1) * sizeof *r);
-    if (!r) { free(par); free(key); return UF_ERR(err, UF_ENOMEM, NULL, "out of memory"); }
+    if (!r) { free(key); return UF_ERR(err, UF_ENOMEM, NULL, "out of memory"); }
     for (size_t c = 0; c < n3; c++) r[c].e = key[2 * c], r[c].c = (int32_t)c;
     free(key);
     qsort(r, n3, sizeof *r, cmp_i64); /* e is the first member: sorts by edge key */
@@ -244,6 +242,35 @@ int geo_mesh_split_nonmanifold_vertices(geo_mesh *m, int *n_split, uf_error *err
         i = j;
     }
     free(r);
+    return 0;
+}
+
+/* Room for `extra` more vertices in V, rgba and the scalars. */
+static int grow_vertices(geo_mesh *m, int extra, uf_error *err) {
+    if ((long long)m->nv + extra > GEO_MESH_MAX_ELEMS) return UF_ERR(err, UF_ENOMEM, NULL, "too many vertices");
+    double *V = realloc(m->V, 3 * ((size_t)m->nv + extra) * sizeof *V);
+    if (!V) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d vertex copies", extra);
+    m->V = V;
+    uint8_t *rgba = NULL;
+    if (m->rgba && !(rgba = realloc(m->rgba, 4 * ((size_t)m->nv + extra))))
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
+    if (rgba) m->rgba = rgba;
+    for (int s = 0; s < m->n_scalars; s++) {
+        double *x = realloc(m->scalars[s], ((size_t)m->nv + extra) * sizeof *x);
+        if (!x) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
+        m->scalars[s] = x;
+    }
+    return 0;
+}
+
+int geo_mesh_split_nonmanifold_vertices(geo_mesh *m, int *n_split, uf_error *err) {
+    if (n_split) *n_split = 0;
+    size_t n3 = 3 * (size_t)m->nf;
+    int32_t *par = malloc((n3 + 1) * sizeof *par), *root_v = NULL, *copy = NULL;
+    if (!par) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d faces", m->nf);
+    geo_dsu_init(par, (int32_t)n3);
+    int rc = join_fans(m, par, err);
+    if (rc) { free(par); return rc; }
     /* the first fan of each vertex keeps it; other fans get copies */
     root_v = malloc(((size_t)m->nv + 1) * sizeof *root_v);
     copy = malloc((n3 + 1) * sizeof *copy);
@@ -256,22 +283,8 @@ int geo_mesh_split_nonmanifold_vertices(geo_mesh *m, int *n_split, uf_error *err
         if (root_v[v] < 0) root_v[v] = root;
         else if (root_v[v] != root && copy[root] < 0) copy[root] = m->nv + extra++;
     }
-    int rc = 0;
-    if (extra) {
-        if ((long long)m->nv + extra > GEO_MESH_MAX_ELEMS) rc = UF_ERR(err, UF_ENOMEM, NULL, "too many vertices");
-        double *V = rc ? NULL : realloc(m->V, 3 * ((size_t)m->nv + extra) * sizeof *V);
-        if (!rc && !V) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d vertex copies", extra);
-        if (!rc) m->V = V;
-        uint8_t *rgba = NULL;
-        if (!rc && m->rgba && !(rgba = realloc(m->rgba, 4 * ((size_t)m->nv + extra))))
-            rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
-        if (!rc && rgba) m->rgba = rgba;
-        for (int s = 0; !rc && s < m->n_scalars; s++) {
-            double *x = realloc(m->scalars[s], ((size_t)m->nv + extra) * sizeof *x);
-            if (!x) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
-            else m->scalars[s] = x;
-        }
-        for (size_t c = 0; !rc && c < n3; c++) {
+    if (extra && !(rc = grow_vertices(m, extra, err))) {
+        for (size_t c = 0; c < n3; c++) {
             int32_t root = geo_dsu_find(par, (int32_t)c), v = m->F[c];
             if (copy[root] < 0 || copy[root] == v) continue;
             int32_t w = copy[root];
@@ -282,7 +295,7 @@ int geo_mesh_split_nonmanifold_vertices(geo_mesh *m, int *n_split, uf_error *err
             }
             m->F[c] = w;
         }
-        if (!rc) m->nv += extra;
+        m->nv += extra;
     }
     if (!rc && n_split) *n_split = extra;
     free(par);

@@ -192,29 +192,27 @@ static long flip_to_delaunay(cover *c) {
     return flips;
 }
 
-int geo_robust_laplacian_stats(const double *V, int nv, const int32_t *F, int nf,
-                               double mollify_factor, geo_csc *L, double *M,
-                               geo_robust_stats *st, uf_error *err) {
-    geo_csc_free(L);
-    memset(st, 0, sizeof *st);
+static int check_input(int nv, const int32_t *F, int nf, double mollify_factor, uf_error *err) {
     if (!(mollify_factor >= 0)) return UF_ERR(err, UF_EINVAL, NULL, "'mollify_factor' must be ≥ 0, got %g", mollify_factor);
     for (long k = 0; k < 3L * nf; k++)
         if (F[k] < 0 || F[k] >= nv) return UF_ERR(err, UF_EINVAL, NULL, "face %ld has vertex index %d out of range", k / 3, (int)F[k]);
     for (int f = 0; f < nf; f++)
         if (F[3 * f] == F[3 * f + 1] || F[3 * f + 1] == F[3 * f + 2] || F[3 * f] == F[3 * f + 2])
             return UF_ERR(err, UF_EINVAL, NULL, "face %d repeats a vertex (%d %d %d)", f, (int)F[3 * f], (int)F[3 * f + 1], (int)F[3 * f + 2]);
-    /* mollification: δ = factor × mean length of the unique edges; ε = max(0, max over
-     * faces and corners of l_c − l_a − l_b + δ) */
-    geo_csc P = {0};
-    int rc = geo_laplacian_pattern(nv, F, nf, &P, err);
-    if (rc) return rc;
+    return 0;
+}
+
+/* Mollification: δ = factor × mean length of the unique edges (those of the pattern P);
+ * ε = max(0, max over faces and corners of l_c − l_a − l_b + δ). */
+static double mollify_epsilon(const double *V, int nv, const int32_t *F, int nf, const geo_csc *P,
+                              double mollify_factor) {
     double sum = 0;
     long ne = 0;
     for (int j = 0; j < nv; j++)
-        for (int k = P.p[j]; k < P.p[j + 1]; k++)
-            if (P.i[k] > j) {
+        for (int k = P->p[j]; k < P->p[j + 1]; k++)
+            if (P->i[k] > j) {
                 double d[3];
-                geo_vec3_sub(V + 3 * P.i[k], V + 3 * j, d);
+                geo_vec3_sub(V + 3 * P->i[k], V + 3 * j, d);
                 sum += geo_vec3_norm(d), ne++;
             }
     double delta = ne ? mollify_factor * sum / (double)ne : 0.0, eps = 0.0;
@@ -226,6 +224,47 @@ int geo_robust_laplacian_stats(const double *V, int nv, const int32_t *F, int nf
         }
         for (int k = 0; k < 3; k++) eps = fmax(eps, l[k] - l[(k + 1) % 3] - l[(k + 2) % 3] + delta);
     }
+    return eps;
+}
+
+/* Position of row r in column col of Q (it must be there). */
+static int entry_of(const geo_csc *Q, int r, int col) {
+    int lo = Q->p[col], hi = Q->p[col + 1] - 1;
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (Q->i[mid] < r) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo;
+}
+
+/* Weights: each halfedge h (i→j) of the flipped cover adds ½·½cot(opposite angle) to L_ij
+ * (halved: the cover counts every face twice); libigl sign: L_ij ≥ 0 off the diagonal,
+ * L_ii = −Σ.  M: a third of each cover face's area, halved likewise. */
+static void cover_weights(const cover *c, int nv, geo_csc *Q, double *M) {
+    for (int j = 0; j < nv; j++) M[j] = 0.0;
+    for (int h = 0; h < c->nh; h++) {
+        int a = c->vert[h], b = c->vert[nxt(h)];
+        double w = 0.5 * half_cot(c, h);
+        for (int q = 0; q < 2; q++) Q->x[entry_of(Q, q ? b : a, q ? a : b)] += w;
+        for (int q = 0; q < 2; q++) Q->x[entry_of(Q, q ? b : a, q ? b : a)] -= w;
+        if (h % 3 == 0) {
+            double A = 0.5 * heron2(c->len[h], c->len[h + 1], c->len[h + 2]);
+            for (int k = 0; k < 3; k++) M[c->vert[h + k]] += 0.5 * A / 3.0;
+        }
+    }
+}
+
+int geo_robust_laplacian_stats(const double *V, int nv, const int32_t *F, int nf,
+                               double mollify_factor, geo_csc *L, double *M,
+                               geo_robust_stats *st, uf_error *err) {
+    geo_csc_free(L);
+    memset(st, 0, sizeof *st);
+    int rc = check_input(nv, F, nf, mollify_factor, err);
+    if (rc) return rc;
+    geo_csc P = {0};
+    if ((rc = geo_laplacian_pattern(nv, F, nf, &P, err))) return rc;
+    double eps = mollify_epsilon(V, nv, F, nf, &P, mollify_factor);
     st->epsilon = eps;
     cover c = {0};
     if (build_cover(V, F, nf, eps, &c) || (st->flips = flip_to_delaunay(&c)) < 0) {
@@ -244,37 +283,7 @@ int geo_robust_laplacian_stats(const double *V, int nv, const int32_t *F, int nf
         free(c.vert), free(c.twin), free(c.len);
         return rc;
     }
-    /* weights: each halfedge h (i→j) adds ½·½cot(opposite angle) to L_ij (halved: the cover
-     * counts every face twice); libigl sign: L_ij ≥ 0 off the diagonal, L_ii = −Σ */
-    for (int j = 0; j < nv; j++) M[j] = 0.0;
-    for (int h = 0; h < c.nh; h++) {
-        int a = c.vert[h], b = c.vert[nxt(h)];
-        double w = 0.5 * half_cot(&c, h);
-        for (int q = 0; q < 2; q++) {
-            int r = q ? b : a, col = q ? a : b;
-            int lo = Q.p[col], hi = Q.p[col + 1] - 1;
-            while (lo < hi) {
-                int mid = (lo + hi) / 2;
-                if (Q.i[mid] < r) lo = mid + 1;
-                else hi = mid;
-            }
-            Q.x[lo] += w;
-        }
-        for (int q = 0; q < 2; q++) {
-            int r = q ? b : a;
-            int lo = Q.p[r], hi = Q.p[r + 1] - 1;
-            while (lo < hi) {
-                int mid = (lo + hi) / 2;
-                if (Q.i[mid] < r) lo = mid + 1;
-                else hi = mid;
-            }
-            Q.x[lo] -= w;
-        }
-        if (h % 3 == 0) {
-            double A = 0.5 * heron2(c.len[h], c.len[h + 1], c.len[h + 2]);
-            for (int k = 0; k < 3; k++) M[c.vert[h + k]] += 0.5 * A / 3.0;
-        }
-    }
+    cover_weights(&c, nv, &Q, M);
     free(c.vert), free(c.twin), free(c.len);
     *L = Q;
     return 0;
