@@ -192,7 +192,7 @@ int geo_cgal_isotropic_remesh(const double *V, int nv, const int32_t *F, int nf,
     clear_out(Vo, nvo, Fo, nfo);
     if (!(L > 0) || !std::isfinite(L))
         return UF_ERR(err, UF_EINVAL, NULL, "target edge length '%g' must be positive and finite", L);
-    if (n_iters < 0) return UF_ERR(err, UF_EINVAL, NULL, "number of iterations '%d' must be ≥ 0", n_iters);
+    if (n_iters < 0) return UF_ERR(err, UF_EINVAL, NULL, "number of iterations '%d' must be >= 0", n_iters);
     return guard("isotropic remeshing", err, [&]() -> int {
         Mesh m;
         int rc = load_mesh(V, nv, F, nf, m, err);
@@ -231,7 +231,7 @@ int geo_cgal_alpha_wrap_points(const double *P, int n, double alpha, double offs
 int geo_cgal_simplify_edge_collapse(const double *V, int nv, const int32_t *F, int nf, int target_faces,
                                     double **Vo, int *nvo, int32_t **Fo, int *nfo, uf_error *err) {
     clear_out(Vo, nvo, Fo, nfo);
-    if (target_faces < 0) return UF_ERR(err, UF_EINVAL, NULL, "target face count '%d' must be ≥ 0", target_faces);
+    if (target_faces < 0) return UF_ERR(err, UF_EINVAL, NULL, "target face count '%d' must be >= 0", target_faces);
     return guard("edge-collapse simplification", err, [&]() -> int {
         Mesh m;
         int rc = load_mesh(V, nv, F, nf, m, err);

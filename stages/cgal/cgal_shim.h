@@ -13,7 +13,7 @@
  * unreferenced vertices: they are numbered in order of first appearance along the faces
  * (faces in CGAL's container order, corners from facet.halfedge() along next()), the
  * read-back rule of u-Unwrap3D's cgal_vertices_faces_triangle_mesh without its coordinate
- * merge and without its trailing (0,0,0) rows (spec step0-1 §10).
+ * merge and without its trailing (0,0,0) rows.
  *
  * CGAL is called with the default geometric kernel Epick (exact predicates, inexact
  * constructions) and Surface_mesh.  Functions are pure (no state survives a call except in

@@ -359,7 +359,7 @@ int geo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_cmcf_o
              geo_cmcf_result *out, uf_error *err) {
     memset(out, 0, sizeof *out);
     if (nv < 3 || nf < 1) return UF_ERR(err, UF_EINVAL, NULL, "the mesh has %d vertices and %d faces", nv, nf);
-    if (o->max_iter < 0) return UF_ERR(err, UF_EINVAL, NULL, "'max_iter' must be ≥ 0, got %d", o->max_iter);
+    if (o->max_iter < 0) return UF_ERR(err, UF_EINVAL, NULL, "'max_iter' must be >= 0, got %d", o->max_iter);
     work w;
     memset(&w, 0, sizeof w);
     size_t n3 = 3 * (size_t)nv;

@@ -1,5 +1,5 @@
 /* stages/core/curvature/cmcf.h: the (conformalized) mean curvature flow of u-Unwrap3D
- * (meshtools.conformalized_mean_curvature_flow, reference step0-1 §6) on plain arrays.
+ * (meshtools.conformalized_mean_curvature_flow) on plain arrays.
  *
  * Each step k = 1..max_iter solves (M_k − δ·L)·W = M_k·U_{k−1} for the three coordinate
  * columns (L: cotangent, or robust, Laplacian of the input for cMCF, of U_{k−1} for plain

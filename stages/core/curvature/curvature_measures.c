@@ -2,7 +2,7 @@
  * curvature, the curves u-Unwrap3D's cMCF logs per iteration.
  *
  * The quadric fit follows the maths of Rusinkiewicz-style local fitting as libigl's
- * CurvatureCalculator sets it up (reference step0-1 §6): k-ring by BFS, a tangent frame
+ * CurvatureCalculator sets it up: k-ring by BFS, a tangent frame
  * from the vertex normal and the lowest-index neighbour, a least-squares fit
  * w = a u² + b uv + c v² + d u + e v, and the shape operator from the fundamental forms.
  * Only the trace of the shape operator is needed: h = −½ tr(m).

@@ -6,7 +6,7 @@
  *   K[i] = 2π − Σ corner angles at i (radians; Σ K = 2πχ on a closed mesh).  The corner
  *        angle at y between x and z is 2·atan(|û − ŵ| / |û + ŵ|), û, ŵ the unit edge
  *        vectors; a zero-length edge gives NaN.  Unreferenced vertices get 2π.
- *   h[i] = ½(κ1 + κ2) from the quadric fit (reference §6 "Principal curvature"); with
+ *   h[i] = ½(κ1 + κ2) from libigl's quadric fit (principal_curvature); with
  *        outward normals (positive signed volume) a sphere of radius r gives +1/r.
  *        A vertex whose k-ring has fewer than 6 vertices gets NaN (libigl leaves it
  *        undefined).  Units: 1/length.

@@ -9,7 +9,7 @@
 int geo_find_peaks(const double *x, int n, double height, double distance, int *peaks,
                    int *npeaks, uf_error *err) {
     *npeaks = 0;
-    if (!(distance >= 1)) return UF_ERR(err, UF_EINVAL, NULL, "'min_peak_distance' must be ≥ 1, got %g", distance);
+    if (!(distance >= 1)) return UF_ERR(err, UF_EINVAL, NULL, "'min_peak_distance' must be >= 1, got %g", distance);
     int np = 0;
     for (int i = 1; i < n - 1; i++) {
         if (!(x[i - 1] < x[i])) continue;
@@ -71,7 +71,7 @@ static int cmp_double(const void *a, const void *b) {
 
 int geo_moving_average_reflect(const double *x, int n, int winsize, geo_avg avg, double *out,
                                uf_error *err) {
-    if (winsize < 1) return UF_ERR(err, UF_EINVAL, NULL, "'winsize' must be ≥ 1, got %d", winsize);
+    if (winsize < 1) return UF_ERR(err, UF_EINVAL, NULL, "'winsize' must be >= 1, got %d", winsize);
     if (n < 1) return 0;
     double *buf = malloc(sizeof *buf * (size_t)winsize);
     if (!buf) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a window of %d", winsize);

@@ -1,6 +1,6 @@
 /* stages/core/curvature/principal_curvature.h: principal curvatures of a triangle mesh by local
  * quadric fitting on k-rings, with libigl 2.5.0 principal_curvature's choices (radius,
- * useKring = true), for the punch-out detector (spec step1b §5.1).
+ * useKring = true), for the punch-out detector (stages/core/shrinkwrap/punchout.h).
  *
  *   V  nv×3 double row-major;  F  nf×3 int32 row-major, 0-based, indices in [0, nv).
  *   k1[i] ≥ k2[i]: the principal curvatures at vertex i, 1/(mesh units).  The sign follows

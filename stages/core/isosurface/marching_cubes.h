@@ -45,7 +45,7 @@
  * skimage's on every input (tested on random float, 0/1 and integer volumes); with 0 they
  * are equal except for the rare split chords and corners at the level.  The triangles
  * themselves differ where the tilings choose other diagonals, and so does the creation order
- * of the vertices (skimage's spec ball: same 1868 vertices and 3732 faces, volume 4039.01
+ * of the vertices (on a test ball against skimage: same 1868 vertices and 3732 faces, volume 4039.01
  * against 4038.75, another first vertex).
  * Degenerate faces (a corner exactly at the level puts vertices on top of each other) are
  * kept, as skimage's default allow_degenerate=True; geo_mc_remove_degenerate then does what

@@ -100,7 +100,7 @@ static int volume_bytes(const size_t n[3], size_t *total, uf_error *err) {
     *total = t;
     return 0;
 too_big:
-    return UF_ERR(err, UF_ENOMEM, NULL, "a %zu×%zu×%zu volume does not fit in memory", n[0], n[1], n[2]);
+    return UF_ERR(err, UF_ENOMEM, NULL, "a %zux%zux%zu volume does not fit in memory", n[0], n[1], n[2]);
 }
 
 static int check_opts(int nv, int nf, const geo_voxelize_opts *o, uf_error *err) {
@@ -108,7 +108,7 @@ static int check_opts(int nv, int nf, const geo_voxelize_opts *o, uf_error *err)
     if (o->dilate_ksize < 1)
         return UF_ERR(err, UF_EINVAL, NULL, "dilate_ksize must be at least 1, got %d", o->dilate_ksize);
     if (o->pad < 0 || o->tol_pad < 0 || o->upsample_iters_max < 0 || !(o->pitch > 0))
-        return UF_ERR(err, UF_EINVAL, NULL, "pad, tol_pad and upsample_iters_max must be ≥ 0 and pitch > 0");
+        return UF_ERR(err, UF_EINVAL, NULL, "pad, tol_pad and upsample_iters_max must be >= 0 and pitch > 0");
     return 0;
 }
 

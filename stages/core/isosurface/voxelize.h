@@ -1,5 +1,5 @@
 /* stages/core/isosurface/voxelize.h: a closed triangle mesh rasterised into a solid binary volume, as
- * u-Unwrap3D's voxelize_image_mesh_pts does it (spec step0-1 §2).
+ * u-Unwrap3D's voxelize_image_mesh_pts does it.
  *
  * The volume is in mesh axis order: voxel [i0,i1,i2] is the point (x0,x1,x2) = (i0,i1,i2).
  * Only face centroids are rasterised, after k rounds of midpoint (1→4) subdivision, where

@@ -1,6 +1,6 @@
 /* stages/core/mesh/hole_patch.h: closing the holes of a surface by fan stitching —
  * u-Unwrap3D's clean_mesh_loops and patch_all_holes_exhaustive(method='fanstitch',
- * subdivisions=0) (spec step1b §5.1 step 10).
+ * subdivisions=0), the last repair step of remove_nonshrinkwrap_triangles.
  *
  * A boundary edge is an undirected edge used by exactly one face (trimesh's count; an edge
  * of ≥ 3 faces is not boundary).  Its half-edge runs the way its face walks it.

@@ -34,7 +34,7 @@ static int cmp_tri_key(const void *pa, const void *pb) {
     return (a->face > b->face) - (a->face < b->face);
 }
 
-/* unique_faces ∧ nondegenerate_faces (§13.2). */
+/* unique_faces ∧ nondegenerate_faces (trimesh's validate). */
 static int drop_duplicate_and_degenerate(geo_mesh *m, uf_error *err) {
     char *keep = calloc((size_t)m->nf, 1);
     tri_key *k = malloc((size_t)m->nf * sizeof *k);

@@ -1,5 +1,5 @@
 /* stages/core/mesh/mesh_clean.h: trimesh's Trimesh(V, F, process, validate) clean-up of a mesh,
- * in place (reference §13.2).
+ * in place, as trimesh 4.x does it.
  *
  * Deliberate difference (docs/COMPATIBILITY.md, as mesh_repair.h): faces keep their ascending
  * original order, and fix_winding walks from the lowest face index, visiting neighbours in

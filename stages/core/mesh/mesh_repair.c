@@ -2,7 +2,7 @@
  *
  * fill_holes follows trimesh 4.x step by step, including the networkx cycle basis it
  * relies on, because which diagonal closes a 4-hole depends on the order the cycle is
- * found in (§13.1).  The clean-up (validate/process) is in mesh_clean.c.
+ * found in.  The clean-up (validate/process) is in mesh_clean.c.
  */
 #include "stages/core/mesh/mesh_repair.h"
 

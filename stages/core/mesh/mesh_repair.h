@@ -1,5 +1,5 @@
 /* stages/core/mesh/mesh_repair.h: trimesh's mesh-changing operations — sub-meshes, split into
- * components (the largest, or the largest watertight one) and fill_holes (reference §13).
+ * components (the largest, or the largest watertight one) and fill_holes, as trimesh 4.x.
  * The Trimesh(process, validate) clean-up is in mesh_clean.h.
  *
  * Deliberate difference (docs/COMPATIBILITY.md): faces keep their ascending original order
@@ -22,7 +22,7 @@
  * ascending original order, with their colours and scalars. */
 int geo_mesh_submesh(const geo_mesh *m, const int32_t *faces, int n, geo_mesh *out, uf_error *err);
 
-/* trimesh fill_holes (§13.1), in place: on a mesh that is not watertight and has ≥ 3
+/* trimesh fill_holes, in place: on a mesh that is not watertight and has ≥ 3
  * faces, the boundary edges (those of exactly one face) form a graph; in its networkx
  * cycle basis (replicated as networkx ≥ 3 computes it: nodes in order of first appearance
  * over the boundary edges sorted by (max, min) vertex, roots taken from the last node) every 3-cycle

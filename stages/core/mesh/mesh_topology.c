@@ -266,7 +266,7 @@ int geo_mesh_props_measure(const geo_mesh *m, geo_mesh_props *out, uf_error *err
     for (size_t i = 0; i < (size_t)m->nf * 3; i++)
         if (!used[m->F[i]]) { used[m->F[i]] = 1; nref++; }
     free(used);
-    out->euler_number = nref - st.n_unique + m->nf; /* §8, as geo_euler_number */
+    out->euler_number = nref - st.n_unique + m->nf; /* trimesh's euler_number, as geo_euler_number */
     out->watertight = st.watertight;
     out->orientability = st.winding_consistent;
     /* centre of mass of the solid: Σ_f det_f (v0+v1+v2) / (24 · volume), det_f = v0·(v1×v2) */

@@ -1,5 +1,5 @@
 /* stages/core/mesh/mesh_topology.h: connectivity and global properties of a triangle mesh, with
- * trimesh 4.x's definitions (shared/reference/step0-1 §8, §11, §13).
+ * trimesh 4.x's definitions.
  *
  *   V  nv×3 double, row-major        F  nf×3 int32, 0-based, row-major, all in [0, nv)
  *
@@ -41,7 +41,7 @@ typedef struct geo_edge_stats {
 } geo_edge_stats;
 
 int geo_edge_stats_compute(const int32_t *F, int nf, geo_edge_stats *out, uf_error *err);
-/* χ as above (§8): no merging or cleaning, degenerate and duplicate faces included. */
+/* χ as above: no merging or cleaning, degenerate and duplicate faces included. */
 int geo_euler_number(const int32_t *F, int nf, int nv, long long *chi, uf_error *err);
 int geo_body_count(const int32_t *F, int nf, int nv, int *count, uf_error *err);
 double geo_signed_volume(const double *V, const int32_t *F, int nf);
@@ -49,14 +49,14 @@ double geo_signed_volume(const double *V, const int32_t *F, int nf);
 /* Face component label of every face (labels[nf], caller-allocated) and their number. */
 int geo_face_components(const int32_t *F, int nf, int32_t *labels, int *n_components, uf_error *err);
 
-/* trimesh is_convex (§11): false unless watertight with one body; over the adjacent pairs
+/* trimesh is_convex: false unless watertight with one body; over the adjacent pairs
  * (A, B) whose faces both have area > 1e-13, the largest dot(v_B − u, n_A) — v_B the
  * corner of B off the shared edge (u < w), n_A the unit normal of A (the lower face index)
  * — must be < 1e-5 × the diagonal of the referenced vertices' bounding box; false when no
  * pair qualifies. */
 int geo_is_convex(const double *V, int nv, const int32_t *F, int nf, int *convex, uf_error *err);
 
-/* What measure_props_trimesh reports (§11), measured on the mesh as it is. */
+/* What measure_props_trimesh reports, measured on the mesh as it is. */
 typedef struct geo_mesh_props {
     int convex, volume, watertight, orientability;
     long long euler_number;

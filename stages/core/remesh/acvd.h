@@ -1,7 +1,7 @@
 /* stages/core/remesh/acvd.h: approximated centroidal Voronoi diagram (ACVD) clustering of a
  * triangle mesh's vertices and the dual remesh — a port of pyacvd 0.2.10 (Valette &
  * Chassery 2004, "Approximated centroidal Voronoi diagrams for uniform polygonal mesh
- * coarsening"), the `pyacvd` remesh of u-Unwrap3D (spec step1b §4.7, step0-1 §9).
+ * coarsening"), the `pyacvd` remesh of u-Unwrap3D.
  *
  *   V  nv×3 double, row-major;  F  nf×3 int32, 0-based.
  *

@@ -1,5 +1,5 @@
 /* stages/core/remesh/surface_remesh.h: the mesh-level remeshing steps of u-Unwrap3D's
- * marching_cubes_mesh_binary and decimate_resample_mesh (spec step0-1 §9, step1b §4.7), on
+ * marching_cubes_mesh_binary and decimate_resample_mesh, on
  * geo_mesh, built on the CGAL shim (stages/cgal/cgal_shim.h), ACVD (acvd.h), subdivision
  * (upsample.h) and the trimesh clean-up (mesh_repair.h).
  *

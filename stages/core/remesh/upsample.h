@@ -1,5 +1,5 @@
 /* stages/core/remesh/upsample.h: one round of triangle-mesh subdivision, with libigl 2.5's exact
- * vertex and face order (u-Unwrap3D's upsample_mesh; spec step0-1 §9, step1b §4.5).
+ * vertex and face order (u-Unwrap3D's upsample_mesh).
  *
  *   V  nv×3 double, row-major;  F  nf×3 int32, 0-based.  Output arrays caller-owned (free()).
  *

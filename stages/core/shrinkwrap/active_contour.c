@@ -1,6 +1,5 @@
 /* stages/core/shrinkwrap/active_contour.c: parametric_mesh_constant_img_flow — implicit active-contour
- * steps of a mesh along an external unit vector field (spec step1b §4.6, §7.3; see
- * active_contour.h).
+ * steps of a mesh along an external unit vector field (see active_contour.h).
  *
  * Active-contour branch.  With L = cotmatrix(V0, F) (symmetric, L·1 = 0, −L ⪰ 0),
  *     S = γI − αL + βL²,   (L²)_ij = Σ_k L_ik L_kj  over the common neighbours k of i and j,
@@ -32,15 +31,15 @@ geo_active_contour_opts geo_active_contour_opts_default(void) {
 }
 
 static int check_opts(const geo_active_contour_opts *o, uf_error *err) {
-    if (o->niters < 0) return UF_ERR(err, UF_EINVAL, NULL, "'niters' must be ≥ 0, got '%d'", o->niters);
+    if (o->niters < 0) return UF_ERR(err, UF_EINVAL, NULL, "'niters' must be >= 0, got '%d'", o->niters);
     if (!isfinite(o->step_size)) return UF_ERR(err, UF_EINVAL, NULL, "'step_size' must be finite");
     if (!(o->alpha >= 0 && isfinite(o->alpha)) || !(o->beta >= 0 && isfinite(o->beta)))
-        return UF_ERR(err, UF_EINVAL, NULL, "'alpha' and 'beta' must be finite and ≥ 0, got '%g' and '%g'", o->alpha,
+        return UF_ERR(err, UF_EINVAL, NULL, "'alpha' and 'beta' must be finite and >= 0, got '%g' and '%g'", o->alpha,
                       o->beta);
     if (!(o->gamma > 0 && isfinite(o->gamma)))
         return UF_ERR(err, UF_EINVAL, NULL, "'gamma' must be finite and > 0, got '%g'", o->gamma);
     if (o->conformalize && !(o->deltaL >= 0 && isfinite(o->deltaL)))
-        return UF_ERR(err, UF_EINVAL, NULL, "'deltaL' must be finite and ≥ 0, got '%g'", o->deltaL);
+        return UF_ERR(err, UF_EINVAL, NULL, "'deltaL' must be finite and >= 0, got '%g'", o->deltaL);
     return 0;
 }
 
@@ -197,7 +196,7 @@ int geo_active_contour(const double *V0, int nv, const int32_t *F, int nf, const
     if (nv < 1 || nf < 1)
         return UF_ERR(err, UF_EINVAL, NULL, "an active contour needs a mesh, got %d vertices and %d faces", nv, nf);
     if (!dims[0] || !dims[1] || !dims[2])
-        return UF_ERR(err, UF_EINVAL, NULL, "the field grid has a zero size (%zu×%zu×%zu)", dims[0], dims[1],
+        return UF_ERR(err, UF_EINVAL, NULL, "the field grid has a zero size (%zux%zux%zu)", dims[0], dims[1],
                       dims[2]);
     int rc = check_opts(o, err);
     if (rc) return rc;

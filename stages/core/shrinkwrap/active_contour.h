@@ -1,6 +1,5 @@
 /* stages/core/shrinkwrap/active_contour.h: u-Unwrap3D's parametric_mesh_constant_img_flow — a mesh
- * pushed along an external unit vector field by implicit active-contour steps (spec step1b
- * §4.6).
+ * pushed along an external unit vector field by implicit active-contour steps.
  *
  * L = cotangent Laplacian of the start positions V0 (raw, no mass; negative semidefinite),
  * computed once.  Active-contour branch (conformalize = 0):

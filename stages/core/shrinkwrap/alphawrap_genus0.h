@@ -1,6 +1,5 @@
 /* stages/core/shrinkwrap/alphawrap_genus0.h: u-Unwrap3D's alphawrap_genus0 — the alpha wrap of a point
- * set at the smallest alpha its top-down bisection finds with an Euler-2 wrap (spec step1b
- * §4.3), then the largest watertight component of that wrap (geo_mesh_largest_watertight,
+ * set at the smallest alpha its top-down bisection finds with an Euler-2 wrap, then the largest watertight component of that wrap (geo_mesh_largest_watertight,
  * stages/core/mesh/mesh_repair.h).
  *
  * The bisection, exactly as the reference (only the upper end is ever tested):
@@ -63,7 +62,7 @@ int geo_alphawrap_genus0(const double *P, int n, double alpha_min, double alpha_
 int geo_alphawrap_once(const double *P, int n, double alpha, double offset, geo_mesh *out, geo_alphawrap_info *info,
                        uf_error *err);
 
-/* make_manifold's watertight version of a mesh that is not (spec step1b §4.10).  The reference
+/* make_manifold's watertight version of a mesh that is not.  The reference
  * calls point-cloud-utils' make_mesh_watertight (Huang et al.'s Manifold) with resolution =
  * fraction·nf octree leaves; Manifold is not available here, so: CGAL's alpha wrap of the
  * vertices at the leaf size that many leaves give on the mesh's area, h = √(area /

@@ -1,6 +1,6 @@
 /* stages/core/shrinkwrap/attract_field.c: the edge-attracting unit vector field of a binary volume.
  *
- * u-Unwrap3D's edge_attract_gradient_vector (spec step1b §4.4) as one pipeline on plain
+ * u-Unwrap3D's edge_attract_gradient_vector as one pipeline on plain
  * arrays: two-sided EDT → sdf, numpy.gradient, a reflect-mode Gaussian per component, unit
  * normalisation, the reference's GVF_diffuse3D rounds, the sign flip at the binary boundary
  * and the optional renormalisation, every step in the reference's floating-point order.
@@ -11,7 +11,7 @@
  * field buffer used as planar scratch; the number of rounds fixes which buffer starts, so
  * that the last round reads the private set and writes the finished interleaved field
  * straight into the caller's buffer.  F (the field before the mirror) is kept only where the
- * mirror changes a value (§7.4).
+ * mirror changes a value (GVF's data term is zero everywhere else).
  */
 #if defined(__linux__) && !defined(_DEFAULT_SOURCE)
 #define _DEFAULT_SOURCE /* madvise */

@@ -1,5 +1,5 @@
 /* stages/core/shrinkwrap/attract_field.h: u-Unwrap3D's edge_attract_gradient_vector — the unit vector
- * field that pulls a surface onto the boundary of a binary volume (spec step1b §4.4).
+ * field that pulls a surface onto the boundary of a binary volume.
  *
  * On a binary B (X×Y×Z, C order, voxel (i,j,k) centred at coordinate (i,j,k)):
  *   sdf   = EDT_B − 1 inside B, −EDT_¬B outside (boundary voxels 0, increasing inward);
@@ -7,7 +7,7 @@
  *   G_k  ← Gaussian(σ = smooth_sigma, radius int(4σ+0.5), mode reflect) per component;
  *   G    ← G / (|G| + 1e-12);
  *   if use_GVF: GVF_iterations rounds of the reference's GVF_diffuse3D (mirror boundary with
- *     its index quirks, c ← c + 6μ·Δc − (c − F_c)·|F|², renormalise) — spec §4.4 step 5;
+ *     its index quirks, c ← c + 6μ·Δc − (c − F_c)·|F|², renormalise);
  *   field = −G on B, +G off B (inward outside, outward inside: the attractor is ∂B);
  *   if renormalize: field ← field / (|field| + 1e-20) (shrinkwrap_genus0_basic's extra step).
  * Output layout: field[((i·Y + j)·Z + k)·3 + c], c = component along axis c (interleaved, so
@@ -17,7 +17,7 @@
  * Laplacian as scipy's (Δ0+Δ1)+Δ2 of x·(−2)+(lo+hi), c + (μ·6)·Δc − (c−F)·m2), so with
  * smooth_sigma 0 the field equals numpy/scipy's bit for bit; with smoothing it differs by
  * ≲ 1e-14 because the Gaussian weights can differ by an ulp (gaussian.h).  Tested against
- * a numpy/scipy implementation of the spec to 1e-10.
+ * a numpy/scipy transcription of the steps above to 1e-10.
  * Memory: one planar u,v,w set (3·N doubles) and the mirrored boundary (~2(XY+YZ+XZ)·40
  * bytes) besides the outputs; field doubles as scratch during the run.  On Linux the planar
  * set and the whole 2 MiB pages of field get transparent-huge-page advice (a hint only).

@@ -1,6 +1,5 @@
 /* stages/core/shrinkwrap/field_weight.h: the shrinkwrap's optional curvature weighting of its attraction
- * field (meshtools.shrinkwrap_genus0_basic / attract_surface_mesh with curvature_weighting,
- * spec step1b §4.11).
+ * field (meshtools.shrinkwrap_genus0_basic / attract_surface_mesh with curvature_weighting).
  *
  *   n  = ∇sdf / (|∇sdf| + 1e-20)          (numpy.gradient, unit spacing)
  *   H  = −½ ∇·n                            (segmentation.mean_curvature_field)

@@ -93,16 +93,16 @@ static int component_filter(const geo_mesh *m, int minsize, uint8_t *flag, uf_er
 
 static int check_opts(const geo_punchout_opts *p, uf_error *err) {
     if (!(p->q_thresh >= 0) || !isfinite(p->q_thresh))
-        return UF_ERR(err, UF_EINVAL, NULL, "'q_thresh' must be finite and ≥ 0, got '%g'", p->q_thresh);
+        return UF_ERR(err, UF_EINVAL, NULL, "'q_thresh' must be finite and >= 0, got '%g'", p->q_thresh);
     if (!isfinite(p->max_dist_cutoff) || !isfinite(p->sigma_dist_cutoff) || !isfinite(p->sigma_area_cutoff) ||
         !isfinite(p->protect_curvature))
         return UF_ERR(err, UF_EINVAL, NULL, "the distance, area and curvature thresholds must be finite");
     if (p->dilate_voxels < 0 || p->erode_voxels < 0 || p->close_voxels < 0 || p->minsize < 0)
         return UF_ERR(err, UF_EINVAL, NULL,
-                      "'dilate_voxels', 'erode_voxels' and 'minsize' must be ≥ 0, got '%d', '%d', '%d'", p->dilate_voxels, p->erode_voxels, p->minsize);
+                      "'dilate_voxels', 'erode_voxels' and 'minsize' must be >= 0, got '%d', '%d', '%d'", p->dilate_voxels, p->erode_voxels, p->minsize);
     if (p->dilate_voxels > 1000 || p->curvature_radius < 1)
         return UF_ERR(err, UF_EINVAL, NULL,
-                      "'dilate_voxels' must be ≤ 1000 and the curvature radius ≥ 1, got '%d', '%d'", p->dilate_voxels, p->curvature_radius);
+                      "'dilate_voxels' must be <= 1000 and the curvature radius >= 1, got '%d', '%d'", p->dilate_voxels, p->curvature_radius);
     return 0;
 }
 

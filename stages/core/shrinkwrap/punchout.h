@@ -1,5 +1,5 @@
 /* stages/core/shrinkwrap/punchout.h: the punch-out detector and repair — u-Unwrap3D's
- * _detect_nonconverged_triangles and remove_nonshrinkwrap_triangles (spec step1b §5.1).
+ * _detect_nonconverged_triangles and remove_nonshrinkwrap_triangles.
  *
  * Meshes: V nv×3 double row-major (voxel units, image coordinates), F nf×3 int32 0-based.
  * A vertex "average" of a face quantity is the plain mean over its incident faces

@@ -82,7 +82,7 @@ int geo_punchout_voxels(const double *V, int nv, const geo_punchout_opts *p, uin
                           mx[k]);
     }
     if ((double)dim[0] * (double)dim[1] * (double)dim[2] > 2147483648.0)
-        return UF_ERR(err, UF_EINVAL, NULL, "the voxel grid %lld×%lld×%lld is too large (mesh not in voxel units?)",
+        return UF_ERR(err, UF_EINVAL, NULL, "the voxel grid %lldx%lldx%lld is too large (mesh not in voxel units?)",
                       dim[0], dim[1], dim[2]);
     size_t d[3] = {(size_t)dim[0], (size_t)dim[1], (size_t)dim[2]}, n = d[0] * d[1] * d[2];
     uint8_t *a = calloc(n, 1), *b = malloc(n);

@@ -1,5 +1,5 @@
 /* stages/core/shrinkwrap/shrinkwrap.c: the drivers of shrinkwrap_genus0_basic and attract_surface_mesh
- * (spec step1b §3.3, §5.2) on top of the voxeliser, the alpha wrap, the attraction field,
+ * on top of the voxeliser, the alpha wrap, the attraction field,
  * the active contour, the remesh chain and the kd-tree chamfer.
  *
  * Coordinates: the binary is voxelised from the unpadded mesh and then padded by e_p =
@@ -79,7 +79,7 @@ void geo_shrinkwrap_result_free(geo_shrinkwrap_result *r) {
     geo_shrinkwrap_result_init(r);
 }
 
-/* §4.9: only a strictly worse chamfer changes lr (a NaN compares false: unchanged, as numpy);
+/* The learning-rate schedule: only a strictly worse chamfer changes lr (a NaN compares false: unchanged, as numpy);
  * the decayed value must stay above min_lr, else the cycle restarts at 1. */
 double geo_shrinkwrap_next_lr(double lr, double d_prev, double d_new, double decay_rate, double min_lr) {
     if (!(d_new > d_prev)) return lr;
@@ -91,10 +91,10 @@ static int check_opts(const geo_shrinkwrap_opts *o, int basic, uf_error *err) {
         return UF_ERR(err, UF_EINVAL, NULL,
                       "'upsample' %g is not supported: only 1 (the reference zooms the binary but not the mesh, "
                       "so any other value misaligns them)", o->upsample);
-    if (o->remesh_iters < 1) return UF_ERR(err, UF_EINVAL, NULL, "'remesh_iters' must be ≥ 1, got '%d'", o->remesh_iters);
+    if (o->remesh_iters < 1) return UF_ERR(err, UF_EINVAL, NULL, "'remesh_iters' must be >= 1, got '%d'", o->remesh_iters);
     if (o->total_shrinkwrap_iters < 0)
-        return UF_ERR(err, UF_EINVAL, NULL, "'total_shrinkwrap_iters' must be ≥ 0, got '%d'", o->total_shrinkwrap_iters);
-    if (o->extra_pad < 0) return UF_ERR(err, UF_EINVAL, NULL, "'extra_pad' must be ≥ 0, got '%d'", o->extra_pad);
+        return UF_ERR(err, UF_EINVAL, NULL, "'total_shrinkwrap_iters' must be >= 0, got '%d'", o->total_shrinkwrap_iters);
+    if (o->extra_pad < 0) return UF_ERR(err, UF_EINVAL, NULL, "'extra_pad' must be >= 0, got '%d'", o->extra_pad);
     if (o->min_size < 0 || o->min_size > GEO_MESH_MAX_ELEMS / 4)
         return UF_ERR(err, UF_EINVAL, NULL, "'min_size' must be in [0, %d], got '%d'", GEO_MESH_MAX_ELEMS / 4, o->min_size);
     if (!(o->decay_rate > 0) || !isfinite(o->decay_rate))
@@ -168,9 +168,9 @@ static int make_field(const geo_mesh *src, const geo_shrinkwrap_opts *o, int ren
     for (int k = 0; k < 3; k++) D[k] = d[k] + 2 * e;
     size_t n = D[0] * D[1] * D[2];
     if (D[1] && D[2] && (n / D[2] / D[1] != D[0] || n > SIZE_MAX / (3 * sizeof(double))))
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "a %zu×%zu×%zu field does not fit in memory", D[0], D[1], D[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "a %zux%zux%zu field does not fit in memory", D[0], D[1], D[2]);
     if (!rc && !(padded = calloc(n, 1)))
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu×%zu×%zu binary", D[0], D[1], D[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu binary", D[0], D[1], D[2]);
     for (size_t i = 0; !rc && i < d[0]; i++)
         for (size_t j = 0; j < d[1]; j++)
             memcpy(padded + ((i + e) * D[1] + j + e) * D[2] + e, bin + (i * d[1] + j) * d[2], d[2]);
@@ -187,12 +187,12 @@ static int make_field(const geo_mesh *src, const geo_shrinkwrap_opts *o, int ren
     fo.cancelled = o->cancelled ? field_cancelled : NULL;
     fo.user = (void *)o;
     if (!(*field = malloc(3 * n * sizeof **field)))
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu×%zu×%zu field", D[0], D[1], D[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu field", D[0], D[1], D[2]);
     double *sdf = NULL;
     if (!rc && o->curvature_weighting && !(sdf = malloc(n * sizeof *sdf)))
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu×%zu×%zu distance map", D[0], D[1], D[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu distance map", D[0], D[1], D[2]);
     if (!rc) rc = geo_attract_field(padded, D, &fo, *field, sdf, err);
-    /* curvature_weighting: the field times the normalised |H| of the binary's SDF (§4.11) */
+    /* curvature_weighting: the field times the normalised |H| of the binary's SDF */
     if (!rc && sdf) rc = geo_curvature_weight_field(sdf, D, *field, err);
     free(sdf);
     free(padded);
@@ -310,12 +310,12 @@ static int genus0_start(const geo_mesh *in, const double *P, const geo_shrinkwra
     r->avg_edge = geo_avg_edge_length(P, in->F, in->nf);
     int rc;
     if (o->genus0_alpha_auto) {
-        /* the reference multiplies by the mean extent twice (§4.3): hi = frac·extent² */
+        /* the reference multiplies by the mean extent twice: hi = frac·extent² */
         r->alpha_min = 2 * r->avg_edge;
         r->alpha_max = o->genus0_alpha_frac * r->mean_extent * r->mean_extent;
         rc = geo_alphawrap_genus0(P, in->nv, r->alpha_min, r->alpha_max, o->genus0_offset, o->genus0_tol, o->cancelled,
                                   o->user, wrap, &info, err);
-    } else { /* manual: offset = genus0_tol, no component filtering (§8.4) */
+    } else { /* manual: offset = genus0_tol (not genus0_offset), no component filtering, as the reference */
         r->alpha_min = r->alpha_max = o->genus0_alpha_frac * r->mean_extent;
         rc = geo_alphawrap_once(P, in->nv, r->alpha_min, o->genus0_tol, wrap, &info, err);
     }
@@ -366,7 +366,7 @@ int geo_shrinkwrap_genus0_basic(const geo_mesh *in, const geo_shrinkwrap_opts *o
     if (!o->make_manifold || es.watertight) {
         rc = basic(in, in, o, r, err);
     } else {
-        /* make_manifold (§4.10): the binary from a watertight version W; the input moved by
+        /* make_manifold: the binary from a watertight version W; the input moved by
          * c_W − c_in for the wrap and the flow, every result moved back */
         geo_mesh W, moved;
         geo_mesh_init(&W), geo_mesh_init(&moved);

@@ -1,5 +1,5 @@
 /* stages/core/shrinkwrap/shrinkwrap.h: u-Unwrap3D's genus-0 shrinkwrap (meshtools.shrinkwrap_genus0_basic)
- * and its refinement twin (meshtools.attract_surface_mesh), spec step1b §3 and §5.2.
+ * and its refinement twin (meshtools.attract_surface_mesh).
  *
  * shrinkwrap_genus0_basic(in):
  *   binary  = voxelize(in, pad = voxelize_padsize, dilate/erode ksize)        (voxelize.h)
@@ -106,7 +106,7 @@ void geo_shrinkwrap_result_init(geo_shrinkwrap_result *r);
 void geo_shrinkwrap_result_free(geo_shrinkwrap_result *r);
 
 /* The lr rule as a pure function: the step size after an epoch whose chamfer d_new follows
- * d_prev (§4.9). */
+ * d_prev (the reference's learning-rate schedule). */
 double geo_shrinkwrap_next_lr(double lr, double d_prev, double d_new, double decay_rate, double min_lr);
 
 /* Returns 0; UF_EINVAL (bad options, empty or non-finite mesh, a voxelisation that does not

@@ -1,7 +1,7 @@
 /* stages/core/sparse/intrinsic_mass.h: the lumped mass of the intrinsic Delaunay triangulation of
  * a closed, consistently oriented, edge-manifold triangle mesh — what
- * robust_laplacian.mesh_laplacian's M is for such a mesh (reference step2-4 P14: its tufted
- * cover is then two identical sheets and the ½ cancels), without building the cover or L.
+ * robust_laplacian.mesh_laplacian's M is for such a mesh (the robust mass of the sphere
+ * stages: its tufted cover is then two identical sheets and the ½ cancels), without building the cover or L.
  *
  * M_i = Σ over the intrinsic triangles at i of (Heron area)/3, after (1) mollification:
  * every edge length += ε = max(0, max over faces and corners of l_c − l_a − l_b + δ),

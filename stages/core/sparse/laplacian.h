@@ -3,7 +3,7 @@
  * sparse matrices in compressed-column arrays (csc.h).  The doubled areas they use are in
  * stages/core/base/face_measures.h.
  *
- * Conventions (reference step0-1 §6):
+ * Conventions (those of u-Unwrap3D's cMCF, which calls libigl):
  *   V  nv×3 double row-major;  F  nf×3 int32 row-major, 0-based.
  *   L  nv×nv, symmetric, L_ij = ½(cot α_ij + cot β_ij) over the faces sharing edge ij,
  *      L_ii = −Σ_{j≠i} L_ij: negative semi-definite, L·1 = 0.  Edge weights come from the

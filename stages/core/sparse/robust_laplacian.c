@@ -193,7 +193,7 @@ static long flip_to_delaunay(cover *c) {
 }
 
 static int check_input(int nv, const int32_t *F, int nf, double mollify_factor, uf_error *err) {
-    if (!(mollify_factor >= 0)) return UF_ERR(err, UF_EINVAL, NULL, "'mollify_factor' must be ≥ 0, got %g", mollify_factor);
+    if (!(mollify_factor >= 0)) return UF_ERR(err, UF_EINVAL, NULL, "'mollify_factor' must be >= 0, got %g", mollify_factor);
     for (long k = 0; k < 3L * nf; k++)
         if (F[k] < 0 || F[k] >= nv) return UF_ERR(err, UF_EINVAL, NULL, "face %ld has vertex index %d out of range", k / 3, (int)F[k]);
     for (int f = 0; f < nf; f++)

@@ -59,7 +59,7 @@ geo_spd *geo_spd_new(const geo_csc *L, const geo_spd_opts *opts, uf_error *err) 
     s->map = malloc(sizeof *s->map * (nnz + 1));
     if (!s->A || !s->map) {
         geo_spd_free(s);
-        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %d×%d system", L->n, L->n), NULL;
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %dx%d system", L->n, L->n), NULL;
     }
     int *Ap = s->A->p, *Ai = s->A->i;
     double *Ax = s->A->x;

@@ -1,7 +1,6 @@
 /* stages/core/spatial/barycentric.h: barycentric coordinates of closest points and the
  * interpolation of vertex data through them — u-Unwrap3D's 'cross' barycentrics,
- * mesh_vertex_interpolate_scalar and the label mode of transfer_mesh_measurements (spec
- * step0-1 §12).  The closest points themselves come from the CGAL AABB tree
+ * mesh_vertex_interpolate_scalar and the label mode of transfer_mesh_measurements.  The closest points themselves come from the CGAL AABB tree
  * (stages/cgal/cgal_shim.h, geo_cgal_aabb_closest).
  *
  *   F    source faces nf×3 int32;  tri[n] matched face per query;  lam n×3 barycentrics

@@ -1,5 +1,5 @@
 /* stages/core/spatial/kdtree.h: a static 3-D kd-tree for exact nearest-neighbour queries, and the
- * point-cloud-utils chamfer distance built on it (spec step1b §4.8).
+ * point-cloud-utils chamfer distance built on it (the shrinkwrap's fit measure).
  *
  * chamfer(A, B) = mean_{b∈B} min_{a∈A} |a − b| + mean_{a∈A} min_{b∈B} |a − b|
  * (unsquared Euclidean distances, the SUM of the two means, points only).

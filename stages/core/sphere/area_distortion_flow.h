@@ -1,5 +1,5 @@
 /* stages/core/sphere/area_distortion_flow.h: u-Unwrap3D's area-distortion relaxation of a sphere
- * parameterisation (meshtools.area_distortion_flow_relax_sphere, reference step2-4 §2),
+ * parameterisation (meshtools.area_distortion_flow_relax_sphere),
  * the shared iteration of uniform_distortion_flow.h, and the seed's first-rise pick.
  *
  * Per face f the distortion of the current sphere v is d_f = r_f / (dblA_f(v)/A(v)),

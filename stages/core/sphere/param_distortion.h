@@ -1,6 +1,6 @@
 /* stages/core/sphere/param_distortion.h: the parameterisation quality measures of u-Unwrap3D
- * (reference step2-4 §6) for two meshes with the same faces and vertex order: mesh 1 (the
- * surface, e.g. S_ref) and mesh 2 (its map, e.g. the sphere).
+ * for two meshes with the same faces and vertex order: mesh 1 (the surface, e.g. S_ref) and
+ * mesh 2 (its map, e.g. the sphere).
  *
  * Per face f, both triangles are laid flat isometrically ((0,0), (|a|,0), (a·b, |a×b|)/|a|
  * with a = p1−p0, b = p2−p0) and J (2×2) is the linear map from the first flat triangle to

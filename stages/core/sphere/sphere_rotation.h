@@ -1,6 +1,6 @@
 /* stages/core/sphere/sphere_rotation.h: the weighted principal-axes "rotation" of a sphere
  * parameterisation (meshtools.optimize_sphere_rotation_from_weights and
- * apply_optimized_sphere_rotation_from_weights, reference step2-4 §4).
+ * apply_optimized_sphere_rotation_from_weights).
  *
  * Optimise (V nv×3, F nf×3 int32, w and σ per vertex):
  *   1. per face: barycentre b_f, area fraction a_f = dblA_f / Σ dblA, face weight

@@ -1,5 +1,5 @@
 /* stages/core/sphere/tutte_sphere.h: u-Unwrap3D's iterative Tutte spherical map
- * (meshtools.iterative_tutte_spherical_map, reference step2-4 §1) and the sphere
+ * (meshtools.iterative_tutte_spherical_map) and the sphere
  * primitives Steps 2 and 3 share, on plain arrays.
  *
  * The map: radial projection of V onto the sphere of radius `scale` about its

@@ -1,6 +1,6 @@
 /* stages/core/sphere/uniform_distortion_flow.h: u-Unwrap3D's uniform-distortion relaxation of a
- * sphere (meshtools.uniform_distortion_flow_relax_sphere, added in 2025; reference
- * step2-4 §2 "The newer alternative").
+ * sphere (meshtools.uniform_distortion_flow_relax_sphere, added in 2025 as the newer
+ * alternative to area_distortion_flow_relax_sphere).
  *
  * The iteration of area_distortion_flow.h with the target "every face has the mean face
  * area": the reference fraction is the mean over faces of dblA_f/A of the input sphere,

@@ -1,6 +1,6 @@
 /* stages/core/sphere/uv_aspect.h: the Beltrami-coefficient aspect ratio of a uv map
- * (unzip.beltrami_coeff_uv_opt with its skimage resize and scipy fminbound; reference
- * step2-4 §5 "Aspect ratio", 'beltrami').
+ * (unzip.beltrami_coeff_uv_opt with its skimage resize and scipy fminbound: the 'beltrami'
+ * aspect ratio of uv_map_sphere_surface_parameterization).
  *
  * S is an M×n×3 map, row-major (i, j, xyz).  For a candidate h:
  *   1. resize every channel to M × w, w = int(h·M), as skimage.transform.resize 0.19 with

@@ -1,6 +1,6 @@
 /* stages/core/sphere/uv_map.h: the equirectangular uv grid on the unit sphere, its location on a
  * sphere mesh, barycentric pull-back of vertex values, and the length-ratio aspect ratio —
- * the kernels of unzip.uv_map_sphere_surface_parameterization (reference step2-4 §5).
+ * the kernels of unzip.uv_map_sphere_surface_parameterization.
  *
  * Grid (M rows, W columns; row-major pixel k = i·W + j):
  *     θ_i = linspace(−π, 0, M)[i],  φ_j = linspace(−π, π, W)[j]   (numpy's linspace:

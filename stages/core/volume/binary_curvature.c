@@ -39,11 +39,11 @@ int geo_mean_curvature_binary(const uint8_t *binary, const size_t dims[3], const
     for (int d = 0; d < 3; d++)
         if (dims[d] < 2) return UF_ERR(err, UF_EINVAL, NULL, "the binary needs at least 2 voxels per axis, axis %d has %zu", d, dims[d]);
     if (o->mask && (!(o->smooth > 0) || o->smooth != floor(o->smooth) || o->smooth > 1024))
-        return UF_ERR(err, UF_EINVAL, NULL, "mask needs an integer smooth ≥ 1 (the ball radius), got %g", o->smooth);
-    if (!(o->eps >= 0)) return UF_ERR(err, UF_EINVAL, NULL, "eps must be ≥ 0, got %g", o->eps);
+        return UF_ERR(err, UF_EINVAL, NULL, "mask needs an integer smooth >= 1 (the ball radius), got %g", o->smooth);
+    if (!(o->eps >= 0)) return UF_ERR(err, UF_EINVAL, NULL, "eps must be >= 0, got %g", o->eps);
     size_t n = dims[0] * dims[1] * dims[2];
     if (n / dims[0] / dims[1] != dims[2] || n > SIZE_MAX / (5 * sizeof(double)))
-        return UF_ERR(err, UF_ENOMEM, NULL, "a %zu×%zu×%zu volume does not fit in memory", dims[0], dims[1], dims[2]);
+        return UF_ERR(err, UF_ENOMEM, NULL, "a %zux%zux%zu volume does not fit in memory", dims[0], dims[1], dims[2]);
 
     /* ---- allocate: Φ, three gradient components, one scratch ---- */
     double *phi = sdf ? sdf : malloc(n * sizeof *phi);

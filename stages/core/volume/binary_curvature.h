@@ -1,5 +1,5 @@
 /* stages/core/volume/binary_curvature.h: mean curvature of the surface of a binary volume, from its
- * signed distance function, as u-Unwrap3D's mean_curvature_binary computes it (spec step0-1 §3).
+ * signed distance function, as u-Unwrap3D's mean_curvature_binary computes it.
  *
  *     Φ  = signed distance (signed_distance.h): ≥ 0 inside, increasing inward
  *     g  = numpy.gradient(Φ) per axis, each component Gaussian-smoothed (σ = smooth_gradient,

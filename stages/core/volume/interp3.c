@@ -59,7 +59,7 @@ int geo_interp3_linear(const double *vol, const size_t dims[3], const double *pt
             int axis;
             if (outside(dims, pts + 3 * k, &axis))
                 return UF_ERR(err, UF_EINVAL, NULL,
-                              "point %zu (%g, %g, %g) is out of bounds in dimension %d (0 … %zu)", k, pts[3 * k],
+                              "point %zu (%g, %g, %g) is out of bounds in dimension %d (0 to %zu)", k, pts[3 * k],
                               pts[3 * k + 1], pts[3 * k + 2], axis, dims[axis] - 1);
         }
 

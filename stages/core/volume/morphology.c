@@ -27,7 +27,7 @@ static int count_voxels(const size_t dims[3], size_t *n, uf_error *err) {
 }
 
 int geo_ball(int radius, uint8_t *ball, uf_error *err) {
-    if (radius < 0 || radius > 1024) return UF_ERR(err, UF_EINVAL, NULL, "ball radius '%d' is not in 0…1024", radius);
+    if (radius < 0 || radius > 1024) return UF_ERR(err, UF_EINVAL, NULL, "ball radius '%d' is not between 0 and 1024", radius);
     const long long r = radius, k = 2 * r + 1;
     for (long long a = -r; a <= r; a++)
         for (long long b = -r; b <= r; b++)
