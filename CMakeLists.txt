@@ -63,6 +63,7 @@ set(UF_KERNEL_FLAGS -O3 -ffp-contract=off)
 #   uf_engine     engine/: the workflow engine, knows nothing of geometry      -> uf_base, libyaml, cJSON, libcrypto
 #   uf_cgal       stages/cgal/: the only C++, a plain-C shim                    -> uf_base, CGAL
 #   uf_<area>     stages/core/<area>/: pure kernels (cmake/core.cmake)          -> uf_base, other areas
+#                 (stages/core/base is uf_corebase: the helpers the areas share; it also links LAPACK)
 #   uf_glue       stages/glue/: artifacts and what stages share                 -> kernels, uf_engine
 #   uf_stages     stages/*.c, the generated stage table, the embedded schemas   -> uf_glue
 include(cmake/functions.cmake)

@@ -9,7 +9,7 @@
  *   2. pad_width zero layers; marching cubes (Lewiner, stages/core/isosurface/marching_cubes.h) at
  *      contourlevel, skimage's allow_degenerate=False; vertices shifted back by the padding;
  *   3. Trimesh(validate=True): duplicate/degenerate faces, winding, and closed bodies flipped
- *      outward (mesh_repair.h) — but first zero-area triangles (0/1 volumes without presmooth
+ *      outward (mesh_clean.h) — but first zero-area triangles (0/1 volumes without presmooth
  *      have collinear edge midpoints) are removed by flipping their long edge, which keeps
  *      the surface closed where dropping them opens holes, and distinct vertices at equal
  *      positions (two sheets touching at a cube-face centre) are moved 1e-6 of the way to

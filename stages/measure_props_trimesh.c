@@ -2,7 +2,7 @@
  * closed, orientable volume, and of which genus.
  *
  * As the reference: with `clean`, the mesh is rebuilt as Trimesh(process=True,
- * validate=True) (mesh_repair.h); then the properties of mesh_topology.h are measured.
+ * validate=True) (mesh_clean.h); then the properties of mesh_topology.h are measured.
  * `main_component` is documented by u-Unwrap3D as "measure the largest component" but
  * ignored there (it always splits); here true measures the component with the most
  * vertices (after trimesh's split, holes of 3 and 4 edges refilled) and false the whole

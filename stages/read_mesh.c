@@ -4,7 +4,7 @@
  * vertices and faces are the file's own, and optionally keeps the face-connected
  * component with the most vertices (trimesh split, which refills 3- and 4-edge holes).
  * Here: geo_mesh_read (OBJ: only referenced vertices, in file order; OFF/PLY: all), then
- * the trimesh clean-up when `process` or `validate` asks for it (mesh_repair.h), then the
+ * the trimesh clean-up when `process` or `validate` asks for it (mesh_clean.h), then the
  * largest component.  Faces keep their original order (trimesh permutes them; see
  * docs/COMPATIBILITY.md).
  *

@@ -1,7 +1,7 @@
 /* stages/core/remesh/surface_remesh.h: the mesh-level remeshing steps of u-Unwrap3D's
  * marching_cubes_mesh_binary and decimate_resample_mesh, on
  * geo_mesh, built on the CGAL shim (stages/cgal/cgal_shim.h), ACVD (acvd.h), subdivision
- * (upsample.h) and the trimesh clean-up (mesh_repair.h).
+ * (upsample.h) and the trimesh clean-up (mesh_clean.h).
  *
  * Every function changes `m` in place and leaves it valid; scalars and colours are dropped
  * where the connectivity changes.  On failure m is unchanged or empty.  Errors: UF_EINVAL

@@ -1,5 +1,6 @@
 /* stages/core/sphere/tutte_sphere.c: the iterative Tutte spherical map of u-Unwrap3D and the
- * sphere primitives (centroid, reprojection, inverted-face count) Steps 2 and 3 share.
+ * sphere primitives (reprojection about the surface centroid of stages/core/base/face_measures.h,
+ * inverted-face count) Steps 2 and 3 share.
  *
  * Per iteration the robust lumped mass of the current sphere is the only thing that changes
  * (for a closed oriented manifold the single-sheet intrinsic Delaunay mass of

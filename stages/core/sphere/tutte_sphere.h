@@ -21,8 +21,9 @@
 
 #include "base/error.h"
 
-/* Reprojection onto the sphere: V ← scale·(V − c)/(|V − c| + eps), c the centroid above
- * (of the current V) when `centre`, else 0. */
+/* Reprojection onto the sphere: V ← scale·(V − c)/(|V − c| + eps), c the area-weighted
+ * surface centroid of the current V (geo_surface_centroid, stages/core/base/face_measures.h)
+ * when `centre`, else 0. */
 void geo_sphere_project(double *V, int nv, const int32_t *F, int nf, double scale, double eps, int centre);
 
 /* The reference's inverted-face count: face f of U is inverted iff b_f·n_f < 0 (strict),
