@@ -1,6 +1,5 @@
 /* stages/core/shrinkwrap/active_contour.h: u-Unwrap3D's parametric_mesh_constant_img_flow — a mesh
- * pushed along an external unit vector field by implicit active-contour steps (spec step1b
- * §4.6).
+ * pushed along an external unit vector field by implicit active-contour steps.
  *
  * L = cotangent Laplacian of the start positions V0 (raw, no mass; negative semidefinite),
  * computed once.  Active-contour branch (conformalize = 0):
@@ -33,7 +32,8 @@ typedef struct geo_active_contour_opts {
     double deltaL;     /* default 5e-4, conformalize only */
 } geo_active_contour_opts;
 
-void geo_active_contour_opts_default(geo_active_contour_opts *o);
+/* The reference's defaults, as above. */
+geo_active_contour_opts geo_active_contour_opts_default(void);
 
 /* Runs the flow from V0 (nv×3) on faces F through field (interleaved, dims, see
  * attract_field.h; sampled by geo_field_sample) and writes the last positions into U

@@ -1,6 +1,6 @@
 /* stages/core/shrinkwrap/attract_field.c: the edge-attracting unit vector field of a binary volume.
  *
- * u-Unwrap3D's edge_attract_gradient_vector (spec step1b §4.4) as one pipeline on plain
+ * u-Unwrap3D's edge_attract_gradient_vector as one pipeline on plain
  * arrays: two-sided EDT → sdf, numpy.gradient, a reflect-mode Gaussian per component, unit
  * normalisation, the reference's GVF_diffuse3D rounds, the sign flip at the binary boundary
  * and the optional renormalisation, every step in the reference's floating-point order.
@@ -11,7 +11,7 @@
  * field buffer used as planar scratch; the number of rounds fixes which buffer starts, so
  * that the last round reads the private set and writes the finished interleaved field
  * straight into the caller's buffer.  F (the field before the mirror) is kept only where the
- * mirror changes a value (§7.4).
+ * mirror changes a value (GVF's data term is zero everywhere else).
  */
 #if defined(__linux__) && !defined(_DEFAULT_SOURCE)
 #define _DEFAULT_SOURCE /* madvise */
@@ -29,13 +29,15 @@
 #include "stages/core/volume/gaussian.h"
 #include "stages/core/volume/gradient.h"
 
-void geo_attract_field_opts_default(geo_attract_field_opts *o) {
-    memset(o, 0, sizeof *o);
-    o->use_GVF = 1;
-    o->GVF_mu = 0.01;
-    o->GVF_iterations = 10;
-    o->smooth_sigma = 1.0;
-    o->renormalize = 1;
+geo_attract_field_opts geo_attract_field_opts_default(void) {
+    geo_attract_field_opts o;
+    memset(&o, 0, sizeof o);
+    o.use_GVF = 1;
+    o.GVF_mu = 0.01;
+    o.GVF_iterations = 10;
+    o.smooth_sigma = 1.0;
+    o.renormalize = 1;
+    return o;
 }
 
 /* ---- the mirror boundary of GVF_diffuse3D ----------------------------------------------
@@ -310,8 +312,8 @@ static void normalise(double *const g[3], int gvf_entry, double *const dst[3], d
 
 int geo_attract_field(const uint8_t *binary, const size_t dims[3], const geo_attract_field_opts *o, double *field,
                       double *sdf, uf_error *err) {
-    geo_attract_field_opts defaults;
-    if (!o) geo_attract_field_opts_default(&defaults), o = &defaults;
+    geo_attract_field_opts defaults = geo_attract_field_opts_default();
+    if (!o) o = &defaults;
     size_t n = 0;
     int rc = check_args(binary, dims, o, &n, err);
     if (rc) return rc;

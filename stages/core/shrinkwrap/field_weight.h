@@ -1,6 +1,5 @@
 /* stages/core/shrinkwrap/field_weight.h: the shrinkwrap's optional curvature weighting of its attraction
- * field (meshtools.shrinkwrap_genus0_basic / attract_surface_mesh with curvature_weighting,
- * spec step1b §4.11).
+ * field (meshtools.shrinkwrap_genus0_basic / attract_surface_mesh with curvature_weighting).
  *
  *   n  = ∇sdf / (|∇sdf| + 1e-20)          (numpy.gradient, unit spacing)
  *   H  = −½ ∇·n                            (segmentation.mean_curvature_field)
@@ -16,12 +15,6 @@
 #include <stddef.h>
 
 #include "base/error.h"
-
-/* numpy.percentile(x, p) with the default linear method, on a copy (x is not changed).
- * n ≥ 1, 0 ≤ p ≤ 100.  Returns 0 or UF_ENOMEM. */
-int geo_percentile(const double *x, size_t n, double p, double *out, uf_error *err);
-/* The same for np percentiles p[0..m-1] at once, from one copy of x. */
-int geo_percentiles(const double *x, size_t n, const double *p, size_t m, double *out, uf_error *err);
 
 /* Weights field by the normalised |H| of sdf as above.  Returns 0; UF_EINVAL for an axis
  * shorter than 2; UF_ENOMEM. */

@@ -1,5 +1,5 @@
 /* stages/core/shrinkwrap/shrinkwrap.c: the drivers of shrinkwrap_genus0_basic and attract_surface_mesh
- * (spec step1b §3.3, §5.2) on top of the voxeliser, the alpha wrap, the attraction field,
+ * on top of the voxeliser, the alpha wrap, the attraction field,
  * the active contour, the remesh chain and the kd-tree chamfer.
  *
  * Coordinates: the binary is voxelised from the unpadded mesh and then padded by e_p =
@@ -21,8 +21,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "stages/core/base/clock.h"
+#include "stages/core/base/face_measures.h"
 #include "stages/core/shrinkwrap/active_contour.h"
 #include "stages/core/shrinkwrap/alphawrap_genus0.h"
 #include "stages/core/shrinkwrap/attract_field.h"
@@ -30,34 +31,38 @@
 #include "stages/core/spatial/kdtree.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/remesh/surface_remesh.h"
-#include "stages/core/sphere/tutte_sphere.h"
 #include "stages/core/remesh/upsample.h"
 #include "stages/core/isosurface/voxelize.h"
 
-void geo_shrinkwrap_opts_default(geo_shrinkwrap_opts *o) {
-    memset(o, 0, sizeof *o);
-    o->use_GVF = 1;
-    o->GVF_mu = 0.01;
-    o->GVF_iterations = 10;
-    o->voxelize_padsize = 25;
-    o->voxelize_dilate_ksize = 3;
-    o->voxelize_erode_ksize = 3;
-    o->extra_pad = 25;
-    o->genus0_alpha_frac = 0.1;
-    o->genus0_alpha_auto = 0;
-    o->genus0_offset = 0.1;
-    o->genus0_tol = 0.1;
-    o->total_shrinkwrap_iters = 100;
-    o->decay_rate = 1.0;
-    o->remesh_iters = 10;
-    o->min_size = 80000;
-    o->upsample = 1;
-    o->min_lr = 0.24;
-    o->deltaL = 5e-4;
-    o->watertight_fraction = 0.1;
-    o->alpha = 0.2;
-    o->beta = 0.5;
-    o->keep_all_meshes = 1;
+geo_shrinkwrap_opts geo_shrinkwrap_opts_default(void) {
+    const geo_attract_field_opts fo = geo_attract_field_opts_default();
+    const geo_active_contour_opts ao = geo_active_contour_opts_default();
+    geo_shrinkwrap_opts o;
+    memset(&o, 0, sizeof o);
+    o.use_GVF = fo.use_GVF;
+    o.GVF_mu = fo.GVF_mu;
+    o.GVF_iterations = fo.GVF_iterations;
+    o.voxelize_padsize = 25;
+    o.voxelize_dilate_ksize = 3;
+    o.voxelize_erode_ksize = 3;
+    o.extra_pad = 25;
+    o.genus0_alpha_frac = 0.1;
+    o.genus0_alpha_auto = 0;
+    o.genus0_offset = 0.1;
+    o.genus0_tol = 0.1;
+    o.total_shrinkwrap_iters = 100;
+    o.decay_rate = 1.0;
+    o.remesh_iters = 10;
+    o.conformalize = ao.conformalize;
+    o.min_size = 80000;
+    o.upsample = 1;
+    o.min_lr = 0.24;
+    o.deltaL = ao.deltaL;
+    o.watertight_fraction = 0.1;
+    o.alpha = 0.2; /* the shrinkwrap's own: the contour's default is 0.1 */
+    o.beta = ao.beta;
+    o.keep_all_meshes = 1;
+    return o;
 }
 
 void geo_shrinkwrap_result_init(geo_shrinkwrap_result *r) {
@@ -74,17 +79,11 @@ void geo_shrinkwrap_result_free(geo_shrinkwrap_result *r) {
     geo_shrinkwrap_result_init(r);
 }
 
-/* §4.9: only a strictly worse chamfer changes lr (a NaN compares false: unchanged, as numpy);
+/* The learning-rate schedule: only a strictly worse chamfer changes lr (a NaN compares false: unchanged, as numpy);
  * the decayed value must stay above min_lr, else the cycle restarts at 1. */
 double geo_shrinkwrap_next_lr(double lr, double d_prev, double d_new, double decay_rate, double min_lr) {
     if (!(d_new > d_prev)) return lr;
     return lr * decay_rate > min_lr ? lr * decay_rate : 1.0;
-}
-
-static double now(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 static int check_opts(const geo_shrinkwrap_opts *o, int basic, uf_error *err) {
@@ -92,10 +91,10 @@ static int check_opts(const geo_shrinkwrap_opts *o, int basic, uf_error *err) {
         return UF_ERR(err, UF_EINVAL, NULL,
                       "'upsample' %g is not supported: only 1 (the reference zooms the binary but not the mesh, "
                       "so any other value misaligns them)", o->upsample);
-    if (o->remesh_iters < 1) return UF_ERR(err, UF_EINVAL, NULL, "'remesh_iters' must be ≥ 1, got '%d'", o->remesh_iters);
+    if (o->remesh_iters < 1) return UF_ERR(err, UF_EINVAL, NULL, "'remesh_iters' must be >= 1, got '%d'", o->remesh_iters);
     if (o->total_shrinkwrap_iters < 0)
-        return UF_ERR(err, UF_EINVAL, NULL, "'total_shrinkwrap_iters' must be ≥ 0, got '%d'", o->total_shrinkwrap_iters);
-    if (o->extra_pad < 0) return UF_ERR(err, UF_EINVAL, NULL, "'extra_pad' must be ≥ 0, got '%d'", o->extra_pad);
+        return UF_ERR(err, UF_EINVAL, NULL, "'total_shrinkwrap_iters' must be >= 0, got '%d'", o->total_shrinkwrap_iters);
+    if (o->extra_pad < 0) return UF_ERR(err, UF_EINVAL, NULL, "'extra_pad' must be >= 0, got '%d'", o->extra_pad);
     if (o->min_size < 0 || o->min_size > GEO_MESH_MAX_ELEMS / 4)
         return UF_ERR(err, UF_EINVAL, NULL, "'min_size' must be in [0, %d], got '%d'", GEO_MESH_MAX_ELEMS / 4, o->min_size);
     if (!(o->decay_rate > 0) || !isfinite(o->decay_rate))
@@ -159,9 +158,8 @@ static void report(const geo_shrinkwrap_opts *o, double f) {
  * *field (3·N doubles, malloc'ed). */
 static int make_field(const geo_mesh *src, const geo_shrinkwrap_opts *o, int renormalize, double **field,
                       geo_shrinkwrap_result *r, uf_error *err) {
-    double t0 = now();
-    geo_voxelize_opts vo;
-    geo_voxelize_opts_default(&vo);
+    double t0 = geo_wall_seconds();
+    geo_voxelize_opts vo = geo_voxelize_opts_default();
     vo.pad = o->voxelize_padsize, vo.dilate_ksize = o->voxelize_dilate_ksize, vo.erode_ksize = o->voxelize_erode_ksize;
     uint8_t *bin = NULL, *padded = NULL;
     size_t d[3], *D = r->vol_dims, e = (size_t)o->extra_pad;
@@ -170,37 +168,36 @@ static int make_field(const geo_mesh *src, const geo_shrinkwrap_opts *o, int ren
     for (int k = 0; k < 3; k++) D[k] = d[k] + 2 * e;
     size_t n = D[0] * D[1] * D[2];
     if (D[1] && D[2] && (n / D[2] / D[1] != D[0] || n > SIZE_MAX / (3 * sizeof(double))))
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "a %zu×%zu×%zu field does not fit in memory", D[0], D[1], D[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "a %zux%zux%zu field does not fit in memory", D[0], D[1], D[2]);
     if (!rc && !(padded = calloc(n, 1)))
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu×%zu×%zu binary", D[0], D[1], D[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu binary", D[0], D[1], D[2]);
     for (size_t i = 0; !rc && i < d[0]; i++)
         for (size_t j = 0; j < d[1]; j++)
             memcpy(padded + ((i + e) * D[1] + j + e) * D[2] + e, bin + (i * d[1] + j) * d[2], d[2]);
     free(bin);
-    r->t_voxelize += now() - t0;
+    r->t_voxelize += geo_wall_seconds() - t0;
     if (rc) return rc;
     report(o, 0.02);
 
-    t0 = now();
-    geo_attract_field_opts fo;
-    geo_attract_field_opts_default(&fo);
+    t0 = geo_wall_seconds();
+    geo_attract_field_opts fo = geo_attract_field_opts_default();
     fo.use_GVF = o->use_GVF, fo.GVF_mu = o->GVF_mu, fo.GVF_iterations = o->GVF_iterations;
     fo.renormalize = renormalize;
     fo.progress = o->progress ? field_progress : NULL;
     fo.cancelled = o->cancelled ? field_cancelled : NULL;
     fo.user = (void *)o;
     if (!(*field = malloc(3 * n * sizeof **field)))
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu×%zu×%zu field", D[0], D[1], D[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu field", D[0], D[1], D[2]);
     double *sdf = NULL;
     if (!rc && o->curvature_weighting && !(sdf = malloc(n * sizeof *sdf)))
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu×%zu×%zu distance map", D[0], D[1], D[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu distance map", D[0], D[1], D[2]);
     if (!rc) rc = geo_attract_field(padded, D, &fo, *field, sdf, err);
-    /* curvature_weighting: the field times the normalised |H| of the binary's SDF (§4.11) */
+    /* curvature_weighting: the field times the normalised |H| of the binary's SDF */
     if (!rc && sdf) rc = geo_curvature_weight_field(sdf, D, *field, err);
     free(sdf);
     free(padded);
     if (rc) free(*field), *field = NULL;
-    r->t_field += now() - t0;
+    r->t_field += geo_wall_seconds() - t0;
     return rc;
 }
 
@@ -239,15 +236,14 @@ static int has_nonfinite(const double *V, int nv) {
 static int epochs(geo_mesh *w, const double *R, int nR, const double *field, const geo_shrinkwrap_opts *o,
                   geo_shrinkwrap_result *r, uf_error *err) {
     int E = o->total_shrinkwrap_iters / o->remesh_iters, rc;
-    double e_p = o->extra_pad, lr = 1, t0 = now();
+    double e_p = o->extra_pad, lr = 1, t0 = geo_wall_seconds();
     if ((rc = result_alloc(r, E + 1, err)) != 0) return rc;
     geo_kdtree *tR = geo_kdtree_new(R, (size_t)nR, err);
     if (!tR) return err->code ? (int)err->code : UF_ENOMEM;
     rc = geo_chamfer_distance(w->V, (size_t)w->nv, NULL, R, (size_t)nR, tR, &r->chamfer[0], err);
-    r->t_chamfer += now() - t0;
+    r->t_chamfer += geo_wall_seconds() - t0;
     if (!rc) rc = record(r, 0, w, e_p, o->keep_all_meshes, err);
-    geo_active_contour_opts ao;
-    geo_active_contour_opts_default(&ao);
+    geo_active_contour_opts ao = geo_active_contour_opts_default();
     ao.niters = o->remesh_iters, ao.alpha = o->alpha, ao.beta = o->beta, ao.gamma = 1;
     ao.conformalize = o->conformalize, ao.deltaL = o->deltaL;
     for (int e = 0; !rc && e < E; e++) {
@@ -256,22 +252,22 @@ static int epochs(geo_mesh *w, const double *R, int nR, const double *field, con
             break;
         }
         if (e > 0) {
-            t0 = now();
+            t0 = geo_wall_seconds();
             rc = geo_mesh_remesh_pyacvd(w, 0.5, 1, 100, err);
             if (!rc) rc = subdivide_to(w, o->min_size, err);
-            r->t_remesh += now() - t0;
+            r->t_remesh += geo_wall_seconds() - t0;
             if (rc) break;
         }
-        t0 = now();
+        t0 = geo_wall_seconds();
         ao.step_size = lr;
         rc = geo_active_contour(w->V, w->nv, w->F, w->nf, field, r->vol_dims, &ao, w->V, err);
         if (!rc && has_nonfinite(w->V, w->nv))
             rc = UF_ERR(err, UF_ENUMERIC, NULL, "the active contour gave non-finite vertex positions");
-        r->t_solve += now() - t0;
+        r->t_solve += geo_wall_seconds() - t0;
         if (rc) break;
-        t0 = now();
+        t0 = geo_wall_seconds();
         rc = geo_chamfer_distance(w->V, (size_t)w->nv, NULL, R, (size_t)nR, tR, &r->chamfer[e + 1], err);
-        r->t_chamfer += now() - t0;
+        r->t_chamfer += geo_wall_seconds() - t0;
         if (rc) break;
         r->lr[e + 1] = lr;
         lr = geo_shrinkwrap_next_lr(lr, r->chamfer[e], r->chamfer[e + 1], o->decay_rate, o->min_lr);
@@ -308,22 +304,22 @@ static double mean_extent(const double *P, const int32_t *F, int nf) {
 
 static int genus0_start(const geo_mesh *in, const double *P, const geo_shrinkwrap_opts *o, geo_mesh *wrap,
                         geo_shrinkwrap_result *r, uf_error *err) {
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     geo_alphawrap_info info;
     r->mean_extent = mean_extent(P, in->F, in->nf);
     r->avg_edge = geo_avg_edge_length(P, in->F, in->nf);
     int rc;
     if (o->genus0_alpha_auto) {
-        /* the reference multiplies by the mean extent twice (§4.3): hi = frac·extent² */
+        /* the reference multiplies by the mean extent twice: hi = frac·extent² */
         r->alpha_min = 2 * r->avg_edge;
         r->alpha_max = o->genus0_alpha_frac * r->mean_extent * r->mean_extent;
         rc = geo_alphawrap_genus0(P, in->nv, r->alpha_min, r->alpha_max, o->genus0_offset, o->genus0_tol, o->cancelled,
                                   o->user, wrap, &info, err);
-    } else { /* manual: offset = genus0_tol, no component filtering (§8.4) */
+    } else { /* manual: offset = genus0_tol (not genus0_offset), no component filtering, as the reference */
         r->alpha_min = r->alpha_max = o->genus0_alpha_frac * r->mean_extent;
         rc = geo_alphawrap_once(P, in->nv, r->alpha_min, o->genus0_tol, wrap, &info, err);
     }
-    r->t_alpha += now() - t0;
+    r->t_alpha += geo_wall_seconds() - t0;
     if (rc) return rc;
     r->alpha_lo = info.search.lo, r->alpha_hi = info.search.hi, r->alpha_used = info.search.alpha_used;
     r->n_wraps = info.search.n_wraps, r->n_tests = info.search.n_tests, r->n_failures = info.search.n_failures;
@@ -345,9 +341,9 @@ static int basic(const geo_mesh *in, const geo_mesh *bin_src, const geo_shrinkwr
     if (!rc) rc = genus0_start(in, P, o, &wrap, r, err);
     if (!rc) rc = shifted(&r->genus0, &wrap, -e_p, err);
     if (!rc) rc = geo_mesh_copy(&r->watertight, bin_src, err);
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     if (!rc) rc = subdivide_to(&wrap, o->min_size, err);
-    r->t_remesh += now() - t0;
+    r->t_remesh += geo_wall_seconds() - t0;
     if (!rc) rc = epochs(&wrap, P, in->nv, field, o, r, err);
     geo_mesh_free(&wrap);
     free(field), free(P);
@@ -370,13 +366,13 @@ int geo_shrinkwrap_genus0_basic(const geo_mesh *in, const geo_shrinkwrap_opts *o
     if (!o->make_manifold || es.watertight) {
         rc = basic(in, in, o, r, err);
     } else {
-        /* make_manifold (§4.10): the binary from a watertight version W; the input moved by
+        /* make_manifold: the binary from a watertight version W; the input moved by
          * c_W − c_in for the wrap and the flow, every result moved back */
         geo_mesh W, moved;
         geo_mesh_init(&W), geo_mesh_init(&moved);
-        double t0 = now(), cw[3], ci[3], off[3], back[3];
+        double t0 = geo_wall_seconds(), cw[3], ci[3], off[3], back[3];
         rc = geo_alphawrap_watertight(in, o->watertight_fraction, &W, &r->watertight_leaf, err);
-        r->t_alpha += now() - t0;
+        r->t_alpha += geo_wall_seconds() - t0;
         if (!rc) rc = geo_mesh_copy(&moved, in, err);
         if (!rc) {
             geo_surface_centroid(W.V, W.F, W.nf, cw), geo_surface_centroid(in->V, in->F, in->nf, ci);

@@ -16,6 +16,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/face_measures.h"
+#include "stages/core/base/vec3.h"
+
 typedef struct cover {
     int nh;
     int *vert, *twin;
@@ -38,24 +41,18 @@ static int cmp_ref(const void *a, const void *b) {
     return (x->f > y->f) - (x->f < y->f);
 }
 
-static void sub3(const double *a, const double *b, double *o) { o[0] = a[0] - b[0], o[1] = a[1] - b[1], o[2] = a[2] - b[2]; }
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static void cross3(const double *a, const double *b, double *o) {
-    o[0] = a[1] * b[2] - a[2] * b[1], o[1] = a[2] * b[0] - a[0] * b[2], o[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* angle of face f's third vertex about the axis lo→hi, measured from the first face of the
  * group (reference direction r0); set per group in build_cover */
 static double angle_about(const double *V, int lo, int hi, int w, const double *r0) {
     double ax[3], d[3], b2[3];
-    sub3(V + 3 * hi, V + 3 * lo, ax);
-    double al = sqrt(dot3(ax, ax));
+    geo_vec3_sub(V + 3 * hi, V + 3 * lo, ax);
+    double al = geo_vec3_norm(ax);
     if (al > 0) ax[0] /= al, ax[1] /= al, ax[2] /= al;
-    sub3(V + 3 * w, V + 3 * lo, d);
-    double t = dot3(d, ax);
+    geo_vec3_sub(V + 3 * w, V + 3 * lo, d);
+    double t = geo_vec3_dot(d, ax);
     d[0] -= t * ax[0], d[1] -= t * ax[1], d[2] -= t * ax[2];
-    cross3(ax, r0, b2);
-    return atan2(dot3(d, b2), dot3(d, r0));
+    geo_vec3_cross(ax, r0, b2);
+    return atan2(geo_vec3_dot(d, b2), geo_vec3_dot(d, r0));
 }
 
 static int build_cover(const double *V, const int32_t *F, int nf, double eps, cover *c) {
@@ -74,10 +71,10 @@ static int build_cover(const double *V, const int32_t *F, int nf, double eps, co
         for (int k = 0; k < 3; k++) {
             c->vert[6 * f + k] = t[k], c->vert[6 * f + 3 + k] = back[k];
             double d[3];
-            sub3(V + 3 * t[(k + 1) % 3], V + 3 * t[k], d);
-            c->len[6 * f + k] = sqrt(dot3(d, d)) + eps;
-            sub3(V + 3 * back[(k + 1) % 3], V + 3 * back[k], d);
-            c->len[6 * f + 3 + k] = sqrt(dot3(d, d)) + eps;
+            geo_vec3_sub(V + 3 * t[(k + 1) % 3], V + 3 * t[k], d);
+            c->len[6 * f + k] = geo_vec3_norm(d) + eps;
+            geo_vec3_sub(V + 3 * back[(k + 1) % 3], V + 3 * back[k], d);
+            c->len[6 * f + 3 + k] = geo_vec3_norm(d) + eps;
             int a = t[k], b = t[(k + 1) % 3];
             R[3 * f + k] = (edge_ref){a < b ? a : b, a < b ? b : a, f, k, 0.0};
         }
@@ -88,16 +85,16 @@ static int build_cover(const double *V, const int32_t *F, int nf, double eps, co
         for (e = s + 1; e < 3 * nf && R[e].lo == R[s].lo && R[e].hi == R[s].hi; e++) {}
         if (e - s >= 3) {
             double ax[3], d[3], r0[3] = {0, 0, 0};
-            sub3(V + 3 * R[s].hi, V + 3 * R[s].lo, ax);
-            double al = sqrt(dot3(ax, ax));
+            geo_vec3_sub(V + 3 * R[s].hi, V + 3 * R[s].lo, ax);
+            double al = geo_vec3_norm(ax);
             if (al > 0) ax[0] /= al, ax[1] /= al, ax[2] /= al;
-            for (int g = s; g < e && dot3(r0, r0) == 0; g++) {
+            for (int g = s; g < e && geo_vec3_dot(r0, r0) == 0; g++) {
                 int w = F[3 * R[g].f + (R[g].e + 2) % 3];
-                sub3(V + 3 * w, V + 3 * R[g].lo, d);
-                double tt = dot3(d, ax);
+                geo_vec3_sub(V + 3 * w, V + 3 * R[g].lo, d);
+                double tt = geo_vec3_dot(d, ax);
                 for (int q = 0; q < 3; q++) r0[q] = d[q] - tt * ax[q];
             }
-            double rl = sqrt(dot3(r0, r0));
+            double rl = geo_vec3_norm(r0);
             if (rl > 0) r0[0] /= rl, r0[1] /= rl, r0[2] /= rl;
             for (int g = s; g < e; g++)
                 R[g].theta = angle_about(V, R[g].lo, R[g].hi, F[3 * R[g].f + (R[g].e + 2) % 3], r0);
@@ -195,40 +192,79 @@ static long flip_to_delaunay(cover *c) {
     return flips;
 }
 
-int geo_robust_laplacian_stats(const double *V, int nv, const int32_t *F, int nf,
-                               double mollify_factor, geo_csc *L, double *M,
-                               geo_robust_stats *st, uf_error *err) {
-    geo_csc_free(L);
-    memset(st, 0, sizeof *st);
-    if (!(mollify_factor >= 0)) return UF_ERR(err, UF_EINVAL, NULL, "'mollify_factor' must be ≥ 0, got %g", mollify_factor);
+static int check_input(int nv, const int32_t *F, int nf, double mollify_factor, uf_error *err) {
+    if (!(mollify_factor >= 0)) return UF_ERR(err, UF_EINVAL, NULL, "'mollify_factor' must be >= 0, got %g", mollify_factor);
     for (long k = 0; k < 3L * nf; k++)
         if (F[k] < 0 || F[k] >= nv) return UF_ERR(err, UF_EINVAL, NULL, "face %ld has vertex index %d out of range", k / 3, (int)F[k]);
     for (int f = 0; f < nf; f++)
         if (F[3 * f] == F[3 * f + 1] || F[3 * f + 1] == F[3 * f + 2] || F[3 * f] == F[3 * f + 2])
             return UF_ERR(err, UF_EINVAL, NULL, "face %d repeats a vertex (%d %d %d)", f, (int)F[3 * f], (int)F[3 * f + 1], (int)F[3 * f + 2]);
-    /* mollification: δ = factor × mean length of the unique edges; ε = max(0, max over
-     * faces and corners of l_c − l_a − l_b + δ) */
-    geo_csc P = {0};
-    int rc = geo_laplacian_pattern(nv, F, nf, &P, err);
-    if (rc) return rc;
+    return 0;
+}
+
+/* Mollification: δ = factor × mean length of the unique edges (those of the pattern P);
+ * ε = max(0, max over faces and corners of l_c − l_a − l_b + δ). */
+static double mollify_epsilon(const double *V, int nv, const int32_t *F, int nf, const geo_csc *P,
+                              double mollify_factor) {
     double sum = 0;
     long ne = 0;
     for (int j = 0; j < nv; j++)
-        for (int k = P.p[j]; k < P.p[j + 1]; k++)
-            if (P.i[k] > j) {
+        for (int k = P->p[j]; k < P->p[j + 1]; k++)
+            if (P->i[k] > j) {
                 double d[3];
-                sub3(V + 3 * P.i[k], V + 3 * j, d);
-                sum += sqrt(dot3(d, d)), ne++;
+                geo_vec3_sub(V + 3 * P->i[k], V + 3 * j, d);
+                sum += geo_vec3_norm(d), ne++;
             }
     double delta = ne ? mollify_factor * sum / (double)ne : 0.0, eps = 0.0;
     for (int f = 0; f < nf; f++) {
         double l[3], d[3];
         for (int k = 0; k < 3; k++) {
-            sub3(V + 3 * F[3 * f + (k + 1) % 3], V + 3 * F[3 * f + k], d);
-            l[k] = sqrt(dot3(d, d));
+            geo_vec3_sub(V + 3 * F[3 * f + (k + 1) % 3], V + 3 * F[3 * f + k], d);
+            l[k] = geo_vec3_norm(d);
         }
         for (int k = 0; k < 3; k++) eps = fmax(eps, l[k] - l[(k + 1) % 3] - l[(k + 2) % 3] + delta);
     }
+    return eps;
+}
+
+/* Position of row r in column col of Q (it must be there). */
+static int entry_of(const geo_csc *Q, int r, int col) {
+    int lo = Q->p[col], hi = Q->p[col + 1] - 1;
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (Q->i[mid] < r) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo;
+}
+
+/* Weights: each halfedge h (i→j) of the flipped cover adds ½·½cot(opposite angle) to L_ij
+ * (halved: the cover counts every face twice); libigl sign: L_ij ≥ 0 off the diagonal,
+ * L_ii = −Σ.  M: a third of each cover face's area, halved likewise. */
+static void cover_weights(const cover *c, int nv, geo_csc *Q, double *M) {
+    for (int j = 0; j < nv; j++) M[j] = 0.0;
+    for (int h = 0; h < c->nh; h++) {
+        int a = c->vert[h], b = c->vert[nxt(h)];
+        double w = 0.5 * half_cot(c, h);
+        for (int q = 0; q < 2; q++) Q->x[entry_of(Q, q ? b : a, q ? a : b)] += w;
+        for (int q = 0; q < 2; q++) Q->x[entry_of(Q, q ? b : a, q ? b : a)] -= w;
+        if (h % 3 == 0) {
+            double A = 0.5 * heron2(c->len[h], c->len[h + 1], c->len[h + 2]);
+            for (int k = 0; k < 3; k++) M[c->vert[h + k]] += 0.5 * A / 3.0;
+        }
+    }
+}
+
+int geo_robust_laplacian_stats(const double *V, int nv, const int32_t *F, int nf,
+                               double mollify_factor, geo_csc *L, double *M,
+                               geo_robust_stats *st, uf_error *err) {
+    geo_csc_free(L);
+    memset(st, 0, sizeof *st);
+    int rc = check_input(nv, F, nf, mollify_factor, err);
+    if (rc) return rc;
+    geo_csc P = {0};
+    if ((rc = geo_laplacian_pattern(nv, F, nf, &P, err))) return rc;
+    double eps = mollify_epsilon(V, nv, F, nf, &P, mollify_factor);
     st->epsilon = eps;
     cover c = {0};
     if (build_cover(V, F, nf, eps, &c) || (st->flips = flip_to_delaunay(&c)) < 0) {
@@ -247,37 +283,7 @@ int geo_robust_laplacian_stats(const double *V, int nv, const int32_t *F, int nf
         free(c.vert), free(c.twin), free(c.len);
         return rc;
     }
-    /* weights: each halfedge h (i→j) adds ½·½cot(opposite angle) to L_ij (halved: the cover
-     * counts every face twice); libigl sign: L_ij ≥ 0 off the diagonal, L_ii = −Σ */
-    for (int j = 0; j < nv; j++) M[j] = 0.0;
-    for (int h = 0; h < c.nh; h++) {
-        int a = c.vert[h], b = c.vert[nxt(h)];
-        double w = 0.5 * half_cot(&c, h);
-        for (int q = 0; q < 2; q++) {
-            int r = q ? b : a, col = q ? a : b;
-            int lo = Q.p[col], hi = Q.p[col + 1] - 1;
-            while (lo < hi) {
-                int mid = (lo + hi) / 2;
-                if (Q.i[mid] < r) lo = mid + 1;
-                else hi = mid;
-            }
-            Q.x[lo] += w;
-        }
-        for (int q = 0; q < 2; q++) {
-            int r = q ? b : a;
-            int lo = Q.p[r], hi = Q.p[r + 1] - 1;
-            while (lo < hi) {
-                int mid = (lo + hi) / 2;
-                if (Q.i[mid] < r) lo = mid + 1;
-                else hi = mid;
-            }
-            Q.x[lo] -= w;
-        }
-        if (h % 3 == 0) {
-            double A = 0.5 * heron2(c.len[h], c.len[h + 1], c.len[h + 2]);
-            for (int k = 0; k < 3; k++) M[c.vert[h + k]] += 0.5 * A / 3.0;
-        }
-    }
+    cover_weights(&c, nv, &Q, M);
     free(c.vert), free(c.twin), free(c.len);
     *L = Q;
     return 0;

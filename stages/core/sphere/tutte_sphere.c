@@ -1,5 +1,6 @@
 /* stages/core/sphere/tutte_sphere.c: the iterative Tutte spherical map of u-Unwrap3D and the
- * sphere primitives (centroid, reprojection, inverted-face count) Steps 2 and 3 share.
+ * sphere primitives (reprojection about the surface centroid of stages/core/base/face_measures.h,
+ * inverted-face count) Steps 2 and 3 share.
  *
  * Per iteration the robust lumped mass of the current sphere is the only thing that changes
  * (for a closed oriented manifold the single-sheet intrinsic Delaunay mass of
@@ -14,38 +15,15 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "stages/core/base/clock.h"
+#include "stages/core/base/face_measures.h"
+#include "stages/core/base/vec3.h"
 #include "stages/core/sparse/intrinsic_mass.h"
 #include "stages/core/sparse/laplacian.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/sparse/robust_laplacian.h"
 #include "stages/core/sparse/mass_laplacian_solve.h"
-
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-/* c = Σ_f dblA_f·b_f / Σ_f dblA_f with libigl's projected doubled area (the ½ cancels);
- * a face whose term is NaN is skipped, as nansum does. */
-void geo_surface_centroid(const double *V, const int32_t *F, int nf, double c[3]) {
-    double s[3] = {0, 0, 0}, w = 0;
-    for (int f = 0; f < nf; f++) {
-        const double *p0 = V + 3 * (size_t)F[3 * f], *p1 = V + 3 * (size_t)F[3 * f + 1], *p2 = V + 3 * (size_t)F[3 * f + 2];
-        double r[3], q[3];
-        for (int d = 0; d < 3; d++) r[d] = p0[d] - p2[d], q[d] = p1[d] - p2[d];
-        double x = r[1] * q[2] - r[2] * q[1], y = r[2] * q[0] - r[0] * q[2], z = r[0] * q[1] - r[1] * q[0];
-        double a = sqrt(x * x + y * y + z * z);
-        if (!isnan(a)) w += a;
-        for (int d = 0; d < 3; d++) {
-            double t = a * (p0[d] + p1[d] + p2[d]) / 3.0;
-            if (!isnan(t)) s[d] += t;
-        }
-    }
-    for (int d = 0; d < 3; d++) c[d] = s[d] / w;
-}
 
 void geo_sphere_project(double *V, int nv, const int32_t *F, int nf, double scale, double eps, int centre) {
     double c[3] = {0, 0, 0};
@@ -65,7 +43,7 @@ int geo_count_inverted_faces(const double *U, const int32_t *F, int nf, int flip
         const double *p0 = U + 3 * (size_t)F[3 * f], *p1 = U + 3 * (size_t)F[3 * f + 1], *p2 = U + 3 * (size_t)F[3 * f + 2];
         double a[3], b[3], x[3], bc = 0, nx = 0;
         for (int d = 0; d < 3; d++) a[d] = p1[d] - p0[d], b[d] = p2[d] - p0[d];
-        x[0] = a[1] * b[2] - a[2] * b[1], x[1] = a[2] * b[0] - a[0] * b[2], x[2] = a[0] * b[1] - a[1] * b[0];
+        geo_vec3_cross(a, b, x);
         for (int d = 0; d < 3; d++) nx += x[d] * x[d];
         nx = sqrt(nx);
         if (!(nx > 1e-13)) continue;
@@ -75,7 +53,7 @@ int geo_count_inverted_faces(const double *U, const int32_t *F, int nf, int flip
     return count;
 }
 
-geo_tutte_opts geo_tutte_defaults(void) {
+geo_tutte_opts geo_tutte_opts_default(void) {
     geo_tutte_opts o;
     memset(&o, 0, sizeof o);
     o.deltaL = 5e-3, o.min_iter = 10, o.max_iter = 25, o.mollify_factor = 1e-5, o.scale = 1.0;
@@ -140,17 +118,17 @@ static int robust_mass(geo_intrinsic *g, const double *U, int nv, const int32_t 
 static int iterate(double *U, int nv, const int32_t *F, int nf, const geo_tutte_opts *o, geo_sphere_solver *ss,
                    geo_intrinsic *g, const geo_csc *Lu, double *M, double *B, double *X, geo_tutte_result *r,
                    uf_error *err) {
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     int rc = robust_mass(g, U, nv, F, nf, o->mollify_factor, M, &r->n_flips[r->n_iter], err);
     if (rc) return rc;
-    double t1 = now();
+    double t1 = geo_wall_seconds();
     for (int i = 0; i < nv; i++)
         for (int d = 0; d < 3; d++) {
             B[(size_t)d * nv + i] = M[i] * U[3 * (size_t)i + d];
             X[(size_t)d * nv + i] = U[3 * (size_t)i + d]; /* the PCG guess */
         }
     rc = geo_sphere_solve(ss, M, -o->deltaL, Lu, B, X, err);
-    double t2 = now();
+    double t2 = geo_wall_seconds();
     if (rc) return rc;
     for (int i = 0; i < nv; i++)
         for (int d = 0; d < 3; d++) U[3 * (size_t)i + d] = X[(size_t)d * nv + i];
@@ -158,7 +136,7 @@ static int iterate(double *U, int nv, const int32_t *F, int nf, const geo_tutte_
     for (size_t k = 0; k < 3 * (size_t)nv; k++)
         if (!isfinite(U[k])) return UF_ERR(err, UF_ENUMERIC, NULL, "the sphere became non-finite at iteration %d", r->n_iter);
     r->n_inverted[r->n_iter] = geo_count_inverted_faces(U, F, nf, r->input_inverted);
-    double t3 = now();
+    double t3 = geo_wall_seconds();
     r->t_mass += t1 - t0, r->t_solve += t2 - t1, r->t_other += t3 - t2;
     r->iter_seconds[r->n_iter] = t3 - t0;
     r->n_iter++;
@@ -170,7 +148,7 @@ int geo_tutte_sphere(const double *V, int nv, const int32_t *F, int nf, const ge
     memset(out, 0, sizeof *out);
     int rc = check_inputs(nv, F, nf, o, err);
     if (rc) return rc;
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     out->nv = nv;
     out->U = malloc(sizeof *out->U * 3 * (size_t)nv);
     out->n_inverted = calloc((size_t)o->max_iter, sizeof *out->n_inverted);
@@ -202,7 +180,7 @@ int geo_tutte_sphere(const double *V, int nv, const int32_t *F, int nf, const ge
         g = geo_intrinsic_new(F, nf, nv, &e2);
         out->tufted_cover = g == NULL;
     }
-    out->t_setup = now() - t0;
+    out->t_setup = geo_wall_seconds() - t0;
     /* step 4: iterate until count 0 after min_iter, or max_iter */
     for (int ii = 0; !rc && ii < o->max_iter; ii++) {
         if (o->cancelled && o->cancelled(o->user)) rc = UF_ERR(err, UF_ECANCEL, NULL, "cancelled at iteration %d", ii);

@@ -1,5 +1,5 @@
 /* stages/core/sphere/tutte_sphere.h: u-Unwrap3D's iterative Tutte spherical map
- * (meshtools.iterative_tutte_spherical_map, reference step2-4 §1) and the sphere
+ * (meshtools.iterative_tutte_spherical_map) and the sphere
  * primitives Steps 2 and 3 share, on plain arrays.
  *
  * The map: radial projection of V onto the sphere of radius `scale` about its
@@ -21,12 +21,9 @@
 
 #include "base/error.h"
 
-/* P3: the area-weighted surface centroid c = Σ A_f b_f / Σ A_f (libigl doublearea areas,
- * barycenters b_f), NaN terms skipped (nansum).  c[3]. */
-void geo_surface_centroid(const double *V, const int32_t *F, int nf, double c[3]);
-
-/* Reprojection onto the sphere: V ← scale·(V − c)/(|V − c| + eps), c the centroid above
- * (of the current V) when `centre`, else 0. */
+/* Reprojection onto the sphere: V ← scale·(V − c)/(|V − c| + eps), c the area-weighted
+ * surface centroid of the current V (geo_surface_centroid, stages/core/base/face_measures.h)
+ * when `centre`, else 0. */
 void geo_sphere_project(double *V, int nv, const int32_t *F, int nf, double scale, double eps, int centre);
 
 /* The reference's inverted-face count: face f of U is inverted iff b_f·n_f < 0 (strict),
@@ -46,7 +43,7 @@ typedef struct geo_tutte_opts {
     void *user;
 } geo_tutte_opts;
 
-geo_tutte_opts geo_tutte_defaults(void);
+geo_tutte_opts geo_tutte_opts_default(void);
 
 typedef struct geo_tutte_result {
     int nv, n_iter;        /* iterations run */
