@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/face_measures.h"
+
 /* c_i: the unweighted mean of the barycentres of the faces around each vertex, accumulated
  * in face order; a vertex in no face gets its own position. */
 static void dual_centroids(const double *V, int nv, const int32_t *F, int nf, double *C, int *count) {
@@ -22,22 +24,6 @@ static void dual_centroids(const double *V, int nv, const int32_t *F, int nf, do
     for (int i = 0; i < nv; i++)
         for (int d = 0; d < 3; d++)
             C[3 * (size_t)i + d] = count[i] ? C[3 * (size_t)i + d] / count[i] : V[3 * (size_t)i + d];
-}
-
-/* g = sum_f A_f b_f / sum_f A_f over the faces of (P, F); the origin for a surface of no area. */
-static void area_centroid(const double *P, const int32_t *F, int nf, double g[3]) {
-    double s[3] = {0, 0, 0}, area = 0;
-    for (int f = 0; f < nf; f++) {
-        const double *a = P + 3 * (size_t)F[3 * (size_t)f], *b = P + 3 * (size_t)F[3 * (size_t)f + 1],
-                     *c = P + 3 * (size_t)F[3 * (size_t)f + 2];
-        double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-        double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-        double A = 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        if (!isfinite(A)) continue;
-        for (int d = 0; d < 3; d++) s[d] += A * (a[d] + b[d] + c[d]) / 3.0;
-        area += A;
-    }
-    for (int d = 0; d < 3; d++) g[d] = area > 0 ? s[d] / area : 0.0;
 }
 
 int geo_sphere_lloyd_relax(double *V, int nv, const int32_t *F, int nf, int n_iter, double omega, double radius,
@@ -59,7 +45,9 @@ int geo_sphere_lloyd_relax(double *V, int nv, const int32_t *F, int nf, int n_it
         dual_centroids(V, nv, F, nf, C, count);
         for (size_t k = 0; k < 3 * (size_t)nv; k++) V[k] += omega * (C[k] - V[k]);
         double g[3];
-        area_centroid(V, F, nf, g);
+        geo_surface_centroid(V, F, nf, g); /* the reference's area-weighted centroid, nansum */
+        for (int d = 0; d < 3; d++)
+            if (!isfinite(g[d])) g[d] = 0.0; /* a surface of no area: nothing to recentre on */
         for (int i = 0; i < nv; i++) {
             double *p = V + 3 * (size_t)i;
             for (int d = 0; d < 3; d++) p[d] -= g[d];
