@@ -1,6 +1,7 @@
 # cmake/e2e.cmake: tests that span areas (tests/e2e) and the executable's lazy registry.
 uf_add_test(oracle_step0_test SOURCES tests/e2e/oracle_step0_test.c LIBS uf_stage_harness)
-uf_add_test(bleb_cell_workflow_test SOURCES tests/e2e/bleb_cell_workflow_test.c LIBS uf_io uf_engine)
+uf_add_test(bleb_cell_workflow_test SOURCES tests/e2e/bleb_cell_workflow_test.c tests/e2e/published_list.c
+            LIBS uf_io uf_engine)
 add_dependencies(bleb_cell_workflow_test unwrapflow)
 # the executable's registry with the stages' code on demand (stages/lazy.c) against the linked one
 uf_add_test(lazy_test SOURCES tests/stages/lazy_test.c stages/lazy.c ${CMAKE_BINARY_DIR}/gen/registry_lazy.c
@@ -8,6 +9,3 @@ uf_add_test(lazy_test SOURCES tests/stages/lazy_test.c stages/lazy.c ${CMAKE_BIN
 add_dependencies(lazy_test unwrapflow_stages uf_registry_lazy)
 # the layout rules: kernels include no engine header (tests/tools/check_layout.cmake)
 add_test(NAME layout_test COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/tests/tools/check_layout.cmake)
-# the seed workflow's published bytes and keys against the kept list (tests/data/published)
-uf_add_test(published_bytes_test SOURCES tests/e2e/published_bytes_test.c LIBS uf_engine)
-add_dependencies(published_bytes_test unwrapflow)

@@ -2,7 +2,7 @@
  * real CLI on the oracle's blobby_vox mesh: every published file of Steps 0–4 under the seed's
  * names (none of the shrinkwrap's: blobby's cMCF reference is genus 0, so the seed skips it),
  * the Step 0–1 contents against u-Unwrap3D's own outputs, the provenance, and a rerun that
- * computes nothing. */
+ * computes nothing; every published byte and cache key as the kept list (published_list.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include "stages/core/io/mat_io.h"
+#include "tests/e2e/published_list.h"
 #include "tests/test.h"
 
 static char g_tmp[4096], g_results[4200], g_cache[4200], g_mesh[4096];
@@ -102,6 +103,11 @@ static void seed_workflow_should_publish_steps_0_and_1_as_the_reference(void) {
     CHECK(strstr(out, "cached  cmcf_reference") != NULL);
 }
 
+/* after the first test's run: the same results folder, byte for byte as the kept list */
+static void seed_workflow_should_publish_the_listed_bytes_under_the_listed_keys(void) {
+    uf_check_published(g_results, "blobby_vox");
+}
+
 int main(void) {
     char *t = uf_test_tmpdir();
     snprintf(g_tmp, sizeof g_tmp, "%s", t);
@@ -115,6 +121,7 @@ int main(void) {
         return uf_test_done();
     }
     UF_RUN(seed_workflow_should_publish_steps_0_and_1_as_the_reference);
+    UF_RUN(seed_workflow_should_publish_the_listed_bytes_under_the_listed_keys);
     char cmd[8300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", g_tmp);

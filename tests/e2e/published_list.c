@@ -1,17 +1,8 @@
-/* tests/e2e/published_bytes_test.c: the seed workflow's published bytes and cache keys, held
- * to a kept list (tests/data/published/blobby_vox.sha256 and .keys).
- *
- * A refactor (a moved kernel, a new build flag, a generated table) must not change what a user
- * gets: every published file of workflows/bleb_cell.yaml on the oracle's blobby_vox mesh has
- * the SHA-256 in the list, no file is published that the list does not name, and every stage's
- * cache key is the listed one (so old caches still hit).  Two files are listed with '-' for a
- * hash: the conformal and equiareal records hold per-iteration wall times (iteration_seconds),
- * so only their presence is checked.
- *
- * When a change is meant to change outputs (a stage's version bump, a fix), regenerate the
- * lists with UF_UPDATE_PUBLISHED=1 and say so in the commit:
- *     UF_UPDATE_PUBLISHED=1 ctest -R published_bytes_test */
+/* tests/e2e/published_list.c: a results folder against its kept list (see published_list.h).
+ * Test-only code: the file-scope pointers serve nftw's callback, which has no user pointer. */
 #define _XOPEN_SOURCE 700 /* nftw */
+#include "tests/e2e/published_list.h"
+
 #include <ftw.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,17 +22,9 @@ typedef struct entry {
     char hex[65];
 } entry;
 
-static char g_tmp[4096], g_results[4200], g_cache[4200], g_mesh[4096];
-static entry g_found[MAX_FILES]; /* test-only: nftw's callback has no user pointer */
+static const char *g_results; /* test-only: nftw's callback has no user pointer */
+static entry g_found[MAX_FILES]; /* test-only, likewise */
 static int g_nfound;
-
-static int run_cli(void) {
-    char cmd[24576];
-    snprintf(cmd, sizeof cmd, "'%s/unwrapflow' run '%s/workflows/bleb_cell.yaml' --var meshfile='%s' --results '%s' --cache '%s' >'%s/log' 2>&1",
-             getenv("UF_BINARY_DIR") ? getenv("UF_BINARY_DIR") : ".", uf_test_source_dir(), g_mesh, g_results,
-             g_cache, g_tmp);
-    return system(cmd);
-}
 
 static int collect(const char *path, const struct stat *st, int type, struct FTW *ftw) {
     (void)st, (void)ftw;
@@ -60,8 +43,10 @@ static int collect(const char *path, const struct stat *st, int type, struct FTW
 
 static int by_path(const void *a, const void *b) { return strcmp(((const entry *)a)->path, ((const entry *)b)->path); }
 
+static const char *g_stem;
+
 static void list_path(const char *ext, char *out, size_t n) {
-    snprintf(out, n, "%s/tests/data/published/blobby_vox.%s", uf_test_source_dir(), ext);
+    snprintf(out, n, "%s/tests/data/published/%s.%s", uf_test_source_dir(), g_stem, ext);
 }
 
 /* The kept list: "<hex>  <path>" lines (sha256sum's form; '-' for a file whose bytes hold
@@ -110,7 +95,7 @@ static void write_list(const char *ext, const entry *e, int n, const char *what)
     list_path(ext, path, sizeof path);
     FILE *f = fopen(path, "w");
     if (!f) { uf_test_fail_(__FILE__, __LINE__, "cannot write %s", path); return; }
-    fprintf(f, "# %s of workflows/bleb_cell.yaml on blobby_vox (tests/e2e/published_bytes_test.c)\n", what);
+    fprintf(f, "# %s of workflows/bleb_cell.yaml on %s (tests/e2e/published_list.h)\n", what, g_stem);
     for (int i = 0; i < n; i++) {
         int timed = strstr(e[i].path, "conformal/record.mat") || strstr(e[i].path, "equiareal/record.mat");
         fprintf(f, "%s  %s\n", timed ? "-" : e[i].hex, e[i].path);
@@ -135,9 +120,9 @@ static void compare(const char *what, const entry *want, int nw, const entry *go
     }
 }
 
-static void seed_workflow_should_publish_the_listed_bytes_under_the_listed_keys(void) {
-    int rc = run_cli();
-    CHECK_INT(rc, 0);
+void uf_check_published(const char *results, const char *stem) {
+    g_results = results;
+    g_stem = stem;
     g_nfound = 0;
     CHECK_INT(nftw(g_results, collect, 16, FTW_PHYS), 0);
     qsort(g_found, (size_t)g_nfound, sizeof *g_found, by_path);
@@ -156,23 +141,4 @@ static void seed_workflow_should_publish_the_listed_bytes_under_the_listed_keys(
     nw = read_list("keys", want, MAX_FILES);
     CHECK_INT(nw, nk);
     compare("stage keys", want, nw, keys, nk);
-}
-
-int main(void) {
-    char *t = uf_test_tmpdir();
-    snprintf(g_tmp, sizeof g_tmp, "%s", t);
-    free(t);
-    snprintf(g_results, sizeof g_results, "%s/results", g_tmp);
-    snprintf(g_cache, sizeof g_cache, "%s/cache", g_tmp);
-    snprintf(g_mesh, sizeof g_mesh, "%s/reference/oracle/blobby_vox/blobby_vox.obj", uf_test_shared_dir());
-    struct stat st;
-    if (stat(g_mesh, &st) != 0) {
-        uf_test_skip("the oracle mesh is not there (shared/reference/oracle)");
-        return uf_test_done();
-    }
-    UF_RUN(seed_workflow_should_publish_the_listed_bytes_under_the_listed_keys);
-    char cmd[8300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
-    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", g_tmp);
-    return uf_test_done();
 }
