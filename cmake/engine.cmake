@@ -50,6 +50,7 @@ uf_add_test(spell_test SOURCES tests/engine/spell_test.c LIBS uf_engine)
 uf_add_test(schema_test SOURCES tests/engine/schema_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(graph_test SOURCES tests/engine/graph_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(workflow_test SOURCES tests/engine/workflow_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
+uf_add_test(hostile_load_test SOURCES tests/engine/hostile_load_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(cache_test SOURCES tests/engine/cache_test.c tests/engine/cache_fixture.c LIBS uf_engine)
 uf_add_test(cache_gc_test SOURCES tests/engine/cache_gc_test.c tests/engine/cache_fixture.c LIBS uf_engine)
 # engine run tests (helper "run"): the test-only registry, a CLI binary on it, and the tests

@@ -81,3 +81,15 @@ int uf_path_relative(const char *path, char **out) {
     *out = p;
     return 0;
 }
+
+const char *uf_text_short(const char *s, char *buf, size_t n) {
+    size_t len = strlen(s), head = 56, tail = len - 56;
+    if (len <= 120 || n < 120) return s;
+    while (head > 0 && ((unsigned char)s[head] & 0xC0) == 0x80) head--; /* whole UTF-8 characters */
+    while (tail < len && ((unsigned char)s[tail] & 0xC0) == 0x80) tail++;
+    memcpy(buf, s, head);
+    memcpy(buf + head, "...", 3);
+    memcpy(buf + head + 3, s + tail, len - tail);
+    buf[head + 3 + len - tail] = '\0';
+    return buf;
+}

@@ -294,6 +294,16 @@ static int scalar_text(const uf_ynode *n, const char *what, const char **out, uf
     return 0;
 }
 
+/* A name is one folder name: the default results folder is results/<name>, so a '/', a
+ * leading '.' ("..", hidden) or a control character would put it elsewhere or hide it. */
+static int plain_name(const char *s) {
+    size_t n = strlen(s);
+    if (n == 0 || n > 255 || s[0] == '.') return 0;
+    for (; *s; s++)
+        if (*s == '/' || *s == '\\' || (unsigned char)*s < 0x20 || *s == 0x7f) return 0;
+    return 1;
+}
+
 static int build_top(loader *ld, const uf_ynode *root, const uf_load_opts *o, uf_error *err) {
     uf_workflow *wf = ld->wf;
     const uf_ynode *n;
@@ -301,6 +311,13 @@ static int build_top(loader *ld, const uf_ynode *root, const uf_load_opts *o, uf
     int rc = 0;
     if ((n = uf_ynode_get(root, "name")) && (rc = scalar_text(n, "name", &text, err))) return rc;
     if (n && uf_ynode_type(n) != UF_SNULL) {
+        if (!plain_name(text)) {
+            char shown[128];
+            uf_ynode_fail(err, n, "workflow name '%s' is not a plain name: it would put the results outside 'results/'",
+                          uf_text_short(text, shown, sizeof shown));
+            uf_error_hint(err, "a name is one folder name (no '/', not starting with '.'), e.g. 'bleb_cell'");
+            return UF_EINVAL;
+        }
         wf->name = adup(ld, text);
     } else { /* the file name without its extension */
         const char *base = strrchr(wf->path, '/') + 1, *dot = strrchr(base, '.');
