@@ -17,6 +17,7 @@ uf_add_library(uf_engine
     engine/hash.c
     engine/heap.c
     engine/lexpath.c
+    engine/owners.c
     engine/plan.c
     engine/planstate.c
     engine/prefetch.c

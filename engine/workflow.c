@@ -24,6 +24,7 @@
 #include "engine/graph.h"
 #include "engine/hash.h"
 #include "engine/lexpath.h"
+#include "engine/owners.h"
 #include "engine/strmap.h"
 #include "engine/vars.h"
 #include "engine/wf_stage.h"
@@ -385,6 +386,7 @@ static int load(loader *ld, const char *path, const uf_load_opts *o, uf_error *e
     uf_vars_free(vars);
     if (!rc) rc = build_top(ld, root, o, err);
     if (!rc) rc = build_stages(ld, stages, err);
+    if (!rc) rc = uf_owners_check(wf, ld->reg, err);
     if (!rc) rc = uf_graph_build(wf, err);
     return rc;
 }
