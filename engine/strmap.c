@@ -75,6 +75,13 @@ int uf_strmap_put(uf_strmap *m, const char *key, size_t val, size_t *old) {
     return 1;
 }
 
+int uf_strmap_set(uf_strmap *m, const char *key, size_t val) {
+    size_t old;
+    int put = uf_strmap_put(m, key, val, &old);
+    if (put == 0) m->vals[find_slot(m, key)] = val;
+    return put < 0 ? -1 : 0;
+}
+
 int uf_strmap_get(const uf_strmap *m, const char *key, size_t *val) {
     if (!m->cap) return 0;
     size_t i = find_slot(m, key);

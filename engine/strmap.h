@@ -22,6 +22,8 @@ void uf_strmap_free(uf_strmap *m); /* frees the slots, not the keys; accepts NUL
 /* Inserts key → val unless the key is present; returns 1 if inserted, 0 if it was
  * present (then *old, when non-NULL, gets its value), -1 when out of memory. */
 int uf_strmap_put(uf_strmap *m, const char *key, size_t val, size_t *old);
+/* Inserts key → val, or gives a present key the value val; 0, or -1 when out of memory. */
+int uf_strmap_set(uf_strmap *m, const char *key, size_t val);
 /* Looks key up; returns 1 and sets *val when found, else 0. */
 int uf_strmap_get(const uf_strmap *m, const char *key, size_t *val);
 

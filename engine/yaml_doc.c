@@ -226,12 +226,19 @@ typedef struct frame {
     uf_ynode *node;    /* the open container */
     size_t first;      /* its children start at builder.kids[first] */
     char *anchor;      /* anchor of the container, registered when it closes */
+    size_t size;       /* nodes in it so far, aliases expanded (1 for itself) */
 } frame;
 
 typedef struct anchor_def {
     char *name;
     uf_ynode *node;
+    size_t size;       /* nodes in the anchored value, aliases expanded */
 } anchor_def;
+
+/* How many nodes aliases may add, all together: a tree walked as a tree (var substitution,
+ * the params' JSON) costs its expanded size, and nine aliases of nine aliases of ... make a
+ * 561-byte file expand to 9^11 nodes.  A million is far beyond any workflow's needs. */
+enum { MAX_ALIAS_NODES = 1000000 };
 
 typedef struct builder {
     uf_arena *arena;
@@ -245,6 +252,8 @@ typedef struct builder {
     size_t n_kids, cap_kids;
     anchor_def *anchors;
     size_t n_anchors, cap_anchors;
+    uf_strmap anchor_index; /* name → the latest anchors[] entry of that name (cap 0: none yet) */
+    size_t alias_nodes; /* nodes added by aliases so far */
     uf_ynode *root;
 } builder;
 
@@ -270,7 +279,7 @@ static int push_ptr(void ***v, size_t *n, size_t *cap, void *p) {
     return 0;
 }
 
-static int add_anchor(builder *b, char *name, uf_ynode *node) {
+static int add_anchor(builder *b, char *name, uf_ynode *node, size_t size) {
     if (!name) return 0;
     if (b->n_anchors == b->cap_anchors) {
         size_t c = b->cap_anchors ? 2 * b->cap_anchors : 8;
@@ -278,17 +287,23 @@ static int add_anchor(builder *b, char *name, uf_ynode *node) {
         if (!na) return oom(b);
         b->anchors = na, b->cap_anchors = c;
     }
-    b->anchors[b->n_anchors++] = (anchor_def){uf_arena_strdup(b->arena, name), node};
+    char *copy = uf_arena_strdup(b->arena, name);
+    if (!copy || (!b->anchor_index.cap && uf_strmap_init(&b->anchor_index, 16) != 0) ||
+        uf_strmap_set(&b->anchor_index, copy, b->n_anchors) != 0)
+        return oom(b);
+    b->anchors[b->n_anchors++] = (anchor_def){copy, node, size};
     return 0;
 }
 
-/* Hands a finished node to its parent (or makes it the root). */
-static int attach(builder *b, uf_ynode *node) {
+/* Hands a finished node (of `size` nodes, aliases expanded) to its parent (or makes it the
+ * root). */
+static int attach(builder *b, uf_ynode *node, size_t size) {
     if (b->depth == 0) {
         b->root = node;
         return 0;
     }
     frame *f = &b->stack[b->depth - 1];
+    f->size = f->size + size < f->size ? SIZE_MAX : f->size + size;
     if (f->node->kind == UF_YMAP && (b->n_kids - f->first) % 2 == 0 && node->kind != UF_YSCALAR)
         return uf_ynode_fail(b->err, node, "expected a scalar key, got %s", uf_ynode_describe(node));
     if (push_ptr(&b->kids, &b->n_kids, &b->cap_kids, node) != 0) return oom(b);
@@ -345,9 +360,10 @@ static int close_container(builder *b) {
         if (!node->items) rc = oom(b);
         else if (node->n) memcpy(node->items, kids, node->n * sizeof *node->items);
     }
-    if (!rc) rc = add_anchor(b, f->anchor, node);
+    size_t size = f->size;
+    if (!rc) rc = add_anchor(b, f->anchor, node, size);
     free(f->anchor);
-    return rc ? rc : attach(b, node);
+    return rc ? rc : attach(b, node, size);
 }
 
 static int tag_type(const char *tag, uf_scalar_type *out) {
@@ -383,8 +399,8 @@ static int on_scalar(builder *b, const yaml_event_t *ev) {
             !(n->tag_type == UF_SFLOAT && uf_scalar_resolve(n->text, n->len) == UF_SINT))
             return uf_ynode_fail(b->err, n, "'%s' is not a valid value for tag '%s'", n->text, tag);
     }
-    int rc = add_anchor(b, (char *)ev->data.scalar.anchor, n);
-    return rc ? rc : attach(b, n);
+    int rc = add_anchor(b, (char *)ev->data.scalar.anchor, n, 1);
+    return rc ? rc : attach(b, n, 1);
 }
 
 static int on_open(builder *b, const yaml_event_t *ev, uf_ynode_kind kind) {
@@ -402,15 +418,27 @@ static int on_open(builder *b, const yaml_event_t *ev, uf_ynode_kind kind) {
         if (!ns) return oom(b);
         b->stack = ns, b->cap = c;
     }
-    b->stack[b->depth++] = (frame){n, b->n_kids, anchor ? strdup(anchor) : NULL};
+    b->stack[b->depth++] = (frame){n, b->n_kids, anchor ? strdup(anchor) : NULL, 1};
     return 0;
 }
 
 static int on_alias(builder *b, const yaml_event_t *ev) {
     const char *name = (const char *)ev->data.alias.anchor;
-    for (size_t i = b->n_anchors; i-- > 0;)
-        if (strcmp(b->anchors[i].name, name) == 0) return attach(b, b->anchors[i].node);
     uf_loc loc = {b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1};
+    size_t i;
+    if (b->anchor_index.cap && uf_strmap_get(&b->anchor_index, name, &i)) { /* a map: 10^5 aliases stay fast */
+        size_t size = b->anchors[i].size;
+        b->alias_nodes = b->alias_nodes + size < b->alias_nodes ? SIZE_MAX : b->alias_nodes + size;
+        if (b->alias_nodes > MAX_ALIAS_NODES) {
+            UF_ERR(b->err, UF_EINVAL, b->origin ? NULL : &loc,
+                   "yaml aliases expand to more than %d values here ('*%.100s' adds %zu%s): an alias bomb?",
+                   MAX_ALIAS_NODES, name, size, size == SIZE_MAX ? " or more" : "");
+            uf_error_hint(b->err, "write the repeated values out, or alias fewer levels of aliases");
+            if (b->origin) uf_error_context(b->err, "in override '%s'", b->origin);
+            return UF_EINVAL;
+        }
+        return attach(b, b->anchors[i].node, size);
+    }
     return UF_ERR(b->err, UF_EINVAL, b->origin ? NULL : &loc, "unknown anchor '%s'", name);
 }
 
@@ -479,6 +507,7 @@ uf_ynode *uf_ydoc_parse(const char *data, size_t len, const char *file, const ch
     free(b.stack);
     free(b.kids);
     free(b.anchors);
+    uf_strmap_free(&b.anchor_index);
     if (rc) return NULL;
     if (!b.root) { /* empty document */
         yaml_mark_t start = {0, 0, 0};

@@ -117,9 +117,92 @@ static void results_paths_should_have_one_owner(void) {
     uf_workflow_free(wf);
 }
 
+/* A 561-byte file whose aliases nest nine deep, nine wide, twelve levels: 9^11 values. */
+static char *alias_bomb(void) {
+    static char s[2048];
+    size_t k = (size_t)snprintf(s, sizeof s, "vars: {}\nbomb:\n  a0: &a0 [x, x, x, x, x, x, x, x, x]\n");
+    for (int i = 1; i <= 11; i++)
+        k += (size_t)snprintf(s + k, sizeof s - k, "  a%d: &a%d [*a%d, *a%d, *a%d, *a%d, *a%d, *a%d, *a%d, *a%d, *a%d]\n", i,
+                              i, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1);
+    return s;
+}
+
+static double seconds(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void an_alias_bomb_should_fail_at_once(void) {
+    /* inside a parameter, as the reviewer wrote it */
+    char yaml[4096];
+    size_t k = (size_t)snprintf(yaml, sizeof yaml,
+                                "stages:\n"
+                                "  cmcf:\n"
+                                "    run: conformalized_mean_curvature_flow\n"
+                                "    params:\n"
+                                "      shape:\n"
+                                "        - &x0 [1, 1, 1, 1, 1, 1, 1, 1, 1]\n");
+    for (int i = 1; i <= 10; i++)
+        k += (size_t)snprintf(yaml + k, sizeof yaml - k, "        - &x%d [*x%d, *x%d, *x%d, *x%d, *x%d, *x%d, *x%d, *x%d, *x%d]\n",
+                              i, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1);
+    double t0 = seconds();
+    uf_error err;
+    uf_error_clear(&err);
+    uf_arena *a = uf_arena_new();
+    uf_ynode *root = uf_ydoc_parse(yaml, strlen(yaml), "bomb.yaml", NULL, a, &err);
+    CHECK(root == NULL);
+    CHECK(strstr(err.msg, "yaml aliases expand to more than 1000000 values here") != NULL);
+    CHECK(strstr(err.msg, "an alias bomb?") != NULL);
+    CHECK_INT(err.where.line, 12); /* where the aliases pass a million values */
+    uf_arena_free(a);
+    char *b = alias_bomb();
+    uf_error_clear(&err);
+    a = uf_arena_new();
+    CHECK(uf_ydoc_parse(b, strlen(b), "bomb.yaml", NULL, a, &err) == NULL);
+    CHECK(strstr(err.msg, "an alias bomb?") != NULL);
+    uf_arena_free(a);
+    /* and through the loader, in a stage's params (validate included) */
+    uf_workflow *wf = wf_load_text(yaml, NULL, &err, NULL);
+    CHECK(!wf);
+    uf_workflow_free(wf);
+    double dt = seconds() - t0;
+    fprintf(stderr, "  alias bombs refused in %.3f s\n", dt);
+    CHECK(dt < 2.0);
+    /* a few aliases of a big value are fine */
+    char ok[256];
+    snprintf(ok, sizeof ok, "a: &a [1, 2, 3]\nb: [*a, *a, *a]\n");
+    uf_error_clear(&err);
+    a = uf_arena_new();
+    CHECK(uf_ydoc_parse(ok, strlen(ok), "ok.yaml", NULL, a, &err) != NULL);
+    uf_arena_free(a);
+}
+
+static void many_anchors_and_aliases_should_stay_linear(void) {
+    size_t n = 100000, cap = n * 24 + 64, k = 0;
+    char *s = malloc(cap);
+    k += (size_t)snprintf(s + k, cap - k, "a: [");
+    for (size_t i = 0; i < n; i++) k += (size_t)snprintf(s + k, cap - k, "&a%zu %zu, ", i, i);
+    k += (size_t)snprintf(s + k, cap - k, "]\nb: [");
+    for (size_t i = 0; i < n; i++) k += (size_t)snprintf(s + k, cap - k, "*a0, ");
+    k += (size_t)snprintf(s + k, cap - k, "]\n");
+    double t0 = seconds();
+    uf_error err;
+    uf_error_clear(&err);
+    uf_arena *a = uf_arena_new();
+    CHECK(uf_ydoc_parse(s, k, "many.yaml", NULL, a, &err) != NULL);
+    double dt = seconds() - t0;
+    fprintf(stderr, "  10^5 anchors and 10^5 aliases parsed in %.3f s\n", dt);
+    CHECK(dt < 3.0);
+    uf_arena_free(a);
+    free(s);
+}
+
 int main(void) {
     UF_RUN(name_should_be_a_plain_name);
     UF_RUN(results_paths_should_have_one_owner);
+    UF_RUN(an_alias_bomb_should_fail_at_once);
+    UF_RUN(many_anchors_and_aliases_should_stay_linear);
     wf_cleanup();
     return uf_test_done();
 }
