@@ -11,6 +11,8 @@
 
 #include "engine/fs.h"
 
+#include "engine/lexpath.h"
+
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -38,7 +40,9 @@ int uf_fs_status_of_errno(int e) {
 
 /* Reports errno `e` for an operation on path: "cannot <what> 'path': <strerror>". */
 static int fs_fail(uf_error *err, int e, const char *what, const char *path) {
-    return UF_ERR(err, uf_fs_status_of_errno(e), NULL, "cannot %s '%s': %s", what, path, strerror(e));
+    char shown[128]; /* a long path would push the reason out of the message */
+    return UF_ERR(err, uf_fs_status_of_errno(e), NULL, "cannot %s '%s': %s", what, uf_text_short(path, shown, sizeof shown),
+                  strerror(e));
 }
 
 /* ------------------------------------------------------------------ paths ---- */

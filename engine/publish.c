@@ -31,6 +31,7 @@
 #include <cjson/cJSON.h>
 
 #include "engine/fs.h"
+#include "engine/lexpath.h"
 #include "engine/plan.h"
 #include "engine/planstate.h"
 #include "engine/prefetch.h"
@@ -49,50 +50,53 @@ static int inside(const char *root, const char *p) {
 }
 
 static int refuse(const char *rel, const char *what, uf_error *err) {
-    return UF_ERR(err, UF_EINVAL, NULL,
-                  "refusing to publish '%s': '%s' is a symlink that points out of the results folder", rel, what);
+    char a[128], b[128];
+    return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': '%s' is a symlink that points out of the results folder",
+                  uf_text_short(rel, a, sizeof a), uf_text_short(what, b, sizeof b));
 }
 
 /* Opens the folder rel's file goes into (creating folders), with every check. */
 static int open_dest(const char *results_dir, const char *rel, dest *d, uf_error *err) {
     d->dirfd = -1;
+    char sr[128], sp[128]; /* the path and a folder, shortened for messages (issue 16) */
+    const char *srel = uf_text_short(rel, sr, sizeof sr);
     if (!rel[0] || rel[0] == '/')
-        return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': not a path inside the results folder", rel);
+        return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': not a path inside the results folder", srel);
     int rc = uf_fs_mkdir_p(results_dir, 0777, err);
     if (rc) return rc;
     if (!realpath(results_dir, d->root))
-        return UF_ERR(err, UF_EIO, NULL, "cannot resolve '%s': %s", results_dir, strerror(errno));
+        return UF_ERR(err, UF_EIO, NULL, "cannot resolve '%s': %s", uf_text_short(results_dir, sp, sizeof sp), strerror(errno));
     snprintf(d->dir, sizeof d->dir, "%s", d->root);
     int fd = open(d->root, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd < 0) return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", d->root, strerror(errno));
+    if (fd < 0) return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", uf_text_short(d->root, sp, sizeof sp), strerror(errno));
     const char *s = rel;
     for (;;) {
         const char *slash = strchr(s, '/');
         if (!slash) break;
         char comp[NAME_MAX + 1];
         size_t len = (size_t)(slash - s);
-        if (len > NAME_MAX) { close(fd); return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' has a name too long", rel); }
+        if (len > NAME_MAX) { close(fd); return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' has a name too long", srel); }
         memcpy(comp, s, len);
         comp[len] = '\0';
         s = slash + 1;
         if (len == 0 || strcmp(comp, ".") == 0) continue;
         if (strcmp(comp, "..") == 0) {
             close(fd);
-            return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': '..' would leave the results folder", rel);
+            return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': '..' would leave the results folder", srel);
         }
         int next = openat(fd, comp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
         if (next < 0 && errno == ENOENT) {
             if (mkdirat(fd, comp, 0777) != 0 && errno != EEXIST) {
                 int e = errno;
                 close(fd);
-                return UF_ERR(err, uf_fs_status_of_errno(e), NULL, "cannot create '%s/%s': %s", d->dir, comp, strerror(e));
+                return UF_ERR(err, uf_fs_status_of_errno(e), NULL, "cannot create '%s/%s': %s", uf_text_short(d->dir, sp, sizeof sp), comp, strerror(e));
             }
             next = openat(fd, comp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
         }
         char path[PATH_MAX];
         if (snprintf(path, sizeof path, "%s/%s", d->dir, comp) >= (int)sizeof path) {
             close(fd);
-            return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' is too long", rel);
+            return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' is too long", srel);
         }
         if (next < 0 && (errno == ELOOP || errno == ENOTDIR)) {
             struct stat sb;
@@ -103,13 +107,13 @@ static int open_dest(const char *results_dir, const char *rel, dest *d, uf_error
                 snprintf(path, sizeof path, "%s", real);
             } else {
                 close(fd);
-                return UF_ERR(err, UF_EINVAL, NULL, "cannot publish '%s': '%s' is not a folder", rel, path);
+                return UF_ERR(err, UF_EINVAL, NULL, "cannot publish '%s': '%s' is not a folder", srel, uf_text_short(path, sp, sizeof sp));
             }
         }
         if (next < 0) {
             int e = errno;
             close(fd);
-            return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", path, strerror(e));
+            return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", uf_text_short(path, sp, sizeof sp), strerror(e));
         }
         close(fd);
         fd = next;
@@ -117,14 +121,14 @@ static int open_dest(const char *results_dir, const char *rel, dest *d, uf_error
     }
     if (!s[0] || strcmp(s, ".") == 0 || strcmp(s, "..") == 0) {
         close(fd);
-        return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': not a file name", rel);
+        return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': not a file name", srel);
     }
     struct stat sb;
     if (fstatat(fd, s, &sb, AT_SYMLINK_NOFOLLOW) == 0) {
         char path[PATH_MAX], real[PATH_MAX];
         if (snprintf(path, sizeof path, "%s/%s", d->dir, s) >= (int)sizeof path) {
             close(fd);
-            return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' is too long", rel);
+            return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' is too long", srel);
         }
         if (S_ISLNK(sb.st_mode) && (!realpath(path, real) || !inside(d->root, real))) {
             close(fd);
@@ -132,7 +136,7 @@ static int open_dest(const char *results_dir, const char *rel, dest *d, uf_error
         }
         if (S_ISDIR(sb.st_mode)) {
             close(fd);
-            return UF_ERR(err, UF_EINVAL, NULL, "cannot publish '%s': '%s' is a folder", rel, path);
+            return UF_ERR(err, UF_EINVAL, NULL, "cannot publish '%s': '%s' is a folder", srel, uf_text_short(path, sp, sizeof sp));
         }
     }
     d->dirfd = fd;
@@ -226,7 +230,10 @@ static int publish(const char *results_dir, const char *rel, const char *src, co
     if (fill) rc = fill(ctx, fd, tmp_path, err);
     else if (!src) rc = uf_fs_write_all(fd, data, n, tmp_path, err);
     else if (!convert) rc = copy_fd(src, fd, tmp_path, err);
-    if (close(fd) != 0 && !rc) rc = UF_ERR(err, UF_EIO, NULL, "cannot write '%s': %s", tmp_path, strerror(errno));
+    char sp[128];
+    if (close(fd) != 0 && !rc)
+        rc = UF_ERR(err, uf_fs_status_of_errno(errno), NULL, "cannot write '%s': %s", uf_text_short(tmp_path, sp, sizeof sp),
+                    strerror(errno));
     if (!rc && convert) rc = fmt->convert(src, tmp_path, ext, err);
     if (!rc) rc = replace_at(d.dirfd, tmp, d.base, d.dir, err);
     if (rc) unlinkat(d.dirfd, tmp, 0);

@@ -7,6 +7,7 @@
 #include "engine/wf_stage.h"
 
 #include <cjson/cJSON.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -181,10 +182,33 @@ static int check_publish_path(uf_stage_builder *b, const uf_port *port, const uf
     const char *ext = strrchr(base ? base + 1 : norm, '.');
     for (size_t i = 0; ext && fmt->publish_exts && fmt->publish_exts[i]; i++)
         if (strcmp(ext + 1, fmt->publish_exts[i]) == 0) return 0;
-    char list[200];
+    char list[200], shown[128];
     ext_list(fmt->publish_exts, list, sizeof list);
     return uf_ynode_fail(err, v, "expected a path ending in %s for output '%s' (a %s), got '%s'", list, port->name,
-                         port->type, v->text);
+                         port->type, uf_text_short(v->text, shown, sizeof shown));
+}
+
+/* A path the file system can take: every name at most NAME_MAX bytes, and the whole, under
+ * the results folder, shorter than PATH_MAX. */
+static int check_publish_length(uf_stage_builder *b, const uf_ynode *k, const uf_ynode *v, const char *norm,
+                                 uf_error *err) {
+    char shown[128], name[128];
+    for (const char *c = norm; *c;) {
+        size_t len = strcspn(c, "/");
+        if (len > NAME_MAX) {
+            char *comp = strndup(c, len);
+            uf_ynode_fail(err, v, "publish path for '%s' is too long: its name '%s' has %zu bytes, at most %d", k->text,
+                          comp ? uf_text_short(comp, name, sizeof name) : "?", len, NAME_MAX);
+            free(comp);
+            return UF_EINVAL;
+        }
+        c += len + (c[len] == '/');
+    }
+    size_t total = strlen(b->wf->results_dir) + 1 + strlen(norm);
+    if (total >= PATH_MAX)
+        return uf_ynode_fail(err, v, "publish path for '%s' is too long: %zu bytes with the results folder, at most %d "
+                                     "('%s')", k->text, total, PATH_MAX - 1, uf_text_short(norm, shown, sizeof shown));
+    return 0;
 }
 
 /* One publish entry: output `k` to the path in scalar `v`. */
@@ -196,12 +220,15 @@ static int add_publish(uf_stage_builder *b, uf_wf_stage *st, size_t index, const
     int r = uf_path_relative(v->text, &norm);
     if (r < 0) return oom(err);
     if (r > 0) {
+        char shown[128];
         if (v->text[0] == '/')
             return uf_ynode_fail(err, v, "publish path '%s' for '%s' must be relative to the results folder",
-                                 v->text, k->text);
-        return uf_ynode_fail(err, v, "publish path '%s' for '%s' leaves the results folder", v->text, k->text);
+                                 uf_text_short(v->text, shown, sizeof shown), k->text);
+        return uf_ynode_fail(err, v, "publish path '%s' for '%s' leaves the results folder",
+                             uf_text_short(v->text, shown, sizeof shown), k->text);
     }
-    rc = check_publish_path(b, port, v, norm, err);
+    rc = check_publish_length(b, k, v, norm, err);
+    if (!rc) rc = check_publish_path(b, port, v, norm, err);
     uf_wf_publish *p = &st->publish[st->n_publish++];
     p->port = uf_arena_strdup(b->arena, k->text);
     p->path = rc ? NULL : uf_arena_strdup(b->arena, norm);
@@ -212,9 +239,10 @@ static int add_publish(uf_stage_builder *b, uf_wf_stage *st, size_t index, const
     size_t other;
     int put = uf_strmap_put(&b->published, p->path, index, &other);
     if (put < 0) return oom(err);
+    char shown[128];
     if (put == 0)
-        return uf_ynode_fail(err, v, "publish path '%s' is already used by stage '%s'", p->path,
-                             b->wf->stages[other].id);
+        return uf_ynode_fail(err, v, "publish path '%s' is already used by stage '%s'",
+                             uf_text_short(p->path, shown, sizeof shown), b->wf->stages[other].id);
     return 0;
 }
 

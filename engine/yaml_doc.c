@@ -442,6 +442,35 @@ static int on_alias(builder *b, const yaml_event_t *ev) {
     return UF_ERR(b->err, UF_EINVAL, b->origin ? NULL : &loc, "unknown anchor '%s'", name);
 }
 
+/* When libyaml failed on a key longer than its limit of 1024 characters for a simple key:
+ * the key's length, with *at its start; else 0.  libyaml then says "could not find expected
+ * ':'" (at the key) or "mapping values are not allowed in this context" (at its ':'). */
+static size_t long_key(const yaml_parser_t *p, const char *data, size_t len, yaml_mark_t *at) {
+    if (!p->problem) return 0;
+    size_t start, colon;
+    if (p->context && !strcmp(p->context, "while scanning a simple key") &&
+        !strcmp(p->problem, "could not find expected ':'")) {
+        *at = p->context_mark;
+        start = colon = at->index;
+        while (colon < len && data[colon] != '\n' &&
+               !(data[colon] == ':' && (colon + 1 == len || data[colon + 1] == ' ' || data[colon + 1] == '\n')))
+            colon++;
+        if (colon >= len || data[colon] != ':') return 0;
+    } else if (!strcmp(p->problem, "mapping values are not allowed in this context")) {
+        colon = p->problem_mark.index;
+        if (colon >= len || data[colon] != ':') return 0;
+        start = colon - p->problem_mark.column; /* the line's start, then its indent and "- " */
+        while (start < colon && (data[start] == ' ' || ((data[start] == '-' || data[start] == '?') &&
+                                                       start + 1 < colon && data[start + 1] == ' ')))
+            start++;
+        *at = p->problem_mark;
+        at->column -= colon - start;
+    } else {
+        return 0;
+    }
+    return colon - start > 1024 ? colon - start : 0;
+}
+
 static int syntax_error(builder *b, const yaml_parser_t *p, const char *data, size_t len) {
     yaml_mark_t m = p->problem_mark;
     if (p->error == YAML_READER_ERROR) { /* only an offset: count lines up to it */
@@ -452,7 +481,13 @@ static int syntax_error(builder *b, const yaml_parser_t *p, const char *data, si
     uf_loc loc = {b->file, (int)m.line + 1, (int)m.column + 1};
     const uf_loc *where = b->origin ? NULL : &loc;
     const char *problem = p->problem ? p->problem : "unreadable input";
-    if (p->context)
+    yaml_mark_t key_at;
+    size_t key_len = p->error == YAML_READER_ERROR ? 0 : long_key(p, data, len, &key_at);
+    if (key_len) { /* libyaml's words would not say why */
+        loc = (uf_loc){b->file, (int)key_at.line + 1, (int)key_at.column + 1};
+        UF_ERR(b->err, UF_EINVAL, where, "key of %zu characters is too long: yaml allows at most 1024 in a key", key_len);
+        uf_error_hint(b->err, "shorten it (stage ids, params and vars are short names, e.g. 'cmcf')");
+    } else if (p->context)
         UF_ERR(b->err, UF_EINVAL, where, "invalid yaml: %s (%s at line %d)", problem, p->context,
                (int)p->context_mark.line + 1);
     else

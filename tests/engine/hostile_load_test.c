@@ -198,11 +198,44 @@ static void many_anchors_and_aliases_should_stay_linear(void) {
     free(s);
 }
 
+static void long_keys_and_paths_should_say_what_is_wrong(void) {
+    size_t n = 5000;
+    char *yaml = malloc(n + 512), *id = malloc(n + 1);
+    memset(id, 's', n);
+    id[n] = '\0';
+    snprintf(yaml, n + 512, "stages:\n  %s:\n    run: read_mesh\n", id);
+    uf_error err;
+    uf_workflow *wf = wf_load_text(yaml, NULL, &err, NULL);
+    CHECK(!wf);
+    CHECK_STR(err.msg, "key of 5000 characters is too long: yaml allows at most 1024 in a key");
+    CHECK_INT(err.where.line, 2);
+    CHECK_INT(err.where.col, 3);
+    uf_workflow_free(wf);
+    /* a publish path too long: the reason comes before the message is cut */
+    snprintf(yaml, n + 512, "%s    publish: {mesh: %.*s.obj}\n", kSurface, (int)(n - 4), id);
+    wf = wf_load_text(yaml, NULL, &err, NULL);
+    CHECK(!wf);
+    CHECK(strstr(err.msg, "is too long") != NULL);
+    uf_workflow_free(wf);
+    char path[600];
+    memset(path, 'd', 300);
+    memcpy(path + 300, "/x.obj", 7);
+    snprintf(yaml, n + 512, "%s    publish: {mesh: %s}\n", kSurface, path);
+    wf = wf_load_text(yaml, NULL, &err, NULL);
+    CHECK(!wf);
+    CHECK(strstr(err.msg, "is too long") != NULL);
+    CHECK(strstr(err.msg, "...") != NULL);
+    uf_workflow_free(wf);
+    free(yaml);
+    free(id);
+}
+
 int main(void) {
     UF_RUN(name_should_be_a_plain_name);
     UF_RUN(results_paths_should_have_one_owner);
     UF_RUN(an_alias_bomb_should_fail_at_once);
     UF_RUN(many_anchors_and_aliases_should_stay_linear);
+    UF_RUN(long_keys_and_paths_should_say_what_is_wrong);
     wf_cleanup();
     return uf_test_done();
 }
