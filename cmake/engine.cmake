@@ -70,3 +70,5 @@ uf_add_test(prefetch_test SOURCES tests/engine/prefetch_test.c LIBS uf_test_stag
 uf_add_test(provenance_test SOURCES tests/engine/provenance_test.c LIBS uf_test_stages)
 uf_add_test(yaml_memo_test SOURCES tests/engine/yaml_memo_test.c LIBS uf_test_stages)
 add_dependencies(cli_test uf_test_cli)
+uf_add_test(hostile_run_test SOURCES tests/engine/hostile_run_test.c LIBS uf_test_stages)
+add_dependencies(hostile_run_test uf_test_cli)

@@ -2,6 +2,7 @@
  * their options and help texts, and the mapping from errors to exit statuses. */
 #include "engine/cli.h"
 
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -210,6 +211,10 @@ static int cmd_run(int argc, char **argv, const uf_registry *reg, const uf_lib_v
     /* a big workflow (some 600 stages and more): its no-op rerun is mostly fresh memory */
     struct stat sb;
     if (ro.workflow && stat(ro.workflow, &sb) == 0 && sb.st_size >= (64 << 10)) ro.heap_tuned = uf_heap_prepare((size_t)64 << 20);
+    /* a reader that goes away (`run ... | head -1`) must not kill the run before its
+     * provenance: writes then fail with EPIPE, and the executor, which keeps SIGPIPE
+     * blocked while stages run, still reads it and cancels (exec.c) */
+    signal(SIGPIPE, SIG_IGN);
     uf_error err;
     uf_error_clear(&err);
     int rc = uf_run(&ro, reg, &err);

@@ -1,6 +1,7 @@
 /* engine/exec.c: the local executor (see exec.h).
  *
- * One loop, no threads: signals (SIGCHLD, SIGINT, SIGTERM) arrive on a signalfd, so the
+ * One loop, no threads: signals (SIGCHLD, and SIGINT, SIGTERM, SIGHUP and SIGPIPE, which all
+ * cancel the run) arrive on a signalfd, so the
  * engine keeps no global flag; children's progress arrives on pipes; poll(2) waits on
  * both with a timeout set by the nearest stage deadline.  Each pass over the topological
  * order decides every stage whose inputs are known, so the number of passes is bounded by
@@ -172,7 +173,7 @@ static int decide(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
         if (hit) {
             restore_hit(st, r, a);
             if (o->progress && !o->dry_run) uf_progress_cached(o->progress, st->id, st->def->name);
-            return 1;
+                return 1;
         }
     }
     cJSON *prev = uf_pstate_explain(pe); /* parsed only for a stage that runs */
@@ -286,7 +287,7 @@ static int launch(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
             if (hit < 0) return hit;
             restore_hit(st, r, a);
             if (o->progress) uf_progress_cached(o->progress, st->id, st->def->name);
-            sched_done(s, res, i);
+                sched_done(s, res, i);
             return 1;
         }
     }
@@ -316,10 +317,11 @@ typedef struct exec_loop {
     struct pollfd *pfds; /* sfd and each running child's pipe */
     sched s;
     int rc, failed, cancelling, running;
+    int cancel_sig;      /* the signal that cancelled the run */
     double kill_at;      /* when cancelling: SIGKILL for children still running */
 } exec_loop;
 
-/* Blocks SIGCHLD, SIGINT and SIGTERM into a signalfd and allocates the slots and the
+/* Blocks SIGCHLD and the cancelling signals into a signalfd and allocates the slots and the
  * scheduler; on failure L->rc says why (and exec_cleanup still undoes what was done). */
 static int exec_setup(exec_loop *L, uf_cache *c, const uf_workflow *wf, uf_stage_result *res,
                       const uf_exec_opts *o, uf_error *err) {
@@ -331,6 +333,9 @@ static int exec_setup(exec_loop *L, uf_cache *c, const uf_workflow *wf, uf_stage
     sigaddset(&L->mask, SIGCHLD);
     sigaddset(&L->mask, SIGINT);
     sigaddset(&L->mask, SIGTERM);
+    sigaddset(&L->mask, SIGHUP);  /* the terminal closed */
+    sigaddset(&L->mask, SIGPIPE); /* `run ... 2>&1 | head -1`: the reader left (a blocked SIGPIPE is
+                                     queued even when ignored, and the write gets EPIPE) */
     sigprocmask(SIG_BLOCK, &L->mask, &L->old);
     L->sfd = signalfd(-1, &L->mask, SFD_CLOEXEC | SFD_NONBLOCK);
     L->kids = calloc((size_t)L->jobs, sizeof *L->kids);
@@ -419,13 +424,16 @@ static int wait_for_event(exec_loop *L) {
     return 0;
 }
 
-/* Drains the signalfd: the first SIGINT or SIGTERM cancels — SIGTERM to every child now,
- * SIGKILL after the grace period (reap).  SIGCHLD needs nothing: reap polls every child. */
+/* Drains the signalfd: the first SIGINT, SIGTERM, SIGHUP or SIGPIPE cancels — SIGTERM to
+ * every child now, SIGKILL after the grace period (reap).  SIGCHLD needs nothing: reap polls
+ * every child. */
 static void take_signals(exec_loop *L) {
     struct signalfd_siginfo si;
     while (read(L->sfd, &si, sizeof si) == (ssize_t)sizeof si) {
-        if ((si.ssi_signo == SIGINT || si.ssi_signo == SIGTERM) && !L->cancelling) {
+        int sig = (int)si.ssi_signo;
+        if ((sig == SIGINT || sig == SIGTERM || sig == SIGHUP || sig == SIGPIPE) && !L->cancelling) {
             L->cancelling = 1;
+            L->cancel_sig = sig;
             L->kill_at = uf_mono_now() + L->grace;
             for (int j = 0; j < L->jobs; j++)
                 if (L->kids[j].pid > 0) kill(L->kids[j].pid, SIGTERM);
@@ -474,13 +482,20 @@ static int exec_cleanup(exec_loop *L) {
         }
     }
     if (L->o->progress) uf_progress_end(L->o->progress);
-    if (L->sfd >= 0) close(L->sfd);
+    if (L->sfd >= 0) {
+        struct signalfd_siginfo si; /* a SIGPIPE of the last lines: read, not delivered on unblocking */
+        while (read(L->sfd, &si, sizeof si) == (ssize_t)sizeof si) {}
+        close(L->sfd);
+    }
     sigprocmask(SIG_SETMASK, &L->old, NULL);
     sched_free(&L->s);
     free(L->kids);
     free(L->pfds);
     if (L->rc) return L->rc;
-    if (L->cancelling) return UF_ERR(L->err, UF_ECANCEL, NULL, "cancelled");
+    char sig[32];
+    if (L->cancelling)
+        return UF_ERR(L->err, UF_ECANCEL, NULL, "cancelled (%s%s)", uf_signal_name(L->cancel_sig, sig, sizeof sig),
+                      L->cancel_sig == SIGHUP ? ": the terminal closed" : L->cancel_sig == SIGPIPE ? ": the output closed" : "");
     return L->failed ? UF_ESTAGE : 0;
 }
 

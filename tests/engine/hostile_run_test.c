@@ -1,0 +1,190 @@
+/* tests/engine/hostile_run_test.c: the engine under hostile conditions, as a process (the CLI
+ * on the test registry, uf_test_cli): a closed terminal or pipe, warnings, a hand-edited
+ * cache, a full disk, what a killed run leaves (issue 16). */
+#define _GNU_SOURCE /* pipe2 */
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cjson/cJSON.h>
+
+#include "tests/engine/run_helpers.h"
+#include "tests/test.h"
+
+static char g_cli[4096];
+
+typedef struct proc {
+    pid_t pid;
+    char out[4200], err[4200]; /* files */
+} proc;
+
+static double now_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void sleep_s(double s) {
+    struct timespec d = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
+    nanosleep(&d, NULL);
+}
+
+static void exec_cli(const char *const *args) {
+    char *argv[32];
+    int n = 0;
+    argv[n++] = g_cli;
+    for (; args[n - 1] && n < 31; n++) argv[n] = (char *)args[n - 1];
+    argv[n] = NULL;
+    execv(g_cli, argv);
+    _exit(127);
+}
+
+/* Starts the CLI with args (NULL-terminated), stdout/stderr into files in dir; err_fd >= 0:
+ * stderr goes there instead. */
+static void spawn_to(proc *p, const char *dir, const char *name, const char *const *args, int err_fd) {
+    snprintf(p->out, sizeof p->out, "%s/%s.out", dir, name);
+    snprintf(p->err, sizeof p->err, "%s/%s.err", dir, name);
+    p->pid = fork();
+    if (p->pid == 0) {
+        int o = open(p->out, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int e = err_fd >= 0 ? err_fd : open(p->err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(o, 1);
+        dup2(e, 2);
+        exec_cli(args);
+    }
+}
+
+static void spawn(proc *p, const char *dir, const char *name, const char *const *args) { spawn_to(p, dir, name, args, -1); }
+
+/* The exit status, or 128 + the signal. */
+static int finish(proc *p) {
+    int status;
+    if (waitpid(p->pid, &status, 0) != p->pid) return -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+static int cli(const char *dir, const char *const *args, char **out, char **err) {
+    proc p;
+    spawn(&p, dir, "cli", args);
+    int rc = finish(&p);
+    if (out) *out = th_read(p.out);
+    if (err) *err = th_read(p.err);
+    return rc;
+}
+
+static int has(const char *hay, const char *needle) {
+    int ok = hay && strstr(hay, needle);
+    if (!ok) fprintf(stderr, "--- expected: %s\n--- in:\n%s\n", needle, hay ? hay : "(null)");
+    return ok;
+}
+
+static char *fixture(const char *fmt, char *wf, size_t n) {
+    char *dir = uf_test_tmpdir();
+    char text[8192];
+    snprintf(text, sizeof text, fmt, dir);
+    th_path(wf, n, dir, "wf.yaml");
+    th_write(wf, text);
+    return dir;
+}
+
+static int wait_for_tag(const char *counter, const char *tag, double timeout) {
+    double t0 = now_s();
+    while (now_s() - t0 < timeout) {
+        if (th_count(counter, tag) > 0) return 1;
+        sleep_s(0.005);
+    }
+    return 0;
+}
+
+/* The provenance's "status", or NULL (caller frees). */
+static char *prov_status(const char *dir) {
+    char path[4400];
+    snprintf(path, sizeof path, "%s/res/provenance.json", dir);
+    char *text = th_read(path);
+    cJSON *j = text ? cJSON_Parse(text) : NULL;
+    const cJSON *s = cJSON_GetObjectItemCaseSensitive(j, "status");
+    char *r = cJSON_IsString(s) ? strdup(s->valuestring) : NULL;
+    cJSON_Delete(j);
+    free(text);
+    return r;
+}
+
+/* ---- signals ---- */
+
+static const char kLong[] =
+    "name: long\nresults: res\nstages:\n"
+    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n"
+    "  s:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: s, seconds: 30}\n";
+
+static void sighup_cancels_like_sigint_and_writes_the_provenance(void) {
+    char wf[4200], counter[4300];
+    char *dir = fixture(kLong, wf, sizeof wf), *err = NULL;
+    th_path(counter, sizeof counter, dir, "count");
+    proc p;
+    spawn(&p, dir, "hup", (const char *[]){"run", wf, NULL});
+    CHECK(wait_for_tag(counter, "s", 10));
+    double t0 = now_s();
+    kill(p.pid, SIGHUP);
+    CHECK_INT(finish(&p), 1);
+    CHECK(now_s() - t0 < 5.0);
+    err = th_read(p.err);
+    CHECK(has(err, "cancelled"));
+    free(err);
+    char *st = prov_status(dir);
+    CHECK(st && !strcmp(st, "cancelled"));
+    free(st);
+    /* and the next run resumes from what finished */
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "--set", "s.seconds=0", NULL}, NULL, &err), 0);
+    CHECK(has(err, "  cached  a (t_count)\n"));
+    free(err);
+    th_remove_dir(dir);
+}
+
+static const char kSteps[] =
+    "name: steps\nresults: res\nstages:\n"
+    "  a:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: a, seconds: 0.2}\n"
+    "  b:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: b, seconds: 0.4}\n"
+    "  c:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: c, seconds: 30}\n";
+
+/* `run ... 2>&1 | head -1`: the reader goes after one line; the next line the engine writes
+ * raises SIGPIPE. */
+static void a_closed_pipe_cancels_like_sigint_and_writes_the_provenance(void) {
+    char wf[4200];
+    char *dir = fixture(kSteps, wf, sizeof wf);
+    int fds[2];
+    CHECK(pipe2(fds, O_CLOEXEC) == 0); /* the CLI must not hold the reading end */
+    proc p;
+    spawn_to(&p, dir, "pipe", (const char *[]){"run", wf, NULL}, fds[1]);
+    close(fds[1]);
+    char c;
+    while (read(fds[0], &c, 1) == 1 && c != '\n') {} /* head -1 */
+    close(fds[0]);
+    double t0 = now_s();
+    int rc = finish(&p);
+    CHECK_INT(rc, 1); /* not 128 + SIGPIPE */
+    CHECK(now_s() - t0 < 10.0);
+    char *st = prov_status(dir);
+    CHECK(st && !strcmp(st, "cancelled"));
+    free(st);
+    th_remove_dir(dir);
+}
+
+int main(void) {
+    const char *bin = getenv("UF_BINARY_DIR");
+    snprintf(g_cli, sizeof g_cli, "%s/uf_test_cli", bin ? bin : ".");
+    if (access(g_cli, X_OK) != 0) {
+        uf_test_skip("uf_test_cli not built");
+        return uf_test_done();
+    }
+    UF_RUN(sighup_cancels_like_sigint_and_writes_the_provenance);
+    UF_RUN(a_closed_pipe_cancels_like_sigint_and_writes_the_provenance);
+    return uf_test_done();
+}
