@@ -142,6 +142,17 @@ static void restore_from_state(const uf_wf_stage *st, uf_stage_result *r, const 
     r->peak_rss_kb = pe->peak_rss_kb;
 }
 
+void uf_exec_say_warnings(const uf_exec_opts *o, const char *id, const uf_stage_result *r) {
+    if (!o->progress || o->dry_run) return;
+    cJSON *parsed = NULL;
+    const cJSON *w = r->warnings;
+    if (!w && r->warnings_json && r->warnings_len > 2) /* "[]" on most hits: nothing to parse */
+        w = parsed = cJSON_ParseWithLength(r->warnings_json, r->warnings_len);
+    for (const cJSON *e = cJSON_IsArray(w) ? w->child : NULL; e; e = e->next)
+        if (cJSON_IsString(e)) uf_progress_warning(o->progress, id, e->valuestring);
+    cJSON_Delete(parsed);
+}
+
 /* ---- the loop ---- */
 
 /* Computes the key and looks it up; returns 1 when decided (hit, or key failure), 0 when
@@ -164,6 +175,7 @@ static int decide(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
     if (!r->forced && state_hit(c, st, &r->key, pe)) {
         restore_from_state(st, r, pe);
         if (o->progress && !o->dry_run) uf_progress_cached(o->progress, st->id, st->def->name);
+        uf_exec_say_warnings(o, st->id, r);
         return 1;
     }
     if (!r->forced) {
@@ -173,7 +185,8 @@ static int decide(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
         if (hit) {
             restore_hit(st, r, a);
             if (o->progress && !o->dry_run) uf_progress_cached(o->progress, st->id, st->def->name);
-                return 1;
+            uf_exec_say_warnings(o, st->id, r);
+            return 1;
         }
     }
     cJSON *prev = uf_pstate_explain(pe); /* parsed only for a stage that runs */
@@ -287,7 +300,8 @@ static int launch(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
             if (hit < 0) return hit;
             restore_hit(st, r, a);
             if (o->progress) uf_progress_cached(o->progress, st->id, st->def->name);
-                sched_done(s, res, i);
+            uf_exec_say_warnings(o, st->id, r);
+            sched_done(s, res, i);
             return 1;
         }
     }

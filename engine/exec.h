@@ -97,6 +97,10 @@ int uf_exec_select(const uf_workflow *wf, uf_stage_result *res, const char *cons
 int uf_exec_run(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, const uf_exec_opts *o,
                 uf_error *err);
 
+/* Prints each of r's warnings (its cJSON array, or the plan state's text) as a line of
+ * o->progress after the stage's own line; nothing on a dry run. */
+void uf_exec_say_warnings(const uf_exec_opts *o, const char *id, const uf_stage_result *r);
+
 /* "SIGSEGV" for 11, "signal 42" style fallback written into buf otherwise. */
 const char *uf_signal_name(int sig, char *buf, size_t n);
 

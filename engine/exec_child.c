@@ -280,6 +280,7 @@ static void settle(const uf_wf_stage *st, uf_stage_result *r, int cancelling, co
     } else {
         r->outcome = UF_OUT_RAN;
         if (o->progress) uf_progress_ran(o->progress, st->id, st->def->name, r->wall_s);
+        uf_exec_say_warnings(o, st->id, r);
     }
 }
 

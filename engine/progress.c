@@ -117,6 +117,12 @@ void uf_progress_explain(uf_progress_sink *p, const char *id, const char *reason
     line(p, id, t, 1);
 }
 
+void uf_progress_warning(uf_progress_sink *p, const char *id, const char *text) {
+    char t[1200];
+    snprintf(t, sizeof t, "  warning %s: %s\n", id, text);
+    line(p, id, t, 1);
+}
+
 void uf_progress_started(uf_progress_sink *p, const char *id) {
     (void)id;
     uf_progress_flush(p); /* a stage that takes a while: show what came before it */

@@ -4,6 +4,8 @@
  *     "  ran     surface (read_mesh) in 0.12 s"
  *     "  FAILED  cmcf: killed by signal 11 (SIGSEGV)"
  *     "  skipped uv: upstream 'cmcf' failed"
+ *     "  warning cmcf: the flow went non-finite at iteration 2"   (each warning of a stage
+ *                                                                 that ran or hit)
  *     "  explain cmcf: param 'delta' changed 1e-4 → 5e-4"      (with --explain)
  *
  * When the stream is a terminal, stages that call uf_progress get a live bar on the last
@@ -36,6 +38,7 @@ void uf_progress_ran(uf_progress_sink *p, const char *id, const char *stage, dou
 void uf_progress_failed(uf_progress_sink *p, const char *id, const char *reason);
 void uf_progress_skipped(uf_progress_sink *p, const char *id, const char *reason);
 void uf_progress_explain(uf_progress_sink *p, const char *id, const char *reason);
+void uf_progress_warning(uf_progress_sink *p, const char *id, const char *text);
 /* A stage's progress (0..1); shown only on a terminal. */
 void uf_progress_update(uf_progress_sink *p, const char *id, double fraction);
 /* Writes the batched lines (done by every function but _cached; call before anything else

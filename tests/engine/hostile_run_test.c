@@ -177,6 +177,25 @@ static void a_closed_pipe_cancels_like_sigint_and_writes_the_provenance(void) {
     th_remove_dir(dir);
 }
 
+/* ---- warnings ---- */
+
+static const char kWarn[] =
+    "name: warn\nresults: res\nstages:\n"
+    "  neg:\n    run: t_count\n    params: {counter: %1$s/count, tag: neg, value: -2}\n";
+
+static void warnings_print_on_the_console_with_the_stage(void) {
+    char wf[4200];
+    char *dir = fixture(kWarn, wf, sizeof wf), *err = NULL;
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, &err), 0);
+    CHECK(has(err, "  warning neg: value -2 is negative\n"));
+    free(err);
+    /* a hit says it again: the result still carries it */
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, &err), 0);
+    CHECK(has(err, "  cached  neg (t_count)\n  warning neg: value -2 is negative\n"));
+    free(err);
+    th_remove_dir(dir);
+}
+
 int main(void) {
     const char *bin = getenv("UF_BINARY_DIR");
     snprintf(g_cli, sizeof g_cli, "%s/uf_test_cli", bin ? bin : ".");
@@ -186,5 +205,6 @@ int main(void) {
     }
     UF_RUN(sighup_cancels_like_sigint_and_writes_the_provenance);
     UF_RUN(a_closed_pipe_cancels_like_sigint_and_writes_the_provenance);
+    UF_RUN(warnings_print_on_the_console_with_the_stage);
     return uf_test_done();
 }
