@@ -33,6 +33,22 @@ static void close_fds_from(int lowfd) {
     for (int fd = lowfd; fd < 1024; fd++) close(fd);
 }
 
+/* In the child, when the result file cannot be written (a full cache disk): the reason, and
+ * the stage's own error if it had one, as a "!" line on the progress pipe, so the engine
+ * says more than "exited with status 124". */
+static void say_why(int pfd, const uf_error *werr, const uf_error *stage_err) {
+    char line[UF_FAILURE_MAX], a[UF_FAILURE_MAX], b[UF_FAILURE_MAX];
+    uf_error_one_line(werr, a, sizeof a);
+    if (stage_err) uf_error_one_line(stage_err, b, sizeof b);
+    int n = snprintf(line, sizeof line - 1, "!%s%s%s", a, stage_err ? "; the stage's error: " : "", stage_err ? b : "");
+    if (n < 0) return;
+    if ((size_t)n > sizeof line - 2) n = (int)sizeof line - 2;
+    line[n++] = '\n';
+    fcntl(pfd, F_SETFL, 0); /* blocking, so the line is not lost to a full pipe */
+    ssize_t w = write(pfd, line, (size_t)n);
+    (void)w;
+}
+
 /* In the child: never returns. */
 static void child_main(const uf_workflow *wf, uf_stage_result *res, size_t i, uf_child *ch,
                        uf_cache *c, int sfd, const sigset_t *blocked) {
@@ -74,6 +90,7 @@ static void child_main(const uf_workflow *wf, uf_stage_result *res, size_t i, uf
     uf_error_clear(&werr);
     int wrc = uf_stage_ctx_write_result(&sc, rc, &e, ch->result_path, &werr);
     fflush(NULL);
+    if (wrc != 0) say_why(pfd, &werr, rc ? &e : NULL);
     _exit(wrc != 0 ? 124 : rc == 0 ? 0 : 3);
 }
 
@@ -184,6 +201,7 @@ static void judge_exit(const uf_wf_stage *st, uf_stage_result *r, const uf_child
                      uf_signal_name(s, sig, sizeof sig), s == SIGKILL ? "; out of memory?" : "");
     } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
         if (have_result && !ok) uf_error_one_line(se, r->failure, UF_FAILURE_MAX);
+        else if (ch->why[0]) snprintf(r->failure, UF_FAILURE_MAX, "%s", ch->why);
         else snprintf(r->failure, UF_FAILURE_MAX, "exited with status %d", WEXITSTATUS(status));
     } else if (!have_result || !ok) {
         snprintf(r->failure, UF_FAILURE_MAX, "exited without a result");
@@ -322,7 +340,8 @@ void uf_child_read_progress(const uf_workflow *wf, uf_child *ch, const uf_exec_o
         double last = -1;
         while ((nl = strchr(start, '\n'))) {
             *nl = '\0';
-            last = strtod(start, NULL);
+            if (start[0] == '!') snprintf(ch->why, sizeof ch->why, "%s", start + 1);
+            else last = strtod(start, NULL);
             start = nl + 1;
         }
         ch->plen = strlen(start);

@@ -26,8 +26,9 @@ typedef struct uf_child {
     char *dir;           /* private folder under the cache's tmp/, removed afterwards */
     char *result_path, *scratch;
     char **out_tmp;      /* per output of the stage definition */
-    char pbuf[64];
+    char pbuf[1024];     /* the pipe's unfinished line: progress ("0.25") or "!<why>" */
     size_t plen;
+    char why[UF_FAILURE_MAX]; /* what the child said before exiting 124 (no result file) */
 } uf_child;
 
 int uf_child_start(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size_t i,

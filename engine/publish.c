@@ -25,6 +25,7 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -200,6 +201,21 @@ static int replace_at(int dirfd, const char *tmp, const char *base, const char *
     return 0;
 }
 
+/* A write that failed on a full disk without saying so (a converter's "cannot write 'x.obj'"):
+ * the reason goes first, before the message, and the status becomes UF_ENOSPC. */
+static void say_if_full(int dirfd, const char *dir, uf_error *err) {
+    struct statvfs v;
+    if (err->code == UF_OK || strstr(err->msg, "No space left") || fstatvfs(dirfd, &v) != 0) return;
+    if (v.f_bavail > 0 && v.f_favail > 0) return;
+    char msg[sizeof err->msg + 200], shown[128];
+    int n = snprintf(msg, sizeof msg, "no space left on device in '%s': %s", uf_text_short(dir, shown, sizeof shown),
+                     err->msg);
+    if (n >= (int)sizeof err->msg) n = (int)sizeof err->msg - 1;
+    memcpy(err->msg, msg, (size_t)n);
+    err->msg[n] = '\0';
+    err->code = UF_ENOSPC;
+}
+
 /* Writes either a copy/conversion of src or the bytes (src NULL) to rel. */
 /* ... or what fill(ctx, fd) writes (src and data NULL). */
 static int publish(const char *results_dir, const char *rel, const char *src, const uf_format *fmt,
@@ -236,7 +252,11 @@ static int publish(const char *results_dir, const char *rel, const char *src, co
                     strerror(errno));
     if (!rc && convert) rc = fmt->convert(src, tmp_path, ext, err);
     if (!rc) rc = replace_at(d.dirfd, tmp, d.base, d.dir, err);
-    if (rc) unlinkat(d.dirfd, tmp, 0);
+    if (rc) {
+        unlinkat(d.dirfd, tmp, 0);
+        say_if_full(d.dirfd, d.dir, err);
+        rc = err->code;
+    }
     close(d.dirfd);
     if (rc) uf_error_context(err, "while publishing '%s'", rel);
     return rc;

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -196,6 +197,85 @@ static void warnings_print_on_the_console_with_the_stage(void) {
     th_remove_dir(dir);
 }
 
+/* ---- a full disk ---- */
+
+/* Mounts a small tmpfs at path (root only); 1 when mounted. */
+static int mount_small(const char *path) {
+    char cmd[4400];
+    snprintf(cmd, sizeof cmd, "mount -t tmpfs -o size=256k tmpfs '%s' 2>/dev/null", path);
+    return system(cmd) == 0;
+}
+
+static void unmount(const char *path) {
+    char cmd[4400];
+    snprintf(cmd, sizeof cmd, "umount '%s'", path);
+    if (system(cmd) != 0) fprintf(stderr, "could not unmount %s\n", path);
+}
+
+/* Fills the file system of folder dir to the last byte. */
+static void fill(const char *dir) {
+    char path[4400], block[4096];
+    memset(block, 'x', sizeof block);
+    snprintf(path, sizeof path, "%s/fill", dir);
+    int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    while (fd >= 0 && write(fd, block, sizeof block) > 0) {}
+    while (fd >= 0 && write(fd, block, 1) > 0) {}
+    if (fd >= 0) close(fd);
+}
+
+static const char kFull[] =
+    "name: full\nresults: res\nstages:\n"
+    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n    publish: {out: a.up}\n";
+
+static void a_full_disk_says_no_space_left_and_where(void) {
+    char wf[4200], res[4300], cache[4300];
+    char *dir = fixture(kFull, wf, sizeof wf), *err = NULL;
+    th_path(res, sizeof res, dir, "res");
+    th_path(cache, sizeof cache, dir, ".unwrapflow");
+    mkdir(res, 0755);
+    mkdir(cache, 0755);
+    if (!mount_small(res)) {
+        /* no tmpfs: a file-size limit (EFBIG) stands in for the cache disk; the results
+         * disk's check needs a full file system */
+        CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, NULL), 0);
+        proc p;
+        snprintf(p.err, sizeof p.err, "%s/fsize.err", dir);
+        if ((p.pid = fork()) == 0) {
+            int e = open(p.err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            dup2(e, 2);
+            struct rlimit lim = {1, 1};
+            signal(SIGXFSZ, SIG_IGN);
+            setrlimit(RLIMIT_FSIZE, &lim);
+            exec_cli((const char *[]){"run", wf, "--force-all", NULL});
+        }
+        CHECK_INT(finish(&p), 1);
+        err = th_read(p.err);
+        CHECK(has(err, "/result.json': File too large"));
+        free(err);
+        uf_test_skip("a full results disk needs a small tmpfs (mount as root): checked the cache with a file-size "
+                     "limit only");
+        th_remove_dir(dir);
+        return;
+    }
+    /* the results disk: the converter says only "cannot write", the engine adds why */
+    fill(res);
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, &err), 1);
+    CHECK(has(err, "while publishing 'a.up': no space left on device in '"));
+    CHECK(has(err, "/res': cannot write '"));
+    free(err);
+    unmount(res);
+    /* the cache disk: the stage's result cannot be written */
+    CHECK(mount_small(cache));
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, NULL), 0);
+    fill(cache);
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "--force-all", NULL}, NULL, &err), 1);
+    CHECK(has(err, "  FAILED  a: cannot write '"));
+    CHECK(has(err, "/result.json': No space left on device"));
+    free(err);
+    unmount(cache);
+    th_remove_dir(dir);
+}
+
 int main(void) {
     const char *bin = getenv("UF_BINARY_DIR");
     snprintf(g_cli, sizeof g_cli, "%s/uf_test_cli", bin ? bin : ".");
@@ -206,5 +286,6 @@ int main(void) {
     UF_RUN(sighup_cancels_like_sigint_and_writes_the_provenance);
     UF_RUN(a_closed_pipe_cancels_like_sigint_and_writes_the_provenance);
     UF_RUN(warnings_print_on_the_console_with_the_stage);
+    UF_RUN(a_full_disk_says_no_space_left_and_where);
     return uf_test_done();
 }

@@ -182,7 +182,8 @@ static int upper(const char *src, const char *dst, const char *ext, uf_error *er
     int ch;
     while ((ch = fgetc(in)) != EOF) fputc(toupper(ch), out);
     fclose(in);
-    fclose(out);
+    /* as converters often do: the path, not the reason (the engine adds it, publish.c) */
+    if (fclose(out) != 0) return UF_ERR(err, UF_EIO, NULL, "cannot write '%s'", dst);
     return 0;
 }
 
