@@ -6,6 +6,7 @@ uf_add_library(uf_engine
   SOURCES
     engine/cache.c
     engine/cache_gc.c
+    engine/cache_tmp.c
     engine/cli.c
     engine/clock.c
     engine/exec.c

@@ -150,7 +150,7 @@ uf_cache *uf_cache_open(const char *dir, uf_error *err) {
         UF_ERR(err, UF_ENOMEM, NULL, "out of memory opening cache '%s'", dir);
         return NULL;
     }
-    c->lock_fd = c->objects_fd = -1;
+    c->lock_fd = c->objects_fd = c->tmp_lock = -1;
     c->flags = UF_FS_DURABLE;
     size_t n = strlen(c->dir);
     while (n > 1 && c->dir[n - 1] == '/') c->dir[--n] = '\0';
@@ -175,6 +175,7 @@ uf_cache *uf_cache_open(const char *dir, uf_error *err) {
 
 void uf_cache_close(uf_cache *c) {
     if (!c) return;
+    uf_cache_tmp_close_(c); /* before the shared lock goes: gc may run once it has */
     if (c->lock_fd >= 0) close(c->lock_fd);
     if (c->objects_fd >= 0) close(c->objects_fd);
     free(c->memo);
@@ -208,15 +209,6 @@ int uf_cache_has_object(const uf_cache *c, const uf_hash *h) {
     }
     uf_cache_object_path(c, h, path, sizeof path);
     return access(path, F_OK) == 0;
-}
-
-char *uf_cache_tmp_path(uf_cache *c, const char *suffix, uf_error *err) {
-    char dir[UF_CACHE_PATH], *path = NULL;
-    if (uf_cache_path_(c, dir, "tmp", err)) return NULL;
-    int fd = uf_fs_open_tmp(dir, "", suffix, &path, err);
-    if (fd < 0) return NULL;
-    close(fd);
-    return path;
 }
 
 /* 1 when path lies under c's tmp/ folder (so a failed put may remove it). */
@@ -291,7 +283,7 @@ static cJSON *read_json(const char *path, uf_error *err) {
 /* Writes v as canonical JSON plus a newline to path, atomically through tmp/. */
 static int write_json(uf_cache *c, const char *path, const cJSON *v, uf_error *err) {
     char tmpdir[UF_CACHE_PATH];
-    int rc = uf_cache_path_(c, tmpdir, "tmp", err);
+    int rc = uf_cache_tmp_dir_(c, tmpdir, err);
     if (rc) return rc;
     char *text = uf_json_canonical(v);
     if (!text) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory writing '%s'", path);
@@ -392,7 +384,7 @@ int uf_cache_write_state_text(uf_cache *c, const char *name, const char *text, s
     int rc = check_state_name(name, err);
     if (rc) return rc;
     snprintf(rel, sizeof rel, "state/%s", name);
-    if ((rc = uf_cache_path_(c, path, rel, err)) || (rc = uf_cache_path_(c, tmpdir, "tmp", err))) return rc;
+    if ((rc = uf_cache_path_(c, path, rel, err)) || (rc = uf_cache_tmp_dir_(c, tmpdir, err))) return rc;
     char *slash = strrchr(path, '/');
     *slash = '\0';
     rc = uf_fs_mkdir_p(path, 0777, err);

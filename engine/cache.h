@@ -15,7 +15,11 @@
  *     state/libraries.tsv         the linked libraries' versions, with the identity of every
  *                                 file loaded when they were asked (stages/lazy.c)
  *     memo                        (dev, inode, size, mtime_ns) -> SHA-256 of input files
- *     tmp/                        files being written; never referenced by name elsewhere
+ *     tmp/run-XXXXXX/             files being written by one open handle (and its stages'
+ *                                 folders); never referenced by name elsewhere
+ *     tmp/run-XXXXXX.lock         flock()ed by that handle while open: one that can be taken
+ *                                 marks the folder of a handle that is gone (cache_tmp.c),
+ *                                 removed by the next handle that needs tmp/ and by gc
  *
  * Crash safety: every file is written under tmp/ and rename(2)d into place after fsync, so
  * a SIGKILL at any instant leaves either the old state or the new one, never a partial
@@ -81,9 +85,10 @@ int uf_cache_has_object(const uf_cache *c, const uf_hash *h);
  * is borrowed and must outlive its use here. */
 typedef int (*uf_cache_known_fn)(void *ctx, const uf_hash *h);
 void uf_cache_set_known(uf_cache *c, uf_cache_known_fn fn, void *ctx);
-/* A fresh unique path under tmp/ ending in `suffix` (e.g. ".ply"); the file exists, empty,
- * so the name is reserved (open it with O_TRUNC, or replace it); caller frees the string
- * and, if it never puts the file, unlinks it (gc removes tmp/ files older than an hour). */
+/* A fresh unique path in this handle's folder under tmp/ ending in `suffix` (e.g. ".ply");
+ * the file exists, empty, so the name is reserved (open it with O_TRUNC, or replace it);
+ * caller frees the string and, if it never puts the file, unlinks it (the folder goes when
+ * the handle closes, or after a crash when the next handle needs tmp/, or at gc). */
 char *uf_cache_tmp_path(uf_cache *c, const char *suffix, uf_error *err);
 /* Hashes the file at `path` (normally a tmp path) and moves it into the store (rename,
  * or unlink when the object already exists; a file on another file system is copied in

@@ -253,9 +253,11 @@ static int sweep_objects(gc_ctx *g) {
 /* Step 4: stale temporaries and unheld lock files. */
 static int sweep_tmp_and_locks(gc_ctx *g) {
     char dir[UF_CACHE_PATH], path[UF_CACHE_PATH + 300];
+    int rc = uf_cache_sweep_dead_tmp_(g->c, g->err); /* what closed or killed handles left */
+    if (rc < 0) return rc;
+    rc = 0;
     snprintf(dir, sizeof dir, "%s/tmp", g->c->dir);
     DIR *d = opendir(dir);
-    int rc = 0;
     struct dirent *e;
     while (d && !rc && (e = readdir(d)) != NULL) {
         struct stat st;

@@ -31,6 +31,8 @@ struct uf_cache {
     uf_memo_entry *memo;
     size_t memo_cap, memo_n;
     size_t files_hashed;
+    char *tmp_dir;  /* tmp/run-XXXXXX, this handle's temporaries (cache_tmp.c); NULL until needed */
+    int tmp_lock;   /* its lock file, flock()ed while open; -1 */
     uf_cache_known_fn known; /* answers looked up ahead (uf_cache_set_known); may be NULL */
     void *known_ctx;
 };
@@ -44,6 +46,12 @@ void uf_cache_action_path_(const uf_cache *c, const uf_hash *key, char *out, siz
  * lock files; a waiter that got the lock of an unlinked file retries).  Returns 1 with *fd
  * set when taken, 0 when LOCK_NB and another holder has it, or a negative uf_status. */
 int uf_cache_flock_path_(const char *path, int how, int *fd, uf_error *err);
+/* This handle's private folder under tmp/ (made on first use; UF_CACHE_PATH bytes into out). */
+int uf_cache_tmp_dir_(uf_cache *c, char *out, uf_error *err);
+/* Removes it (at close). */
+void uf_cache_tmp_close_(uf_cache *c);
+/* Removes the private folders of handles that are gone; how many, or a negative status. */
+int uf_cache_sweep_dead_tmp_(uf_cache *c, uf_error *err);
 /* Loads the memo file once (a missing or unreadable memo is an empty memo). */
 int uf_memo_load_(uf_cache *c, uf_error *err);
 /* Writes the memo if dirty; merge = 1 first adds entries other processes wrote (flush),

@@ -149,9 +149,10 @@ int uf_memo_write_(uf_cache *c, int merge, uf_error *err) {
     char path[UF_CACHE_PATH], lock[UF_CACHE_PATH], tmpdir[UF_CACHE_PATH];
     memo_path(c, path, sizeof path);
     snprintf(lock, sizeof lock, "%s/locks/memo.lock", c->dir);
-    snprintf(tmpdir, sizeof tmpdir, "%s/tmp", c->dir);
     int fd = -1;
-    int rc = uf_cache_flock_path_(lock, LOCK_EX, &fd, err);
+    int rc = uf_cache_tmp_dir_(c, tmpdir, err);
+    if (rc) return rc;
+    rc = uf_cache_flock_path_(lock, LOCK_EX, &fd, err);
     if (rc < 0) return rc;
     rc = merge ? load_file(c, 1, err) : 0; /* what other runs added since we loaded */
     size_t cap = 64 + c->memo_n * 180, n = 0;

@@ -12,10 +12,19 @@
  * (auto_da_alloc), which costs 1.5-4 ms here for a small provenance.json, a third of a
  * no-op rerun; the exchange does not.  A kill -9 between the two calls leaves the old copy
  * under its hidden temporary name (".<name>.uf-XXXXXXXX"), like one during the write.  File
- * systems without RENAME_EXCHANGE get the plain rename. */
+ * systems without RENAME_EXCHANGE get the plain rename.
+ *
+ * Leftovers.  The temporary name is flock()ed by its writer from its creation until it is
+ * renamed (the kernel drops the lock when the writer dies), so a hidden ".<name>.uf-XXXXXXXX"
+ * that can be locked and is older than this run's start was left by a run that is gone
+ * (kill -9 during the write, or between the exchange and the unlink).  After publishing,
+ * the results folder itself and every folder this run wrote a file into are swept of such
+ * leftovers: a run killed while publishing left its new outputs unrecorded, so the next run
+ * writes them again and passes through the same folders; a no-op rerun reads one folder. */
 #define _GNU_SOURCE /* renameat2 */
 #include "engine/publish.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -23,6 +32,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/ioctl.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
@@ -242,6 +252,9 @@ static int publish(const char *results_dir, const char *rel, const char *src, co
     char tmp[300], tmp_path[PATH_MAX + 310];
     int fd = open_tmp(&d, tmp, sizeof tmp, err);
     if (fd < 0) { close(d.dirfd); return fd; }
+    /* held until the name is gone (a fresh file: never contended), so a sweep can tell a
+     * live writer's temporary from a dead one's; the duplicate keeps it past close(fd) */
+    int lk = flock(fd, LOCK_EX) == 0 ? dup(fd) : -1;
     snprintf(tmp_path, sizeof tmp_path, "%s/%s", d.dir, tmp);
     if (fill) rc = fill(ctx, fd, tmp_path, err);
     else if (!src) rc = uf_fs_write_all(fd, data, n, tmp_path, err);
@@ -257,6 +270,7 @@ static int publish(const char *results_dir, const char *rel, const char *src, co
         say_if_full(d.dirfd, d.dir, err);
         rc = err->code;
     }
+    if (lk >= 0) close(lk);
     close(d.dirfd);
     if (rc) uf_error_context(err, "while publishing '%s'", rel);
     return rc;
@@ -334,8 +348,63 @@ static int publish_one(const uf_workflow *wf, const uf_format *fmt, uf_cache *c,
     return 0;
 }
 
+/* 1 for ".<name>.uf-XXXXXXXX" (8 hex digits), the temporary names of open_tmp. */
+static int is_leftover_name(const char *s) {
+    size_t n = strlen(s);
+    if (n < 14 || s[0] != '.' || memcmp(s + n - 12, ".uf-", 4) != 0) return 0;
+    for (size_t i = n - 8; i < n; i++)
+        if (!((s[i] >= '0' && s[i] <= '9') || (s[i] >= 'a' && s[i] <= 'f'))) return 0;
+    return 1;
+}
+
+/* Removes the dead runs' temporaries in the folder `rel` of the results (see the top). */
+static void sweep_leftovers(int rfd, const char *rel, const struct timespec *before) {
+    int fd = rel[0] ? openat(rfd, rel, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC) : dup(rfd);
+    DIR *d = fd >= 0 ? fdopendir(fd) : NULL;
+    if (!d) {
+        if (fd >= 0) close(fd);
+        return;
+    }
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        struct stat sb;
+        if (!is_leftover_name(e->d_name) || fstatat(fd, e->d_name, &sb, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(sb.st_mode))
+            continue;
+        if (sb.st_mtim.tv_sec >= before->tv_sec - 1) /* a second's margin: file times are coarse */
+            continue; /* made since this run started: maybe a live run's, not yet locked */
+        int f = openat(fd, e->d_name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+        if (f < 0) continue;
+        if (flock(f, LOCK_EX | LOCK_NB) == 0) unlinkat(fd, e->d_name, 0); /* no writer holds it */
+        close(f);
+    }
+    closedir(d);
+}
+
+static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+/* The results folder and each folder a file was written into this run (memo_new's paths). */
+static void sweep_written(const char *results_dir, const cJSON *memo_new, const struct timespec *before) {
+    int rfd = open(results_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (rfd < 0) return;
+    sweep_leftovers(rfd, "", before);
+    size_t n = 0, k = 0;
+    for (const cJSON *m = memo_new ? memo_new->child : NULL; m; m = m->next) n++;
+    char **dirs = n ? calloc(n, sizeof *dirs) : NULL;
+    for (const cJSON *m = memo_new ? memo_new->child : NULL; dirs && m; m = m->next) {
+        const char *slash = strrchr(m->string, '/');
+        if (slash && (dirs[k] = strndup(m->string, (size_t)(slash - m->string)))) k++;
+    }
+    if (dirs) qsort(dirs, k, sizeof *dirs, cmp_str);
+    for (size_t i = 0; i < k; i++)
+        if (i == 0 || strcmp(dirs[i], dirs[i - 1]) != 0) sweep_leftovers(rfd, dirs[i], before);
+    for (size_t i = 0; i < k; i++) free(dirs[i]);
+    free(dirs);
+    close(rfd);
+}
+
 int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, uf_stage_result *res,
-                   const uf_pstate *memo_prev, cJSON *memo_new, uf_prefetch *pf, uf_error *err) {
+                   const uf_pstate *memo_prev, cJSON *memo_new, uf_prefetch *pf, const struct timespec *started,
+                   uf_error *err) {
     int first = 0, rfd = open(wf->results_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC); /* may not exist yet */
     for (size_t i = 0; i < wf->n_stages; i++) {
         const uf_wf_stage *st = &wf->stages[i];
@@ -388,5 +457,6 @@ int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, u
         }
     }
     if (rfd >= 0) close(rfd);
+    sweep_written(wf->results_dir, memo_new, started);
     return first;
 }

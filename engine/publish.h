@@ -34,10 +34,13 @@ struct uf_prefetch;
  * (a copy whose stamp is unchanged is not written again); memo_new (an empty object)
  * receives the stamps that changed, rel → stamp (so a no-op rerun builds nothing here).  Returns 0 or the first error (later files are still attempted). */
 /* pf (may be NULL) answers the stats of unchanged copies ahead of time (prefetch.h); pass
- * it only when no stage ran since it looked. */
+ * it only when no stage ran since it looked.  Afterwards the hidden temporaries that dead
+ * runs left (older than `started`, the run's start on CLOCK_REALTIME, and locked by no one)
+ * are removed from the results folder and from each folder a file was written into. */
+struct timespec;
 int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, uf_stage_result *res,
                    const struct uf_pstate *memo_prev, struct cJSON *memo_new, struct uf_prefetch *pf,
-                   uf_error *err);
+                   const struct timespec *started, uf_error *err);
 
 /* Publishes the canonical file `src` of an artifact of format `fmt` (may be NULL: a plain
  * copy) to results_dir/rel, converting by rel's extension.  results_dir is created. */

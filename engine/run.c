@@ -93,6 +93,7 @@ typedef struct run_ctx {
     uf_pstate *own;       /* the state when the prefetch thread could not read it */
     uf_stage_result *res;
     cJSON *memo;          /* the published copies' stats, for the plan state */
+    struct timespec started; /* CLOCK_REALTIME at the start (what dead runs left is older) */
 } run_ctx;
 
 /* The cache folder: --cache, $UNWRAPFLOW_CACHE, or .unwrapflow next to the workflow (at
@@ -189,7 +190,7 @@ static int publish(run_ctx *R, uf_error *pe) {
     int ran = 0;
     for (size_t i = 0; i < R->wf->n_stages; i++)
         ran |= R->res[i].outcome == UF_OUT_RAN || R->res[i].outcome == UF_OUT_FAILED;
-    return R->memo ? uf_publish_all(R->wf, R->reg, R->c, R->res, R->prev, R->memo, ran ? NULL : R->pf, pe)
+    return R->memo ? uf_publish_all(R->wf, R->reg, R->c, R->res, R->prev, R->memo, ran ? NULL : R->pf, &R->started, pe)
                    : UF_ERR(pe, UF_ENOMEM, NULL, "out of memory");
 }
 
@@ -276,6 +277,7 @@ int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
     char started[32];
     uf_utc_now_iso(started);
     run_ctx R = {.o = o, .reg = reg};
+    clock_gettime(CLOCK_REALTIME, &R.started);
     if (!load(&R, err)) {
         uf_prefetch_stop(R.pf);
         free(R.cache_dir);

@@ -63,6 +63,22 @@ int count_entries(const char *dir) {
     return n;
 }
 
+int count_tmp_files(const char *tmp) {
+    DIR *d = opendir(tmp);
+    int n = 0;
+    struct dirent *e;
+    while (d && (e = readdir(d)) != NULL) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        if (strncmp(e->d_name, "run-", 4) != 0) { n++; continue; }
+        if (strchr(e->d_name, '.')) continue; /* its lock */
+        char sub[4400];
+        snprintf(sub, sizeof sub, "%s/%s", tmp, e->d_name);
+        n += count_entries(sub);
+    }
+    if (d) closedir(d);
+    return n;
+}
+
 /* Re-hashes every object (must match its name) and parses every action; returns the
  * numbers seen through *objects / *actions; counts failures as test failures. */
 void check_integrity(uf_cache *c, int *objects, int *actions) {

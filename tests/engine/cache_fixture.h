@@ -18,6 +18,9 @@ void key_of(const char *s, uf_hash *h);
 void set_mtime(const char *path, double age_s);
 /* Entries of a folder other than "." and "..". */
 int count_entries(const char *dir);
+/* Files being written in a cache's tmp/ folder `tmp`: its entries and those of the handles'
+ * private folders (tmp/run-*), not counting those folders and their locks. */
+int count_tmp_files(const char *tmp);
 /* Re-hashes every object (must match its name) and parses every action (must parse);
  * failures count as test failures; *objects and *actions get the numbers seen. */
 void check_integrity(uf_cache *c, int *objects, int *actions);

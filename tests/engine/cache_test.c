@@ -101,7 +101,7 @@ static void put_file_should_store_a_read_only_object_named_by_its_hash(void) {
     CHECK_OK(put_bytes(c, "abc", 3, &h2, &err), &err);
     CHECK(uf_hash_equal(&h, &h2));
     snprintf(path, sizeof path, "%s/tmp", uf_cache_dir(c));
-    CHECK_INT(count_entries(path), 0);
+    CHECK_INT(count_tmp_files(path), 0);
     /* a file from outside the cache, and from another file system */
     char out[4300];
     snprintf(out, sizeof out, "%s/outside.txt", dir);
@@ -160,22 +160,31 @@ static void a_crash_leftover_in_tmp_should_be_invisible_and_collected(void) {
     char *dir;
     uf_cache *c = open_fresh(&dir);
     uf_error err = {0};
-    /* what a process killed mid-write leaves: a partial file in tmp/, nothing else */
-    char *tmp = uf_cache_tmp_path(c, ".ply", &err);
-    FILE *f = fopen(tmp, "w");
-    fputs("ply\nformat binary_little_endian 1.0\nelement vert", f);
-    fclose(f);
-    char *fresh = uf_cache_tmp_path(c, ".json", &err);
+    /* what a process killed mid-write leaves: a partial file in its private folder under
+     * tmp/, whose lock nobody holds any more, and nothing else */
+    char dead[4300], dead_lock[4400], partial[4400], loose_old[4300], loose_new[4300];
+    snprintf(dead, sizeof dead, "%s/tmp/run-dead00", uf_cache_dir(c));
+    snprintf(dead_lock, sizeof dead_lock, "%s.lock", dead);
+    snprintf(partial, sizeof partial, "%s/out-0.ply", dead);
+    CHECK(mkdir(dead, 0700) == 0);
+    write_text(dead_lock, "", 0);
+    write_text(partial, "ply\nformat binary_little_endian 1.0\nelement vert", 0);
+    /* earlier versions' temporaries in tmp/ itself: only the one-hour rule removes those */
+    snprintf(loose_old, sizeof loose_old, "%s/tmp/old.ply", uf_cache_dir(c));
+    snprintf(loose_new, sizeof loose_new, "%s/tmp/new.ply", uf_cache_dir(c));
+    write_text(loose_old, "ply", 2 * 3600);
+    write_text(loose_new, "ply", 0);
+    char *fresh = uf_cache_tmp_path(c, ".json", &err); /* this handle's own */
     int no, na;
     check_integrity(c, &no, &na);
     CHECK_INT(no, 0);
     CHECK_INT(na, 0);
-    set_mtime(tmp, 2 * 3600);
     uf_gc_stats st;
     CHECK_OK(uf_cache_gc(c, 30, &st, &err), &err);
-    CHECK(access(tmp, F_OK) != 0);   /* stale: removed */
-    CHECK(access(fresh, F_OK) == 0); /* under an hour: maybe still being written */
-    free(tmp);
+    CHECK(access(dead, F_OK) != 0 && access(dead_lock, F_OK) != 0); /* dead: removed, young as it is */
+    CHECK(access(loose_old, F_OK) != 0);                           /* stale: removed */
+    CHECK(access(loose_new, F_OK) == 0);                           /* under an hour: maybe still being written */
+    CHECK(access(fresh, F_OK) == 0);                               /* a live handle's */
     free(fresh);
     cleanup(c, dir);
 }
@@ -514,7 +523,7 @@ static void a_full_disk_should_give_enospc_and_leave_the_cache_unchanged(void) {
     CHECK(!uf_cache_has_object(c, &h));
     char tmp[4300];
     snprintf(tmp, sizeof tmp, "%s/tmp", mnt);
-    CHECK_INT(count_entries(tmp), 0);
+    CHECK_INT(count_tmp_files(tmp), 0);
     int no, na;
     check_integrity(c, &no, &na);
     CHECK_INT(no, 0);

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -276,6 +277,82 @@ static void a_full_disk_says_no_space_left_and_where(void) {
     th_remove_dir(dir);
 }
 
+/* ---- what a killed run leaves ---- */
+
+static void age(const char *path, double seconds) {
+    struct timespec t[2];
+    clock_gettime(CLOCK_REALTIME, &t[0]);
+    t[0].tv_sec -= (time_t)seconds;
+    t[1] = t[0];
+    utimensat(AT_FDCWD, path, t, 0);
+}
+
+/* Files in the cache's tmp/, in any folder (the handles' locks not counted). */
+static int tmp_files(const char *dir) {
+    char cmd[4400];
+    snprintf(cmd, sizeof cmd, "find '%s/.unwrapflow/tmp' -mindepth 1 ! -name 'run-*.lock' 2>/dev/null | wc -l", dir);
+    FILE *f = popen(cmd, "r");
+    int n = -1;
+    if (f && fscanf(f, "%d", &n) != 1) n = -1;
+    if (f) pclose(f);
+    return n;
+}
+
+static const char kPub[] =
+    "name: pub\nresults: res\nstages:\n"
+    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n";
+
+static void the_next_run_removes_the_temporaries_a_dead_run_left_in_the_results(void) {
+    char wf[4200], dead[4400], live[4400], young[4400], prov[4400];
+    char *dir = fixture(kPub, wf, sizeof wf);
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, NULL), 0);
+    snprintf(dead, sizeof dead, "%s/res/a/.out.txt.uf-deadbeef", dir);
+    snprintf(live, sizeof live, "%s/res/a/.out.txt.uf-cafe0001", dir);
+    snprintf(young, sizeof young, "%s/res/a/.out.txt.uf-cafe0002", dir);
+    snprintf(prov, sizeof prov, "%s/res/.provenance.json.uf-0badf00d", dir);
+    th_write(dead, "half");
+    th_write(live, "being written");
+    th_write(young, "just made");
+    th_write(prov, "{");
+    age(dead, 60), age(live, 60), age(prov, 60);
+    int lfd = open(live, O_RDONLY); /* a live run writing it holds its lock */
+    CHECK(lfd >= 0 && flock(lfd, LOCK_EX) == 0);
+    /* a no-op rerun sweeps the results folder itself (it writes the provenance there) */
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, NULL), 0);
+    CHECK(access(prov, F_OK) != 0);
+    CHECK(access(dead, F_OK) == 0); /* a/ was not written */
+    /* a run that writes into a/ sweeps it: the dead one goes, the live and the young stay */
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "--set", "a.value=2", NULL}, NULL, NULL), 0);
+    CHECK(access(dead, F_OK) != 0);
+    CHECK(access(live, F_OK) == 0);
+    CHECK(access(young, F_OK) == 0);
+    close(lfd);
+    th_remove_dir(dir);
+}
+
+static void the_next_run_or_gc_removes_what_a_killed_run_left_in_the_cache(void) {
+    char wf[4200], counter[4300], cache[4300];
+    char *dir = fixture(kLong, wf, sizeof wf);
+    th_path(counter, sizeof counter, dir, "count");
+    th_path(cache, sizeof cache, dir, ".unwrapflow");
+    for (int round = 0; round < 2; round++) {
+        proc p;
+        spawn(&p, dir, "killed", (const char *[]){"run", wf, NULL});
+        CHECK(wait_for_tag(counter, "s", 10));
+        kill(p.pid, SIGKILL);
+        finish(&p);
+        sleep_s(0.2); /* the stage's child dies of PDEATHSIG */
+        CHECK(tmp_files(dir) > 0); /* the stage's folder */
+        if (round == 0) /* the next run that needs tmp/ */
+            CHECK_INT(cli(dir, (const char *[]){"run", wf, "--set", "s.seconds=0", NULL}, NULL, NULL), 0);
+        else
+            CHECK_INT(cli(dir, (const char *[]){"gc", "--cache", cache, NULL}, NULL, NULL), 0);
+        CHECK_INT(tmp_files(dir), 0);
+        unlink(counter);
+    }
+    th_remove_dir(dir);
+}
+
 int main(void) {
     const char *bin = getenv("UF_BINARY_DIR");
     snprintf(g_cli, sizeof g_cli, "%s/uf_test_cli", bin ? bin : ".");
@@ -287,5 +364,7 @@ int main(void) {
     UF_RUN(a_closed_pipe_cancels_like_sigint_and_writes_the_provenance);
     UF_RUN(warnings_print_on_the_console_with_the_stage);
     UF_RUN(a_full_disk_says_no_space_left_and_where);
+    UF_RUN(the_next_run_removes_the_temporaries_a_dead_run_left_in_the_results);
+    UF_RUN(the_next_run_or_gc_removes_what_a_killed_run_left_in_the_cache);
     return uf_test_done();
 }
