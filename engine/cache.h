@@ -14,7 +14,7 @@
  *     state/yaml/<path id>.ydoc   each workflow file's parsed tree, by content (yaml_memo.h)
  *     state/libraries.tsv         the linked libraries' versions, with the identity of every
  *                                 file loaded when they were asked (stages/lazy.c)
- *     memo                        (dev, inode, size, mtime_ns) -> SHA-256 of input files
+ *     memo                        (dev, inode, size, mtime_ns, ctime_ns) -> SHA-256 of input files
  *     tmp/run-XXXXXX/             files being written by one open handle (and its stages'
  *                                 folders); never referenced by name elsewhere
  *     tmp/run-XXXXXX.lock         flock()ed by that handle while open: one that can be taken
@@ -125,9 +125,9 @@ int uf_cache_write_state_text(uf_cache *c, const char *name, const char *text, s
 /* Removes a state file if it exists (err only for errors other than ENOENT). */
 int uf_cache_remove_state(uf_cache *c, const char *name, uf_error *err);
 
-/* ---- input files: content hash memoised by (dev, inode, size, mtime_ns) ---- */
+/* ---- input files: content hash memoised by (dev, inode, size, mtime_ns, ctime_ns) ---- */
 /* SHA-256 of the file's content (symlinks followed), from the memo when the file's identity,
- * size and mtime are unchanged since it was hashed.  A file modified less than 2 s before it
+ * size, mtime and ctime are unchanged since it was hashed.  A file modified less than 2 s before it
  * is hashed is not memoised (its mtime could repeat; see file_hashes.c), so it is hashed
  * again next time.  The memo is read from disk on the first call. */
 int uf_cache_hash_input_file(uf_cache *c, const char *path, uf_hash *out, uf_error *err);

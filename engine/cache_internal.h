@@ -13,10 +13,10 @@ enum { UF_CACHE_PATH = 4096 };
 #define UF_CACHE_VERSION "unwrapflow cache v1"
 
 /* One memo entry: the file identity (dev, ino), what it looked like when hashed (size,
- * mtime_ns), its hash and when the entry was last used (Unix seconds, for gc). */
+ * mtime_ns, ctime_ns), its hash and when the entry was last used (Unix seconds, for gc). */
 typedef struct uf_memo_entry {
     uint64_t dev, ino, size;
-    int64_t mtime_ns, used;
+    int64_t mtime_ns, ctime_ns, used;
     uf_hash h;
     int live; /* slot in use */
 } uf_memo_entry;

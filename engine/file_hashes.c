@@ -1,21 +1,23 @@
-/* engine/file_hashes.c: input-file content hashes memoised by (dev, inode, size, mtime_ns)
- * (the cache's "memo" file; declared in cache.h and cache_internal.h).
+/* engine/file_hashes.c: input-file content hashes memoised by (dev, inode, size, mtime_ns,
+ * ctime_ns) (the cache's "memo" file; declared in cache.h and cache_internal.h).
  *
  * A workflow's input files (a mesh, a TIFF stack of gigabytes) enter cache keys by content,
  * so every run would hash them again; the memo remembers the hash of each file identity and
- * trusts it while the size and the nanosecond mtime are unchanged, as git's index does.
- * Touching a file changes its mtime, so it is hashed again (and, unchanged, gives the same
- * hash and the same keys).  The memo is one text file at the cache root:
- *     unwrapflow memo v1
- *     <dev> <ino> <size> <mtime_ns> <last used, Unix s> <sha256 hex>
+ * trusts it while the size and the nanosecond mtime and ctime are unchanged, as git's index
+ * does.  Touching a file changes its mtime, so it is hashed again (and, unchanged, gives the
+ * same hash and the same keys); a file edited in place with its size and mtime put back
+ * (touch -r, utimensat) still has a new ctime, which no user call can set.  The memo is one
+ * text file at the cache root (a v1 memo, without ctimes, reads as empty):
+ *     unwrapflow memo v2
+ *     <dev> <ino> <size> <mtime_ns> <ctime_ns> <last used, Unix s> <sha256 hex>
  * read once on first use into an open-addressing table keyed by (dev, ino), and written back
  * whole by uf_cache_flush_memo (atomically, merged with entries other processes added since,
  * under locks/memo.lock).  An unreadable line is skipped; an unknown first line means an
  * empty memo: the memo only saves time, it never decides a result.
  *
  * Racy files: a file modified within the file system's timestamp granularity after we
- * hashed it could keep its size and mtime.  So a file whose mtime is less than two seconds
- * older than the moment of hashing is hashed but not memoised (git calls these "racily
+ * hashed it could keep its size and mtime.  So a file whose mtime or ctime is less than two
+ * seconds older than the moment of hashing is hashed but not memoised (git calls these "racily
  * clean"); the next run memoises it.
  */
 #include <errno.h>
@@ -32,7 +34,7 @@
 #include "engine/cache_internal.h"
 #include "engine/fs.h"
 
-#define MEMO_HEADER "unwrapflow memo v1"
+#define MEMO_HEADER "unwrapflow memo v2"
 static const int64_t kRacyNs = 2000000000;      /* 2 s */
 static const int64_t kUsedRefreshS = 86400;     /* re-stamp "last used" at most daily */
 
@@ -94,10 +96,11 @@ static int parse(uf_cache *c, char *text, int only_new) {
         uf_memo_entry e = {0};
         char hex[65];
         unsigned long long dev, ino, size;
-        long long mtime, used;
-        if (sscanf(line, "%llu %llu %llu %lld %lld %64s", &dev, &ino, &size, &mtime, &used, hex) != 6) continue;
+        long long mtime, ctime, used;
+        if (sscanf(line, "%llu %llu %llu %lld %lld %lld %64s", &dev, &ino, &size, &mtime, &ctime, &used, hex) != 7)
+            continue;
         if (uf_hash_from_hex(hex, &e.h) != 0) continue;
-        e.dev = dev, e.ino = ino, e.size = size, e.mtime_ns = mtime, e.used = used;
+        e.dev = dev, e.ino = ino, e.size = size, e.mtime_ns = mtime, e.ctime_ns = ctime, e.used = used;
         if (only_new && find(c, e.dev, e.ino)) continue;
         if (insert(c, &e)) return UF_ENOMEM;
     }
@@ -165,8 +168,9 @@ int uf_memo_write_(uf_cache *c, int merge, uf_error *err) {
             if (!e->live) continue;
             char hex[65];
             uf_hash_hex(&e->h, hex);
-            n += (size_t)snprintf(buf + n, cap - n, "%" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRId64 " %" PRId64 " %s\n",
-                                  e->dev, e->ino, e->size, e->mtime_ns, e->used, hex);
+            n += (size_t)snprintf(buf + n, cap - n,
+                                  "%" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRId64 " %" PRId64 " %" PRId64 " %s\n", e->dev,
+                                  e->ino, e->size, e->mtime_ns, e->ctime_ns, e->used, hex);
         }
         /* no fsync: a memo lost to a power cut only costs one re-hash */
         rc = uf_fs_write_atomic(path, tmpdir, buf, n, 0644, 0, err);
@@ -183,6 +187,10 @@ static int64_t mtime_ns(const struct stat *st) {
     return (int64_t)st->st_mtim.tv_sec * 1000000000 + st->st_mtim.tv_nsec;
 }
 
+static int64_t ctime_ns(const struct stat *st) {
+    return (int64_t)st->st_ctim.tv_sec * 1000000000 + st->st_ctim.tv_nsec;
+}
+
 int uf_cache_hash_input_file(uf_cache *c, const char *path, uf_hash *out, uf_error *err) {
     struct stat st;
     if (stat(path, &st) != 0)
@@ -193,7 +201,7 @@ int uf_cache_hash_input_file(uf_cache *c, const char *path, uf_hash *out, uf_err
     struct timespec now;
     clock_gettime(CLOCK_REALTIME, &now);
     uf_memo_entry *e = find(c, (uint64_t)st.st_dev, (uint64_t)st.st_ino);
-    if (e && e->size == (uint64_t)st.st_size && e->mtime_ns == mtime_ns(&st)) {
+    if (e && e->size == (uint64_t)st.st_size && e->mtime_ns == mtime_ns(&st) && e->ctime_ns == ctime_ns(&st)) {
         *out = e->h;
         if (now.tv_sec - e->used > kUsedRefreshS) { e->used = now.tv_sec; c->memo_dirty = 1; }
         return 0;
@@ -211,10 +219,10 @@ int uf_cache_hash_input_file(uf_cache *c, const char *path, uf_hash *out, uf_err
     c->files_hashed++;
     int64_t now_ns = (int64_t)now.tv_sec * 1000000000 + now.tv_nsec;
     if (before.st_size != after.st_size || mtime_ns(&before) != mtime_ns(&after) ||
-        mtime_ns(&after) > now_ns - kRacyNs)
+        ctime_ns(&before) != ctime_ns(&after) || mtime_ns(&after) > now_ns - kRacyNs || ctime_ns(&after) > now_ns - kRacyNs)
         return 0;
     uf_memo_entry ne = {(uint64_t)after.st_dev, (uint64_t)after.st_ino, (uint64_t)after.st_size,
-                        mtime_ns(&after), (int64_t)now.tv_sec, *out, 1};
+                        mtime_ns(&after), ctime_ns(&after), (int64_t)now.tv_sec, *out, 1};
     if (insert(c, &ne)) return 0; /* out of memory: just not memoised */
     c->memo_dirty = 1;
     return 0;

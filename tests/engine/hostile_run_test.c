@@ -353,6 +353,35 @@ static void the_next_run_or_gc_removes_what_a_killed_run_left_in_the_cache(void)
     th_remove_dir(dir);
 }
 
+/* ---- the cache verifies what it trusts ---- */
+
+static const char kRead[] =
+    "name: read\nresults: res\nstages:\n"
+    "  r:\n    run: t_read\n    params: {counter: %1$s/count, tag: r, file: %1$s/in.txt}\n";
+
+static void an_input_edited_in_place_with_its_size_and_mtime_restored_is_hashed_again(void) {
+    char wf[4200], in[4300], out[4400];
+    char *dir = fixture(kRead, wf, sizeof wf), *err = NULL;
+    th_path(in, sizeof in, dir, "in.txt");
+    th_write(in, "first\n");
+    age(in, 60);
+    sleep_s(2.1); /* its ctime too must be older than the memo's 2 s racy window */
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, NULL), 0);
+    struct stat before;
+    CHECK(stat(in, &before) == 0);
+    th_write(in, "FIRST\n"); /* same size */
+    struct timespec t[2] = {before.st_atim, before.st_mtim};
+    CHECK(utimensat(AT_FDCWD, in, t, 0) == 0); /* touch -r: the mtime put back */
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, &err), 0);
+    CHECK(has(err, "  ran     r (t_read)"));
+    free(err);
+    snprintf(out, sizeof out, "%s/res/r/out.txt", dir);
+    char *text = th_read(out);
+    CHECK(text && !strcmp(text, "FIRST\n"));
+    free(text);
+    th_remove_dir(dir);
+}
+
 int main(void) {
     const char *bin = getenv("UF_BINARY_DIR");
     snprintf(g_cli, sizeof g_cli, "%s/uf_test_cli", bin ? bin : ".");
@@ -366,5 +395,6 @@ int main(void) {
     UF_RUN(a_full_disk_says_no_space_left_and_where);
     UF_RUN(the_next_run_removes_the_temporaries_a_dead_run_left_in_the_results);
     UF_RUN(the_next_run_or_gc_removes_what_a_killed_run_left_in_the_cache);
+    UF_RUN(an_input_edited_in_place_with_its_size_and_mtime_restored_is_hashed_again);
     return uf_test_done();
 }
