@@ -5,6 +5,7 @@ uf_add_library(uf_base SOURCES base/error.c base/numfmt.c)
 uf_add_library(uf_engine
   SOURCES
     engine/cache.c
+    engine/cache_fsck.c
     engine/cache_gc.c
     engine/cache_tmp.c
     engine/cli.c

@@ -217,6 +217,26 @@ static int in_tmp(const uf_cache *c, const char *path) {
     return strncmp(path, c->dir, n) == 0 && strncmp(path + n, "/tmp/", 5) == 0;
 }
 
+int uf_cache_verify_object(uf_cache *c, const uf_hash *h, uf_error *err) {
+    char path[UF_CACHE_PATH], hex[65], got_hex[65];
+    uf_cache_object_path(c, h, path, sizeof path);
+    uf_hash_hex(h, hex);
+    uf_hash got;
+    uf_error he;
+    uf_error_clear(&he);
+    if (uf_hash_file(path, &got, &he) != 0) {
+        UF_ERR(err, UF_EIO, NULL, "cache object 'objects/sha256/%.2s/%.12s...' cannot be read: %s", hex, hex + 2, he.msg);
+    } else if (!uf_hash_equal(&got, h)) {
+        uf_hash_hex(&got, got_hex);
+        UF_ERR(err, UF_EIO, NULL, "cache object 'objects/sha256/%.2s/%.12s...' is corrupt: its bytes hash to '%.12s...'",
+               hex, hex + 2, got_hex);
+    } else {
+        return 0;
+    }
+    uf_error_hint(err, "'unwrapflow fsck --repair --cache %s' removes it; the next run computes it again", c->dir);
+    return UF_EIO;
+}
+
 int uf_cache_put_file(uf_cache *c, const char *path, uf_hash *out, uf_error *err) {
     char dst[UF_CACHE_PATH];
     int fd = open(path, O_RDONLY | O_CLOEXEC);
@@ -224,8 +244,11 @@ int uf_cache_put_file(uf_cache *c, const char *path, uf_hash *out, uf_error *err
     int rc = uf_hash_fd(fd, path, out, err);
     if (rc) goto fail;
     uf_cache_object_path(c, out, dst, sizeof dst);
-    if (access(dst, F_OK) == 0) {
-        /* already stored: same bytes by construction; refresh its mtime for gc's grace */
+    uf_error ve;
+    uf_error_clear(&ve);
+    if (access(dst, F_OK) == 0 && uf_cache_verify_object(c, out, &ve) == 0) {
+        /* already stored and intact (a corrupt one is replaced below); refresh its mtime
+         * for gc's grace */
         (void)utimensat(AT_FDCWD, dst, NULL, 0);
         close(fd);
         if (unlink(path) != 0 && errno != ENOENT) return io_fail(err, "remove", path);

@@ -91,10 +91,18 @@ void uf_cache_set_known(uf_cache *c, uf_cache_known_fn fn, void *ctx);
  * the handle closes, or after a crash when the next handle needs tmp/, or at gc). */
 char *uf_cache_tmp_path(uf_cache *c, const char *suffix, uf_error *err);
 /* Hashes the file at `path` (normally a tmp path) and moves it into the store (rename,
- * or unlink when the object already exists; a file on another file system is copied in
- * and then removed); the object is made read-only (0444).  Fills *out.  On failure a file
+ * or unlink when the object already exists and is intact, which costs a hash of it: a
+ * corrupt one is replaced; a file on another file system is copied in and then removed);
+ * the object is made read-only (0444).  Fills *out.  On failure a file
  * under tmp/ is removed, any other is left; UF_ENOSPC says the cache is unchanged. */
 int uf_cache_put_file(uf_cache *c, const char *path, uf_hash *out, uf_error *err);
+
+/* Hashes object h's bytes: 0 when they hash to its name; UF_EIO naming the object
+ * ("cache object 'objects/sha256/ab/cdef...' is corrupt: its bytes hash to '...'") when they
+ * do not or it cannot be read (a hand edit, a bad disk), with a hint to run fsck --repair.
+ * Costs a read of the object (uf_hash_file, about 1.4 GB/s here): done when a stage reads its
+ * inputs and when an output is published anew, never on a hit that publishes nothing. */
+int uf_cache_verify_object(uf_cache *c, const uf_hash *h, uf_error *err);
 
 /* ---- actions ---- */
 /* The action recorded for `key`, or NULL when there is none or it is unreadable (a corrupt
@@ -160,5 +168,20 @@ typedef struct uf_gc_stats {
  * cache to itself: another open handle (any process) makes it UF_EIO "in use", removing
  * nothing; an unreadable run record also stops it before anything is removed. */
 int uf_cache_gc(uf_cache *c, double keep_days, uf_gc_stats *stats, uf_error *err);
+
+/* ---- fsck ---- */
+typedef struct uf_fsck_stats {
+    size_t objects, actions, states; /* checked */
+    size_t problems, repaired;
+} uf_fsck_stats;
+/* One problem found ("cache object '...' is corrupt: ..."); repaired: it was removed. */
+typedef void (*uf_fsck_report_fn)(void *ctx, const char *problem, int repaired);
+/* Checks every object (it hashes to its name), action (it parses and names objects that are
+ * there and intact) and plan state (every line reads back and agrees with its key's action),
+ * reporting each problem through report (may be NULL).  repair: removes what is corrupt so
+ * the next run recomputes it (needs the cache to itself, as gc: else UF_EIO "in use").
+ * Returns 0 (problems or not: see stats) or an error that stopped the check (cache_fsck.c). */
+int uf_cache_fsck(uf_cache *c, int repair, uf_fsck_report_fn report, void *ctx, uf_fsck_stats *stats,
+                  uf_error *err);
 
 #endif

@@ -1,4 +1,4 @@
-/* engine/cli.c: `unwrapflow` commands — run, status, dag, validate, stages, schema, gc —
+/* engine/cli.c: `unwrapflow` commands — run, status, dag, validate, stages, schema, gc, fsck —
  * their options and help texts, and the mapping from errors to exit statuses. */
 #include "engine/cli.h"
 
@@ -45,6 +45,11 @@ static const struct { const char *name, *usage, *help; } kCommands[] = {
     {"gc", "gc [--cache DIR] [--keep-days N]",
      "Removes cached objects and actions no run used in the last N days (default 30),\n"
      "never what the newest run of a workflow used.\n"},
+    {"fsck", "fsck [--cache DIR] [--repair]",
+     "Checks the whole cache: every object hashes to its name, every action reads and names\n"
+     "objects that are there and intact, every plan state agrees with the actions.  Exit status 1\n"
+     "when something is wrong.\n\n"
+     "  --repair                 remove what is corrupt, so the next run computes it again\n"},
 };
 enum { N_COMMANDS = sizeof kCommands / sizeof kCommands[0] };
 
@@ -91,7 +96,7 @@ typedef struct opts {
     const char *positional;
     const char **sets, **vars, **targets, **forces;
     size_t n_sets, n_vars, n_targets, n_forces;
-    int force_all, jobs, dry_run, explain, help;
+    int force_all, jobs, dry_run, explain, help, repair;
     const char *cache, *results, *format;
     double keep_days;
 } opts;
@@ -112,7 +117,7 @@ static void opts_free(opts *o) {
 }
 
 /* Which options a command takes. */
-enum { O_WF = 1, O_RUN = 2, O_LOAD = 4, O_CACHE = 8, O_TARGET = 16, O_FORMAT = 32, O_GC = 64, O_STAGE = 128 };
+enum { O_WF = 1, O_RUN = 2, O_LOAD = 4, O_CACHE = 8, O_TARGET = 16, O_FORMAT = 32, O_GC = 64, O_STAGE = 128, O_FSCK = 256 };
 
 static int parse(int argc, char **argv, int first, const char *cmd, unsigned allowed, opts *o) {
     memset(o, 0, sizeof *o);
@@ -167,7 +172,8 @@ static int parse(int argc, char **argv, int first, const char *cmd, unsigned all
             o->keep_days = d;
             continue;
         }
-        if (WANT(O_GC) && !strcmp(name, "--cache")) { VALUE(); o->cache = val; continue; }
+        if ((WANT(O_GC) || WANT(O_FSCK)) && !strcmp(name, "--cache")) { VALUE(); o->cache = val; continue; }
+        if (WANT(O_FSCK) && !strcmp(name, "--repair")) { o->repair = 1; continue; }
         if (a[0] == '-' && a[1]) return usage_error("unknown option '%s'", a, cmd);
         if ((WANT(O_WF) || WANT(O_STAGE)) && !o->positional) { o->positional = a; continue; }
         return usage_error("unexpected argument '%s'", a, cmd);
@@ -348,6 +354,39 @@ static int cmd_gc(int argc, char **argv) {
     return EXIT_OK;
 }
 
+static void print_problem(void *ctx, const char *problem, int repaired) {
+    (void)ctx;
+    printf("  %s%s\n", problem, repaired ? " (removed)" : "");
+}
+
+static int cmd_fsck(int argc, char **argv) {
+    opts o;
+    int p = parse(argc, argv, 2, "fsck", O_FSCK, &o);
+    if (p >= 0 || o.help) { opts_free(&o); return p >= 0 ? p : command_help("fsck"); }
+    const char *env = getenv("UNWRAPFLOW_CACHE");
+    const char *dir = o.cache ? o.cache : env && env[0] ? env : ".unwrapflow";
+    uf_error err;
+    uf_error_clear(&err);
+    struct stat sb;
+    if (stat(dir, &sb) != 0) { /* fsck looks; it does not make a cache */
+        opts_free(&o);
+        return usage_error("no cache at '%s'", dir, "fsck");
+    }
+    uf_cache *c = uf_cache_open(dir, &err);
+    uf_fsck_stats s = {0};
+    int rc = c ? uf_cache_fsck(c, o.repair, print_problem, NULL, &s, &err) : err.code;
+    uf_cache_close(c);
+    int repair = o.repair;
+    opts_free(&o);
+    if (rc) return report(&err);
+    printf("fsck %s: %zu object%s, %zu action%s and %zu plan state%s checked: ", dir, s.objects, s.objects == 1 ? "" : "s",
+           s.actions, s.actions == 1 ? "" : "s", s.states, s.states == 1 ? "" : "s");
+    if (!s.problems) printf("no problems\n");
+    else printf("%zu problem%s, %zu removed%s\n", s.problems, s.problems == 1 ? "" : "s", s.repaired,
+                repair || !s.problems ? "" : " (run with --repair to remove them)");
+    return s.problems > s.repaired ? EXIT_FAILED : EXIT_OK;
+}
+
 static int cmd_version(const uf_lib_versions *libs) {
     printf("unwrapflow %s (commit %s)\n", uf_engine_version(), uf_engine_commit());
     cJSON *v = uf_versions_json(libs, NULL);
@@ -376,6 +415,7 @@ int uf_main_with_versions(int argc, char **argv, const uf_registry *reg, const u
     if (!strcmp(cmd, "stages")) return cmd_stages(argc, argv, reg);
     if (!strcmp(cmd, "schema")) return cmd_schema(argc, argv, reg);
     if (!strcmp(cmd, "gc")) return cmd_gc(argc, argv);
+    if (!strcmp(cmd, "fsck")) return cmd_fsck(argc, argv);
     const char *names[N_COMMANDS];
     for (size_t i = 0; i < N_COMMANDS; i++) names[i] = kCommands[i].name;
     const char *close = uf_spell_closest(cmd, names, N_COMMANDS);

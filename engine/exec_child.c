@@ -49,6 +49,20 @@ static void say_why(int pfd, const uf_error *werr, const uf_error *stage_err) {
     (void)w;
 }
 
+/* In the child, before the stage runs: every input object hashes to its name (the cost is
+ * one read of the inputs, small beside the stage that reads them). */
+static int verify_inputs(uf_cache *c, const uf_workflow *wf, const uf_stage_result *res, size_t i, uf_error *err) {
+    const uf_wf_stage *st = &wf->stages[i];
+    for (size_t e = 0; e < st->n_inputs; e++) {
+        int connected = 0;
+        for (size_t b = 0; b < sizeof res[i].in_hashes[e].b; b++) connected |= res[i].in_hashes[e].b[b];
+        if (!connected || uf_cache_verify_object(c, &res[i].in_hashes[e], err) == 0) continue;
+        uf_error_context(err, "input '%s' from stage '%s'", st->inputs[e].port, st->inputs[e].from_stage);
+        return err->code;
+    }
+    return 0;
+}
+
 /* In the child: never returns. */
 static void child_main(const uf_workflow *wf, uf_stage_result *res, size_t i, uf_child *ch,
                        uf_cache *c, int sfd, const sigset_t *blocked) {
@@ -84,7 +98,8 @@ static void child_main(const uf_workflow *wf, uf_stage_result *res, size_t i, uf
     uf_error e;
     uf_error_clear(&e);
     if (uf_stage_ctx_init(&sc, st->def, st->params, in_paths, ch->out_tmp, ch->scratch, pfd, &e) != 0) _exit(122);
-    int rc = st->def->run(&sc, &e);
+    int rc = verify_inputs(c, wf, res, i, &e); /* a hand-edited object is not computed on */
+    if (!rc) rc = st->def->run(&sc, &e);
     if (rc == 0 && e.code != UF_OK) rc = e.code;
     uf_error werr;
     uf_error_clear(&werr);

@@ -339,7 +339,12 @@ static int publish_one(const uf_workflow *wf, const uf_format *fmt, uf_cache *c,
     }
     char src[PATH_MAX];
     uf_cache_object_path(c, h, src, sizeof src);
-    int rc = uf_publish_file(wf->results_dir, rel, src, fmt, err);
+    int rc = uf_cache_verify_object(c, h, err); /* a hand-edited object is not handed out */
+    if (rc) {
+        uf_error_context(err, "while publishing '%s'", rel);
+        return rc;
+    }
+    rc = uf_publish_file(wf->results_dir, rel, src, fmt, err);
     if (rc) return rc;
     if (lstat(full, &sb) == 0 && S_ISREG(sb.st_mode)) {
         stamp(&sb, hex, st_now, sizeof st_now);

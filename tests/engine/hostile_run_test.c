@@ -18,6 +18,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "engine/hash.h"
 #include "tests/engine/run_helpers.h"
 #include "tests/test.h"
 
@@ -382,6 +383,77 @@ static void an_input_edited_in_place_with_its_size_and_mtime_restored_is_hashed_
     th_remove_dir(dir);
 }
 
+static const char kAB[] =
+    "name: ab\nresults: res\nstages:\n"
+    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n"
+    "  b:\n    run: t_count\n    inputs: {in: a.out}\n    params: {counter: %1$s/count, tag: b}\n";
+
+/* The cache path of the object holding the bytes of the results file rel. */
+static void object_of(const char *dir, const char *rel, char *out, size_t n) {
+    char path[4400], hex[65];
+    snprintf(path, sizeof path, "%s/res/%s", dir, rel);
+    uf_hash h;
+    uf_error e;
+    uf_error_clear(&e);
+    CHECK(uf_hash_file(path, &h, &e) == 0);
+    uf_hash_hex(&h, hex);
+    snprintf(out, n, "%s/.unwrapflow/objects/sha256/%.2s/%s", dir, hex, hex + 2);
+}
+
+/* Same length, other bytes, as a hand edit would. */
+static void tamper(const char *path) {
+    chmod(path, 0644);
+    char *text = th_read(path);
+    CHECK(text && text[0]);
+    if (text && text[0]) text[0] = text[0] == 'X' ? 'Y' : 'X';
+    if (text) th_write(path, text);
+    free(text);
+}
+
+static void a_hand_edited_object_is_never_published_or_computed_on(void) {
+    char wf[4200], obj[4400], out[4400], cache[4300];
+    char *dir = fixture(kAB, wf, sizeof wf), *err = NULL, *text = NULL;
+    th_path(cache, sizeof cache, dir, ".unwrapflow");
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, NULL), 0);
+    object_of(dir, "a/out.txt", obj, sizeof obj);
+    tamper(obj);
+    /* published anew (the copy was removed): refused, naming the object */
+    snprintf(out, sizeof out, "%s/res/a/out.txt", dir);
+    unlink(out);
+    CHECK(cli(dir, (const char *[]){"run", wf, NULL}, NULL, &err) != 0);
+    CHECK(has(err, "while publishing 'a/out.txt'"));
+    CHECK(has(err, "is corrupt: its bytes hash to '"));
+    CHECK(access(out, F_OK) != 0);
+    free(err);
+    /* read by a stage (--force b): b fails rather than caching a result made from it */
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "--force", "b", NULL}, NULL, &err), 1);
+    CHECK(has(err, "  FAILED  b: "));
+    CHECK(has(err, "is corrupt"));
+    free(err);
+    /* fsck finds it; --repair removes it and the action that names it; the next run
+     * computes it again and everything is whole */
+    CHECK_INT(cli(dir, (const char *[]){"fsck", "--cache", cache, NULL}, &text, NULL), 1);
+    CHECK(has(text, "is corrupt"));
+    CHECK(has(text, "3 problems")); /* the object, the action naming it, the plan state naming it */
+    free(text);
+    CHECK_INT(cli(dir, (const char *[]){"fsck", "--cache", cache, "--repair", NULL}, &text, NULL), 0);
+    CHECK(has(text, "(removed)"));
+    free(text);
+    CHECK(access(obj, F_OK) != 0);
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, &err), 0);
+    CHECK(has(err, "  ran     a (t_count)"));
+    free(err);
+    CHECK_INT(cli(dir, (const char *[]){"fsck", "--cache", cache, NULL}, &text, NULL), 0);
+    CHECK(has(text, "no problems"));
+    free(text);
+    /* a stage that is forced and makes the bytes of a corrupt object replaces it */
+    tamper(obj);
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "--force", "a", NULL}, NULL, NULL), 0);
+    CHECK_INT(cli(dir, (const char *[]){"fsck", "--cache", cache, NULL}, &text, NULL), 0);
+    free(text);
+    th_remove_dir(dir);
+}
+
 int main(void) {
     const char *bin = getenv("UF_BINARY_DIR");
     snprintf(g_cli, sizeof g_cli, "%s/uf_test_cli", bin ? bin : ".");
@@ -396,5 +468,6 @@ int main(void) {
     UF_RUN(the_next_run_removes_the_temporaries_a_dead_run_left_in_the_results);
     UF_RUN(the_next_run_or_gc_removes_what_a_killed_run_left_in_the_cache);
     UF_RUN(an_input_edited_in_place_with_its_size_and_mtime_restored_is_hashed_again);
+    UF_RUN(a_hand_edited_object_is_never_published_or_computed_on);
     return uf_test_done();
 }
