@@ -11,6 +11,7 @@
 #include "engine/planstate.h"
 
 #include <fcntl.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,7 +25,38 @@
 #include "engine/strmap.h"
 #include "engine/yaml_doc.h"
 
-#define PSTATE_HEADER "unwrapflow plan v2"
+#define PSTATE_HEADER "unwrapflow plan v3"
+
+/* The check field that ends every S and P line: 16 hex digits of a 64-bit hash of the line
+ * before it.  Not a defence against someone who means harm (they could edit actions/ as
+ * well), but a hand edit, a stray tool or a torn page makes the line read as damaged, and a
+ * damaged line is dropped: the stage then rests on its action record, as the file's
+ * promise says.  Eight bytes a step, about 0.3 ns a byte: 1 ms for a 5000-stage state. */
+static uint64_t line_hash(const char *p, size_t n) {
+    uint64_t h = 0x243F6A8885A308D3ull ^ (n * 0x9E3779B97F4A7C15ull);
+    for (; n >= 8; p += 8, n -= 8) {
+        uint64_t w;
+        memcpy(&w, p, 8);
+        h = (h ^ w) * 0xff51afd7ed558ccdull;
+        h ^= h >> 32;
+    }
+    uint64_t w = 0;
+    memcpy(&w, p, n);
+    h = (h ^ w) * 0xc4ceb9fe1a85ec53ull;
+    h ^= h >> 29;
+    h *= 0xff51afd7ed558ccdull;
+    return h ^ (h >> 32);
+}
+
+/* 1 when the last field `check` is line_hash of the line [start, check.p - 1). */
+static int check_ok(const char *start, uf_span check) {
+    static const char kHex[] = "0123456789abcdef";
+    if (check.n != 16) return 0;
+    uint64_t h = line_hash(start, (size_t)(check.p - 1 - start));
+    for (int i = 15; i >= 0; i--, h >>= 4)
+        if (check.p[i] != kHex[h & 15]) return 0;
+    return 1;
+}
 
 typedef struct pub { uf_span stamp; const char *rel; } pub;
 
@@ -115,14 +147,15 @@ static int parse(uf_pstate *s) {
     for (p += hl + 1; p < end;) {
         const char *nl = memchr(p, '\n', (size_t)(end - p));
         if (!nl) break; /* an unterminated last line is incomplete */
-        uf_span f[12];
-        size_t k = split(p, nl, f, 11);
+        uf_span f[13];
+        const char *start = p;
+        size_t k = split(p, nl, f, 12);
         p = nl + 1;
         double d, r;
         if (k == 3 && is(f[0], "D") && !number(f[1], &d) && !number(f[2], &r)) {
             s->day = (long)d;
             s->recorded = (long)r;
-        } else if (k == 11 && is(f[0], "S")) {
+        } else if (k == 12 && is(f[0], "S") && check_ok(start, f[11])) {
             if (grow((void **)&s->e, &s->cap, s->n + 1, sizeof *s->e)) return UF_ENOMEM;
             int rc = parse_entry(s, f, &s->e[s->n]);
             if (rc == UF_ENOMEM) return rc;
@@ -130,7 +163,7 @@ static int parse(uf_pstate *s) {
             int put = uf_strmap_put(&s->ids, s->e[s->n].id, s->n, NULL);
             if (put < 0) return UF_ENOMEM;
             if (put == 1) s->n++; /* a repeated id keeps its first line */
-        } else if (k == 3 && is(f[0], "P") && f[1].n && f[2].n) {
+        } else if (k == 4 && is(f[0], "P") && f[1].n && f[2].n && check_ok(start, f[3])) {
             if (grow((void **)&s->p, &s->pcap, s->np + 1, sizeof *s->p)) return UF_ENOMEM;
             const char *rel = uf_arena_strndup(s->names, f[2].p, f[2].n);
             if (!rel) return UF_ENOMEM;
@@ -305,11 +338,23 @@ static void out_n(obuf *b, const char *s, size_t n) {
 }
 
 static void out(obuf *b, const char *s) { out_n(b, s, strlen(s)); }
+
+/* Ends the line that started at b->p[start] with its check field and the newline. */
+static void out_check(obuf *b, size_t start) {
+    static const char kHex[] = "0123456789abcdef";
+    if (b->oom) return;
+    uint64_t h = line_hash(b->p + start, b->n - start);
+    char t[19];
+    t[0] = '\t', t[17] = '\n', t[18] = '\0';
+    for (int i = 16; i >= 1; i--, h >>= 4) t[i] = kHex[h & 15];
+    out_n(b, t, 18);
+}
 static void out_span(obuf *b, uf_span s, const char *empty) { if (s.n) out_n(b, s.p, s.n); else out(b, empty); }
 
 /* Appends the fields of an entry after "S\t" (each string without tab or newline). */
 static void out_entry(obuf *b, const uf_pstate_entry *e) {
     char hex[65], num[64];
+    size_t start = b->n;
     uf_hash_hex(&e->key, hex);
     out(b, "S\t"), out(b, e->id), out(b, "\t"), out(b, hex), out(b, "\t");
     out_span(b, e->outputs, "-"), out(b, "\t"), out_span(b, e->start, "-"), out(b, "\t");
@@ -317,7 +362,7 @@ static void out_entry(obuf *b, const uf_pstate_entry *e) {
     uf_json_number(e->cpu_s, num, sizeof num), out(b, num), out(b, "\t");
     snprintf(num, sizeof num, "%ld", e->peak_rss_kb), out(b, num), out(b, "\t");
     out_span(b, e->metrics, "{}"), out(b, "\t"), out_span(b, e->warnings, "[]"), out(b, "\t");
-    out_span(b, e->explain, "{}"), out(b, "\n");
+    out_span(b, e->explain, "{}"), out_check(b, start);
 }
 
 /* Appends the entry of stage i from this run's result. */
@@ -383,17 +428,19 @@ int uf_pstate_write(uf_cache *c, const char *name, const uf_pstate *prev, const 
     for (size_t k = 0; pa && prev && k < prev->np; k++) {
         size_t j;
         const cJSON *cur = uf_strmap_get(&now, prev->p[k].rel, &j) ? pa[j] : NULL;
+        size_t start = b.n;
         out(&b, "P\t");
         if (cJSON_IsString(cur)) out(&b, cur->valuestring);
         else out_span(&b, prev->p[k].stamp, "-");
         out(&b, "\t");
-        out(&b, prev->p[k].rel), out(&b, "\n");
+        out(&b, prev->p[k].rel), out_check(&b, start);
     }
     for (size_t j = 0; pa && j < n_pub; j++) {
         const cJSON *m = pa[j];
         if (!cJSON_IsString(m) || !plain(m->string) || !plain(m->valuestring) || uf_pstate_published(prev, m->string).p)
             continue;
-        out(&b, "P\t"), out(&b, m->valuestring), out(&b, "\t"), out(&b, m->string), out(&b, "\n");
+        size_t start = b.n;
+        out(&b, "P\t"), out(&b, m->valuestring), out(&b, "\t"), out(&b, m->string), out_check(&b, start);
     }
     free(pa);
     uf_strmap_free(&now);

@@ -4,11 +4,14 @@
  * ninja's .ninja_log: a signature line, then one line per record, tab-separated, read in
  * one pass into an index by stage id, and rewritten whole (atomically, through tmp/) only
  * when something in it changed, so a no-op rerun writes nothing here.
- *     unwrapflow plan v2
+ *     unwrapflow plan v3
  *     D  <day of the last touch (days since 1970)>  <keys in the last run record>
  *     S  <id> <key> <port=hex,...|-> <start|-> <wall_s> <cpu_s> <peak_rss_kb>
  *        <metrics JSON> <warnings JSON> <explain JSON: {"files","inputs","key","params","run","version"}>
- *     P  <stamp "hex dev:ino:size:mtime_ns"> <published path, relative to the results>
+ *        <check>
+ *     P  <stamp "hex dev:ino:size:mtime_ns"> <published path, relative to the results> <check>
+ * (<check>: 16 hex digits of a hash of the line before it, so a line edited by hand reads
+ * as damaged and is dropped: the file is never trusted over the action records)
  * (each record on one line; fields separated by one tab).  An S line mirrors the stage's
  * action (outputs, metrics, warnings, timings), so a hit on the previous key needs neither
  * the action file nor a JSON parse (its metrics are parsed when the provenance is written);
@@ -17,7 +20,8 @@
  * (that stage then looks its key up in actions/ and is explained as "no cached result"), and
  * every decision still rests on the key.  Stage ids and port names contain no tab or
  * newline (the loader checks them); a published path that does is simply not remembered.
- * The JSON state of earlier versions (plan/<id>.json) is ignored and removed on rewrite.
+ * The JSON state of earlier versions (plan/<id>.json) is ignored and removed on rewrite, and
+ * a v2 file (without checks) reads as empty.
  */
 #ifndef UF_ENGINE_PLANSTATE_H
 #define UF_ENGINE_PLANSTATE_H

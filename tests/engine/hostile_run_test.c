@@ -454,6 +454,38 @@ static void a_hand_edited_object_is_never_published_or_computed_on(void) {
     th_remove_dir(dir);
 }
 
+/* The plan state file of the workflow (one in this cache). */
+static void plan_state(const char *dir, char *out, size_t n) {
+    char cmd[4400];
+    snprintf(cmd, sizeof cmd, "ls '%s'/.unwrapflow/state/plan/*.tsv", dir);
+    FILE *f = popen(cmd, "r");
+    out[0] = '\0';
+    if (f && fgets(out, (int)n, f)) out[strcspn(out, "\n")] = '\0';
+    if (f) pclose(f);
+}
+
+static void a_hand_edited_plan_state_is_not_trusted_over_the_actions(void) {
+    char wf[4200], plan[4400], out[4400];
+    char *dir = fixture(kAB, wf, sizeof wf);
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, NULL), 0);
+    plan_state(dir, plan, sizeof plan);
+    char *text = th_read(plan);
+    /* a's output hash made b's, in a's line */
+    char *la = text ? strstr(text, "\nS\ta\t") : NULL, *lb = text ? strstr(text, "\nS\tb\t") : NULL;
+    char *ha = la ? strstr(la, "out=") : NULL, *hb = lb ? strstr(lb, "out=") : NULL;
+    CHECK(ha && hb);
+    if (ha && hb) memcpy(ha + 4, hb + 4, 64);
+    if (text) th_write(plan, text);
+    free(text);
+    snprintf(out, sizeof out, "%s/res/a/out.txt", dir);
+    unlink(out); /* so that it is published again, from whichever object the run believes */
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, NULL), 0);
+    text = th_read(out);
+    CHECK(text && strstr(text, "tag=a") && !strstr(text, "tag=b"));
+    free(text);
+    th_remove_dir(dir);
+}
+
 int main(void) {
     const char *bin = getenv("UF_BINARY_DIR");
     snprintf(g_cli, sizeof g_cli, "%s/uf_test_cli", bin ? bin : ".");
@@ -469,5 +501,6 @@ int main(void) {
     UF_RUN(the_next_run_or_gc_removes_what_a_killed_run_left_in_the_cache);
     UF_RUN(an_input_edited_in_place_with_its_size_and_mtime_restored_is_hashed_again);
     UF_RUN(a_hand_edited_object_is_never_published_or_computed_on);
+    UF_RUN(a_hand_edited_plan_state_is_not_trusted_over_the_actions);
     return uf_test_done();
 }

@@ -105,8 +105,8 @@ static void a_noop_rerun_writes_only_the_provenance(void) {
 static void a_damaged_or_foreign_plan_state_costs_look_ups_not_recomputation(void) {
     static const char *const kDamage[] = {
         "unwrapflow plan v9\nS\ta\tzz\n",                 /* another version */
-        "unwrapflow plan v2\nD\t1\t3\nS\ta\tnot-a-key\t-\t-\t0\t0\t0\t{}\t[]\t{}\n", /* bad key */
-        "unwrapflow plan v2\nD\t1\t3\nS\ta\t",            /* truncated mid-line */
+        "unwrapflow plan v3\nD\t1\t3\nS\ta\tnot-a-key\t-\t-\t0\t0\t0\t{}\t[]\t{}\n", /* bad key */
+        "unwrapflow plan v3\nD\t1\t3\nS\ta\t",            /* truncated mid-line */
         "",
     };
     for (size_t k = 0; k < sizeof kDamage / sizeof kDamage[0]; k++) {
@@ -122,7 +122,7 @@ static void a_damaged_or_foreign_plan_state_costs_look_ups_not_recomputation(voi
         CHECK(strstr(log, "  cached  a (t_count)\n") && strstr(log, "  cached  c (t_count)\n"));
         CHECK_INT(runs(&f), 3);
         char *text = th_read(plan); /* rebuilt whole */
-        CHECK(text && strncmp(text, "unwrapflow plan v2\nD\t", 21) == 0 && strstr(text, "\nS\tc\t"));
+        CHECK(text && strncmp(text, "unwrapflow plan v3\nD\t", 21) == 0 && strstr(text, "\nS\tc\t"));
         free(text);
         fx_free(&f);
     }
