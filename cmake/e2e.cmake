@@ -11,3 +11,6 @@ add_test(NAME layout_test COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -P 
 # the seed workflow's published bytes and keys against the kept list (tests/data/published)
 uf_add_test(published_bytes_test SOURCES tests/e2e/published_bytes_test.c LIBS uf_engine)
 add_dependencies(published_bytes_test unwrapflow)
+# the standing corpus of bad inputs (tests/data/bad/README.md), through the real CLI
+uf_add_test(bad_inputs_test SOURCES tests/e2e/bad_inputs_test.c LIBS uf_base)
+add_dependencies(bad_inputs_test unwrapflow)

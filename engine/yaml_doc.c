@@ -439,7 +439,9 @@ static int on_alias(builder *b, const yaml_event_t *ev) {
         }
         return attach(b, b->anchors[i].node, size);
     }
-    return UF_ERR(b->err, UF_EINVAL, b->origin ? NULL : &loc, "unknown anchor '%s'", name);
+    UF_ERR(b->err, UF_EINVAL, b->origin ? NULL : &loc, "unknown anchor '%s'", name);
+    if (b->origin) uf_error_context(b->err, "in override '%s'", b->origin);
+    return UF_EINVAL;
 }
 
 /* When libyaml failed on a key longer than its limit of 1024 characters for a simple key:
@@ -456,10 +458,13 @@ static size_t long_key(const yaml_parser_t *p, const char *data, size_t len, yam
                !(data[colon] == ':' && (colon + 1 == len || data[colon + 1] == ' ' || data[colon + 1] == '\n')))
             colon++;
         if (colon >= len || data[colon] != ':') return 0;
-    } else if (!strcmp(p->problem, "mapping values are not allowed in this context")) {
+    } else if (!strcmp(p->problem, "mapping values are not allowed in this context") ||
+               !strcmp(p->problem, "did not find expected ',' or '}'")) { /* block or flow: at the ':' */
         colon = p->problem_mark.index;
         if (colon >= len || data[colon] != ':') return 0;
-        start = colon - p->problem_mark.column; /* the line's start, then its indent and "- " */
+        size_t line = colon - p->problem_mark.column;
+        start = colon; /* back to the line's start or the flow's '{', ',' or '[' */
+        while (start > line && !strchr("{,[", data[start - 1])) start--;
         while (start < colon && (data[start] == ' ' || ((data[start] == '-' || data[start] == '?') &&
                                                        start + 1 < colon && data[start + 1] == ' ')))
             start++;
