@@ -1,4 +1,4 @@
-# cmake/fuzz.cmake: libFuzzer targets for the mesh readers (tests/fuzz), built with clang
+# cmake/fuzz.cmake: libFuzzer targets for the mesh, TIFF and MAT readers (tests/fuzz), built with clang
 # when configured with -DUF_FUZZ=ON; scripts/fuzz-smoke.sh runs them (`make fuzz-smoke`).
 # The io and mesh sources are compiled once more with coverage instrumentation into
 # uf_mesh_fuzz so that libFuzzer sees inside the parsers; the rest links as usual.
@@ -19,7 +19,15 @@ foreach(fmt obj off ply)
   target_link_options(fuzz_${fmt} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_${fmt} PRIVATE uf_mesh_fuzz)
 endforeach()
-add_custom_target(fuzz DEPENDS fuzz_obj fuzz_off fuzz_ply)
+# the volume and record readers (what a user hands the next stages), through files
+foreach(fmt tiff mat)
+  add_executable(fuzz_${fmt} ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_${fmt}.c)
+  target_include_directories(fuzz_${fmt} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_compile_options(fuzz_${fmt} PRIVATE ${UF_WARNINGS} -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_${fmt} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_${fmt} PRIVATE uf_mesh_fuzz)
+endforeach()
+add_custom_target(fuzz DEPENDS fuzz_obj fuzz_off fuzz_ply fuzz_tiff fuzz_mat)
 
 # The workflow loader: engine sources instrumented the same way, on the engine tests'
 # fake-stage registry (tests/engine/workflow_fixture.c).

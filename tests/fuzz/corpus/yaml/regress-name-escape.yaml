@@ -1,0 +1,3 @@
+name: ../../../elsewhere
+stages:
+  s: {run: read_mesh, params: {meshfile: cell.obj}}
