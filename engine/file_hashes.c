@@ -16,9 +16,11 @@
  * empty memo: the memo only saves time, it never decides a result.
  *
  * Racy files: a file modified within the file system's timestamp granularity after we
- * hashed it could keep its size and mtime.  So a file whose mtime or ctime is less than two
- * seconds older than the moment of hashing is hashed but not memoised (git calls these "racily
- * clean"); the next run memoises it.
+ * hashed it could keep its size and mtime.  So a file whose mtime is less than two seconds
+ * older than the moment of hashing is hashed but not memoised (git calls these "racily
+ * clean"); the next run memoises it.  The ctime needs no such rule: it only has to catch an
+ * edit whose mtime was put back by hand, and that edit would have to land in the same clock
+ * tick as the ctime recorded.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -219,7 +221,7 @@ int uf_cache_hash_input_file(uf_cache *c, const char *path, uf_hash *out, uf_err
     c->files_hashed++;
     int64_t now_ns = (int64_t)now.tv_sec * 1000000000 + now.tv_nsec;
     if (before.st_size != after.st_size || mtime_ns(&before) != mtime_ns(&after) ||
-        ctime_ns(&before) != ctime_ns(&after) || mtime_ns(&after) > now_ns - kRacyNs || ctime_ns(&after) > now_ns - kRacyNs)
+        ctime_ns(&before) != ctime_ns(&after) || mtime_ns(&after) > now_ns - kRacyNs)
         return 0;
     uf_memo_entry ne = {(uint64_t)after.st_dev, (uint64_t)after.st_ino, (uint64_t)after.st_size,
                         mtime_ns(&after), ctime_ns(&after), (int64_t)now.tv_sec, *out, 1};

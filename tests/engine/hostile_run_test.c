@@ -365,8 +365,7 @@ static void an_input_edited_in_place_with_its_size_and_mtime_restored_is_hashed_
     char *dir = fixture(kRead, wf, sizeof wf), *err = NULL;
     th_path(in, sizeof in, dir, "in.txt");
     th_write(in, "first\n");
-    age(in, 60);
-    sleep_s(2.1); /* its ctime too must be older than the memo's 2 s racy window */
+    age(in, 60); /* past the memo's 2 s racy window, so the first run memoises it */
     CHECK_INT(cli(dir, (const char *[]){"run", wf, NULL}, NULL, NULL), 0);
     struct stat before;
     CHECK(stat(in, &before) == 0);
