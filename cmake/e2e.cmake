@@ -9,3 +9,6 @@ uf_add_test(lazy_test SOURCES tests/stages/lazy_test.c stages/lazy.c ${CMAKE_BIN
 add_dependencies(lazy_test unwrapflow_stages uf_registry_lazy)
 # the layout rules: kernels include no engine header (tests/tools/check_layout.cmake)
 add_test(NAME layout_test COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/tests/tools/check_layout.cmake)
+# the standing corpus of bad inputs (tests/data/bad/README.md), through the real CLI
+uf_add_test(bad_inputs_test SOURCES tests/e2e/bad_inputs_test.c LIBS uf_base)
+add_dependencies(bad_inputs_test unwrapflow)

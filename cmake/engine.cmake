@@ -5,7 +5,9 @@ uf_add_library(uf_base SOURCES base/error.c base/numfmt.c)
 uf_add_library(uf_engine
   SOURCES
     engine/cache.c
+    engine/cache_fsck.c
     engine/cache_gc.c
+    engine/cache_tmp.c
     engine/cli.c
     engine/clock.c
     engine/exec.c
@@ -17,6 +19,7 @@ uf_add_library(uf_engine
     engine/hash.c
     engine/heap.c
     engine/lexpath.c
+    engine/owners.c
     engine/plan.c
     engine/planstate.c
     engine/prefetch.c
@@ -50,6 +53,7 @@ uf_add_test(spell_test SOURCES tests/engine/spell_test.c LIBS uf_engine)
 uf_add_test(schema_test SOURCES tests/engine/schema_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(graph_test SOURCES tests/engine/graph_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(workflow_test SOURCES tests/engine/workflow_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
+uf_add_test(hostile_load_test SOURCES tests/engine/hostile_load_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(cache_test SOURCES tests/engine/cache_test.c tests/engine/cache_fixture.c LIBS uf_engine)
 uf_add_test(cache_gc_test SOURCES tests/engine/cache_gc_test.c tests/engine/cache_fixture.c LIBS uf_engine)
 # engine run tests (helper "run"): the test-only registry, a CLI binary on it, and the tests
@@ -68,3 +72,5 @@ uf_add_test(prefetch_test SOURCES tests/engine/prefetch_test.c LIBS uf_test_stag
 uf_add_test(provenance_test SOURCES tests/engine/provenance_test.c LIBS uf_test_stages)
 uf_add_test(yaml_memo_test SOURCES tests/engine/yaml_memo_test.c LIBS uf_test_stages)
 add_dependencies(cli_test uf_test_cli)
+uf_add_test(hostile_run_test SOURCES tests/engine/hostile_run_test.c LIBS uf_test_stages)
+add_dependencies(hostile_run_test uf_test_cli)

@@ -12,10 +12,19 @@
  * (auto_da_alloc), which costs 1.5-4 ms here for a small provenance.json, a third of a
  * no-op rerun; the exchange does not.  A kill -9 between the two calls leaves the old copy
  * under its hidden temporary name (".<name>.uf-XXXXXXXX"), like one during the write.  File
- * systems without RENAME_EXCHANGE get the plain rename. */
+ * systems without RENAME_EXCHANGE get the plain rename.
+ *
+ * Leftovers.  The temporary name is flock()ed by its writer from its creation until it is
+ * renamed (the kernel drops the lock when the writer dies), so a hidden ".<name>.uf-XXXXXXXX"
+ * that can be locked and is older than this run's start was left by a run that is gone
+ * (kill -9 during the write, or between the exchange and the unlink).  After publishing,
+ * the results folder itself and every folder this run wrote a file into are swept of such
+ * leftovers: a run killed while publishing left its new outputs unrecorded, so the next run
+ * writes them again and passes through the same folders; a no-op rerun reads one folder. */
 #define _GNU_SOURCE /* renameat2 */
 #include "engine/publish.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -23,14 +32,17 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/ioctl.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
 
 #include "engine/fs.h"
+#include "engine/lexpath.h"
 #include "engine/plan.h"
 #include "engine/planstate.h"
 #include "engine/prefetch.h"
@@ -49,50 +61,53 @@ static int inside(const char *root, const char *p) {
 }
 
 static int refuse(const char *rel, const char *what, uf_error *err) {
-    return UF_ERR(err, UF_EINVAL, NULL,
-                  "refusing to publish '%s': '%s' is a symlink that points out of the results folder", rel, what);
+    char a[128], b[128];
+    return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': '%s' is a symlink that points out of the results folder",
+                  uf_text_short(rel, a, sizeof a), uf_text_short(what, b, sizeof b));
 }
 
 /* Opens the folder rel's file goes into (creating folders), with every check. */
 static int open_dest(const char *results_dir, const char *rel, dest *d, uf_error *err) {
     d->dirfd = -1;
+    char sr[128], sp[128]; /* the path and a folder, shortened for messages (issue 16) */
+    const char *srel = uf_text_short(rel, sr, sizeof sr);
     if (!rel[0] || rel[0] == '/')
-        return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': not a path inside the results folder", rel);
+        return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': not a path inside the results folder", srel);
     int rc = uf_fs_mkdir_p(results_dir, 0777, err);
     if (rc) return rc;
     if (!realpath(results_dir, d->root))
-        return UF_ERR(err, UF_EIO, NULL, "cannot resolve '%s': %s", results_dir, strerror(errno));
+        return UF_ERR(err, UF_EIO, NULL, "cannot resolve '%s': %s", uf_text_short(results_dir, sp, sizeof sp), strerror(errno));
     snprintf(d->dir, sizeof d->dir, "%s", d->root);
     int fd = open(d->root, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd < 0) return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", d->root, strerror(errno));
+    if (fd < 0) return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", uf_text_short(d->root, sp, sizeof sp), strerror(errno));
     const char *s = rel;
     for (;;) {
         const char *slash = strchr(s, '/');
         if (!slash) break;
         char comp[NAME_MAX + 1];
         size_t len = (size_t)(slash - s);
-        if (len > NAME_MAX) { close(fd); return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' has a name too long", rel); }
+        if (len > NAME_MAX) { close(fd); return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' has a name too long", srel); }
         memcpy(comp, s, len);
         comp[len] = '\0';
         s = slash + 1;
         if (len == 0 || strcmp(comp, ".") == 0) continue;
         if (strcmp(comp, "..") == 0) {
             close(fd);
-            return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': '..' would leave the results folder", rel);
+            return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': '..' would leave the results folder", srel);
         }
         int next = openat(fd, comp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
         if (next < 0 && errno == ENOENT) {
             if (mkdirat(fd, comp, 0777) != 0 && errno != EEXIST) {
                 int e = errno;
                 close(fd);
-                return UF_ERR(err, uf_fs_status_of_errno(e), NULL, "cannot create '%s/%s': %s", d->dir, comp, strerror(e));
+                return UF_ERR(err, uf_fs_status_of_errno(e), NULL, "cannot create '%s/%s': %s", uf_text_short(d->dir, sp, sizeof sp), comp, strerror(e));
             }
             next = openat(fd, comp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
         }
         char path[PATH_MAX];
         if (snprintf(path, sizeof path, "%s/%s", d->dir, comp) >= (int)sizeof path) {
             close(fd);
-            return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' is too long", rel);
+            return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' is too long", srel);
         }
         if (next < 0 && (errno == ELOOP || errno == ENOTDIR)) {
             struct stat sb;
@@ -103,13 +118,13 @@ static int open_dest(const char *results_dir, const char *rel, dest *d, uf_error
                 snprintf(path, sizeof path, "%s", real);
             } else {
                 close(fd);
-                return UF_ERR(err, UF_EINVAL, NULL, "cannot publish '%s': '%s' is not a folder", rel, path);
+                return UF_ERR(err, UF_EINVAL, NULL, "cannot publish '%s': '%s' is not a folder", srel, uf_text_short(path, sp, sizeof sp));
             }
         }
         if (next < 0) {
             int e = errno;
             close(fd);
-            return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", path, strerror(e));
+            return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", uf_text_short(path, sp, sizeof sp), strerror(e));
         }
         close(fd);
         fd = next;
@@ -117,14 +132,14 @@ static int open_dest(const char *results_dir, const char *rel, dest *d, uf_error
     }
     if (!s[0] || strcmp(s, ".") == 0 || strcmp(s, "..") == 0) {
         close(fd);
-        return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': not a file name", rel);
+        return UF_ERR(err, UF_EINVAL, NULL, "refusing to publish '%s': not a file name", srel);
     }
     struct stat sb;
     if (fstatat(fd, s, &sb, AT_SYMLINK_NOFOLLOW) == 0) {
         char path[PATH_MAX], real[PATH_MAX];
         if (snprintf(path, sizeof path, "%s/%s", d->dir, s) >= (int)sizeof path) {
             close(fd);
-            return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' is too long", rel);
+            return UF_ERR(err, UF_EINVAL, NULL, "publish path '%s' is too long", srel);
         }
         if (S_ISLNK(sb.st_mode) && (!realpath(path, real) || !inside(d->root, real))) {
             close(fd);
@@ -132,7 +147,7 @@ static int open_dest(const char *results_dir, const char *rel, dest *d, uf_error
         }
         if (S_ISDIR(sb.st_mode)) {
             close(fd);
-            return UF_ERR(err, UF_EINVAL, NULL, "cannot publish '%s': '%s' is a folder", rel, path);
+            return UF_ERR(err, UF_EINVAL, NULL, "cannot publish '%s': '%s' is a folder", srel, uf_text_short(path, sp, sizeof sp));
         }
     }
     d->dirfd = fd;
@@ -196,6 +211,21 @@ static int replace_at(int dirfd, const char *tmp, const char *base, const char *
     return 0;
 }
 
+/* A write that failed on a full disk without saying so (a converter's "cannot write 'x.obj'"):
+ * the reason goes first, before the message, and the status becomes UF_ENOSPC. */
+static void say_if_full(int dirfd, const char *dir, uf_error *err) {
+    struct statvfs v;
+    if (err->code == UF_OK || strstr(err->msg, "No space left") || fstatvfs(dirfd, &v) != 0) return;
+    if (v.f_bavail > 0 && v.f_favail > 0) return;
+    char msg[sizeof err->msg + 200], shown[128];
+    int n = snprintf(msg, sizeof msg, "no space left on device in '%s': %s", uf_text_short(dir, shown, sizeof shown),
+                     err->msg);
+    if (n >= (int)sizeof err->msg) n = (int)sizeof err->msg - 1;
+    memcpy(err->msg, msg, (size_t)n);
+    err->msg[n] = '\0';
+    err->code = UF_ENOSPC;
+}
+
 /* Writes either a copy/conversion of src or the bytes (src NULL) to rel. */
 /* ... or what fill(ctx, fd) writes (src and data NULL). */
 static int publish(const char *results_dir, const char *rel, const char *src, const uf_format *fmt,
@@ -222,14 +252,25 @@ static int publish(const char *results_dir, const char *rel, const char *src, co
     char tmp[300], tmp_path[PATH_MAX + 310];
     int fd = open_tmp(&d, tmp, sizeof tmp, err);
     if (fd < 0) { close(d.dirfd); return fd; }
+    /* held until the name is gone (a fresh file: never contended), so a sweep can tell a
+     * live writer's temporary from a dead one's; the duplicate keeps it past close(fd) */
+    int lk = flock(fd, LOCK_EX) == 0 ? dup(fd) : -1;
     snprintf(tmp_path, sizeof tmp_path, "%s/%s", d.dir, tmp);
     if (fill) rc = fill(ctx, fd, tmp_path, err);
     else if (!src) rc = uf_fs_write_all(fd, data, n, tmp_path, err);
     else if (!convert) rc = copy_fd(src, fd, tmp_path, err);
-    if (close(fd) != 0 && !rc) rc = UF_ERR(err, UF_EIO, NULL, "cannot write '%s': %s", tmp_path, strerror(errno));
+    char sp[128];
+    if (close(fd) != 0 && !rc)
+        rc = UF_ERR(err, uf_fs_status_of_errno(errno), NULL, "cannot write '%s': %s", uf_text_short(tmp_path, sp, sizeof sp),
+                    strerror(errno));
     if (!rc && convert) rc = fmt->convert(src, tmp_path, ext, err);
     if (!rc) rc = replace_at(d.dirfd, tmp, d.base, d.dir, err);
-    if (rc) unlinkat(d.dirfd, tmp, 0);
+    if (rc) {
+        unlinkat(d.dirfd, tmp, 0);
+        say_if_full(d.dirfd, d.dir, err);
+        rc = err->code;
+    }
+    if (lk >= 0) close(lk);
     close(d.dirfd);
     if (rc) uf_error_context(err, "while publishing '%s'", rel);
     return rc;
@@ -298,7 +339,12 @@ static int publish_one(const uf_workflow *wf, const uf_format *fmt, uf_cache *c,
     }
     char src[PATH_MAX];
     uf_cache_object_path(c, h, src, sizeof src);
-    int rc = uf_publish_file(wf->results_dir, rel, src, fmt, err);
+    int rc = uf_cache_verify_object(c, h, err); /* a hand-edited object is not handed out */
+    if (rc) {
+        uf_error_context(err, "while publishing '%s'", rel);
+        return rc;
+    }
+    rc = uf_publish_file(wf->results_dir, rel, src, fmt, err);
     if (rc) return rc;
     if (lstat(full, &sb) == 0 && S_ISREG(sb.st_mode)) {
         stamp(&sb, hex, st_now, sizeof st_now);
@@ -307,8 +353,63 @@ static int publish_one(const uf_workflow *wf, const uf_format *fmt, uf_cache *c,
     return 0;
 }
 
+/* 1 for ".<name>.uf-XXXXXXXX" (8 hex digits), the temporary names of open_tmp. */
+static int is_leftover_name(const char *s) {
+    size_t n = strlen(s);
+    if (n < 14 || s[0] != '.' || memcmp(s + n - 12, ".uf-", 4) != 0) return 0;
+    for (size_t i = n - 8; i < n; i++)
+        if (!((s[i] >= '0' && s[i] <= '9') || (s[i] >= 'a' && s[i] <= 'f'))) return 0;
+    return 1;
+}
+
+/* Removes the dead runs' temporaries in the folder `rel` of the results (see the top). */
+static void sweep_leftovers(int rfd, const char *rel, const struct timespec *before) {
+    int fd = rel[0] ? openat(rfd, rel, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC) : dup(rfd);
+    DIR *d = fd >= 0 ? fdopendir(fd) : NULL;
+    if (!d) {
+        if (fd >= 0) close(fd);
+        return;
+    }
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        struct stat sb;
+        if (!is_leftover_name(e->d_name) || fstatat(fd, e->d_name, &sb, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(sb.st_mode))
+            continue;
+        if (sb.st_mtim.tv_sec >= before->tv_sec - 1) /* a second's margin: file times are coarse */
+            continue; /* made since this run started: maybe a live run's, not yet locked */
+        int f = openat(fd, e->d_name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+        if (f < 0) continue;
+        if (flock(f, LOCK_EX | LOCK_NB) == 0) unlinkat(fd, e->d_name, 0); /* no writer holds it */
+        close(f);
+    }
+    closedir(d);
+}
+
+static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+/* The results folder and each folder a file was written into this run (memo_new's paths). */
+static void sweep_written(const char *results_dir, const cJSON *memo_new, const struct timespec *before) {
+    int rfd = open(results_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (rfd < 0) return;
+    sweep_leftovers(rfd, "", before);
+    size_t n = 0, k = 0;
+    for (const cJSON *m = memo_new ? memo_new->child : NULL; m; m = m->next) n++;
+    char **dirs = n ? calloc(n, sizeof *dirs) : NULL;
+    for (const cJSON *m = memo_new ? memo_new->child : NULL; dirs && m; m = m->next) {
+        const char *slash = strrchr(m->string, '/');
+        if (slash && (dirs[k] = strndup(m->string, (size_t)(slash - m->string)))) k++;
+    }
+    if (dirs) qsort(dirs, k, sizeof *dirs, cmp_str);
+    for (size_t i = 0; i < k; i++)
+        if (i == 0 || strcmp(dirs[i], dirs[i - 1]) != 0) sweep_leftovers(rfd, dirs[i], before);
+    for (size_t i = 0; i < k; i++) free(dirs[i]);
+    free(dirs);
+    close(rfd);
+}
+
 int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, uf_stage_result *res,
-                   const uf_pstate *memo_prev, cJSON *memo_new, uf_prefetch *pf, uf_error *err) {
+                   const uf_pstate *memo_prev, cJSON *memo_new, uf_prefetch *pf, const struct timespec *started,
+                   uf_error *err) {
     int first = 0, rfd = open(wf->results_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC); /* may not exist yet */
     for (size_t i = 0; i < wf->n_stages; i++) {
         const uf_wf_stage *st = &wf->stages[i];
@@ -361,5 +462,6 @@ int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, u
         }
     }
     if (rfd >= 0) close(rfd);
+    sweep_written(wf->results_dir, memo_new, started);
     return first;
 }
