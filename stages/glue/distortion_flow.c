@@ -24,6 +24,10 @@ int uf_distortion_flow_params(uf_stage_ctx *sc, geo_adf_opts *o, uf_error *err) 
     o->robust_L = uf_param_bool(sc, "robust_L");
     o->mollify_factor = uf_param_number(sc, "mollify_factor");
     o->run_to_max_iter = uf_param_bool(sc, "run_to_max_iter");
+    o->lloyd_relax = uf_param_bool(sc, "lloyd_relax_bool");
+    o->lloyd_every_iter = uf_param_count(sc, "lloyd_every_iter", 1000000);
+    o->lloyd_relax_iters = uf_param_count(sc, "lloyd_relax_iters", 1000000);
+    o->lloyd_omega = uf_param_number(sc, "lloyd_omega");
     o->progress = uf_progress_hook, o->cancelled = uf_cancelled_hook, o->user = sc;
     /* flip_delaunay, eps, debugviz: accepted, no effect (as in the reference) */
     (void)uf_param_bool(sc, "flip_delaunay"), (void)uf_param_number(sc, "eps"), (void)uf_param_bool(sc, "debugviz");

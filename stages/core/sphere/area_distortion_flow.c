@@ -20,12 +20,14 @@
 #include "stages/core/sparse/laplacian.h"
 #include "stages/core/sparse/robust_laplacian.h"
 #include "stages/core/sparse/mass_laplacian_solve.h"
+#include "stages/core/sphere/lloyd.h"
 #include "stages/core/sphere/tutte_sphere.h"
 
 geo_adf_opts geo_adf_opts_default(void) {
     geo_adf_opts o;
     memset(&o, 0, sizeof o);
     o.max_iter = 50, o.delta = 0.1, o.stepsize = 0.1, o.scale = 1.0, o.mollify_factor = 1e-5;
+    o.lloyd_every_iter = 5, o.lloyd_relax_iters = 10, o.lloyd_omega = 1.0;
     return o;
 }
 
@@ -302,9 +304,10 @@ static int assemble(solver *sv, work *w, const double *V, const geo_adf_opts *o,
     return 0;
 }
 
-/* One update v → v_{k+1} in place; 0, 1 (non-finite: stop), 2 (solve failed: stop), or an
- * error code. */
-static int update(solver *sv, work *w, double *V, const geo_adf_opts *o, int first, geo_adf_result *r, uf_error *err) {
+/* One update v_k → v_{k+1} in place (k = iter); 0, 1 (non-finite: stop), 2 (solve
+ * failed: stop), or an error code. */
+static int update(solver *sv, work *w, double *V, const geo_adf_opts *o, int iter, geo_adf_result *r, uf_error *err) {
+    int first = iter == 0;
     double t0 = geo_wall_seconds();
     if (advection(w, V, o->smooth_iters)) return 1;
     int keep_factor = sv->fixed && !first && sv->ss.have_factor;
@@ -326,7 +329,11 @@ static int update(solver *sv, work *w, double *V, const geo_adf_opts *o, int fir
     for (int i = 0; i < w->nv; i++)
         for (int d = 0; d < 3; d++) V[3 * (size_t)i + d] = sv->X[(size_t)d * w->nv + i];
     geo_sphere_project(V, w->nv, w->F, w->nf, o->scale, 0.0, 1);
-    for (size_t k = 0; k < 3 * (size_t)w->nv; k++) if (!isfinite(V[k])) return 1;
+    if (o->lloyd_relax && iter % o->lloyd_every_iter == 0) {
+        rc = geo_sphere_lloyd_relax(V, w->nv, w->F, w->nf, o->lloyd_relax_iters, o->lloyd_omega, o->scale, err);
+        if (rc) return rc;
+    }
+    for (size_t j = 0; j < 3 * (size_t)w->nv; j++) if (!isfinite(V[j])) return 1;
     r->t_assembly += t1 - t0, r->t_solve += t2 - t1, r->t_other += geo_wall_seconds() - t2;
     return 0;
 }
@@ -338,6 +345,11 @@ static int check(int nv, const int32_t *F, int nf, const geo_adf_opts *o, uf_err
     if (!isfinite(o->stepsize) || !isfinite(o->stepsize_N))
         return UF_ERR(err, UF_EINVAL, NULL, "'stepsize' and 'stepsize_N' must be finite");
     if (!(o->scale > 0) || !isfinite(o->scale)) return UF_ERR(err, UF_EINVAL, NULL, "'scale' must be > 0, got %g", o->scale);
+    if (o->lloyd_every_iter < 1)
+        return UF_ERR(err, UF_EINVAL, NULL, "'lloyd_every_iter' must be >= 1, got %d", o->lloyd_every_iter);
+    if (o->lloyd_relax_iters < 0)
+        return UF_ERR(err, UF_EINVAL, NULL, "'lloyd_relax_iters' must be >= 0, got %d", o->lloyd_relax_iters);
+    if (!isfinite(o->lloyd_omega)) return UF_ERR(err, UF_EINVAL, NULL, "'lloyd_omega' must be finite, got %g", o->lloyd_omega);
     if (nv < 4 || nf < 4) return UF_ERR(err, UF_EINVAL, NULL, "the mesh is too small (%d vertices, %d faces)", nv, nf);
     char *seen = calloc((size_t)nv, 1);
     if (!seen) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d vertices", nv);
@@ -401,7 +413,7 @@ int geo_distortion_flow(const double *V0, int nv, const int32_t *F, int nf, cons
             }
         }
         memcpy(prev, V, sizeof(double) * n3), memcpy(dprev, w.d, sizeof(double) * (size_t)nf);
-        int u = update(&sv, &w, V, o, k == 0, r, err);
+        int u = update(&sv, &w, V, o, k, r, err);
         if (u < 0) rc = u;
         if (u > 0) { /* keep v_k, the last finite state, and its curve entry */
             r->stop = u == 1 ? GEO_ADF_STOP_NONFINITE : GEO_ADF_STOP_SOLVE, r->first_nonfinite = k;

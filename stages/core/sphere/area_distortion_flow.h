@@ -13,7 +13,11 @@
  *   (m − δ·L)·v' = m·(v + τ·a + τ_N·N)     m barycentric mass, L cotangent Laplacian of v
  *          (robust ones with robust_L; those of the start sphere with conformalize),
  *          N the area-weighted vertex normals;
- *   v  ← scale·(v' − c(v'))/|v' − c(v')|   c the area-weighted centroid, no eps.
+ *   v  ← scale·(v' − c(v'))/|v' − c(v')|   c the area-weighted centroid, no eps;
+ *   with lloyd_relax, when k is a multiple of lloyd_every_iter (k = 0, e, 2e, ...):
+ *        v ← lloyd_relax_iters rounds of spherical Lloyd relaxation with lloyd_omega on the
+ *        sphere of radius scale (lloyd.h), after the re-projection and before v_{k+1} is
+ *        measured, as the reference's loop does.
  * curve[k] = the unweighted mean of d_f at v_k (before update k).  The pick (the seed's
  * min_area_distort) is the smallest k with curve[k+1] > curve[k].
  *
@@ -47,6 +51,10 @@ typedef struct geo_adf_opts {
     int robust_L;           /* robust Laplacian and mass (re-analysed every iteration) */
     double mollify_factor;  /* for robust_L, 1e-5 */
     int run_to_max_iter;    /* 0: stop at the first rise of the curve */
+    int lloyd_relax;        /* lloyd_relax_bool, 0 */
+    int lloyd_every_iter;   /* 5: relax after updates k = 0, 5, 10, ... (>= 1) */
+    int lloyd_relax_iters;  /* 10 rounds each time (>= 0) */
+    double lloyd_omega;     /* 1: move onto the dual-cell centroid (finite) */
     void (*progress)(void *user, double fraction);
     int (*cancelled)(void *user);
     void *user;
