@@ -4,8 +4,8 @@
  *
  * The binary and the chamfer reference come from `mesh_ref`; `mesh_in` itself is propagated
  * (no alpha wrap, no initial subdivision; from the second epoch on it is remeshed and
- * subdivided to min_size).  The genus0_* parameters the reference accepts are not used by it
- * and are not parameters here.
+ * subdivided to min_size).  The genus0_* parameters and tightest_genus0_initial are accepted
+ * and unused, as in the reference (a warning when set); make_manifold is not built yet.
  * Inputs: mesh_in, mesh_ref, and optionally `history`, the iterations record of the previous
  * round (or of shrinkwrap_genus0_basic): this round's entries are appended to it (round
  * number = the history's last round + 1), the concatenation the seed's loop intends (its

@@ -24,6 +24,7 @@
 #include <string.h>
 
 #include "stages/glue/artifact.h"
+#include "stages/glue/params.h"
 #include "stages/core/curvature/cmcf.h"
 #include "stages/stages.h"
 
@@ -77,6 +78,7 @@ int conformalized_mean_curvature_flow_run(uf_stage_ctx *sc, uf_error *err) {
     o.conformalize = uf_param_bool(sc, "conformalize");
     o.robust_L = uf_param_bool(sc, "robust_L");
     o.mollify_factor = uf_param_number(sc, "mollify_factor");
+    uf_param_unused(sc, "min_diff", "1e-13"); /* documented, never read by the reference */
     o.progress = uf_progress_hook, o.cancelled = uf_cancelled_hook, o.user = sc;
     const char *solver = uf_param_string(sc, "solver");
     geo_mesh m;

@@ -14,4 +14,9 @@
 /* The integer parameter `name` clamped to [0, max] (max ≥ 0). */
 int uf_param_count(const uf_stage_ctx *sc, const char *name, int max);
 
+/* A parameter the reference accepts and never reads (or reads only for display): accepted,
+ * unused; warns in one line when the workflow sets it to other than `default_json`, the
+ * schema's default. */
+void uf_param_unused(uf_stage_ctx *sc, const char *name, const char *default_json);
+
 #endif

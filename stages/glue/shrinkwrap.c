@@ -28,7 +28,12 @@ int uf_shrinkwrap_params(uf_stage_ctx *sc, int attract, geo_shrinkwrap_opts *o, 
         o->genus0_tol = uf_param_number(sc, "genus0_tol");
         o->make_manifold = uf_param_bool(sc, "make_manifold");
         o->watertight_fraction = uf_param_number(sc, "watertight_fraction");
+    } else { /* attract_surface_mesh makes no alpha wrap: the reference never reads these */
+        uf_param_unused(sc, "genus0_alpha_frac", "0.1"), uf_param_unused(sc, "genus0_alpha_auto", "false");
+        uf_param_unused(sc, "genus0_offset", "0.1"), uf_param_unused(sc, "genus0_tol", "0.1");
     }
+    /* never read by the reference; noprogress_prop_mesh only hides its progress bar */
+    uf_param_unused(sc, "tightest_genus0_initial", "true"), uf_param_unused(sc, "noprogress_prop_mesh", "true");
     o->total_shrinkwrap_iters = uf_param_count(sc, "total_shrinkwrap_iters", MAX_COUNT);
     o->decay_rate = uf_param_number(sc, "decay_rate");
     o->remesh_iters = uf_param_count(sc, "remesh_iters", MAX_COUNT);

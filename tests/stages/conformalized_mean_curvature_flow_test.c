@@ -148,7 +148,32 @@ static void every_solver_name_runs_and_zero_iterations_keep_the_input(void) {
     free(dir);
 }
 
+/* min_diff: documented by the reference, never read: accepted, the same outputs, one warning. */
+static void min_diff_should_be_accepted_unused_and_warned_about(void) {
+    char *dir = uf_test_tmpdir(), ply[4096];
+    int nv = prepare("blobby_vox", dir, ply, sizeof ply);
+    if (!nv) {
+        free(dir);
+        return;
+    }
+    outcome o;
+    run(&o, ply, 0, "pardiso");
+    CHECK_INT(o.h.rc, 0);
+    CHECK_INT(uf_harness_warned(&o.h, "min_diff"), 0);
+    outcome_free(&o);
+    uf_harness h;
+    uf_harness_run(&h, "conformalized_mean_curvature_flow", "{\"max_iter\": 0, \"min_diff\": 1e-6}",
+                   (const char *const[]){"mesh", ply, NULL});
+    CHECK_INT(h.rc, 0);
+    CHECK_INT(uf_harness_warned(&h, "'min_diff' is set to '1e-06' but has no effect"), 1);
+    uf_harness_free(&h);
+    remove(ply);
+    rmdir(dir);
+    free(dir);
+}
+
 int main(void) {
+    UF_RUN(min_diff_should_be_accepted_unused_and_warned_about);
     UF_RUN(iterations_and_measures_match_the_reference_on_blobby);
     UF_RUN(iterations_and_measures_match_the_reference_on_the_knot_with_cg);
     UF_RUN(every_solver_name_runs_and_zero_iterations_keep_the_input);

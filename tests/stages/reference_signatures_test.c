@@ -39,17 +39,8 @@ static const exception_t kSignatureExceptions[] = {
 /* Issue 21, not built yet: neither checked nor passed from the seed.  Remove each line when
  * the parameter lands. */
 static const exception_t kPending[] = {
-    {"attract_surface_mesh", "tightest_genus0_initial", "pending"},
-    {"attract_surface_mesh", "genus0_alpha_frac", "pending"},
-    {"attract_surface_mesh", "genus0_alpha_auto", "pending"},
-    {"attract_surface_mesh", "genus0_offset", "pending"},
-    {"attract_surface_mesh", "genus0_tol", "pending"},
     {"attract_surface_mesh", "make_manifold", "pending"},
     {"attract_surface_mesh", "watertight_fraction", "pending"},
-    {"attract_surface_mesh", "noprogress_prop_mesh", "pending"},
-    {"shrinkwrap_genus0_basic", "tightest_genus0_initial", "pending"},
-    {"shrinkwrap_genus0_basic", "noprogress_prop_mesh", "pending"},
-    {"conformalized_mean_curvature_flow", "min_diff", "pending"},
     {NULL, NULL, NULL},
 };
 
