@@ -57,7 +57,8 @@ static int read_value(ply_cursor *c, int type, double *out, uf_error *err) {
     }
     size_t n = ply_type_size(type);
     if ((size_t)(c->end - c->p) < n)
-        return UF_ERR(err, UF_EINVAL, &loc, "file is truncated at byte %zu", (size_t)(c->p - c->begin));
+        return UF_ERR(err, UF_EINVAL, &loc, "'%s' is truncated at byte %zu", c->name ? c->name : "the PLY file",
+                      (size_t)(c->p - c->begin));
     unsigned char b[8];
     for (size_t i = 0; i < n; i++) b[i] = (unsigned char)c->p[c->format == PLY_LE ? i : n - 1 - i];
     c->p += n;

@@ -51,6 +51,9 @@ int geo_scan_file(const char *path, char **buf, size_t *len, uf_error *err) {
 
 void geo_scan_init(geo_scan *s, const char *buf, size_t len, const char *name, unsigned flags) {
     memset(s, 0, sizeof *s);
+    /* a UTF-8 byte-order mark (Windows editors write one) is not part of the first line */
+    if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB && (unsigned char)buf[2] == 0xBF)
+        buf += 3, len -= 3;
     s->p = buf;
     s->end = buf + len;
     s->name = name;

@@ -34,6 +34,7 @@ typedef struct geo_scan {
     size_t join_cap;
 } geo_scan;
 
+/* Starts a scan of buf[0..len) (a UTF-8 byte-order mark at its start is skipped). */
 void geo_scan_init(geo_scan *s, const char *buf, size_t len, const char *name, unsigned flags);
 void geo_scan_free(geo_scan *s);
 /* Next logical line as [*b, *e) with its first physical line in *line; returns 1, or 0 at

@@ -84,6 +84,21 @@ static void obj_quad_should_split_into_abc_and_cda(void) {
     geo_mesh_free(&m);
 }
 
+/* A UTF-8 byte-order mark before the first line (Windows editors write one) is skipped: the
+ * first vertex is read, not dropped with its line. */
+static void a_byte_order_mark_should_not_swallow_the_first_line(void) {
+    geo_mesh m;
+    uf_error err;
+    CHECK_OK(read_text("bom.obj", "\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", &m, &err), &err);
+    CHECK_INT(m.nv, 3);
+    CHECK_INT(m.nf, 1);
+    if (m.nv == 3) CHECK(m.V[0] == 0 && m.V[3] == 1 && m.V[7] == 1);
+    geo_mesh_free(&m);
+    CHECK_OK(read_text("bom.off", "\xEF\xBB\xBFOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", &m, &err), &err);
+    CHECK_INT(m.nf, 1);
+    geo_mesh_free(&m);
+}
+
 static void obj_pentagon_should_become_a_fan_from_its_first_corner(void) {
     geo_mesh m;
     uf_error err;
@@ -612,6 +627,7 @@ static void read_should_refuse_unknown_extensions(void) {
 
 int main(void) {
     UF_RUN(obj_quad_should_split_into_abc_and_cda);
+    UF_RUN(a_byte_order_mark_should_not_swallow_the_first_line);
     UF_RUN(obj_pentagon_should_become_a_fan_from_its_first_corner);
     UF_RUN(obj_should_read_all_four_corner_forms);
     UF_RUN(obj_negative_indices_should_count_back_from_the_last_vertex_above);
