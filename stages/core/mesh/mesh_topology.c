@@ -20,10 +20,43 @@ typedef struct face_edge {
     int32_t from;    /* the directed edge's first vertex */
 } face_edge;
 
+/* Buckets up to this size are sorted by insertion, larger ones (a vertex in thousands of
+ * faces, as the fan of one huge polygon) by merging: both stable, so the order is the same. */
+enum { kInsertionMax = 32 };
+
+/* Stable insertion sort of e[0..n) by key. */
+static void insertion_sort(face_edge *e, size_t n) {
+    for (size_t i = 1; i < n; i++) {
+        face_edge x = e[i];
+        size_t j = i;
+        for (; j > 0 && e[j - 1].key > x.key; j--) e[j] = e[j - 1];
+        e[j] = x;
+    }
+}
+
+/* Stable bottom-up merge sort of e[0..n) by key, runs of kInsertionMax sorted first; tmp holds
+ * n entries.  O(n log n) however large the bucket. */
+static void merge_sort(face_edge *e, size_t n, face_edge *tmp) {
+    for (size_t i = 0; i < n; i += kInsertionMax) insertion_sort(e + i, n - i < kInsertionMax ? n - i : kInsertionMax);
+    face_edge *src = e, *dst = tmp;
+    for (size_t w = kInsertionMax; w < n; w *= 2) {
+        for (size_t lo = 0; lo < n; lo += 2 * w) {
+            size_t mid = lo + w < n ? lo + w : n, hi = lo + 2 * w < n ? lo + 2 * w : n, a = lo, b = mid, k = lo;
+            while (a < mid && b < hi) dst[k++] = src[b].key < src[a].key ? src[b++] : src[a++];
+            while (a < mid) dst[k++] = src[a++];
+            while (b < hi) dst[k++] = src[b++];
+        }
+        face_edge *t = src;
+        src = dst, dst = t;
+    }
+    if (src != e) memcpy(e, src, n * sizeof *e);
+}
+
 /* The face edges (3·nf) sorted by key, ties by face then corner; caller frees.
  * A counting sort by the smaller vertex (stable, so faces stay ascending within a bucket),
- * then a stable insertion sort of each bucket by the larger vertex: buckets hold the few
- * edges around one vertex, so this is O(nf) and touches memory in order. */
+ * then a stable sort of each bucket by the larger vertex: buckets mostly hold the few edges
+ * around one vertex (insertion), so this is O(nf) and touches memory in order; a big bucket
+ * is merged, O(k log k). */
 static face_edge *sorted_edges(const int32_t *F, int nf, uf_error *err) {
     size_t n = (size_t)nf * 3;
     int32_t nb = 0;
@@ -50,15 +83,22 @@ static face_edge *sorted_edges(const int32_t *F, int nf, uf_error *err) {
         x->from = (int32_t)a;
     }
     /* start[v] now ends bucket v */
+    face_edge *tmp = NULL;
     for (int32_t v = 0; v < nb; v++) {
         size_t lo = v ? start[v - 1] : 0, hi = start[v];
-        for (size_t i = lo + 1; i < hi; i++) {
-            face_edge x = e[i];
-            size_t j = i;
-            for (; j > lo && e[j - 1].key > x.key; j--) e[j] = e[j - 1];
-            e[j] = x;
+        if (hi - lo <= kInsertionMax) {
+            insertion_sort(e + lo, hi - lo);
+            continue;
         }
+        if (!tmp && !(tmp = malloc(n * sizeof *tmp))) {
+            free(e);
+            free(start);
+            UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %zu face edges", n);
+            return NULL;
+        }
+        merge_sort(e + lo, hi - lo, tmp);
     }
+    free(tmp);
     free(start);
     return e;
 }

@@ -599,8 +599,30 @@ static void fill_holes_should_close_what_trimesh_closes(void) {
     geo_mesh_free(&m);
 }
 
+/* The fan of one huge polygon (an OBJ face of a million corners is read as this), its corners
+ * listed downwards: triangle i is (0, m - i, m - i - 1), m = nf + 1, and shares the edge
+ * (0, m - i - 1) with triangle i + 1.  All edges fall in vertex 0's bucket, in descending order:
+ * insertion-sorted, that was quadratic (minutes at this size).  Pairs come in the order of the
+ * shared edge: (0, 2) first, the pair (nf - 2, nf - 1) ((0, 1) is on the boundary). */
+static void a_huge_fan_should_give_ordered_pairs_in_n_log_n(void) {
+    const int nf = 400000, m = nf + 1;
+    int32_t *F = malloc((size_t)nf * 3 * sizeof *F);
+    for (int i = 0; i < nf; i++) F[3 * i] = 0, F[3 * i + 1] = m - i, F[3 * i + 2] = m - i - 1;
+    int32_t *pairs = NULL, *edges = NULL;
+    int n = 0;
+    uf_error err = {0};
+    CHECK_OK(geo_face_adjacency(F, nf, &pairs, &edges, &n, &err), &err);
+    CHECK_INT(n, nf - 1);
+    int bad = 0;
+    for (int k = 0; k < n && !bad; k++)
+        bad = pairs[2 * k] != nf - 2 - k || pairs[2 * k + 1] != nf - 1 - k || edges[2 * k] != 0 || edges[2 * k + 1] != k + 2;
+    CHECK(!bad);
+    free(F), free(pairs), free(edges);
+}
+
 int main(void) {
     UF_RUN(euler_numbers_should_match_the_reference_list);
+    UF_RUN(a_huge_fan_should_give_ordered_pairs_in_n_log_n);
     UF_RUN(icosphere_props_should_be_all_true_with_genus_zero);
     UF_RUN(reversed_icosphere_should_lose_volume_until_cleaned);
     UF_RUN(torus_should_have_genus_one_and_not_be_convex);
