@@ -1,0 +1,364 @@
+/* stages/core/topography/topography_space.c: build_topography_space_from_Suv as its steps — alpha,
+ * padding and the outward field, the outward stack, the inward field, the inward stack, the
+ * stacking (see topography_space.h).  The outward stack is written straight into its slices
+ * of T; the fields are built one after the other, the outward one freed before the inward
+ * one when it is no longer needed. */
+#include "stages/core/topography/topography_space.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "stages/core/topography/field.h"
+#include "stages/core/topography/mesh_flow.h"
+#include "stages/core/topography/propagate.h"
+#include "stages/core/topography/resample.h"
+#include "stages/core/topography/uv_mesh.h"
+#include "stages/core/volume/signed_distance.h"
+
+void geo_topo_space_opts_default(geo_topo_space_opts *o) {
+    memset(o, 0, sizeof *o);
+    o->pad_size = 50;
+    o->alpha_auto = 1;
+    o->outer_n_auto = 1;
+    o->outer_pad_dist = 20;
+    o->outer_method = GEO_TOPO_FORWARD_EULER;
+    o->outer_smooth_win_factor = 16;
+    o->inner_n_dists = 10;
+    o->inner_harmonic = 1;
+    o->inner_harmonic_ds = 4;
+    o->inner_method = GEO_TOPO_ACTIVE_CONTOURS;
+    o->poisson_solver = GEO_TOPO_POISSON_AUTO;
+}
+
+void geo_topo_space_result_free(geo_topo_space_result *r) {
+    if (!r) return;
+    free(r->T);
+    free(r->poisson_u);
+    memset(r, 0, sizeof *r);
+}
+
+static double now(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* numpy's sum of a contiguous array: pairwise within blocks of 8192, blocks in order. */
+static double pairwise(const double *a, size_t n) {
+    if (n < 8) {
+        double s = 0.0;
+        for (size_t i = 0; i < n; i++) s += a[i];
+        return s;
+    }
+    if (n <= 128) {
+        double r[8];
+        size_t i;
+        for (i = 0; i < 8; i++) r[i] = a[i];
+        for (i = 8; i < n - n % 8; i += 8)
+            for (size_t j = 0; j < 8; j++) r[j] += a[i + j];
+        double s = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+        for (; i < n; i++) s += a[i];
+        return s;
+    }
+    size_t h = n / 2;
+    h -= h % 8;
+    return pairwise(a, h) + pairwise(a + h, n - h);
+}
+
+static double np_mean(const double *a, size_t n) {
+    double s = 0.0;
+    for (size_t k = 0; k < n; k += 8192) s += pairwise(a + k, n - k < 8192 ? n - k : 8192);
+    return s / (double)n;
+}
+
+static double dist3(const double *a, const double *b) {
+    const double d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
+    return sqrt((d0 * d0 + d1 * d1) + d2 * d2);
+}
+
+double geo_topo_auto_alpha(const double *S, int M, int N) {
+    double *d = malloc(sizeof *d * (size_t)M * N);
+    if (!d || M < 2 || N < 2) return free(d), NAN;
+    size_t k = 0;
+    for (int r = 0; r < M; r++)
+        for (int c = 0; c + 1 < N; c++) d[k++] = dist3(S + 3 * ((size_t)r * N + c + 1), S + 3 * ((size_t)r * N + c));
+    const double mx = np_mean(d, k);
+    k = 0;
+    for (int r = 0; r + 1 < M; r++)
+        for (int c = 0; c < N; c++) d[k++] = dist3(S + 3 * ((size_t)(r + 1) * N + c), S + 3 * ((size_t)r * N + c));
+    const double my = np_mean(d, k);
+    free(d);
+    return 0.5 * (mx + my);
+}
+
+/* Progress of one phase mapped onto [lo, lo + span] of the whole call. */
+typedef struct phase {
+    const geo_topo_space_opts *o;
+    double lo, span;
+} phase;
+
+static void phase_progress(void *u, double f) {
+    const phase *p = u;
+    if (p->o->progress) p->o->progress(p->o->user, p->lo + p->span * f);
+}
+
+static int phase_cancelled(void *u) {
+    const phase *p = u;
+    return p->o->cancelled && p->o->cancelled(p->o->user);
+}
+
+/* The working state of one call. */
+typedef struct build {
+    const geo_topo_space_inputs *in;
+    const geo_topo_space_opts *o;
+    int M, N, pad, harmonic, inner_ac;
+    size_t P[3], nP;
+    uint8_t *B;          /* padded binary (or in->Sref_binary) */
+    double *X0;          /* M×N×3, padded coordinates */
+    geo_topo_vfield out_field, in_field;
+    geo_topo_field G_out, G_in;
+} build;
+
+static int check_inputs(const geo_topo_space_inputs *in, const geo_topo_space_opts *o, uf_error *err) {
+    if (!in->Sref_uv || in->M < 3 || in->N < 3)
+        return UF_ERR(err, UF_EINVAL, NULL, "'Sref_uv' must be a uv grid of at least 3×3 points, got %d×%d", in->M, in->N);
+    for (size_t k = 0; k < 3 * (size_t)in->M * in->N; k++)
+        if (!isfinite(in->Sref_uv[k])) return UF_ERR(err, UF_EINVAL, NULL, "'Sref_uv' has a non-finite coordinate");
+    for (int d = 0; d < 3; d++)
+        if (in->dims[d] < 2) return UF_ERR(err, UF_EINVAL, NULL, "'Sref_binary' must have at least 2 voxels per axis");
+    if (!in->external && o->pad_size < 0) return UF_ERR(err, UF_EINVAL, NULL, "'pad_size' must be ≥ 0, got '%d'", o->pad_size);
+    if (!o->alpha_auto && !(o->alpha_step > 0 && isfinite(o->alpha_step)))
+        return UF_ERR(err, UF_EINVAL, NULL, "'alpha_step' must be > 0, got '%g'", o->alpha_step);
+    if (!(o->outer_smooth_win_factor >= 1 && o->outer_smooth_win_factor < 1e9))
+        return UF_ERR(err, UF_EINVAL, NULL, "'outer_smooth_win_factor' must be ≥ 1, got '%g'", o->outer_smooth_win_factor);
+    if (o->inner_harmonic && !(o->inner_harmonic_ds > 0 && isfinite(o->inner_harmonic_ds)))
+        return UF_ERR(err, UF_EINVAL, NULL, "'inner_harmonic_ds' must be > 0, got '%g'", o->inner_harmonic_ds);
+    if (!isfinite(o->outer_pad_dist)) return UF_ERR(err, UF_EINVAL, NULL, "'outer_pad_dist' must be finite");
+    if (o->outer_n_auto && !in->outer_pts)
+        return UF_ERR(err, UF_EINVAL, NULL, "'outer_n_dists' is null and no 'outer_surf_pts' were given to infer it");
+    return 0;
+}
+
+/* α, padding, the outward field. */
+static int prepare(build *b, geo_topo_space_result *r, uf_error *err) {
+    const geo_topo_space_inputs *in = b->in;
+    const size_t n3 = 3 * (size_t)b->M * b->N;
+    r->alpha_step = b->o->alpha_auto ? geo_topo_auto_alpha(in->Sref_uv, b->M, b->N) : b->o->alpha_step;
+    if (!(r->alpha_step > 0 && isfinite(r->alpha_step)))
+        return UF_ERR(err, UF_EINVAL, NULL, "the automatic 'alpha_step' is '%g': the uv grid has no extent",
+                      r->alpha_step);
+    b->pad = in->external ? 0 : b->o->pad_size;
+    b->nP = 1;
+    for (int d = 0; d < 3; d++) b->P[d] = in->dims[d] + 2 * (size_t)b->pad, b->nP *= b->P[d];
+    b->X0 = malloc(sizeof *b->X0 * n3);
+    if (!b->X0) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the uv grid");
+    for (size_t k = 0; k < n3; k++) b->X0[k] = in->Sref_uv[k] + b->pad;
+    if (in->external) {
+        b->B = (uint8_t *)in->Sref_binary, b->G_out = *in->external;
+        return 0;
+    }
+    b->B = calloc(b->nP, 1);
+    double *sdf = malloc(sizeof *sdf * b->nP);
+    if (!b->B || !sdf) {
+        free(sdf);
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the padded %zux%zux%zu volume", b->P[0], b->P[1], b->P[2]);
+    }
+    for (size_t i = 0; i < in->dims[0]; i++)
+        for (size_t j = 0; j < in->dims[1]; j++)
+            for (size_t k = 0; k < in->dims[2]; k++)
+                b->B[((i + b->pad) * b->P[1] + j + b->pad) * b->P[2] + k + b->pad] =
+                    in->Sref_binary[(i * in->dims[1] + j) * in->dims[2] + k] != 0;
+    int rc = geo_signed_distance(b->B, b->P, sdf, err);
+    if (!rc) rc = geo_topo_unit_field(sdf, b->P, 1.0, b->o->cancelled, b->o->user, &b->out_field, err);
+    free(sdf);
+    b->G_out = geo_topo_vfield_view(&b->out_field);
+    return rc;
+}
+
+static int outer_steps(const build *b, geo_topo_space_result *r, int *n, uf_error *err) {
+    const geo_topo_space_opts *o = b->o;
+    if (!o->outer_n_auto) return geo_topo_given_steps(o->outer_n_dists, n, err);
+    double *pts = malloc(sizeof *pts * 3 * (b->in->n_outer ? b->in->n_outer : 1));
+    if (!pts) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for 'outer_surf_pts'");
+    for (size_t k = 0; k < 3 * b->in->n_outer; k++) pts[k] = b->in->outer_pts[k] + b->pad;
+    int rc = geo_topo_hausdorff(b->X0, (size_t)b->M * b->N, pts, b->in->n_outer, &r->hausdorff, err);
+    free(pts);
+    if (!rc) rc = geo_topo_auto_steps(r->hausdorff, r->alpha_step, o->outer_pad_dist / r->alpha_step, n, err);
+    return rc;
+}
+
+/* An active-contour stack on the uv mesh of X0 with step `step`, into the slices of T from
+ * `first` on, in order (dir = +1) or backwards (dir = −1). */
+static int ac_stack(const build *b, const geo_topo_field *field, double step, int niters, double *T, int first,
+                    int dir, phase *ph, geo_topo_space_result *r, uf_error *err) {
+    int32_t *F = NULL;
+    int nf, nv, rc = geo_topo_uv_mesh_faces(b->M, b->N, &F, &nf, &nv, err);
+    if (rc) return rc;
+    const size_t slice = 3 * (size_t)b->M * b->N;
+    double *U = malloc(sizeof *U * 3 * (size_t)nv * ((size_t)niters + 1));
+    if (!U) {
+        free(F);
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d active-contour steps", niters);
+    }
+    geo_topo_uv_mesh_vertices(b->X0, b->M, b->N, U);
+    geo_topo_flow_opts fo;
+    geo_topo_flow_opts_default(&fo);
+    fo.niters = niters, fo.step_size = step;
+    fo.progress = phase_progress, fo.cancelled = phase_cancelled, fo.user = ph;
+    geo_topo_flow_stats fs;
+    double *V0 = malloc(sizeof *V0 * 3 * (size_t)nv);
+    if (!V0) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the uv mesh");
+    else memcpy(V0, U, sizeof *V0 * 3 * (size_t)nv), rc = geo_topo_mesh_flow(V0, nv, F, nf, field, &fo, U, &fs, err);
+    if (!rc) {
+        for (int k = 0; k <= niters; k++)
+            geo_topo_uv_mesh_to_grid(U + 3 * (size_t)nv * k, b->M, b->N, b->o->fix_pole_rows,
+                                     T + slice * (size_t)(first + dir * k));
+        r->inner_flips = fs.flips;
+        r->t_inner_laplacian += fs.t_laplacian, r->t_inner_factor += fs.t_factor, r->t_inner_steps += fs.t_steps;
+    }
+    free(V0), free(U), free(F);
+    return rc;
+}
+
+/* The harmonic inward field: down-sample, Poisson, up-sample, field. */
+static int harmonic_field(build *b, geo_topo_space_result *r, uf_error *err) {
+    const geo_topo_space_opts *o = b->o;
+    uint8_t *Bd = NULL, *src = NULL, *srcp = NULL;
+    double *u = NULL, *up = NULL;
+    size_t q[3] = {0}, q2[3];
+    int rc = geo_topo_downsample_binary(b->B, b->P, o->inner_harmonic_ds, &Bd, q, err);
+    if (!rc && b->in->source_mask) {
+        const uint8_t *m = b->in->source_mask;
+        if (b->pad) {
+            srcp = calloc(b->nP, 1);
+            if (!srcp) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for 'inner_source_mask'");
+            for (size_t i = 0; i < b->in->dims[0] && !rc; i++)
+                for (size_t j = 0; j < b->in->dims[1]; j++)
+                    for (size_t k = 0; k < b->in->dims[2]; k++)
+                        srcp[((i + b->pad) * b->P[1] + j + b->pad) * b->P[2] + k + b->pad] =
+                            m[(i * b->in->dims[1] + j) * b->in->dims[2] + k] != 0;
+            m = srcp;
+        }
+        if (!rc) rc = geo_topo_downsample_binary(m, b->P, o->inner_harmonic_ds, &src, q2, err);
+    }
+    const size_t nq = q[0] * q[1] * q[2];
+    if (!rc) {
+        u = r->poisson_u = malloc(sizeof *u * nq), up = malloc(sizeof *up * b->nP);
+        if (!u || !up) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the harmonic distance");
+    }
+    geo_topo_poisson_opts po;
+    geo_topo_poisson_opts_default(&po);
+    po.solver = o->poisson_solver, po.fix_source_offset = o->fix_source_offset;
+    po.cancelled = o->cancelled, po.user = o->user;
+    double t0 = now();
+    if (!rc && b->in->poisson_u) memcpy(u, b->in->poisson_u, sizeof *u * nq);
+    else if (!rc) rc = geo_topo_poisson_distance(Bd, q, src, &po, u, &r->poisson, err);
+    memcpy(r->poisson_dims, q, sizeof q);
+    r->t_poisson = now() - t0, t0 = now();
+    free(Bd), free(src), free(srcp);
+    if (!rc) rc = geo_topo_resize_linear(u, q, b->P, up, err);
+    if (!rc) rc = geo_topo_unit_field(up, b->P, 3.0, o->cancelled, o->user, &b->in_field, err);
+    free(up);
+    b->G_in = geo_topo_vfield_view(&b->in_field);
+    r->t_inner_field = now() - t0;
+    return rc;
+}
+
+/* The forward-Euler inward stack, reversed into slices K_in..0 of T. */
+static int fe_inner(const build *b, double step, int n, int w, double *T, phase *ph, uf_error *err) {
+    const size_t slice = 3 * (size_t)b->M * b->N;
+    double *stack = malloc(sizeof *stack * slice * ((size_t)n + 1));
+    if (!stack) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d inward steps", n);
+    geo_topo_prop_opts po = {step, n, w, b->o->antipodal_pole_padding,
+                             {(double)b->P[0], (double)b->P[1], (double)b->P[2]}, phase_progress, phase_cancelled, ph};
+    int rc = geo_topo_prop_ref_surface(b->X0, b->M, b->N, &b->G_in, &po, stack, err);
+    for (int k = 0; k <= n && !rc; k++)
+        memcpy(T + slice * (size_t)(n - k), stack + slice * (size_t)k, sizeof *T * slice);
+    free(stack);
+    return rc;
+}
+
+static int run(build *b, geo_topo_space_result *r, uf_error *err) {
+    const geo_topo_space_opts *o = b->o;
+    const int M = b->M, N = b->N;
+    phase ph = {o, 0.0, 0.15};
+    double t0 = now();
+    int rc = prepare(b, r, err);
+    r->t_outer_field = now() - t0;
+    phase_progress(&ph, 1.0);
+    int n_out = 0, n_in = 0;
+    if (!rc) rc = outer_steps(b, r, &n_out, err);
+    if (!rc) rc = geo_topo_given_steps(o->inner_n_dists, &n_in, err);
+    if (rc) return rc;
+    r->N_in = n_in, r->N_out = n_out, r->D = n_in + n_out + 1, r->M = M, r->N = N;
+    const size_t slice = 3 * (size_t)M * N;
+    r->T = malloc(sizeof *r->T * slice * (size_t)r->D);
+    if (!r->T) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %d×%d×%d topography space", r->D, M, N);
+    const int w = (int)(((M < N) ? M : N) / (int)o->outer_smooth_win_factor);
+    /* outward, into slices N_in .. D−1 */
+    ph = (phase){o, 0.15, 0.15};
+    t0 = now();
+    if (o->outer_method == GEO_TOPO_ACTIVE_CONTOURS) {
+        rc = ac_stack(b, &b->G_out, -r->alpha_step, n_out, r->T, n_in, +1, &ph, r, err);
+        if (!o->fix_outer_active_contours) b->harmonic = 0, b->inner_ac = 1;
+    } else {
+        geo_topo_prop_opts po = {-r->alpha_step, n_out, w, o->antipodal_pole_padding,
+                                 {(double)b->P[0], (double)b->P[1], (double)b->P[2]}, phase_progress, phase_cancelled, &ph};
+        rc = geo_topo_prop_ref_surface(b->X0, M, N, &b->G_out, &po, r->T + slice * (size_t)n_in, err);
+    }
+    r->t_outer = now() - t0;
+    /* the inward field */
+    if (!rc && b->harmonic) {
+        geo_topo_vfield_free(&b->out_field); /* no longer needed: the inward flow uses G_in */
+        rc = harmonic_field(b, r, err);
+    } else
+        b->G_in = b->G_out;
+    r->harmonic_used = b->harmonic;
+    phase_progress(&(phase){o, 0.3, 0.2}, 1.0);
+    /* inward, into slices N_in .. 0 */
+    ph = (phase){o, 0.5, 0.5};
+    if (!rc && b->inner_ac) rc = ac_stack(b, &b->G_in, r->alpha_step, n_in, r->T, n_in, -1, &ph, r, err);
+    else if (!rc) {
+        const double step = (b->harmonic || o->fix_inner_forward_euler_sign) ? r->alpha_step : -r->alpha_step;
+        t0 = now();
+        rc = fe_inner(b, step, n_in, w, r->T, &ph, err);
+        r->t_inner_steps = now() - t0;
+    }
+    if (rc) return rc;
+    /* un-pad and clip to the original box */
+    const double hi[3] = {(double)b->in->dims[0] - 1, (double)b->in->dims[1] - 1, (double)b->in->dims[2] - 1};
+    const size_t nT = slice * (size_t)r->D;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static)
+#endif
+    for (size_t k = 0; k < nT; k++) {
+        double v = r->T[k] - b->pad;
+        const double h = hi[k % 3];
+        r->T[k] = v < 0.0 ? 0.0 : v > h ? h : v;
+    }
+    return 0;
+}
+
+int geo_topo_build_space(const geo_topo_space_inputs *in, const geo_topo_space_opts *o, geo_topo_space_result *out,
+                         uf_error *err) {
+    geo_topo_space_result_free(out);
+    out->hausdorff = NAN;
+    int rc = check_inputs(in, o, err);
+    if (rc) return rc;
+    build b = {.in = in, .o = o, .M = in->M, .N = in->N, .harmonic = o->inner_harmonic,
+               .inner_ac = o->inner_method == GEO_TOPO_ACTIVE_CONTOURS};
+    rc = run(&b, out, err);
+    if (b.B != in->Sref_binary) free(b.B);
+    free(b.X0);
+    geo_topo_vfield_free(&b.out_field);
+    geo_topo_vfield_free(&b.in_field);
+    if (rc) {
+        const double h = out->hausdorff;
+        geo_topo_space_result_free(out);
+        out->hausdorff = h;
+    }
+    if (!rc && o->progress) o->progress(o->user, 1.0);
+    return rc;
+}
