@@ -15,7 +15,7 @@ uf_add_area(curvature DEPS uf_sparse uf_mesh TEST_LIBS uf_io PkgConfig::MATIO)
 uf_add_area(sphere DEPS uf_sparse uf_spatial uf_mesh ${LAPACK_LIBRARY} TEST_LIBS uf_curvature uf_io PkgConfig::MATIO)
 uf_add_area(shrinkwrap DEPS uf_curvature uf_sphere uf_remesh uf_isosurface uf_spatial uf_volume uf_sparse uf_mesh uf_cgal
             TEST_LIBS uf_io)
-uf_add_area(topography DEPS uf_volume uf_sparse uf_spatial uf_mesh TEST_LIBS uf_io PkgConfig::MATIO)
+uf_add_area(topography DEPS uf_curvature uf_volume uf_sparse uf_spatial uf_mesh TEST_LIBS uf_isosurface uf_io PkgConfig::MATIO)
 
 # the CGAL shim's test (tests/cgal)
 uf_add_test(cgal_shim_test SOURCES tests/cgal/cgal_shim_test.c LIBS uf_cgal uf_mesh)
