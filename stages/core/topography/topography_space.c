@@ -12,6 +12,7 @@
 
 #include "stages/core/topography/field.h"
 #include "stages/core/topography/mesh_flow.h"
+#include "stages/core/topography/np_sum.h"
 #include "stages/core/topography/propagate.h"
 #include "stages/core/topography/resample.h"
 #include "stages/core/topography/uv_mesh.h"
@@ -45,34 +46,6 @@ static double now(void) {
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* numpy's sum of a contiguous array: pairwise within blocks of 8192, blocks in order. */
-static double pairwise(const double *a, size_t n) {
-    if (n < 8) {
-        double s = 0.0;
-        for (size_t i = 0; i < n; i++) s += a[i];
-        return s;
-    }
-    if (n <= 128) {
-        double r[8];
-        size_t i;
-        for (i = 0; i < 8; i++) r[i] = a[i];
-        for (i = 8; i < n - n % 8; i += 8)
-            for (size_t j = 0; j < 8; j++) r[j] += a[i + j];
-        double s = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
-        for (; i < n; i++) s += a[i];
-        return s;
-    }
-    size_t h = n / 2;
-    h -= h % 8;
-    return pairwise(a, h) + pairwise(a + h, n - h);
-}
-
-static double np_mean(const double *a, size_t n) {
-    double s = 0.0;
-    for (size_t k = 0; k < n; k += 8192) s += pairwise(a + k, n - k < 8192 ? n - k : 8192);
-    return s / (double)n;
-}
-
 static double dist3(const double *a, const double *b) {
     const double d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
     return sqrt((d0 * d0 + d1 * d1) + d2 * d2);
@@ -84,11 +57,11 @@ double geo_topo_auto_alpha(const double *S, int M, int N) {
     size_t k = 0;
     for (int r = 0; r < M; r++)
         for (int c = 0; c + 1 < N; c++) d[k++] = dist3(S + 3 * ((size_t)r * N + c + 1), S + 3 * ((size_t)r * N + c));
-    const double mx = np_mean(d, k);
+    const double mx = geo_topo_np_mean(d, k, 1);
     k = 0;
     for (int r = 0; r + 1 < M; r++)
         for (int c = 0; c < N; c++) d[k++] = dist3(S + 3 * ((size_t)(r + 1) * N + c), S + 3 * ((size_t)r * N + c));
-    const double my = np_mean(d, k);
+    const double my = geo_topo_np_mean(d, k, 1);
     free(d);
     return 0.5 * (mx + my);
 }
