@@ -11,11 +11,13 @@
 void geo_topo_vfield_free(geo_topo_vfield *v) {
     if (!v) return;
     for (int k = 0; k < 3; k++) free(v->c[k]), v->c[k] = NULL;
-    v->dims[0] = v->dims[1] = v->dims[2] = 0;
+    for (int d = 0; d < 3; d++) v->dims[d] = v->full[d] = v->origin[d] = v->lo[d] = v->hi[d] = 0;
 }
 
 geo_topo_field geo_topo_vfield_view(const geo_topo_vfield *v) {
-    return (geo_topo_field){{v->dims[0], v->dims[1], v->dims[2]}, {v->c[0], v->c[1], v->c[2]}, 1};
+    geo_topo_field f = geo_topo_field_of(v->full, v->c[0], v->c[1], v->c[2], 1);
+    for (int d = 0; d < 3; d++) f.origin[d] = v->origin[d], f.sdims[d] = v->dims[d], f.lo[d] = v->lo[d], f.hi[d] = v->hi[d];
+    return f;
 }
 
 /* g ← g / (|g| + 1e-20), the denominator rounded to float32 when f32. */
@@ -53,7 +55,7 @@ int geo_topo_unit_field(const double *f, const size_t dims[3], double sigma, int
                     dims[0], dims[1], dims[2], (sigma > 0 ? 4.0 : 3.0) * (double)n * 8 / 1e9);
         goto out;
     }
-    for (int d = 0; d < 3; d++) out->dims[d] = dims[d];
+    for (int d = 0; d < 3; d++) out->dims[d] = out->full[d] = out->hi[d] = dims[d], out->origin[d] = out->lo[d] = 0;
     rc = geo_gradient(f, dims, NULL, out->c[0], out->c[1], out->c[2], err);
     if (rc) goto out;
     normalise(out->c[0], out->c[1], out->c[2], n, 1);

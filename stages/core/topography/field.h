@@ -27,13 +27,16 @@
 #include "stages/core/topography/interp.h"
 
 typedef struct geo_topo_vfield {
-    size_t dims[3];
+    size_t dims[3];              /* of the stored arrays */
     double *c[3];
+    /* where the arrays sit in a larger grid (geo_topo_unit_field sets the whole-grid values:
+     * full = dims, origin 0, valid box [0, dims)); callers that compute on a box set them */
+    size_t full[3], origin[3], lo[3], hi[3];
 } geo_topo_vfield;
 
 void geo_topo_vfield_free(geo_topo_vfield *v);
 
-/* The borrowed view of v for geo_topo_field_sample. */
+/* The borrowed view of v for geo_topo_field_sample (grid `full`, the box as set). */
 geo_topo_field geo_topo_vfield_view(const geo_topo_vfield *v);
 
 /* Computes the field of f (dims each ≥ 2) into *out (freed first).  sigma ≥ 0 (0 skips the

@@ -97,32 +97,48 @@ int geo_topo_map_intensity(const void *vol, geo_dtype dtype, const size_t dims[3
     return 0;
 }
 
-/* All three components of f at q. */
-static inline void sample_one(const geo_topo_field *f, const double q[3], double v[3]) {
+geo_topo_field geo_topo_field_of(const size_t dims[3], const double *c0, const double *c1, const double *c2,
+                                 size_t stride) {
+    geo_topo_field f = {{dims[0], dims[1], dims[2]}, {c0, c1, c2}, stride, {0, 0, 0}, {dims[0], dims[1], dims[2]},
+                        {0, 0, 0}, {dims[0], dims[1], dims[2]}};
+    return f;
+}
+
+/* All three components of f at q; 1 on a miss. */
+static inline int sample_one(const geo_topo_field *f, const double q[3], double v[3]) {
     size_t lo[3];
     double t[3];
     v[0] = v[1] = v[2] = 0.0;
     const int where = locate(f->dims, q, lo, t);
     if (where == 2) {
         v[0] = v[1] = v[2] = NAN;
-        return;
+        return 0;
     }
-    if (where == 1) return;
-    const size_t s = f->stride;
+    if (where == 1) return 0;
+    for (int d = 0; d < 3; d++)
+        if (lo[d] < f->lo[d] || lo[d] + 1 >= f->hi[d]) {
+            v[0] = v[1] = v[2] = NAN;
+            return 1;
+        }
+    const size_t s = f->stride, s1 = f->sdims[1], s2 = f->sdims[2];
+    const size_t b0 = lo[0] - f->origin[0], b1 = lo[1] - f->origin[1], b2 = lo[2] - f->origin[2];
     for (int c = 0; c < 8; c++) {
         const double w = weight(t, c);
-        const size_t e = corner(f->dims, lo, c) * s;
+        const size_t e = (((b0 + (size_t)(c >> 2 & 1)) * s1 + b1 + (size_t)(c >> 1 & 1)) * s2 + b2 + (size_t)(c & 1)) * s;
         v[0] = v[0] + f->c[0][e] * w;
         v[1] = v[1] + f->c[1][e] * w;
         v[2] = v[2] + f->c[2][e] * w;
     }
+    return 0;
 }
 
-void geo_topo_field_sample(const geo_topo_field *f, const double *P, size_t n, double *out) {
+size_t geo_topo_field_sample(const geo_topo_field *f, const double *P, size_t n, double *out) {
+    size_t miss = 0;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) reduction(+ : miss)
 #endif
-    for (size_t k = 0; k < n; k++) sample_one(f, P + 3 * k, out + 3 * k);
+    for (size_t k = 0; k < n; k++) miss += (size_t)sample_one(f, P + 3 * k, out + 3 * k);
+    return miss;
 }
 
 static inline double clip(double x, double hi) { return x < 0.0 ? 0.0 : x > hi ? hi : x; }
@@ -133,14 +149,14 @@ int geo_topo_uv_depth_to_xyz(const double *T, const size_t dims[3], const double
     if (rc) return rc;
     if (dims[0] * dims[1] * dims[2] > SIZE_MAX / 3 / sizeof(double))
         return UF_ERR(err, UF_ENOMEM, NULL, "topography space %zux%zux%zu is too large", dims[0], dims[1], dims[2]);
-    const geo_topo_field f = {{dims[0], dims[1], dims[2]}, {T, T + 1, T + 2}, 3};
+    const geo_topo_field f = geo_topo_field_of(dims, T, T + 1, T + 2, 3);
     const double hi[3] = {(double)(dims[0] - 1), (double)(dims[1] - 1), (double)(dims[2] - 1)};
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static)
 #endif
     for (size_t k = 0; k < n; k++) {
         const double q[3] = {clip(duv[3 * k], hi[0]), clip(duv[3 * k + 1], hi[1]), clip(duv[3 * k + 2], hi[2])};
-        sample_one(&f, q, xyz + 3 * k);
+        (void)sample_one(&f, q, xyz + 3 * k);
     }
     return 0;
 }

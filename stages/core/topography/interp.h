@@ -39,14 +39,27 @@ typedef enum geo_topo_method { GEO_TOPO_LINEAR = 0, GEO_TOPO_NEAREST } geo_topo_
  * scipy's spline methods ('cubic', 'quintic', 'pchip'), which are not implemented. */
 int geo_topo_method_parse(const char *name, geo_topo_method *out, uf_error *err);
 
-/* A 3-component vector field on an n0×n1×n2 grid: component k of voxel e (C order, the last
- * index fastest) is c[k][e·stride].  Planar storage: c[k] = base + k·n, stride 1; interleaved
- * (…, 3) storage: c[k] = base + k, stride 3.  Borrowed pointers. */
+/* A 3-component vector field on the n0×n1×n2 grid `dims` (which decides bounds, fill and the
+ * cell a point falls in), stored for a box of it: the array holds the voxels origin + (0 ..
+ * sdims−1); component k of grid voxel g is c[k][e·stride] with e the C-order index of g − origin
+ * in the sdims array.  Planar storage: c[k] = base + k·n, stride 1; interleaved (…, 3):
+ * c[k] = base + k, stride 3.  Only corners in the valid box [lo, hi) (grid coordinates, inside
+ * the stored box) may be read: a point in the grid whose cell reaches beyond it is a miss (NaN,
+ * counted).  geo_topo_field_of describes a whole grid stored whole.  Borrowed pointers. */
 typedef struct geo_topo_field {
     size_t dims[3];
     const double *c[3];
     size_t stride;
+    size_t origin[3], sdims[3];
+    size_t lo[3], hi[3];
 } geo_topo_field;
+
+/* What a flow returns (err untouched) when a point needed a voxel outside its field's valid
+ * box: the caller computes the field on a larger box and runs the flow again. */
+enum { GEO_TOPO_OUTSIDE_BOX = 1 };
+
+geo_topo_field geo_topo_field_of(const size_t dims[3], const double *c0, const double *c1, const double *c2,
+                                 size_t stride);
 
 /* map_intensity_interp3(pts, vol.shape, vol, method, cast_uint8, fill_value): out[k] for the
  * n points pts (n×3 row-major).  vol is dims[0]·dims[1]·dims[2] elements of dtype (uint8,
@@ -56,9 +69,11 @@ int geo_topo_map_intensity(const void *vol, geo_dtype dtype, const size_t dims[3
                            geo_topo_method method, int cast_uint8, double fill_value, double *out, uf_error *err);
 
 /* Linear look-up of all three components of f at the n points P (n×3) into out (n×3, not
- * aliasing P), fill 0 outside, NaN for a NaN coordinate: three map_intensity_interp3 calls of
- * the reference fused into one gather per point.  f's dims must be ≥ 2 each (not checked). */
-void geo_topo_field_sample(const geo_topo_field *f, const double *P, size_t n, double *out);
+ * aliasing P), fill 0 outside the grid, NaN for a NaN coordinate: three map_intensity_interp3
+ * calls of the reference fused into one gather per point.  f's dims must be ≥ 2 each (not
+ * checked).  Returns the number of misses (points needing corners outside f's valid box; their
+ * output is NaN); 0 for a whole field. */
+size_t geo_topo_field_sample(const geo_topo_field *f, const double *P, size_t n, double *out);
 
 /* uv_depth_pts3D_to_xyz_pts3D(duv, T): T is the topography space, D×M×N×3 doubles
  * (dims = (D, M, N), last axis (x,y,z)); each query (d, u, v) of duv (n×3) is clipped to

@@ -8,6 +8,7 @@
  */
 #include "stages/core/topography/mesh_flow.h"
 
+#include <cholmod.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,7 +16,6 @@
 
 #include "stages/core/sparse/laplacian.h"
 #include "stages/core/sparse/robust_laplacian.h"
-#include "stages/core/sparse/sparse.h"
 
 void geo_topo_flow_opts_default(geo_topo_flow_opts *o) {
     *o = (geo_topo_flow_opts){10, 1.0, 1.0, 0.1, 0.5, 1e-20, 1, 1e-5, NULL, NULL, NULL};
@@ -95,20 +95,68 @@ static int check(const double *V0, int nv, const int32_t *F, int nf, const geo_t
     return 0;
 }
 
-int geo_topo_mesh_flow(const double *V0, int nv, const int32_t *F, int nf, const geo_topo_field *field,
-                       const geo_topo_flow_opts *o, double *Usteps, geo_topo_flow_stats *st, uf_error *err) {
+/* The prepared system: CHOLMOD's lower triangle of S and its factor. */
+struct geo_topo_flow {
+    cholmod_common c;
+    cholmod_factor *L;
+    int n;
+};
+
+void geo_topo_flow_free(geo_topo_flow *fl) {
+    if (!fl) return;
+    cholmod_free_factor(&fl->L, &fl->c);
+    cholmod_finish(&fl->c);
+    free(fl);
+}
+
+/* S (full symmetric CSC) analysed (METIS) and factorised (supernodal LLᵀ), the factor then
+ * turned simplicial: its triangular solves are faster than the supernodal ones with 3
+ * right-hand sides and a reference BLAS. */
+static int factorise(geo_topo_flow *fl, const geo_csc *S, uf_error *err) {
+    cholmod_common *c = &fl->c;
+    size_t nnz = 0;
+    for (int j = 0; j < S->n; j++)
+        for (int k = S->p[j]; k < S->p[j + 1]; k++) nnz += S->i[k] >= j;
+    cholmod_sparse *A = cholmod_allocate_sparse((size_t)S->n, (size_t)S->n, nnz, 1, 1, -1, CHOLMOD_REAL, c);
+    if (!A) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the active-contour system of %d vertices", S->n);
+    int *Ap = A->p, *Ai = A->i, w = 0;
+    double *Ax = A->x;
+    Ap[0] = 0;
+    for (int j = 0; j < S->n; j++) {
+        for (int k = S->p[j]; k < S->p[j + 1]; k++)
+            if (S->i[k] >= j) Ai[w] = S->i[k], Ax[w++] = S->x[k];
+        Ap[j + 1] = w;
+    }
+    c->nmethods = 1, c->method[0].ordering = CHOLMOD_METIS, c->postorder = 1, c->supernodal = CHOLMOD_SUPERNODAL;
+    fl->L = cholmod_analyze(A, c);
+    int rc = 0;
+    if (!fl->L) rc = UF_ERR(err, UF_ENOMEM, NULL, "the analysis of the active-contour system failed (CHOLMOD status %d)", c->status);
+    else if (!cholmod_factorize(A, fl->L, c) || c->status == CHOLMOD_NOT_POSDEF)
+        rc = UF_ERR(err, UF_ENUMERIC, NULL, "the active-contour system of %d vertices is not positive definite", S->n);
+    else if (!cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, fl->L, c))
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory converting the active-contour factor");
+    cholmod_free_sparse(&A, c);
+    return rc;
+}
+
+geo_topo_flow *geo_topo_flow_new(const double *V0, int nv, const int32_t *F, int nf, const geo_topo_flow_opts *o,
+                                 geo_topo_flow_stats *st, uf_error *err) {
     geo_topo_flow_stats local;
     if (!st) st = &local;
     memset(st, 0, sizeof *st);
-    int rc = check(V0, nv, F, nf, o, err);
-    if (rc) return rc;
-    const size_t n3 = 3 * (size_t)nv;
+    if (check(V0, nv, F, nf, o, err)) return NULL;
+    geo_topo_flow *fl = calloc(1, sizeof *fl);
+    double *M = malloc(sizeof *M * (size_t)nv);
+    if (!fl || !M) {
+        free(fl), free(M);
+        UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the flow of %d vertices", nv);
+        return NULL;
+    }
+    cholmod_start(&fl->c);
+    fl->c.print = 0, fl->c.error_handler = NULL, fl->n = nv;
     geo_csc L = {0}, S = {0};
-    geo_spd *sp = NULL;
-    double *X = malloc(sizeof *X * (3 * n3 + (size_t)nv));
-    if (!X) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the flow of %d vertices", nv);
-    double *g = X + n3, *B = g + n3, *M = B + n3;
     double t0 = now();
+    int rc;
     if (o->robust_L) {
         geo_robust_stats rs = {0};
         rc = geo_robust_laplacian_stats(V0, nv, F, nf, o->mollify_factor, &L, M, &rs, err);
@@ -119,19 +167,31 @@ int geo_topo_mesh_flow(const double *V0, int nv, const int32_t *F, int nf, const
         rc = UF_ERR(err, UF_ENUMERIC, NULL, "the Laplacian has non-finite entries (degenerate triangles); use robust_L");
     if (!rc) rc = assemble(&L, o->gamma, o->alpha, o->beta, &S, err);
     st->t_laplacian = now() - t0, t0 = now();
-    if (!rc) {
-        const geo_spd_opts so = {GEO_ORDER_METIS, 1};
-        sp = geo_spd_new(&S, &so, err);
-        if (!sp) rc = err && err->code ? err->code : UF_ENUMERIC;
+    if (!rc) rc = factorise(fl, &S, err);
+    if (!rc) st->nnz_factor = fl->c.lnz;
+    st->t_factor = now() - t0;
+    geo_csc_free(&L), geo_csc_free(&S);
+    free(M);
+    if (rc) {
+        geo_topo_flow_free(fl);
+        return NULL;
     }
-    if (!rc) {
-        memset(M, 0, sizeof *M * (size_t)nv);
-        geo_spd_set(sp, M, 1.0, &S); /* A = diag(0) + 1·S */
-        rc = geo_spd_factor(sp, err);
-        if (rc == UF_ENUMERIC) uf_error_context(err, "while factorising the active-contour system of %d vertices", nv);
-        st->nnz_factor = geo_spd_get_stats(sp).nnz_factor;
+    return fl;
+}
+
+int geo_topo_flow_run(geo_topo_flow *fl, const double *V0, const geo_topo_field *field, const geo_topo_flow_opts *o,
+                      double *Usteps, geo_topo_flow_stats *st, uf_error *err) {
+    const int nv = fl->n;
+    const size_t n3 = 3 * (size_t)nv;
+    cholmod_common *c = &fl->c;
+    cholmod_dense *B = cholmod_allocate_dense((size_t)nv, 3, (size_t)nv, CHOLMOD_REAL, c), *X = NULL;
+    double *g = malloc(sizeof *g * n3);
+    if (!B || !g) {
+        cholmod_free_dense(&B, c), free(g);
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the flow of %d vertices", nv);
     }
-    st->t_factor = now() - t0, t0 = now();
+    double *b = B->x, t0 = now();
+    int rc = 0;
     memcpy(Usteps, V0, sizeof *Usteps * n3);
     for (int k = 0; k < o->niters && !rc; k++) {
         if (o->cancelled && o->cancelled(o->user)) {
@@ -139,21 +199,39 @@ int geo_topo_mesh_flow(const double *V0, int nv, const int32_t *F, int nf, const
             break;
         }
         const double *U = Usteps + (size_t)k * n3;
-        geo_topo_field_sample(field, U, (size_t)nv, g);
+        if (geo_topo_field_sample(field, U, (size_t)nv, g)) {
+            rc = GEO_TOPO_OUTSIDE_BOX;
+            break;
+        }
         for (int i = 0; i < nv; i++) {
             const double *gi = g + 3 * (size_t)i, s = sqrt((gi[0] * gi[0] + gi[1] * gi[1]) + gi[2] * gi[2]) + o->eps;
-            for (int c = 0; c < 3; c++) B[(size_t)c * nv + i] = U[3 * (size_t)i + c] + (gi[c] / s) * o->step_size;
+            for (int d = 0; d < 3; d++) b[(size_t)d * nv + i] = U[3 * (size_t)i + d] + (gi[d] / s) * o->step_size;
         }
-        rc = geo_spd_solve(sp, B, 3, X, err);
+        X = cholmod_solve(CHOLMOD_A, fl->L, B, c);
+        if (!X) {
+            rc = UF_ERR(err, UF_ENOMEM, NULL, "the active-contour solve failed (CHOLMOD status %d)", c->status);
+            break;
+        }
+        const double *x = X->x;
         double *next = Usteps + (size_t)(k + 1) * n3;
-        for (int i = 0; i < nv && !rc; i++)
-            for (int c = 0; c < 3; c++) next[3 * (size_t)i + c] = X[(size_t)c * nv + i];
+        for (int i = 0; i < nv; i++)
+            for (int d = 0; d < 3; d++) next[3 * (size_t)i + d] = x[(size_t)d * nv + i];
+        cholmod_free_dense(&X, c);
         if (o->progress) o->progress(o->user, (double)(k + 1) / o->niters);
     }
-    st->t_steps = now() - t0;
-    geo_spd_free(sp);
-    geo_csc_free(&L);
-    geo_csc_free(&S);
-    free(X);
+    if (st) st->t_steps += now() - t0;
+    cholmod_free_dense(&B, c);
+    free(g);
+    return rc;
+}
+
+int geo_topo_mesh_flow(const double *V0, int nv, const int32_t *F, int nf, const geo_topo_field *field,
+                       const geo_topo_flow_opts *o, double *Usteps, geo_topo_flow_stats *st, uf_error *err) {
+    geo_topo_flow_stats local;
+    if (!st) st = &local;
+    geo_topo_flow *fl = geo_topo_flow_new(V0, nv, F, nf, o, st, err);
+    if (!fl) return err && err->code ? err->code : UF_ENOMEM;
+    int rc = geo_topo_flow_run(fl, V0, field, o, Usteps, st, err);
+    geo_topo_flow_free(fl);
     return rc;
 }

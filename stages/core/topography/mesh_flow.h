@@ -52,7 +52,19 @@ typedef struct geo_topo_flow_stats {
     double t_laplacian, t_factor, t_steps; /* wall seconds */
 } geo_topo_flow_stats;
 
-/* Runs the flow (see above); st may be NULL.  Returns 0; UF_EINVAL for bad options or mesh;
+/* The system of V0 (L, S and its factor), to run the flow once or more.  NULL on error (as
+ * geo_topo_mesh_flow's); st (may be NULL) gets the flips, the factor size and the times. */
+typedef struct geo_topo_flow geo_topo_flow;
+geo_topo_flow *geo_topo_flow_new(const double *V0, int nv, const int32_t *F, int nf, const geo_topo_flow_opts *o,
+                                 geo_topo_flow_stats *st, uf_error *err);
+void geo_topo_flow_free(geo_topo_flow *fl);
+/* The steps from V0 (the mesh fl was made of) along field into Usteps; st->t_steps (st may
+ * be NULL) is increased by their time.  Errors as geo_topo_mesh_flow. */
+int geo_topo_flow_run(geo_topo_flow *fl, const double *V0, const geo_topo_field *field, const geo_topo_flow_opts *o,
+                      double *Usteps, geo_topo_flow_stats *st, uf_error *err);
+
+/* Runs the flow (see above); st may be NULL.  Returns 0; GEO_TOPO_OUTSIDE_BOX (interp.h) when a
+ * vertex left the field's valid box; UF_EINVAL for bad options or mesh;
  * UF_ENUMERIC for a non-finite Laplacian (degenerate faces without robust_L) or an S CHOLMOD
  * rejects; UF_ENOMEM; UF_ECANCEL. */
 int geo_topo_mesh_flow(const double *V0, int nv, const int32_t *F, int nf, const geo_topo_field *field,

@@ -72,7 +72,10 @@ int geo_topo_prop_ref_surface(const double *X0, int M, int N, const geo_topo_fie
         }
         const double *X = stack + (size_t)k * n3;
         double *Y = stack + (size_t)(k + 1) * n3;
-        geo_topo_field_sample(field, X, n, g);
+        if (geo_topo_field_sample(field, X, n, g)) {
+            rc = GEO_TOPO_OUTSIDE_BOX;
+            break;
+        }
         geo_topo_uv_smooth(sm, g, g);
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static)

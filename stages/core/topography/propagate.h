@@ -48,8 +48,9 @@ int geo_topo_auto_steps(double H, double d_step, double pad_dist, int *n, uf_err
 /* Steps for a given n_dist: ceil(n_dist) (0 when ≤ 0); UF_EINVAL when not finite or > 1e6. */
 int geo_topo_given_steps(double n_dist, int *n, uf_error *err);
 
-/* Runs the propagation into stack (see above).  Returns 0; UF_EINVAL (grid, window, options),
- * UF_ENOMEM, UF_ECANCEL (checked once per step). */
+/* Runs the propagation into stack (see above).  Returns 0; GEO_TOPO_OUTSIDE_BOX (interp.h) when
+ * a point left the field's valid box; UF_EINVAL (grid, window, options), UF_ENOMEM, UF_ECANCEL
+ * (checked once per step). */
 int geo_topo_prop_ref_surface(const double *X0, int M, int N, const geo_topo_field *field,
                               const geo_topo_prop_opts *o, double *stack, uf_error *err);
 

@@ -79,16 +79,18 @@ static void axis_up(axis_map *a, size_t Q, double z) {
     }
 }
 
-/* out[o0,o1,o2] = Σ_corners ((v·w0)·w1)·w2, corners with axis 2 fastest. */
-static void apply(const axis_map a[3], const size_t in_dims[3], const uint8_t *in8, const double *in, double *out) {
-    const size_t n1 = in_dims[1], n2 = in_dims[2], m1 = a[1].n_out, m2 = a[2].n_out;
+/* out[o − lo] = Σ_corners ((v·w0)·w1)·w2 for the outputs o in [lo, lo + n) (corners with axis 2
+ * fastest); out is n0×n1×n2. */
+static void apply(const axis_map a[3], const size_t in_dims[3], const uint8_t *in8, const double *in, const size_t lo[3],
+                  const size_t n[3], double *out) {
+    const size_t n1 = in_dims[1], n2 = in_dims[2];
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static)
 #endif
-    for (size_t o0 = 0; o0 < a[0].n_out; o0++)
-        for (size_t o1 = 0; o1 < m1; o1++)
-            for (size_t o2 = 0; o2 < m2; o2++) {
-                const size_t o[3] = {o0, o1, o2};
+    for (size_t j0 = 0; j0 < n[0]; j0++)
+        for (size_t j1 = 0; j1 < n[1]; j1++)
+            for (size_t j2 = 0; j2 < n[2]; j2++) {
+                const size_t o[3] = {lo[0] + j0, lo[1] + j1, lo[2] + j2};
                 double t = 0.0;
                 for (int h = 0; h < 8; h++) {
                     const int b[3] = {h >> 2 & 1, h >> 1 & 1, h & 1};
@@ -103,7 +105,7 @@ static void apply(const axis_map a[3], const size_t in_dims[3], const uint8_t *i
                     for (int d = 0; d < 3; d++) coeff *= a[d].w[2 * o[d] + b[d]];
                     t += coeff;
                 }
-                out[(o0 * m1 + o1) * m2 + o2] = t;
+                out[(j0 * n[1] + j1) * n[2] + j2] = t;
             }
 }
 
@@ -129,7 +131,8 @@ int geo_topo_downsample_binary(const uint8_t *B, const size_t P[3], double ds, u
         if (ok) axis_down(&a[d], P[d], q[d] > 1 ? (double)(P[d] - 1) / (double)(q[d] - 1) : 1.0);
     }
     if (ok) {
-        apply(a, P, B, NULL, tmp);
+        const size_t zero3[3] = {0, 0, 0};
+        apply(a, P, B, NULL, zero3, q, tmp);
         for (size_t e = 0; e < n; e++) (*out)[e] = tmp[e] / 255.0 > 0.5;
     }
     for (int d = 0; d < 3; d++) axis_free(&a[d]);
@@ -141,11 +144,13 @@ int geo_topo_downsample_binary(const uint8_t *B, const size_t P[3], double ds, u
     return 0;
 }
 
-int geo_topo_resize_linear(const double *u, const size_t Q[3], const size_t P[3], double *out, uf_error *err) {
-    size_t nq = 1, np = 1;
+int geo_topo_resize_linear_box(const double *u, const size_t Q[3], const size_t P[3], const size_t lo[3],
+                               const size_t n[3], double *out, uf_error *err) {
+    size_t nq = 1, nb = 1;
     for (int d = 0; d < 3; d++) {
-        if (!Q[d] || !P[d]) return UF_ERR(err, UF_EINVAL, NULL, "resize with a zero dimension");
-        nq *= Q[d], np *= P[d];
+        if (!Q[d] || !P[d] || !n[d]) return UF_ERR(err, UF_EINVAL, NULL, "resize with a zero dimension");
+        if (lo[d] + n[d] > P[d]) return UF_ERR(err, UF_EINVAL, NULL, "the resize box leaves the output volume");
+        nq *= Q[d], nb *= n[d];
     }
     axis_map a[3] = {{0}};
     int ok = 1;
@@ -155,15 +160,20 @@ int geo_topo_resize_linear(const double *u, const size_t Q[3], const size_t P[3]
         if (ok) axis_up(&a[d], Q[d], (double)Q[d] / (double)P[d]);
     }
     if (ok) {
-        apply(a, Q, NULL, u, out);
-        double lo = u[0], hi = u[0];
-        for (size_t e = 1; e < nq; e++) lo = u[e] < lo ? u[e] : lo, hi = u[e] > hi ? u[e] : hi;
+        apply(a, Q, NULL, u, lo, n, out);
+        double mn = u[0], mx = u[0];
+        for (size_t e = 1; e < nq; e++) mn = u[e] < mn ? u[e] : mn, mx = u[e] > mx ? u[e] : mx;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static)
 #endif
-        for (size_t e = 0; e < np; e++) out[e] = out[e] < lo ? lo : out[e] > hi ? hi : out[e];
+        for (size_t e = 0; e < nb; e++) out[e] = out[e] < mn ? mn : out[e] > mx ? mx : out[e];
     }
     for (int d = 0; d < 3; d++) axis_free(&a[d]);
     if (!ok) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a resize");
     return 0;
+}
+
+int geo_topo_resize_linear(const double *u, const size_t Q[3], const size_t P[3], double *out, uf_error *err) {
+    const size_t lo[3] = {0, 0, 0};
+    return geo_topo_resize_linear_box(u, Q, P, lo, P, out, err);
 }

@@ -40,4 +40,9 @@ int geo_topo_downsample_binary(const uint8_t *B, const size_t P[3], double ds, u
  * Returns 0, UF_EINVAL for a zero dimension. */
 int geo_topo_resize_linear(const double *u, const size_t Q[3], const size_t P[3], double *out, uf_error *err);
 
+/* The same for the output voxels lo + (0 .. n−1) only (out n0×n1×n2): equal to those voxels of
+ * the whole resize (the clip still uses u's global range). */
+int geo_topo_resize_linear_box(const double *u, const size_t Q[3], const size_t P[3], const size_t lo[3],
+                               const size_t n[3], double *out, uf_error *err);
+
 #endif

@@ -6,6 +6,7 @@
 #include "stages/core/topography/topography_space.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -15,8 +16,8 @@
 #include "stages/core/topography/np_sum.h"
 #include "stages/core/topography/propagate.h"
 #include "stages/core/topography/resample.h"
+#include "stages/core/topography/space_fields.h"
 #include "stages/core/topography/uv_mesh.h"
-#include "stages/core/volume/signed_distance.h"
 
 void geo_topo_space_opts_default(geo_topo_space_opts *o) {
     memset(o, 0, sizeof *o);
@@ -86,12 +87,23 @@ static int phase_cancelled(void *u) {
 typedef struct build {
     const geo_topo_space_inputs *in;
     const geo_topo_space_opts *o;
-    int M, N, pad, harmonic, inner_ac;
+    geo_topo_space_result *r;
+    int M, N, pad, harmonic, inner_ac, outer_ac;
     size_t P[3], nP;
     uint8_t *B;          /* padded binary (or in->Sref_binary) */
     double *X0;          /* M×N×3, padded coordinates */
+    double *V0;          /* its uv mesh: vertices (nv×3) and faces */
+    int32_t *F;
+    int nv, nf;
     geo_topo_vfield out_field, in_field;
     geo_topo_field G_out, G_in;
+    /* the active-contour system (S does not depend on the step), made on a second thread */
+    pthread_t thread;
+    int thread_running;
+    geo_topo_flow *flow;
+    geo_topo_flow_stats flow_st;
+    uf_error flow_err;
+    int flow_rc;
 } build;
 
 static int check_inputs(const geo_topo_space_inputs *in, const geo_topo_space_opts *o, uf_error *err) {
@@ -114,14 +126,14 @@ static int check_inputs(const geo_topo_space_inputs *in, const geo_topo_space_op
     return 0;
 }
 
-/* α, padding, the outward field. */
-static int prepare(build *b, geo_topo_space_result *r, uf_error *err) {
+/* α, the padded binary and the padded uv grid. */
+static int prepare(build *b, uf_error *err) {
     const geo_topo_space_inputs *in = b->in;
+    geo_topo_space_result *r = b->r;
     const size_t n3 = 3 * (size_t)b->M * b->N;
     r->alpha_step = b->o->alpha_auto ? geo_topo_auto_alpha(in->Sref_uv, b->M, b->N) : b->o->alpha_step;
     if (!(r->alpha_step > 0 && isfinite(r->alpha_step)))
-        return UF_ERR(err, UF_EINVAL, NULL, "the automatic 'alpha_step' is '%g': the uv grid has no extent",
-                      r->alpha_step);
+        return UF_ERR(err, UF_EINVAL, NULL, "the automatic 'alpha_step' is '%g': the uv grid has no extent", r->alpha_step);
     b->pad = in->external ? 0 : b->o->pad_size;
     b->nP = 1;
     for (int d = 0; d < 3; d++) b->P[d] = in->dims[d] + 2 * (size_t)b->pad, b->nP *= b->P[d];
@@ -133,74 +145,46 @@ static int prepare(build *b, geo_topo_space_result *r, uf_error *err) {
         return 0;
     }
     b->B = calloc(b->nP, 1);
-    double *sdf = malloc(sizeof *sdf * b->nP);
-    if (!b->B || !sdf) {
-        free(sdf);
-        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the padded %zux%zux%zu volume", b->P[0], b->P[1], b->P[2]);
-    }
+    if (!b->B) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the padded %zux%zux%zu volume", b->P[0], b->P[1], b->P[2]);
     for (size_t i = 0; i < in->dims[0]; i++)
         for (size_t j = 0; j < in->dims[1]; j++)
             for (size_t k = 0; k < in->dims[2]; k++)
                 b->B[((i + b->pad) * b->P[1] + j + b->pad) * b->P[2] + k + b->pad] =
                     in->Sref_binary[(i * in->dims[1] + j) * in->dims[2] + k] != 0;
-    int rc = geo_signed_distance(b->B, b->P, sdf, err);
-    if (!rc) rc = geo_topo_unit_field(sdf, b->P, 1.0, b->o->cancelled, b->o->user, &b->out_field, err);
-    free(sdf);
-    b->G_out = geo_topo_vfield_view(&b->out_field);
-    return rc;
+    return 0;
 }
 
-static int outer_steps(const build *b, geo_topo_space_result *r, int *n, uf_error *err) {
+static int outer_steps(const build *b, int *n, uf_error *err) {
     const geo_topo_space_opts *o = b->o;
     if (!o->outer_n_auto) return geo_topo_given_steps(o->outer_n_dists, n, err);
     double *pts = malloc(sizeof *pts * 3 * (b->in->n_outer ? b->in->n_outer : 1));
     if (!pts) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for 'outer_surf_pts'");
     for (size_t k = 0; k < 3 * b->in->n_outer; k++) pts[k] = b->in->outer_pts[k] + b->pad;
-    int rc = geo_topo_hausdorff(b->X0, (size_t)b->M * b->N, pts, b->in->n_outer, &r->hausdorff, err);
+    int rc = geo_topo_hausdorff(b->X0, (size_t)b->M * b->N, pts, b->in->n_outer, &b->r->hausdorff, err);
     free(pts);
-    if (!rc) rc = geo_topo_auto_steps(r->hausdorff, r->alpha_step, o->outer_pad_dist / r->alpha_step, n, err);
+    if (!rc) rc = geo_topo_auto_steps(b->r->hausdorff, b->r->alpha_step, o->outer_pad_dist / b->r->alpha_step, n, err);
     return rc;
 }
 
-/* An active-contour stack on the uv mesh of X0 with step `step`, into the slices of T from
- * `first` on, in order (dir = +1) or backwards (dir = −1). */
-static int ac_stack(const build *b, const geo_topo_field *field, double step, int niters, double *T, int first,
-                    int dir, phase *ph, geo_topo_space_result *r, uf_error *err) {
-    int32_t *F = NULL;
-    int nf, nv, rc = geo_topo_uv_mesh_faces(b->M, b->N, &F, &nf, &nv, err);
-    if (rc) return rc;
-    const size_t slice = 3 * (size_t)b->M * b->N;
-    double *U = malloc(sizeof *U * 3 * (size_t)nv * ((size_t)niters + 1));
-    if (!U) {
-        free(F);
-        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d active-contour steps", niters);
-    }
-    geo_topo_uv_mesh_vertices(b->X0, b->M, b->N, U);
-    geo_topo_flow_opts fo;
-    geo_topo_flow_opts_default(&fo);
-    fo.niters = niters, fo.step_size = step;
-    fo.progress = phase_progress, fo.cancelled = phase_cancelled, fo.user = ph;
-    geo_topo_flow_stats fs;
-    double *V0 = malloc(sizeof *V0 * 3 * (size_t)nv);
-    if (!V0) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the uv mesh");
-    else memcpy(V0, U, sizeof *V0 * 3 * (size_t)nv), rc = geo_topo_mesh_flow(V0, nv, F, nf, field, &fo, U, &fs, err);
-    if (!rc) {
-        for (int k = 0; k <= niters; k++)
-            geo_topo_uv_mesh_to_grid(U + 3 * (size_t)nv * k, b->M, b->N, b->o->fix_pole_rows,
-                                     T + slice * (size_t)(first + dir * k));
-        r->inner_flips = fs.flips;
-        r->t_inner_laplacian += fs.t_laplacian, r->t_inner_factor += fs.t_factor, r->t_inner_steps += fs.t_steps;
-    }
-    free(V0), free(U), free(F);
+/* The outward field on the box within `margin` of X0, or on the whole volume. */
+static int outer_field(build *b, double margin, int whole, uf_error *err) {
+    if (b->in->external) return 0;
+    geo_topo_vfield_free(&b->out_field);
+    const geo_topo_box reach = whole ? geo_topo_box_whole(b->P) : geo_topo_box_of_points(b->X0, (size_t)b->M * b->N, margin, b->P);
+    double t0 = now();
+    int rc = geo_topo_sdf_field(b->B, b->P, reach, 1.0, b->o->cancelled, b->o->user, &b->out_field, err);
+    b->G_out = geo_topo_vfield_view(&b->out_field);
+    b->r->t_outer_field += now() - t0;
     return rc;
 }
 
-/* The harmonic inward field: down-sample, Poisson, up-sample, field. */
-static int harmonic_field(build *b, geo_topo_space_result *r, uf_error *err) {
+/* The harmonic distance on the down-sampled grid (once) into r->poisson_u. */
+static int harmonic_distance(build *b, uf_error *err) {
     const geo_topo_space_opts *o = b->o;
+    geo_topo_space_result *r = b->r;
     uint8_t *Bd = NULL, *src = NULL, *srcp = NULL;
-    double *u = NULL, *up = NULL;
     size_t q[3] = {0}, q2[3];
+    double t0 = now();
     int rc = geo_topo_downsample_binary(b->B, b->P, o->inner_harmonic_ds, &Bd, q, err);
     if (!rc && b->in->source_mask) {
         const uint8_t *m = b->in->source_mask;
@@ -216,90 +200,171 @@ static int harmonic_field(build *b, geo_topo_space_result *r, uf_error *err) {
         }
         if (!rc) rc = geo_topo_downsample_binary(m, b->P, o->inner_harmonic_ds, &src, q2, err);
     }
+    memcpy(r->poisson_dims, q, sizeof q);
     const size_t nq = q[0] * q[1] * q[2];
     if (!rc) {
-        u = r->poisson_u = malloc(sizeof *u * nq), up = malloc(sizeof *up * b->nP);
-        if (!u || !up) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the harmonic distance");
+        r->poisson_u = malloc(sizeof *r->poisson_u * (nq ? nq : 1));
+        if (!r->poisson_u) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the harmonic distance");
     }
     geo_topo_poisson_opts po;
     geo_topo_poisson_opts_default(&po);
     po.solver = o->poisson_solver, po.fix_source_offset = o->fix_source_offset;
     po.cancelled = o->cancelled, po.user = o->user;
-    double t0 = now();
-    if (!rc && b->in->poisson_u) memcpy(u, b->in->poisson_u, sizeof *u * nq);
-    else if (!rc) rc = geo_topo_poisson_distance(Bd, q, src, &po, u, &r->poisson, err);
-    memcpy(r->poisson_dims, q, sizeof q);
-    r->t_poisson = now() - t0, t0 = now();
+    if (!rc && b->in->poisson_u) memcpy(r->poisson_u, b->in->poisson_u, sizeof *r->poisson_u * nq);
+    else if (!rc) rc = geo_topo_poisson_distance(Bd, q, src, &po, r->poisson_u, &r->poisson, err);
     free(Bd), free(src), free(srcp);
-    if (!rc) rc = geo_topo_resize_linear(u, q, b->P, up, err);
-    if (!rc) rc = geo_topo_unit_field(up, b->P, 3.0, o->cancelled, o->user, &b->in_field, err);
-    free(up);
-    b->G_in = geo_topo_vfield_view(&b->in_field);
-    r->t_inner_field = now() - t0;
+    r->t_poisson = now() - t0;
     return rc;
 }
 
-/* The forward-Euler inward stack, reversed into slices K_in..0 of T. */
-static int fe_inner(const build *b, double step, int n, int w, double *T, phase *ph, uf_error *err) {
+/* The inward field on the box within `margin` of X0, or on the whole volume: the harmonic one,
+ * or the outward one (rebuilt on the whole volume when asked). */
+static int inner_field(build *b, double margin, int whole, uf_error *err) {
+    if (!b->harmonic) {
+        int rc = whole ? outer_field(b, 0, 1, err) : 0;
+        b->G_in = b->G_out;
+        return rc;
+    }
+    geo_topo_vfield_free(&b->in_field);
+    const geo_topo_box reach = whole ? geo_topo_box_whole(b->P) : geo_topo_box_of_points(b->X0, (size_t)b->M * b->N, margin, b->P);
+    double t0 = now();
+    int rc = geo_topo_resized_field(b->r->poisson_u, b->r->poisson_dims, b->P, reach, 3.0, b->o->cancelled, b->o->user,
+                                    &b->in_field, err);
+    b->G_in = geo_topo_vfield_view(&b->in_field);
+    b->r->t_inner_field += now() - t0;
+    return rc;
+}
+
+/* ---- the active-contour system, on a second thread while the fields are built ---- */
+
+static void flow_options(const build *b, geo_topo_flow_opts *fo) {
+    geo_topo_flow_opts_default(fo);
+    (void)b;
+}
+
+static void *system_thread(void *p) {
+    build *b = p;
+    geo_topo_flow_opts fo;
+    flow_options(b, &fo);
+    b->flow = geo_topo_flow_new(b->V0, b->nv, b->F, b->nf, &fo, &b->flow_st, &b->flow_err);
+    b->flow_rc = b->flow ? 0 : (b->flow_err.code ? b->flow_err.code : UF_ENOMEM);
+    return NULL;
+}
+
+static int start_system(build *b, uf_error *err) {
+    int rc = geo_topo_uv_mesh_faces(b->M, b->N, &b->F, &b->nf, &b->nv, err);
+    if (rc) return rc;
+    b->V0 = malloc(sizeof *b->V0 * 3 * (size_t)b->nv);
+    if (!b->V0) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the uv mesh");
+    geo_topo_uv_mesh_vertices(b->X0, b->M, b->N, b->V0);
+    if (pthread_create(&b->thread, NULL, system_thread, b) == 0) b->thread_running = 1;
+    else system_thread(b);
+    return 0;
+}
+
+/* Waits for the system; its error, if any, becomes ours. */
+static int join_system(build *b, uf_error *err) {
+    if (b->thread_running) pthread_join(b->thread, NULL), b->thread_running = 0;
+    if (b->flow_rc && err && !err->code) *err = b->flow_err;
+    b->r->inner_flips = b->flow_st.flips;
+    b->r->t_inner_laplacian = b->flow_st.t_laplacian, b->r->t_inner_factor = b->flow_st.t_factor;
+    return b->flow_rc;
+}
+
+/* An active-contour stack from X0 with step `step`, into the slices of T from `first` on, in
+ * order (dir = +1) or backwards (dir = −1). */
+static int ac_stack(build *b, const geo_topo_field *field, double step, int niters, int first, int dir, phase *ph,
+                    uf_error *err) {
     const size_t slice = 3 * (size_t)b->M * b->N;
-    double *stack = malloc(sizeof *stack * slice * ((size_t)n + 1));
-    if (!stack) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d inward steps", n);
+    double *U = malloc(sizeof *U * 3 * (size_t)b->nv * ((size_t)niters + 1));
+    if (!U) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d active-contour steps", niters);
+    geo_topo_flow_opts fo;
+    flow_options(b, &fo);
+    fo.niters = niters, fo.step_size = step;
+    fo.progress = phase_progress, fo.cancelled = phase_cancelled, fo.user = ph;
+    int rc = geo_topo_flow_run(b->flow, b->V0, field, &fo, U, &b->flow_st, err);
+    for (int k = 0; k <= niters && !rc; k++)
+        geo_topo_uv_mesh_to_grid(U + 3 * (size_t)b->nv * k, b->M, b->N, b->o->fix_pole_rows,
+                                 b->r->T + slice * (size_t)(first + dir * k));
+    b->r->t_inner_steps = b->flow_st.t_steps;
+    free(U);
+    return rc;
+}
+
+/* A forward-Euler stack from X0 along field, in order into slices first.. (dir = +1) or
+ * reversed into slices first..first−n (dir = −1). */
+static int fe_stack(build *b, const geo_topo_field *field, double step, int n, int w, int first, int dir, phase *ph,
+                    uf_error *err) {
+    const size_t slice = 3 * (size_t)b->M * b->N;
+    double *stack = dir > 0 ? b->r->T + slice * (size_t)first : malloc(sizeof *stack * slice * ((size_t)n + 1));
+    if (!stack) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d steps", n);
     geo_topo_prop_opts po = {step, n, w, b->o->antipodal_pole_padding,
                              {(double)b->P[0], (double)b->P[1], (double)b->P[2]}, phase_progress, phase_cancelled, ph};
-    int rc = geo_topo_prop_ref_surface(b->X0, b->M, b->N, &b->G_in, &po, stack, err);
-    for (int k = 0; k <= n && !rc; k++)
-        memcpy(T + slice * (size_t)(n - k), stack + slice * (size_t)k, sizeof *T * slice);
-    free(stack);
+    int rc = geo_topo_prop_ref_surface(b->X0, b->M, b->N, field, &po, stack, err);
+    if (dir < 0) {
+        for (int k = 0; k <= n && !rc; k++) memcpy(b->r->T + slice * (size_t)(first - k), stack + slice * (size_t)k, sizeof *stack * slice);
+        free(stack);
+    }
     return rc;
 }
 
-static int run(build *b, geo_topo_space_result *r, uf_error *err) {
+static int run(build *b, uf_error *err) {
     const geo_topo_space_opts *o = b->o;
+    geo_topo_space_result *r = b->r;
     const int M = b->M, N = b->N;
-    phase ph = {o, 0.0, 0.15};
-    double t0 = now();
-    int rc = prepare(b, r, err);
-    r->t_outer_field = now() - t0;
-    phase_progress(&ph, 1.0);
+    int rc = prepare(b, err);
     int n_out = 0, n_in = 0;
-    if (!rc) rc = outer_steps(b, r, &n_out, err);
+    if (!rc) rc = outer_steps(b, &n_out, err);
     if (!rc) rc = geo_topo_given_steps(o->inner_n_dists, &n_in, err);
     if (rc) return rc;
     r->N_in = n_in, r->N_out = n_out, r->D = n_in + n_out + 1, r->M = M, r->N = N;
     const size_t slice = 3 * (size_t)M * N;
     r->T = malloc(sizeof *r->T * slice * (size_t)r->D);
     if (!r->T) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %d×%d×%d topography space", r->D, M, N);
+    if (b->outer_ac && !o->fix_outer_active_contours) b->harmonic = 0, b->inner_ac = 1; /* the reference's tuples */
+    if (b->inner_ac || b->outer_ac) rc = start_system(b, err);
     const int w = (int)(((M < N) ? M : N) / (int)o->outer_smooth_win_factor);
+    const double a = r->alpha_step, out_margin = n_out * a + (b->outer_ac ? 4 : 2);
     /* outward, into slices N_in .. D−1 */
-    ph = (phase){o, 0.15, 0.15};
-    t0 = now();
-    if (o->outer_method == GEO_TOPO_ACTIVE_CONTOURS) {
-        rc = ac_stack(b, &b->G_out, -r->alpha_step, n_out, r->T, n_in, +1, &ph, r, err);
-        if (!o->fix_outer_active_contours) b->harmonic = 0, b->inner_ac = 1;
-    } else {
-        geo_topo_prop_opts po = {-r->alpha_step, n_out, w, o->antipodal_pole_padding,
-                                 {(double)b->P[0], (double)b->P[1], (double)b->P[2]}, phase_progress, phase_cancelled, &ph};
-        rc = geo_topo_prop_ref_surface(b->X0, M, N, &b->G_out, &po, r->T + slice * (size_t)n_in, err);
+    phase ph = {o, 0.0, 0.3};
+    if (!rc) rc = outer_field(b, out_margin, 0, err);
+    const double t_out0 = now();
+    for (int attempt = 0; attempt < 2 && !rc; attempt++) {
+        if (b->outer_ac) {
+            rc = join_system(b, err);
+            if (!rc) rc = ac_stack(b, &b->G_out, -a, n_out, n_in, +1, &ph, err);
+        } else
+            rc = fe_stack(b, &b->G_out, -a, n_out, w, n_in, +1, &ph, err);
+        if (rc != GEO_TOPO_OUTSIDE_BOX) break;
+        rc = outer_field(b, 0, 1, err); /* a point left the box: the whole volume */
     }
-    r->t_outer = now() - t0;
+    r->t_outer = now() - t_out0;
     /* the inward field */
+    phase_progress(&ph, 1.0);
+    const double in_margin = (b->inner_ac ? 4 : n_in * a + 2);
     if (!rc && b->harmonic) {
-        geo_topo_vfield_free(&b->out_field); /* no longer needed: the inward flow uses G_in */
-        rc = harmonic_field(b, r, err);
-    } else
-        b->G_in = b->G_out;
+        geo_topo_vfield_free(&b->out_field); /* the inward flow uses G_in */
+        rc = harmonic_distance(b, err);
+    }
+    if (!rc) rc = inner_field(b, in_margin, 0, err);
     r->harmonic_used = b->harmonic;
     phase_progress(&(phase){o, 0.3, 0.2}, 1.0);
     /* inward, into slices N_in .. 0 */
     ph = (phase){o, 0.5, 0.5};
-    if (!rc && b->inner_ac) rc = ac_stack(b, &b->G_in, r->alpha_step, n_in, r->T, n_in, -1, &ph, r, err);
-    else if (!rc) {
-        const double step = (b->harmonic || o->fix_inner_forward_euler_sign) ? r->alpha_step : -r->alpha_step;
-        t0 = now();
-        rc = fe_inner(b, step, n_in, w, r->T, &ph, err);
-        r->t_inner_steps = now() - t0;
+    for (int attempt = 0; attempt < 2 && !rc; attempt++) {
+        if (b->inner_ac) {
+            rc = join_system(b, err);
+            if (!rc) rc = ac_stack(b, &b->G_in, a, n_in, n_in, -1, &ph, err);
+        } else {
+            const double step = (b->harmonic || o->fix_inner_forward_euler_sign) ? a : -a;
+            double t0 = now();
+            rc = fe_stack(b, &b->G_in, step, n_in, w, n_in, -1, &ph, err);
+            r->t_inner_steps += now() - t0;
+        }
+        if (rc != GEO_TOPO_OUTSIDE_BOX) break;
+        rc = inner_field(b, 0, 1, err);
     }
-    if (rc) return rc;
+    if (rc) return rc == GEO_TOPO_OUTSIDE_BOX ? UF_ERR(err, UF_EINTERNAL, NULL, "a point left the whole field") : rc;
     /* un-pad and clip to the original box */
     const double hi[3] = {(double)b->in->dims[0] - 1, (double)b->in->dims[1] - 1, (double)b->in->dims[2] - 1};
     const size_t nT = slice * (size_t)r->D;
@@ -320,13 +385,17 @@ int geo_topo_build_space(const geo_topo_space_inputs *in, const geo_topo_space_o
     out->hausdorff = NAN;
     int rc = check_inputs(in, o, err);
     if (rc) return rc;
-    build b = {.in = in, .o = o, .M = in->M, .N = in->N, .harmonic = o->inner_harmonic,
-               .inner_ac = o->inner_method == GEO_TOPO_ACTIVE_CONTOURS};
-    rc = run(&b, out, err);
+    build b = {.in = in, .o = o, .r = out, .M = in->M, .N = in->N, .harmonic = o->inner_harmonic,
+               .inner_ac = o->inner_method == GEO_TOPO_ACTIVE_CONTOURS, .outer_ac = o->outer_method == GEO_TOPO_ACTIVE_CONTOURS};
+    double t0 = now();
+    rc = run(&b, err);
+    if (b.thread_running) pthread_join(b.thread, NULL);
+    geo_topo_flow_free(b.flow);
     if (b.B != in->Sref_binary) free(b.B);
-    free(b.X0);
+    free(b.X0), free(b.V0), free(b.F);
     geo_topo_vfield_free(&b.out_field);
     geo_topo_vfield_free(&b.in_field);
+    out->t_total = now() - t0;
     if (rc) {
         const double h = out->hausdorff;
         geo_topo_space_result_free(out);

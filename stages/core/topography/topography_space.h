@@ -110,7 +110,7 @@ typedef struct geo_topo_space_result {
     double *poisson_u;    /* the Poisson distance on the down-sampled grid (owned), or NULL */
     long inner_flips;     /* intrinsic Delaunay flips of the inward Laplacian */
     /* wall seconds per phase */
-    double t_outer_field, t_outer, t_poisson, t_inner_field, t_inner_laplacian, t_inner_factor, t_inner_steps;
+    double t_outer_field, t_outer, t_poisson, t_inner_field, t_inner_laplacian, t_inner_factor, t_inner_steps, t_total;
 } geo_topo_space_result;
 
 void geo_topo_space_result_free(geo_topo_space_result *r);

@@ -36,7 +36,7 @@ static void linear_lookup_should_reproduce_affine_functions_and_grid_values(void
     pts[3] = 0, pts[4] = 4, pts[5] = 3;                         /* integer points */
     uf_error err = {0};
     CHECK_OK(geo_topo_map_intensity(plane, GEO_F64, d, pts, N, GEO_TOPO_LINEAR, 0, 0.0, out, &err), &err);
-    const geo_topo_field f = {{d[0], d[1], d[2]}, {T, T + 1, T + 2}, 3};
+    const geo_topo_field f = geo_topo_field_of(d, T, T + 1, T + 2, 3);
     geo_topo_field_sample(&f, pts, N, vec);
     double worst = 0;
     for (int k = 0; k < N; k++) {
@@ -64,7 +64,7 @@ static void points_just_outside_should_get_the_fill_value_and_nan_should_stay_na
     CHECK(out[0] == -7.0 && out[1] == -7.0 && out[2] == -7.0);
     CHECK(out[3] == v[59] && isnan(out[4]) && out[5] == v[0]);
     double vec[18];
-    const geo_topo_field f = {{3, 4, 5}, {v, v, v}, 1};
+    const geo_topo_field f = geo_topo_field_of(d, v, v, v, 1);
     geo_topo_field_sample(&f, pts, 6, vec);
     CHECK(vec[0] == 0 && vec[5] == 0 && vec[6] == 0 && isnan(vec[12]) && isnan(vec[14]) && vec[15] == v[0]);
     const size_t flat[3] = {1, 4, 5};

@@ -70,7 +70,7 @@ static void a_uniform_field_should_translate_the_mesh_and_the_solve_should_hold(
     const size_t d[3] = {21, 21, 21}, n = 21 * 21 * 21;
     double *gx = calloc(n, sizeof *gx), *gy = calloc(n, sizeof *gy), *g0 = calloc(n, sizeof *g0);
     for (size_t e = 0; e < n; e++) gy[e] = 0.5;
-    geo_topo_field up = {{d[0], d[1], d[2]}, {gx, gy, gx}, 1}, none = {{d[0], d[1], d[2]}, {g0, g0, g0}, 1};
+    geo_topo_field up = geo_topo_field_of(d, gx, gy, gx, 1), none = geo_topo_field_of(d, g0, g0, g0, 1);
     geo_topo_flow_opts o;
     geo_topo_flow_opts_default(&o);
     o.niters = K, o.step_size = 0.7;
@@ -121,7 +121,7 @@ static void the_flow_should_stop_when_cancelled(void) {
     CHECK_OK(geo_topo_uv_mesh_faces(M, N, &F, &nf, &nv, &err), &err);
     double *V = malloc(sizeof *V * 3 * nv), *U = malloc(sizeof *U * 3 * nv * 11), g[8] = {0};
     geo_topo_uv_mesh_vertices(X, M, N, V);
-    geo_topo_field f = {{2, 2, 2}, {g, g, g}, 1};
+    geo_topo_field f = geo_topo_field_of((const size_t[3]){2, 2, 2}, g, g, g, 1);
     geo_topo_flow_opts o;
     geo_topo_flow_opts_default(&o);
     int calls = 0;

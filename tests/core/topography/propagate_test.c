@@ -72,7 +72,7 @@ static void a_uniform_field_should_move_every_point_by_one_step_and_clip(void) {
     const size_t d[3] = {12, 12, 12}, nv = 12 * 12 * 12;
     double *c0 = malloc(sizeof *c0 * nv), *c1 = calloc(nv, sizeof *c1), *c2 = calloc(nv, sizeof *c2);
     for (size_t e = 0; e < nv; e++) c0[e] = 0.6; /* along +x, not unit: normalised per step */
-    const geo_topo_field f = {{12, 12, 12}, {c0, c1, c2}, 1};
+    const geo_topo_field f = geo_topo_field_of(d, c0, c1, c2, 1);
     double X[M * N * 3], *stack = malloc(sizeof *stack * (K + 1) * M * N * 3);
     for (int r = 0; r < M; r++)
         for (int c = 0; c < N; c++) X[3 * (r * N + c)] = 2 + 0.5 * r, X[3 * (r * N + c) + 1] = 3 + 0.3 * c, X[3 * (r * N + c) + 2] = 5;

@@ -105,6 +105,10 @@ static void blobby_should_match_the_reference_run(void) {
                 w[0], w[1], w[2], du);
         CHECK(w[1] < 1e-5 && w[2] < 1e-5); /* float32 rounding of coordinates ≤ 150 is 3.8e-6 */
         CHECK(w[0] < 0.03);
+        fprintf(stderr, "blobby: %.2f s wall (outer field %.2f, outer %.2f, Poisson %.2f, inner field %.2f; on the "
+                        "second thread: inner L %.2f, factor %.2f; inner steps %.2f)\n",
+                r.t_total, r.t_outer_field, r.t_outer, r.t_poisson, r.t_inner_field, r.t_inner_laplacian, r.t_inner_factor,
+                r.t_inner_steps);
     }
     geo_topo_space_result_free(&r);
     /* the reference's own Poisson solution: the stored space to float32 rounding */
