@@ -6,8 +6,8 @@
  * mean_curvature_binary with smooth = 1 and mask off, hard-wired as in the reference
  * (stages/core/volume/binary_curvature.h); H is sampled trilinearly at the vertices with 0 outside
  * the grid (RegularGridInterpolator, bounds_error False, fill_value 0).  With invert_H false a
- * convex surface has H > 0 (+1/R on a ball of radius R voxels), whatever the reference's
- * docstring says (spec §3).
+ * convex surface has H > 0 (+1/R on a ball of radius R voxels), as the reference computes it,
+ * although its docstring promises the opposite sign (docs/COMPATIBILITY.md).
  *
  * Outputs: `mesh` (the input mesh with vertex scalar "H"), `surf_H` (record: surf_H, 1×n),
  * and with return_H_img the volumes the reference returns: `H_img`, `normals`, `sdf`.
@@ -19,20 +19,6 @@
 #include "stages/glue/binary_curvature_io.h"
 #include "stages/core/volume/interp3.h"
 #include "stages/stages.h"
-
-const uf_port compute_mean_curvature_from_binary_inputs[] = {
-    {"mesh", "mesh", 0, "the surface, in the voxel coordinates of the binary"},
-    {"binary", "volume", 0, "the solid, in mesh axis order, > 0 inside"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port compute_mean_curvature_from_binary_outputs[] = {
-    {"mesh", "mesh", 0, "the input mesh with vertex scalar 'H' (1/voxel)"},
-    {"surf_H", "record", 0, "surf_H: 1×n mean curvature per vertex (1/voxel)"},
-    {"H_img", "volume", UF_PORT_OPTIONAL, "the smoothed mean curvature volume (float64), with return_H_img"},
-    {"normals", "record", UF_PORT_OPTIONAL, "normals: (3, n0, n1, n2) unit inward normal field, with return_H_img"},
-    {"sdf", "volume", UF_PORT_OPTIONAL, "the signed distance (float64, > 0 inside), with return_H_img"},
-    {NULL, NULL, 0, NULL},
-};
 
 int compute_mean_curvature_from_binary_run(uf_stage_ctx *sc, uf_error *err) {
     /* ---- inputs ---- */
@@ -56,7 +42,7 @@ int compute_mean_curvature_from_binary_run(uf_stage_ctx *sc, uf_error *err) {
         sdf = malloc(n * sizeof *sdf);
     }
     if (!H || !h || (want_img && (!normals || !sdf))) {
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu×%zu×%zu curvature volume", dims[0], dims[1], dims[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu curvature volume", dims[0], dims[1], dims[2]);
         goto done;
     }
 

@@ -1,8 +1,9 @@
 /* stages/conformalized_mean_curvature_flow.c: meshtools.conformalized_mean_curvature_flow —
  * the (conformalized) mean curvature flow of a surface, every iteration kept.
  *
- * The kernel is stages/core/curvature/cmcf.h (reference step0-1 §6: the first step at the scale
- * 1/V0_max, the reference's rescale formula, the NaN break on column 0).  `solver`:
+ * The kernel is stages/core/curvature/cmcf.h, which does as the reference does: the first step
+ * at the scale 1/V0_max, the reference's rescale formula, the NaN break on column 0
+ * (docs/COMPATIBILITY.md).  `solver`:
  * 'cholmod' runs CHOLMOD (simplicial LDLᵀ, NESDIS ordering), analysed once and
  * refactorised every step; 'cholmod-pcg' solves a step by CG preconditioned with the
  * factor of an earlier step, warm-started at U_{k−1}, to a relative residual of 1e-13
@@ -25,16 +26,6 @@
 #include "stages/glue/artifact.h"
 #include "stages/core/curvature/cmcf.h"
 #include "stages/stages.h"
-
-const uf_port conformalized_mean_curvature_flow_inputs[] = {
-    {"mesh", "mesh", 0, "the surface to flow (non-zero largest coordinate; degenerate faces need robust_L)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port conformalized_mean_curvature_flow_outputs[] = {
-    {"iterations", "record", 0, "v: vertex positions n×3×(iterations+1), f: faces (int64, 0-based)"},
-    {"measures", "record", 0, "the convergence measures per iteration (gauss_curvature_iter, ...) and V0_max"},
-    {NULL, NULL, 0, NULL},
-};
 
 static int iterations_record(const geo_cmcf_result *r, const geo_mesh *m, geo_record *rec, uf_error *err) {
     size_t dv[3] = {(size_t)m->nv, 3, (size_t)r->n_iter + 1}, df[2] = {(size_t)m->nf, 3};

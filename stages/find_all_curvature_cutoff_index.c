@@ -5,8 +5,8 @@
  * the moving `avg_fnc` over `winsize` samples on numpy-'reflect' padding, and finds the
  * peaks of the absolute residual with scipy.signal.find_peaks semantics (height ≥
  * min_peak_height, distance min_peak_distance); stages/core/curvature/find_peaks.h has the details.
- * Index k of the result means the mesh after k+1 flow steps (reference §7); the seed's
- * glue (select_cmcf_reference) uses it as Usteps[..., k] all the same.
+ * Index k of the result means the mesh after k+1 flow steps (the flow measures the curve after
+ * each step); the seed's glue (select_cmcf_reference) uses it as Usteps[..., k] all the same.
  *
  * Output `inds`: a record with inds (1×n int64, ascending) and residual (1×K double).
  * Metrics: n_peaks, first (−1 when none).
@@ -17,15 +17,6 @@
 #include "stages/glue/artifact.h"
 #include "stages/core/curvature/find_peaks.h"
 #include "stages/stages.h"
-
-const uf_port find_all_curvature_cutoff_index_inputs[] = {
-    {"measures", "record", 0, "a record with the curve gauss_curvature_iter (the flow's measures)"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port find_all_curvature_cutoff_index_outputs[] = {
-    {"inds", "record", 0, "inds: the change points (int64, ascending); residual: |curve − moving average|"},
-    {NULL, NULL, 0, NULL},
-};
 
 /* The curve as doubles (any real class), or an error naming what is wrong. */
 static double *read_curve(const geo_record *r, size_t *n, uf_error *err) {

@@ -1,6 +1,6 @@
 /* stages/select_genus0_reference.c: the seed's glue after the shrinkwrap — pick the genus-0
- * reference S_ref among the shrinkwrap iterates and remesh it isotropically (spec step1b §2
- * steps 5–8).
+ * reference S_ref among the shrinkwrap iterates and remesh it isotropically (what the seed's
+ * Step 1b does after the shrinkwrap and the punch-out rounds).
  *
  * The seed takes all_meshes_iter[argmin(chamfer)] (first minimum) over the basic shrinkwrap
  * and every punch-out round, without checking its topology, then
@@ -23,15 +23,6 @@
 #include "stages/glue/shrinkwrap.h"
 #include "stages/core/remesh/surface_remesh.h"
 #include "stages/stages.h"
-
-const uf_port select_genus0_reference_inputs[] = {
-    {"iterations", "record", 0, "the iterations of shrinkwrap_genus0_basic or of the last punch-out round"},
-    {NULL, NULL, 0, NULL},
-};
-const uf_port select_genus0_reference_outputs[] = {
-    {"mesh", "mesh", 0, "the genus-0 reference surface"},
-    {NULL, NULL, 0, NULL},
-};
 
 /* 1 when iterate k is a closed, consistently oriented genus-0 surface. */
 static int is_genus0(const uf_sw_iters *it, size_t k, uf_error *err) {
@@ -61,7 +52,7 @@ static int pick(uf_stage_ctx *sc, const uf_sw_iters *it, size_t *out, uf_error *
     if (best == it->n)
         return UF_ERR(err, UF_EINVAL, NULL,
                       "none of the %zu shrinkwrap iterates is a closed genus-0 surface (the best, iterate %zu, has Euler "
-                      "number %lld): the alpha wrap did not reach genus 0 — raise genus0_alpha_frac or "
+                      "number %lld): the alpha wrap did not reach genus 0; raise genus0_alpha_frac or "
                       "voxelize_dilate_ksize of shrinkwrap_genus0_basic",
                       it->n, seed, (long long)it->euler[seed]);
     uf_warn(sc, "the seed's pick, iterate %zu (chamfer %.6g), has Euler number %lld; taking iterate %zu (chamfer %.6g), "
