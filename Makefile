@@ -19,13 +19,14 @@ build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# The seed's Example 1 on the bundled cell (genus 2): Steps 0-4, with the genus-0 shrinkwrap;
-# ends with the one picture to open first.
+# The seed's Example 1 on the bundled cell (genus 2): Steps 0-6 and the tutorial's Step 7, with
+# the genus-0 shrinkwrap; ends with the uv map and the topographic mesh.
 demo: build
 	$(BUILD)/unwrapflow run workflows/bleb_cell.yaml
 	@echo
 	@echo "results:  workflows/example_results/bleb_cell/"
-	@echo "open first: workflows/example_results/bleb_cell/Step4_uv_map/uv_H_color.png"
+	@echo "uv map:   workflows/example_results/bleb_cell/Step4_uv_map/uv_H_color.png"
+	@echo "topographic mesh: workflows/example_results/bleb_cell/Step6_topography_mesh/curvature_topographic_mesh_bleb_cell.obj"
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

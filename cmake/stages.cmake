@@ -51,7 +51,7 @@ uf_add_library(uf_stages
     ${CMAKE_BINARY_DIR}/gen/stage_table.c
     ${UF_GEN_INCLUDE}/stages/stages.h
     ${UF_STAGE_SOURCES}
-  DEPS uf_glue uf_shrinkwrap uf_sphere uf_curvature uf_isosurface uf_remesh uf_spatial uf_sparse uf_volume uf_io
+  DEPS uf_glue uf_topography uf_shrinkwrap uf_sphere uf_curvature uf_isosurface uf_remesh uf_spatial uf_sparse uf_volume uf_io
        uf_plot uf_mesh uf_cgal uf_engine PkgConfig::TIFF PkgConfig::MATIO PkgConfig::CAIRO)
 target_include_directories(uf_stages PUBLIC ${UF_GEN_INCLUDE})
 

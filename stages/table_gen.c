@@ -130,8 +130,8 @@ static int load_stage(const char *path, stage *s, uf_error *err) {
         return UF_ERR(err, UF_EINVAL, &at, "expected a file schemas/<name>.json");
     memcpy(s->name, base, n - 5);
     s->name[n - 5] = '\0';
-    if (!is_ident(s->name, 1))
-        return UF_ERR(err, UF_EINVAL, &at, "the stage name '%s' is not of lower-case letters, digits and '_'", s->name);
+    if (!is_ident(s->name, 0)) /* a C identifier; capitals as the u-Unwrap3D function has them (..._from_Suv) */
+        return UF_ERR(err, UF_EINVAL, &at, "the stage name '%s' is not of letters, digits and '_'", s->name);
     char *text = read_text(path, err);
     if (!text) return err->code;
     s->root = cJSON_Parse(text);

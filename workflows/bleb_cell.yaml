@@ -181,3 +181,66 @@ stages:
     run: savemat
     inputs: {a: uv.match, b: rotation.rotation, c: weights.weights}
     publish: {record: Step4_uv_map/uv_mapping_params.mat}
+
+  # ---- 5. Build Topography space ----------------------------------------------------------
+  topography:                        # S_uv grown outward along the EDT field, inward along the harmonic one
+    run: build_topography_space_from_Suv
+    inputs: {Sref_uv: uv.uv_map, Sref_binary: sref_binary.binary, outer_surf_pts: surface.mesh}
+    params: {pad_size: 50, alpha_step: null, outer_n_dists: null, outer_pad_dist: 10,
+             outer_method: forward_euler, outer_smooth_win_factor: 16, inner_n_dists: 25,
+             inner_sdf_method: harmonic, inner_harmonic_ds: 4.0, inner_method: active_contours}
+    publish: {space: Step5_topography_space/topographic_volume_space.mat}
+
+  # ---- 6. Extract topographic surface ------------------------------------------------------
+  topo_binary:                       # map the cell binary (mesh_S_binary) into topography space
+    run: topographic_binary
+    inputs: {space: topography.space, binary: binary.binary_image}
+    publish:
+      binary_image: Step6_topography_mesh/topography_binary.tif
+      image: Step6_topography_mesh/topographic_binary_mid_cross_sections.png
+
+  topo_mc:                           # mesh it, keep the largest component (an open sheet: no closing)
+    run: marching_cubes_mesh_binary
+    inputs: {binary: topo_binary.binary}
+    params: {presmooth: 1.0, contourlevel: 0.5, keep_largest_only: true, remesh: true,
+             remesh_method: CGAL, remesh_samples: 0.5, predecimate: false, min_mesh_size: 10000,
+             upsamplemethod: inplane, close_at_border: false}
+
+  topo_mesh:                         # if np.sign(topographic_mesh.volume) < 0: faces reversed
+    run: orient_topographic_mesh
+    inputs: {mesh: topo_mc.mesh}
+
+  topo_xyz:                          # the (d, u, v) vertices mapped back to (x, y, z)
+    run: uv_depth_pts3D_to_xyz_pts3D
+    inputs: {uv_pts3D: topo_mesh.mesh, uv_depth_params: topography.space}
+
+  topo_H_volume:                     # mean_curvature_binary(mesh_S_binary.transpose(2,1,0), smooth=3, mask=False)
+    run: mean_curvature_binary
+    inputs: {binary: binary.binary}
+    params: {smooth: 3, mask: false}
+
+  topo_H:                            # the curvature at the mapped vertices
+    run: map_intensity_interp3
+    inputs: {query: topo_xyz.mesh, I_ref: topo_H_volume.H}
+    params: {points: [x, y, z], method: linear, cast_uint8: false, scalar: H}
+
+  topo_colors:                       # coloured on [-1, 1] 1/um
+    run: get_colors
+    inputs: {mesh: topo_H.mesh}
+    params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${voxel_size}"}
+    publish: {mesh: "Step6_topography_mesh/curvature_topographic_mesh_${basefname}.obj"}
+
+  # ---- 7. Topographic cMCF to flatten (the tutorial's Step 7) ------------------------------
+  topo_flat:
+    run: conformalized_mean_curvature_flow_topography
+    inputs: {mesh: topo_colors.mesh}
+    params: {max_iter: 10, delta: 1.0e+4, conformalize: true, robust_L: true, mollify_factor: 1.0e-5}
+    publish:
+      iterations: "Step7_topographic_cMCF/Topo_cMCF_iterations_${basefname}.mat"
+      measures: "Step7_topographic_cMCF/Topo_cMCF_convergence_measures_${basefname}.mat"
+      mesh: "Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_${basefname}.obj"
+
+  topo_flat_image:                   # the flattened mesh's colours on the (u, v) grid
+    run: sample_flattened_topography
+    inputs: {mesh: topo_flat.mesh, space: topography.space}
+    publish: {image: [Step7_topographic_cMCF/remapped_curvature_color.tif, Step7_topographic_cMCF/remapped_curvature_color.png]}

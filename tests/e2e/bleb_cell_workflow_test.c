@@ -2,7 +2,8 @@
  * real CLI on the oracle's blobby_vox mesh: every published file of Steps 0–4 under the seed's
  * names (none of the shrinkwrap's: blobby's cMCF reference is genus 0, so the seed skips it),
  * the Step 0–1 contents against u-Unwrap3D's own outputs, the provenance, and a rerun that
- * computes nothing. */
+ * computes nothing; then Steps 5–7: the topography space (its layout, slice N_in = the uv map,
+ * no step against the outward direction), the topographic binary and mesh, the flattening. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -102,6 +103,66 @@ static void seed_workflow_should_publish_steps_0_and_1_as_the_reference(void) {
     CHECK(strstr(out, "cached  cmcf_reference") != NULL);
 }
 
+/* The seed's Step 5-7 files after the run above: the space's layout and no folding, the
+ * topographic binary, the coloured topographic mesh, the flattened sheet and its image. */
+static void seed_workflow_should_publish_steps_5_to_7(void) {
+    static const char *const kFiles[] = {
+        "Step5_topography_space/topographic_volume_space.mat", "Step6_topography_mesh/topography_binary.tif",
+        "Step6_topography_mesh/topographic_binary_mid_cross_sections.png",
+        "Step6_topography_mesh/curvature_topographic_mesh_blobby_vox.obj",
+        "Step7_topographic_cMCF/Topo_cMCF_iterations_blobby_vox.mat",
+        "Step7_topographic_cMCF/Topo_cMCF_convergence_measures_blobby_vox.mat",
+        "Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_blobby_vox.obj",
+        "Step7_topographic_cMCF/remapped_curvature_color.tif", "Step7_topographic_cMCF/remapped_curvature_color.png"};
+    for (size_t i = 0; i < sizeof kFiles / sizeof kFiles[0]; i++)
+        if (!exists(kFiles[i])) uf_test_fail_(__FILE__, __LINE__, "missing %s", kFiles[i]);
+    geo_record *sp = read_result("Step5_topography_space/topographic_volume_space.mat");
+    geo_record *uv = read_result("Step4_uv_map/uv_mapping_params.mat");
+    const geo_field *T = sp ? geo_record_get(sp, "topographic_map") : NULL, *S = uv ? geo_record_get(uv, "uv_map") : NULL;
+    const geo_field *ni = sp ? geo_record_get(sp, "N_inside") : NULL, *no = sp ? geo_record_get(sp, "N_outside") : NULL;
+    CHECK(T && S && ni && no && T->cls == GEO_CLASS_SINGLE && T->rank == 4 && S->cls == GEO_CLASS_SINGLE);
+    if (T && S && ni && no && T->rank == 4 && S->rank == 3 && ni->cls == GEO_CLASS_INT64) {
+        const size_t D = T->dims[0], M = T->dims[1], N = T->dims[2];
+        const long N_in = (long)((int64_t *)ni->data)[0], N_out = (long)((int64_t *)no->data)[0];
+        CHECK_INT(N_in, 25);
+        CHECK_INT((long)D, N_in + N_out + 1);
+        CHECK(M == S->dims[0] && N == S->dims[1] && T->dims[3] == 3);
+        const float *t = T->data, *s = S->data;
+#define AT(d, u, v, c) t[(d) + D * ((u) + M * ((v) + N * (c)))]
+        double worst = 0;
+        long against = 0, steps = 0;
+        for (size_t u = 1; u + 1 < M; u++)
+            for (size_t v = 0; v + 1 < N; v++) {
+                double o[3];
+                for (int c = 0; c < 3; c++) {
+                    worst = fmax(worst, fabs(AT((size_t)N_in, u, v, c) - s[u + M * (v + N * c)]));
+                    o[c] = AT((size_t)N_in + 1, u, v, c) - AT((size_t)N_in - 1, u, v, c);
+                }
+                for (size_t d = 0; d + 1 < D; d++) { /* every step moves along the local outward direction */
+                    double dot = 0;
+                    for (int c = 0; c < 3; c++) dot += (AT(d + 1, u, v, c) - AT(d, u, v, c)) * o[c];
+                    against += !(dot > 0), steps++;
+                }
+            }
+#undef AT
+        CHECK(worst < 1e-4);
+        if (against) fprintf(stderr, "%ld of %ld steps against the outward direction\n", against, steps);
+        CHECK_INT(against, 0);
+    }
+    geo_record_free(sp), geo_record_free(uv);
+    geo_record *it = read_result("Step7_topographic_cMCF/Topo_cMCF_iterations_blobby_vox.mat");
+    const geo_field *v = it ? geo_record_get(it, "v") : NULL;
+    CHECK(v && v->rank == 3 && v->dims[1] == 3 && v->dims[2] == 11);
+    if (v && v->rank == 3 && v->dims[2] == 11) { /* the last iterate is flat */
+        const size_t n = v->dims[0];
+        const double *last = (const double *)v->data + 3 * n * 10;
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; i < n; i++) lo = fmin(lo, last[i]), hi = fmax(hi, last[i]);
+        CHECK(hi - lo < 0.5);
+    }
+    geo_record_free(it);
+}
+
 int main(void) {
     char *t = uf_test_tmpdir();
     snprintf(g_tmp, sizeof g_tmp, "%s", t);
@@ -115,6 +176,7 @@ int main(void) {
         return uf_test_done();
     }
     UF_RUN(seed_workflow_should_publish_steps_0_and_1_as_the_reference);
+    UF_RUN(seed_workflow_should_publish_steps_5_to_7);
     char cmd[8300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", g_tmp);

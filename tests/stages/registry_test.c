@@ -156,10 +156,12 @@ static const char *section(const char *text, const char *heading, size_t *len) {
     return p;
 }
 
-/* Whether word w could be a stage name: lower-case letters, digits and '_'. */
+/* Whether word w could be a stage name: a lower-case letter first, then letters, digits and '_'
+ * (capitals where the u-Unwrap3D function has them: build_topography_space_from_Suv). */
 static int stage_like(const char *w) {
+    if (!islower((unsigned char)*w)) return 0;
     for (const char *c = w; *c; c++)
-        if (!(islower((unsigned char)*c) || isdigit((unsigned char)*c) || *c == '_')) return 0;
+        if (!(isalpha((unsigned char)*c) || isdigit((unsigned char)*c) || *c == '_')) return 0;
     return 1;
 }
 

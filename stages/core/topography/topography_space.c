@@ -322,7 +322,10 @@ static int run(build *b, uf_error *err) {
     r->T = malloc(sizeof *r->T * slice * (size_t)r->D);
     if (!r->T) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %d×%d×%d topography space", r->D, M, N);
     if (b->outer_ac && !o->fix_outer_active_contours) b->harmonic = 0, b->inner_ac = 1; /* the reference's tuples */
-    if (b->inner_ac || b->outer_ac) rc = start_system(b, err);
+    /* the Poisson problem before the system's thread starts: both order by METIS, whose random
+     * generator is process-wide, so they must not run at the same time */
+    if (b->harmonic) rc = harmonic_distance(b, err);
+    if (!rc && (b->inner_ac || b->outer_ac)) rc = start_system(b, err);
     const int w = (int)(((M < N) ? M : N) / (int)o->outer_smooth_win_factor);
     const double a = r->alpha_step, out_margin = n_out * a + (b->outer_ac ? 4 : 2);
     /* outward, into slices N_in .. D−1 */
@@ -342,10 +345,7 @@ static int run(build *b, uf_error *err) {
     /* the inward field */
     phase_progress(&ph, 1.0);
     const double in_margin = (b->inner_ac ? 4 : n_in * a + 2);
-    if (!rc && b->harmonic) {
-        geo_topo_vfield_free(&b->out_field); /* the inward flow uses G_in */
-        rc = harmonic_distance(b, err);
-    }
+    if (!rc && b->harmonic) geo_topo_vfield_free(&b->out_field); /* the inward flow uses G_in */
     if (!rc) rc = inner_field(b, in_margin, 0, err);
     r->harmonic_used = b->harmonic;
     phase_progress(&(phase){o, 0.3, 0.2}, 1.0);

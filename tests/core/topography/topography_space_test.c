@@ -5,6 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "stages/core/topography/topography_space.h"
 #include "tests/test.h"
 
@@ -170,9 +174,36 @@ static void the_branches_should_follow_the_reference_and_its_switches(void) {
     free(f);
 }
 
+/* The same bytes whatever the number of threads (and with the factor on its own thread). */
+static void the_space_should_not_depend_on_the_thread_count(void) {
+#ifdef _OPENMP
+    fixture *f = malloc(sizeof *f);
+    setup(f);
+    geo_topo_space_result a = {0}, b = {0};
+    uf_error err = {0};
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(1);
+    CHECK_OK(geo_topo_build_space(&f->in, &f->o, &a, &err), &err);
+    omp_set_num_threads(3);
+    CHECK_OK(geo_topo_build_space(&f->in, &f->o, &b, &err), &err);
+    omp_set_num_threads(before);
+    CHECK(a.D == b.D && a.T && b.T && !memcmp(a.T, b.T, sizeof *a.T * 3 * (size_t)a.D * M * N));
+    for (int k = 0; a.D == b.D && k < a.D; k++) {
+        double w = 0;
+        for (size_t e = 0; e < 3 * (size_t)M * N; e++) w = fmax(w, fabs(a.T[k * 3 * M * N + e] - b.T[k * 3 * M * N + e]));
+        if (w > 0) fprintf(stderr, "slice %d differs by %g\n", k, w);
+    }
+    geo_topo_space_result_free(&a), geo_topo_space_result_free(&b);
+    free(f);
+#else
+    uf_test_skip("built without OpenMP");
+#endif
+}
+
 int main(void) {
     UF_RUN(alpha_should_follow_the_analytic_formula);
     UF_RUN(a_sphere_should_give_concentric_slices);
     UF_RUN(the_branches_should_follow_the_reference_and_its_switches);
+    UF_RUN(the_space_should_not_depend_on_the_thread_count);
     return uf_test_done();
 }

@@ -1,0 +1,91 @@
+/* stages/glue/topography_space_io.c: the topography space record (see topography_space_io.h). */
+#include "stages/glue/topography_space_io.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stages/glue/artifact.h"
+
+void uf_topo_space_free(uf_topo_space *s) {
+    if (!s) return;
+    free(s->T);
+    memset(s, 0, sizeof *s);
+}
+
+int uf_write_topo_space_output(uf_stage_ctx *sc, const char *port, const double *T, const size_t dims[3],
+                               const double *S_uv, int N_in, int N_out, double alpha_step, uf_error *err) {
+    const size_t D = dims[0], M = dims[1], N = dims[2], n = D * M * N;
+    float *t = malloc(sizeof *t * 3 * (n ? n : 1));
+    double *s = malloc(sizeof *s * 3 * M * N);
+    geo_record *r = geo_record_new();
+    int rc = 0;
+    if (!t || !s || !r) {
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the topography space record");
+        goto out;
+    }
+    /* C order (d, u, v, c) → MATLAB's column-major (d fastest) */
+    for (size_t d = 0; d < D; d++)
+        for (size_t u = 0; u < M; u++)
+            for (size_t v = 0; v < N; v++)
+                for (size_t c = 0; c < 3; c++) t[d + D * (u + M * (v + N * c))] = (float)T[((d * M + u) * N + v) * 3 + c];
+    for (size_t u = 0; u < M; u++)
+        for (size_t v = 0; v < N; v++)
+            for (size_t c = 0; c < 3; c++) s[u + M * (v + N * c)] = S_uv[(u * N + v) * 3 + c];
+    const size_t td[4] = {D, M, N, 3}, sd[3] = {M, N, 3};
+    if (!(rc = geo_record_add(r, "topographic_map", GEO_CLASS_SINGLE, 4, td, t, err)) &&
+        !(rc = geo_record_add(r, "uv_map", GEO_CLASS_DOUBLE, 3, sd, s, err)) &&
+        !(rc = geo_record_add_int64(r, "N_inside", N_in, err)) && !(rc = geo_record_add_int64(r, "N_outside", N_out, err)) &&
+        !(rc = geo_record_add_double(r, "alpha_step", alpha_step, err)))
+        rc = uf_write_record_output(sc, port, r, err);
+out:
+    free(t), free(s);
+    geo_record_free(r);
+    return rc;
+}
+
+/* A scalar field as a double, or `dflt` when absent. */
+static double scalar(const geo_record *r, const char *name, double dflt) {
+    const geo_field *f = geo_record_get(r, name);
+    if (!f || f->cls == GEO_CLASS_CHAR || f->cls == GEO_CLASS_STRUCT || !f->data) return dflt;
+    switch (f->cls) {
+    case GEO_CLASS_DOUBLE: return ((const double *)f->data)[0];
+    case GEO_CLASS_SINGLE: return ((const float *)f->data)[0];
+    case GEO_CLASS_INT64: return (double)((const int64_t *)f->data)[0];
+    case GEO_CLASS_INT32: return ((const int32_t *)f->data)[0];
+    case GEO_CLASS_UINT8: return ((const uint8_t *)f->data)[0];
+    default: return dflt;
+    }
+}
+
+int uf_read_topo_space_input(uf_stage_ctx *sc, const char *port, uf_topo_space *s, uf_error *err) {
+    memset(s, 0, sizeof *s);
+    geo_record *r = uf_read_record_input(sc, port, err);
+    if (!r) return err->code ? err->code : UF_EIO;
+    const geo_field *f = geo_record_get(r, "topographic_map");
+    int rc = 0;
+    if (!f || f->rank != 4 || f->dims[3] != 3 || (f->cls != GEO_CLASS_SINGLE && f->cls != GEO_CLASS_DOUBLE)) {
+        rc = UF_ERR(err, UF_EINVAL, NULL, "input '%s' has no field 'topographic_map' of shape (D, M, N, 3)", port);
+        goto out;
+    }
+    const size_t D = f->dims[0], M = f->dims[1], N = f->dims[2], n = D * M * N;
+    s->T = malloc(sizeof *s->T * 3 * (n ? n : 1));
+    if (!s->T) {
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu topography space", D, M, N);
+        goto out;
+    }
+    for (size_t d = 0; d < D; d++)
+        for (size_t u = 0; u < M; u++)
+            for (size_t v = 0; v < N; v++)
+                for (size_t c = 0; c < 3; c++) {
+                    const size_t e = d + D * (u + M * (v + N * c));
+                    s->T[((d * M + u) * N + v) * 3 + c] =
+                        f->cls == GEO_CLASS_SINGLE ? (double)((const float *)f->data)[e] : ((const double *)f->data)[e];
+                }
+    s->dims[0] = D, s->dims[1] = M, s->dims[2] = N;
+    s->N_in = (int)scalar(r, "N_inside", 0), s->N_out = (int)scalar(r, "N_outside", 0);
+    s->alpha_step = scalar(r, "alpha_step", NAN);
+out:
+    geo_record_free(r);
+    return rc;
+}
