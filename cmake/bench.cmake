@@ -43,3 +43,5 @@ if(UF_BENCH)
   uf_add_bench(engine_bench SOURCES bench/engine_bench.c ARGS $<TARGET_FILE:uf_test_cli> 15)
   add_dependencies(engine_bench uf_test_cli)
 endif()
+uf_add_bench(topography_bench SOURCES bench/topography_bench.c LIBS uf_topography uf_io PkgConfig::MATIO
+             ARGS ${CMAKE_SOURCE_DIR}/../shared)

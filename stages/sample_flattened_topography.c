@@ -27,10 +27,9 @@ static int grid_shape(uf_stage_ctx *sc, int *M, int *N, uf_error *err) {
         return 0;
     }
     if (!uf_input_path(sc, "space")) return UF_ERR(err, UF_EINVAL, NULL, "give the input 'space' or 'grid_shape'");
-    uf_topo_space s = {0};
-    int rc = uf_read_topo_space_input(sc, "space", &s, err);
-    *M = (int)s.dims[1], *N = (int)s.dims[2];
-    uf_topo_space_free(&s);
+    size_t dims[3] = {0, 0, 0};
+    int rc = uf_read_topo_space_dims(sc, "space", dims, err);
+    *M = (int)dims[1], *N = (int)dims[2];
     return rc;
 }
 

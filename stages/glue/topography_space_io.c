@@ -2,10 +2,13 @@
 #include "stages/glue/topography_space_io.h"
 
 #include <math.h>
+#include <matio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "stages/glue/artifact.h"
+
+enum { TILE = 16 };
 
 void uf_topo_space_free(uf_topo_space *s) {
     if (!s) return;
@@ -24,11 +27,15 @@ int uf_write_topo_space_output(uf_stage_ctx *sc, const char *port, const double 
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the topography space record");
         goto out;
     }
-    /* C order (d, u, v, c) → MATLAB's column-major (d fastest) */
-    for (size_t d = 0; d < D; d++)
+    /* C order (d, u, v, c) → MATLAB's column-major (d fastest), in tiles of d and v so that both
+     * sides stay in cache */
+    for (size_t c = 0; c < 3; c++)
         for (size_t u = 0; u < M; u++)
-            for (size_t v = 0; v < N; v++)
-                for (size_t c = 0; c < 3; c++) t[d + D * (u + M * (v + N * c))] = (float)T[((d * M + u) * N + v) * 3 + c];
+            for (size_t d0 = 0; d0 < D; d0 += TILE)
+                for (size_t v0 = 0; v0 < N; v0 += TILE)
+                    for (size_t v = v0; v < N && v < v0 + TILE; v++)
+                        for (size_t d = d0; d < D && d < d0 + TILE; d++)
+                            t[d + D * (u + M * (v + N * c))] = (float)T[((d * M + u) * N + v) * 3 + c];
     for (size_t u = 0; u < M; u++)
         for (size_t v = 0; v < N; v++)
             for (size_t c = 0; c < 3; c++) s[u + M * (v + N * c)] = S_uv[(u * N + v) * 3 + c];
@@ -74,18 +81,36 @@ int uf_read_topo_space_input(uf_stage_ctx *sc, const char *port, uf_topo_space *
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu topography space", D, M, N);
         goto out;
     }
-    for (size_t d = 0; d < D; d++)
+    for (size_t c = 0; c < 3; c++) /* tiles of d and v, as the writer */
         for (size_t u = 0; u < M; u++)
-            for (size_t v = 0; v < N; v++)
-                for (size_t c = 0; c < 3; c++) {
-                    const size_t e = d + D * (u + M * (v + N * c));
-                    s->T[((d * M + u) * N + v) * 3 + c] =
-                        f->cls == GEO_CLASS_SINGLE ? (double)((const float *)f->data)[e] : ((const double *)f->data)[e];
-                }
+            for (size_t d0 = 0; d0 < D; d0 += TILE)
+                for (size_t v0 = 0; v0 < N; v0 += TILE)
+                    for (size_t v = v0; v < N && v < v0 + TILE; v++)
+                        for (size_t d = d0; d < D && d < d0 + TILE; d++) {
+                            const size_t e = d + D * (u + M * (v + N * c));
+                            s->T[((d * M + u) * N + v) * 3 + c] =
+                                f->cls == GEO_CLASS_SINGLE ? (double)((const float *)f->data)[e] : ((const double *)f->data)[e];
+                        }
     s->dims[0] = D, s->dims[1] = M, s->dims[2] = N;
     s->N_in = (int)scalar(r, "N_inside", 0), s->N_out = (int)scalar(r, "N_outside", 0);
     s->alpha_step = scalar(r, "alpha_step", NAN);
 out:
     geo_record_free(r);
+    return rc;
+}
+
+int uf_read_topo_space_dims(uf_stage_ctx *sc, const char *port, size_t dims[3], uf_error *err) {
+    const char *path = uf_input_path(sc, port);
+    if (!path) return UF_ERR(err, UF_EINVAL, NULL, "input '%s' is not connected", port);
+    mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
+    if (!mat) return UF_ERR(err, UF_EIO, NULL, "cannot open the record of input '%s'", port);
+    matvar_t *v = Mat_VarReadInfo(mat, "topographic_map");
+    int rc = 0;
+    if (!v || v->rank != 4 || v->dims[3] != 3)
+        rc = UF_ERR(err, UF_EINVAL, NULL, "input '%s' has no field 'topographic_map' of shape (D, M, N, 3)", port);
+    else
+        dims[0] = v->dims[0], dims[1] = v->dims[1], dims[2] = v->dims[2];
+    Mat_VarFree(v);
+    Mat_Close(mat);
     return rc;
 }

@@ -32,4 +32,7 @@ int uf_write_topo_space_output(uf_stage_ctx *sc, const char *port, const double 
  * alpha_step may be missing: then 0, 0, NaN) into *s (caller frees). */
 int uf_read_topo_space_input(uf_stage_ctx *sc, const char *port, uf_topo_space *s, uf_error *err);
 
+/* The space's (D, M, N) of input `port` without reading its data. */
+int uf_read_topo_space_dims(uf_stage_ctx *sc, const char *port, size_t dims[3], uf_error *err);
+
 #endif

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/io/mat_io.h"
 #include "stages/core/io/mesh_io.h"
 #include "stages/core/io/tiff_io.h"
 #include "stages/glue/artifact.h"
@@ -68,6 +69,20 @@ static void affine_colours_and_scalars_should_come_back_on_the_grid(void) {
     CHECK(worst < 1e-9);
     CHECK_NEAR(uf_harness_metric(&h, "level"), 12.0, 1e-12);
     geo_volume_free(&img), geo_volume_free(&sc);
+    uf_harness_free(&h);
+    /* the grid's M x N from a space record */
+    char space[4200];
+    snprintf(space, sizeof space, "%s.space.mat", g_flat);
+    geo_record *rec = geo_record_new();
+    const size_t td[4] = {2, M, N, 3};
+    float *t = calloc(2 * M * N * 3, sizeof *t);
+    CHECK_OK(geo_record_add(rec, "topographic_map", GEO_CLASS_SINGLE, 4, td, t, &err), &err);
+    CHECK_OK(geo_record_write_mat(space, rec, &err), &err);
+    geo_record_free(rec), free(t);
+    const char *in2[] = {"mesh", g_flat, "space", space, NULL};
+    uf_harness_run(&h, "sample_flattened_topography", "{}", in2);
+    CHECK_OK(h.rc, &h.err);
+    CHECK(uf_harness_metric(&h, "M") == M && uf_harness_metric(&h, "N") == N);
     uf_harness_free(&h);
     uf_harness_run(&h, "sample_flattened_topography", "{}", in);
     CHECK_INT(h.rc, UF_EINVAL);

@@ -14,7 +14,7 @@
 #include "stages/core/sparse/sparse.h"
 
 void geo_topo_poisson_opts_default(geo_topo_poisson_opts *o) {
-    *o = (geo_topo_poisson_opts){GEO_TOPO_POISSON_AUTO, 400000, 1e-13, 20000, 0, NULL, NULL};
+    *o = (geo_topo_poisson_opts){GEO_TOPO_POISSON_AUTO, 60000, 1e-13, 20000, 0, NULL, NULL};
 }
 
 typedef struct psystem {

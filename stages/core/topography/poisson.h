@@ -41,7 +41,7 @@ typedef enum geo_topo_poisson_solver {
 
 typedef struct geo_topo_poisson_opts {
     geo_topo_poisson_solver solver;
-    long direct_max;       /* default 400000 */
+    long direct_max;       /* default 60000 (a 3-D factor grows as n^4/3: CG beyond) */
     double cg_tol;         /* relative residual ‖b − Au‖/‖b‖; default 1e-13 */
     int cg_maxit;          /* default 20000 */
     int fix_source_offset; /* default 0: the reference's −1 shift of the sources */

@@ -7,6 +7,10 @@
 
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -100,6 +104,8 @@ typedef struct build {
     /* the active-contour system (S does not depend on the step), made on a second thread */
     pthread_t thread;
     int thread_running;
+    int main_threads;    /* the OpenMP team size of the calling thread before the system started */
+    atomic_int system_done;
     geo_topo_flow *flow;
     geo_topo_flow_stats flow_st;
     uf_error flow_err;
@@ -248,6 +254,7 @@ static void *system_thread(void *p) {
     flow_options(b, &fo);
     b->flow = geo_topo_flow_new(b->V0, b->nv, b->F, b->nf, &fo, &b->flow_st, &b->flow_err);
     b->flow_rc = b->flow ? 0 : (b->flow_err.code ? b->flow_err.code : UF_ENOMEM);
+    atomic_store(&b->system_done, 1);
     return NULL;
 }
 
@@ -257,18 +264,36 @@ static int start_system(build *b, uf_error *err) {
     b->V0 = malloc(sizeof *b->V0 * 3 * (size_t)b->nv);
     if (!b->V0) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the uv mesh");
     geo_topo_uv_mesh_vertices(b->X0, b->M, b->N, b->V0);
-    if (pthread_create(&b->thread, NULL, system_thread, b) == 0) b->thread_running = 1;
-    else system_thread(b);
+    if (pthread_create(&b->thread, NULL, system_thread, b) == 0) {
+        b->thread_running = 1;
+#ifdef _OPENMP
+        /* one core for the factorisation: the fields run on the others meanwhile (idle OpenMP
+         * workers spin, and would take that core from it); restored by join_system */
+        b->main_threads = omp_get_max_threads();
+        if (b->main_threads > 1) omp_set_num_threads(b->main_threads - 1);
+#endif
+    } else
+        system_thread(b);
     return 0;
 }
 
 /* Waits for the system; its error, if any, becomes ours. */
 static int join_system(build *b, uf_error *err) {
-    if (b->thread_running) pthread_join(b->thread, NULL), b->thread_running = 0;
+    if (b->thread_running) {
+        pthread_join(b->thread, NULL), b->thread_running = 0;
+#ifdef _OPENMP
+        if (b->main_threads > 1) omp_set_num_threads(b->main_threads);
+#endif
+    }
     if (b->flow_rc && err && !err->code) *err = b->flow_err;
     b->r->inner_flips = b->flow_st.flips;
     b->r->t_inner_laplacian = b->flow_st.t_laplacian, b->r->t_inner_factor = b->flow_st.t_factor;
     return b->flow_rc;
+}
+
+/* Joins the system's thread when it has finished, so that the next phase has every core. */
+static void join_if_done(build *b) {
+    if (b->thread_running && atomic_load(&b->system_done)) join_system(b, NULL);
 }
 
 /* An active-contour stack from X0 with step `step`, into the slices of T from `first` on, in
@@ -331,6 +356,7 @@ static int run(build *b, uf_error *err) {
     /* outward, into slices N_in .. D−1 */
     phase ph = {o, 0.0, 0.3};
     if (!rc) rc = outer_field(b, out_margin, 0, err);
+    join_if_done(b);
     const double t_out0 = now();
     for (int attempt = 0; attempt < 2 && !rc; attempt++) {
         if (b->outer_ac) {
@@ -346,6 +372,7 @@ static int run(build *b, uf_error *err) {
     phase_progress(&ph, 1.0);
     const double in_margin = (b->inner_ac ? 4 : n_in * a + 2);
     if (!rc && b->harmonic) geo_topo_vfield_free(&b->out_field); /* the inward flow uses G_in */
+    join_if_done(b);
     if (!rc) rc = inner_field(b, in_margin, 0, err);
     r->harmonic_used = b->harmonic;
     phase_progress(&(phase){o, 0.3, 0.2}, 1.0);
@@ -389,7 +416,7 @@ int geo_topo_build_space(const geo_topo_space_inputs *in, const geo_topo_space_o
                .inner_ac = o->inner_method == GEO_TOPO_ACTIVE_CONTOURS, .outer_ac = o->outer_method == GEO_TOPO_ACTIVE_CONTOURS};
     double t0 = now();
     rc = run(&b, err);
-    if (b.thread_running) pthread_join(b.thread, NULL);
+    join_system(&b, NULL); /* after an error: the thread still has to finish */
     geo_topo_flow_free(b.flow);
     if (b.B != in->Sref_binary) free(b.B);
     free(b.X0), free(b.V0), free(b.F);
