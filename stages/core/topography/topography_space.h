@@ -39,7 +39,11 @@
  *     clipped to [0, S_i − 1].
  *
  * Output: *T malloc'd D×M×N×3 doubles (mesh-frame x,y,z), owned by the caller.  Determinism:
- * every kernel underneath is thread-count independent.  Memory: about four padded volumes of
+ * every kernel underneath is thread-count independent.  Threads: the active-contour system
+ * (its robust Laplacian and CHOLMOD factor; it does not depend on the fields) is made on a
+ * second thread while the fields and the outward flow are computed, after the Poisson problem
+ * (both order by METIS, whose random generator is process-wide); meanwhile the calling
+ * thread's OpenMP team is one smaller, and restored when the factor is done.  Memory: about four padded volumes of
  * doubles at the peak (the fields are built one after the other), plus the stacks.
  */
 #ifndef UF_STAGES_CORE_TOPOGRAPHY_TOPOGRAPHY_SPACE_H
