@@ -45,7 +45,7 @@ static double peak_mib(void) {
 }
 
 static void seed_options(geo_topo_space_opts *o) {
-    geo_topo_space_opts_default(o);
+    *o = geo_topo_space_opts_default();
     o->pad_size = 50, o->outer_pad_dist = 10, o->outer_smooth_win_factor = 16, o->inner_n_dists = 25;
     o->inner_harmonic_ds = 4;
 }
@@ -114,7 +114,7 @@ static void workflow(const char *dir, const char *topo_mesh, int repeat) {
     build(dir, &in, repeat);
     if (topo_mesh && geo_mesh_read(topo_mesh, &t, &err) == 0) {
         geo_topo_cmcf_opts o;
-        geo_topo_cmcf_opts_default(&o);
+        o = geo_topo_cmcf_opts_default();
         o.max_iter = 10, o.delta = 1e4, o.robust_L = 1;
         for (int m = 1; m >= 0; m--) {
             o.measures = m;

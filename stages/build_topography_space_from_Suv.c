@@ -24,7 +24,7 @@
 #include "stages/stages.h"
 
 static int read_options(uf_stage_ctx *sc, geo_topo_space_opts *o, uf_error *err) {
-    geo_topo_space_opts_default(o);
+    *o = geo_topo_space_opts_default();
     o->pad_size = (int)uf_param_int(sc, "pad_size");
     if (!(o->alpha_auto = uf_param_is_null(sc, "alpha_step"))) o->alpha_step = uf_param_number(sc, "alpha_step");
     if (!(o->outer_n_auto = uf_param_is_null(sc, "outer_n_dists"))) o->outer_n_dists = uf_param_number(sc, "outer_n_dists");

@@ -59,7 +59,7 @@ static int fill_measures(const geo_topo_cmcf_result *r, const geo_mesh *m, uf_er
 int conformalized_mean_curvature_flow_topography_run(uf_stage_ctx *sc, uf_error *err) {
     /* ---- inputs ---- */
     geo_topo_cmcf_opts o;
-    geo_topo_cmcf_opts_default(&o);
+    o = geo_topo_cmcf_opts_default();
     o.max_iter = (int)uf_param_int(sc, "max_iter");
     o.delta = uf_param_number(sc, "delta");
     o.conformalize = uf_param_bool(sc, "conformalize");

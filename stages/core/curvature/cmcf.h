@@ -1,5 +1,5 @@
 /* stages/core/curvature/cmcf.h: the (conformalized) mean curvature flow of u-Unwrap3D
- * (meshtools.conformalized_mean_curvature_flow, reference step0-1 §6) on plain arrays.
+ * (meshtools.conformalized_mean_curvature_flow) on plain arrays.
  *
  * Each step k = 1..max_iter solves (M_k − δ·L)·W = M_k·U_{k−1} for the three coordinate
  * columns (L: cotangent, or robust, Laplacian of the input for cMCF, of U_{k−1} for plain
@@ -50,7 +50,7 @@ typedef struct geo_cmcf_opts {
 
 /* The reference's defaults for the seed (max_iter 50, δ 1e-4, rescale, conformalize,
  * cotangent L, mollify 1e-5), our direct CHOLMOD path with NESDIS ordering. */
-geo_cmcf_opts geo_cmcf_defaults(void);
+geo_cmcf_opts geo_cmcf_opts_default(void);
 
 typedef struct geo_cmcf_result {
     int nv, n_iter;             /* completed steps K */

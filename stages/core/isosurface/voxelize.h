@@ -1,5 +1,5 @@
 /* stages/core/isosurface/voxelize.h: a closed triangle mesh rasterised into a solid binary volume, as
- * u-Unwrap3D's voxelize_image_mesh_pts does it (spec step0-1 §2).
+ * u-Unwrap3D's voxelize_image_mesh_pts does it.
  *
  * The volume is in mesh axis order: voxel [i0,i1,i2] is the point (x0,x1,x2) = (i0,i1,i2).
  * Only face centroids are rasterised, after k rounds of midpoint (1→4) subdivision, where
@@ -40,8 +40,8 @@ typedef struct geo_voxelize_info {
     double mesh_volume;      /* |signed volume| of the mesh, 0 when it is not watertight */
 } geo_voxelize_info;
 
-/* Fills o with the reference's defaults. */
-void geo_voxelize_opts_default(geo_voxelize_opts *o);
+/* The reference's defaults. */
+geo_voxelize_opts geo_voxelize_opts_default(void);
 
 /* Voxelises (V nv×3, F nf×3) into *out (malloc'ed n0·n1·n2 bytes of 0/1, C order; caller
  * frees with free()), dims receiving the shape.  info may be NULL.  Returns 0; UF_EINVAL

@@ -12,37 +12,20 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "stages/core/base/clock.h"
+#include "stages/core/base/face_measures.h"
 #include "stages/core/mesh/hole_patch.h"
-#include "stages/core/sparse/laplacian.h"
+#include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_repair.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/curvature/principal_curvature.h"
 
-geo_punchout_params geo_punchout_params_default(void) {
-    return (geo_punchout_params){.q_thresh = 0.1, .max_dist_cutoff = 1.25, .sigma_dist_cutoff = 2,
+geo_punchout_opts geo_punchout_opts_default(void) {
+    return (geo_punchout_opts){.q_thresh = 0.1, .max_dist_cutoff = 1.25, .sigma_dist_cutoff = 2,
                                  .sigma_area_cutoff = 2, .dilate_voxels = 3, .erode_voxels = 1,
                                  .close_voxels = 1, .minsize = 10, .maxsize = -1, .curvature_radius = 11,
                                  .protect_curvature = 0.01};
-}
-
-static double edge_len(const double *a, const double *b) {
-    double x = b[0] - a[0], y = b[1] - a[1], z = b[2] - a[2];
-    return sqrt(x * x + y * y + z * z);
-}
-
-/* r_in = A/s, R = abc/(4A), A² = s(s−a)(s−b)(s−c)  ⇒  2 r_in/R = 8(s−a)(s−b)(s−c)/(abc) */
-void geo_triangle_quality(const double *V, const int32_t *F, int nf, double *q) {
-    for (int f = 0; f < nf; f++) {
-        const int32_t *t = F + 3 * (size_t)f;
-        double a = edge_len(V + 3 * (size_t)t[1], V + 3 * (size_t)t[2]);
-        double b = edge_len(V + 3 * (size_t)t[2], V + 3 * (size_t)t[0]);
-        double c = edge_len(V + 3 * (size_t)t[0], V + 3 * (size_t)t[1]);
-        double s = 0.5 * (a + b + c), abc = a * b * c;
-        double x = abc > 0 ? 8 * (s - a) * (s - b) * (s - c) / abc : 0;
-        q[f] = x > 0 ? x : 0;
-    }
 }
 
 /* out[i] = mean of val over the faces at i (count[i] faces; NaN when none) */
@@ -65,14 +48,8 @@ static void nan_mean_std(const double *x, int n, double *mean, double *std) {
     *std = c ? sqrt(ss / c) : NAN;
 }
 
-static double now_seconds(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 /* Step 1: prot[i] = H_i > protect_curvature with outward faces. */
-static int protected_vertices(const geo_mesh *m, const geo_punchout_params *p, uint8_t *prot, uf_error *err) {
+static int protected_vertices(const geo_mesh *m, const geo_punchout_opts *p, uint8_t *prot, uf_error *err) {
     size_t n3 = 3 * (size_t)m->nf;
     int32_t *F = malloc((n3 + 1) * sizeof *F);
     double *k1 = malloc(((size_t)m->nv + 1) * sizeof *k1), *k2 = malloc(((size_t)m->nv + 1) * sizeof *k2);
@@ -114,29 +91,29 @@ static int component_filter(const geo_mesh *m, int minsize, uint8_t *flag, uf_er
     return rc;
 }
 
-static int check_params(const geo_punchout_params *p, uf_error *err) {
+static int check_opts(const geo_punchout_opts *p, uf_error *err) {
     if (!(p->q_thresh >= 0) || !isfinite(p->q_thresh))
-        return UF_ERR(err, UF_EINVAL, NULL, "'q_thresh' must be finite and ≥ 0, got '%g'", p->q_thresh);
+        return UF_ERR(err, UF_EINVAL, NULL, "'q_thresh' must be finite and >= 0, got '%g'", p->q_thresh);
     if (!isfinite(p->max_dist_cutoff) || !isfinite(p->sigma_dist_cutoff) || !isfinite(p->sigma_area_cutoff) ||
         !isfinite(p->protect_curvature))
         return UF_ERR(err, UF_EINVAL, NULL, "the distance, area and curvature thresholds must be finite");
     if (p->dilate_voxels < 0 || p->erode_voxels < 0 || p->close_voxels < 0 || p->minsize < 0)
         return UF_ERR(err, UF_EINVAL, NULL,
-                      "'dilate_voxels', 'erode_voxels' and 'minsize' must be ≥ 0, got '%d', '%d', '%d'", p->dilate_voxels, p->erode_voxels, p->minsize);
+                      "'dilate_voxels', 'erode_voxels' and 'minsize' must be >= 0, got '%d', '%d', '%d'", p->dilate_voxels, p->erode_voxels, p->minsize);
     if (p->dilate_voxels > 1000 || p->curvature_radius < 1)
         return UF_ERR(err, UF_EINVAL, NULL,
-                      "'dilate_voxels' must be ≤ 1000 and the curvature radius ≥ 1, got '%d', '%d'", p->dilate_voxels, p->curvature_radius);
+                      "'dilate_voxels' must be <= 1000 and the curvature radius >= 1, got '%d', '%d'", p->dilate_voxels, p->curvature_radius);
     return 0;
 }
 
-int geo_punchout_detect(const geo_mesh *m, const double *dist, const geo_punchout_params *p, uint8_t *flag,
+int geo_punchout_detect(const geo_mesh *m, const double *dist, const geo_punchout_opts *p, uint8_t *flag,
                         geo_punchout_stats *st, uf_error *err) {
     geo_punchout_stats dummy;
     if (!st) st = &dummy;
     memset(st, 0, sizeof *st);
     if (m->nv == 0 || m->nf == 0)
         return UF_ERR(err, UF_EINVAL, NULL, "the mesh is empty (%d vertices, %d faces)", m->nv, m->nf);
-    int rc = check_params(p, err);
+    int rc = check_opts(p, err);
     if (rc) return rc;
     int nv = m->nv, nf = m->nf;
     uint8_t *prot = malloc((size_t)nv + 1);
@@ -144,9 +121,9 @@ int geo_punchout_detect(const geo_mesh *m, const double *dist, const geo_punchou
     double *Av = malloc(((size_t)nv + 1) * sizeof *Av);
     int *cnt = malloc(((size_t)nv + 1) * sizeof *cnt);
     if (!prot || !qf || !qv || !Av || !cnt) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d vertices", nv);
-    double t0 = now_seconds();
+    double t0 = geo_wall_seconds();
     if (!rc) rc = protected_vertices(m, p, prot, err);
-    st->curvature_seconds = now_seconds() - t0;
+    st->curvature_seconds = geo_wall_seconds() - t0;
     if (!rc) {
         geo_triangle_quality(m->V, m->F, nf, qf);
         average_onto_vertices(m->F, nf, nv, qf, cnt, qv);

@@ -13,20 +13,16 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "stages/core/base/clock.h"
+#include "stages/core/base/face_measures.h"
+#include "stages/core/base/vec3.h"
 #include "stages/core/sparse/laplacian.h"
 #include "stages/core/sparse/robust_laplacian.h"
 #include "stages/core/sparse/mass_laplacian_solve.h"
 #include "stages/core/sphere/tutte_sphere.h"
 
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-geo_adf_opts geo_adf_defaults(void) {
+geo_adf_opts geo_adf_opts_default(void) {
     geo_adf_opts o;
     memset(&o, 0, sizeof o);
     o.max_iter = 50, o.delta = 0.1, o.stepsize = 0.1, o.scale = 1.0, o.mollify_factor = 1e-5;
@@ -84,8 +80,8 @@ static void face_geometry(work *w, const double *V) {
         const double *p0 = V + 3 * (size_t)w->F[3 * f], *p1 = V + 3 * (size_t)w->F[3 * f + 1], *p2 = V + 3 * (size_t)w->F[3 * f + 2];
         double a[3], b[3], x[3];
         for (int d = 0; d < 3; d++) a[d] = p1[d] - p0[d], b[d] = p2[d] - p0[d];
-        x[0] = a[1] * b[2] - a[2] * b[1], x[1] = a[2] * b[0] - a[0] * b[2], x[2] = a[0] * b[1] - a[1] * b[0];
-        double n = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        geo_vec3_cross(a, b, x);
+        double n = geo_vec3_norm(x);
         w->dblA[f] = n;
         for (int d = 0; d < 3; d++) w->fn[3 * f + d] = n > 0 ? x[d] / n : 0.0;
     }
@@ -126,12 +122,12 @@ static void face_gradient(const double *V, const int32_t *t, const double *s, do
     const double *p0 = V + 3 * (size_t)t[0], *p1 = V + 3 * (size_t)t[1], *p2 = V + 3 * (size_t)t[2];
     double e21[3], e02[3], e10[3], u[3];
     for (int d = 0; d < 3; d++) e21[d] = p2[d] - p1[d], e02[d] = p0[d] - p2[d], e10[d] = p1[d] - p0[d];
-    u[0] = e21[1] * e02[2] - e21[2] * e02[1], u[1] = e21[2] * e02[0] - e21[0] * e02[2], u[2] = e21[0] * e02[1] - e21[1] * e02[0];
-    double A2 = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    geo_vec3_cross(e21, e02, u);
+    double A2 = geo_vec3_norm(u);
     for (int d = 0; d < 3; d++) u[d] /= A2;
-    double a = s[t[1]] - s[t[0]], b = s[t[2]] - s[t[0]], m = 0;
-    double x1[3] = {u[1] * e02[2] - u[2] * e02[1], u[2] * e02[0] - u[0] * e02[2], u[0] * e02[1] - u[1] * e02[0]};
-    double x2[3] = {u[1] * e10[2] - u[2] * e10[1], u[2] * e10[0] - u[0] * e10[2], u[0] * e10[1] - u[1] * e10[0]};
+    double a = s[t[1]] - s[t[0]], b = s[t[2]] - s[t[0]], m = 0, x1[3], x2[3];
+    geo_vec3_cross(u, e02, x1);
+    geo_vec3_cross(u, e10, x2);
     for (int d = 0; d < 3; d++) g[d] = (a * x1[d] + b * x2[d]) / A2, m += g[d] * g[d];
     *mag = sqrt(m);
 }
@@ -309,11 +305,11 @@ static int assemble(solver *sv, work *w, const double *V, const geo_adf_opts *o,
 /* One update v → v_{k+1} in place; 0, 1 (non-finite: stop), 2 (solve failed: stop), or an
  * error code. */
 static int update(solver *sv, work *w, double *V, const geo_adf_opts *o, int first, geo_adf_result *r, uf_error *err) {
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     if (advection(w, V, o->smooth_iters)) return 1;
     int keep_factor = sv->fixed && !first && sv->ss.have_factor;
     int rc = keep_factor ? 0 : assemble(sv, w, V, o, first, err);
-    double t1 = now();
+    double t1 = geo_wall_seconds();
     if (rc) return rc;
     for (int i = 0; i < w->nv; i++)
         for (int d = 0; d < 3; d++) {
@@ -325,13 +321,13 @@ static int update(solver *sv, work *w, double *V, const geo_adf_opts *o, int fir
     uf_error e2 = {0};
     int src = keep_factor ? geo_spd_solve(sv->ss.s, w->B, 3, sv->X, &e2)
                           : geo_sphere_solve(&sv->ss, w->m, -o->delta, &sv->L, w->B, sv->X, &e2);
-    double t2 = now();
+    double t2 = geo_wall_seconds();
     if (src) return 2;
     for (int i = 0; i < w->nv; i++)
         for (int d = 0; d < 3; d++) V[3 * (size_t)i + d] = sv->X[(size_t)d * w->nv + i];
     geo_sphere_project(V, w->nv, w->F, w->nf, o->scale, 0.0, 1);
     for (size_t k = 0; k < 3 * (size_t)w->nv; k++) if (!isfinite(V[k])) return 1;
-    r->t_assembly += t1 - t0, r->t_solve += t2 - t1, r->t_other += now() - t2;
+    r->t_assembly += t1 - t0, r->t_solve += t2 - t1, r->t_other += geo_wall_seconds() - t2;
     return 0;
 }
 
@@ -366,7 +362,7 @@ int geo_distortion_flow(const double *V0, int nv, const int32_t *F, int nf, cons
     memset(r, 0, sizeof *r);
     int rc = check(nv, F, nf, o, err);
     if (rc) return rc;
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     work w;
     solver sv = {{0}, {0}, o->conformalize, NULL, NULL};
     size_t n3 = 3 * (size_t)nv;
@@ -381,13 +377,13 @@ int geo_distortion_flow(const double *V0, int nv, const int32_t *F, int nf, cons
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d vertices", nv);
     double *V = r->V_last;
     if (!rc) memcpy(V, V0, sizeof(double) * n3);
-    r->t_setup = now() - t0;
+    r->t_setup = geo_wall_seconds() - t0;
     for (int k = 0; !rc && k < o->max_iter; k++) {
         if (o->cancelled && o->cancelled(o->user)) {
             rc = UF_ERR(err, UF_ECANCEL, NULL, "cancelled at iteration %d", k);
             break;
         }
-        double ti = now();
+        double ti = geo_wall_seconds();
         face_geometry(&w, V);
         vertex_normals(&w);
         double c = face_distortion(&w, ref_frac);
@@ -412,7 +408,7 @@ int geo_distortion_flow(const double *V0, int nv, const int32_t *F, int nf, cons
             memcpy(V, prev, sizeof(double) * n3);
             break;
         }
-        r->iter_seconds[r->n_updates++] = now() - ti;
+        r->iter_seconds[r->n_updates++] = geo_wall_seconds() - ti;
         if (o->progress) o->progress(o->user, (double)(k + 1) / o->max_iter);
     }
     if (!rc && r->pick < 0) { /* no rise: the last measured state (the curve's minimum so far) */
@@ -442,14 +438,9 @@ int geo_area_distortion_flow(const double *Vsphere, const double *Vref, int nv, 
     if (rc) return rc;
     double *r = malloc(sizeof *r * (size_t)nf), A = 0;
     if (!r) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d faces", nf);
-    for (int f = 0; f < nf; f++) {
-        const double *p0 = Vref + 3 * (size_t)F[3 * f], *p1 = Vref + 3 * (size_t)F[3 * f + 1], *p2 = Vref + 3 * (size_t)F[3 * f + 2];
-        double a[3], b[3];
-        for (int d = 0; d < 3; d++) a[d] = p1[d] - p0[d], b[d] = p2[d] - p0[d];
-        double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2], z = a[0] * b[1] - a[1] * b[0];
-        r[f] = sqrt(x * x + y * y + z * z);
+    geo_doublearea_cross(Vref, F, nf, r);
+    for (int f = 0; f < nf; f++)
         if (!isnan(r[f])) A += r[f];
-    }
     A *= 0.5;
     for (int f = 0; f < nf; f++) r[f] /= A;
     rc = geo_distortion_flow(Vsphere, nv, F, nf, r, o, out, err);

@@ -1,6 +1,6 @@
 /* stages/core/sphere/uv_aspect.h: the Beltrami-coefficient aspect ratio of a uv map
- * (unzip.beltrami_coeff_uv_opt with its skimage resize and scipy fminbound; reference
- * step2-4 §5 "Aspect ratio", 'beltrami').
+ * (unzip.beltrami_coeff_uv_opt with its skimage resize and scipy fminbound: the 'beltrami'
+ * aspect ratio of uv_map_sphere_surface_parameterization).
  *
  * S is an M×n×3 map, row-major (i, j, xyz).  For a candidate h:
  *   1. resize every channel to M × w, w = int(h·M), as skimage.transform.resize 0.19 with
@@ -28,10 +28,5 @@ double geo_uv_beltrami_score(const double *S, int M, int w);
 /* fminbound of the score over [lo, hi]; *h_opt and the number of evaluations (may be NULL). */
 int geo_uv_beltrami_opt(const double *S, int M, int n, double lo, double hi, double *h_opt,
                         int *n_evals, uf_error *err);
-
-/* scipy.optimize.fminbound on a generic function, exposed for tests. */
-typedef double (*geo_scalar_fn)(double x, void *ctx);
-double geo_fminbound(geo_scalar_fn f, void *ctx, double lo, double hi, double xatol, int maxfun,
-                     int *n_evals);
 
 #endif

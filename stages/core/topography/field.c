@@ -36,7 +36,7 @@ int geo_topo_unit_field(const double *f, const size_t dims[3], double sigma, int
                         geo_topo_vfield *out, uf_error *err) {
     geo_topo_vfield_free(out);
     if (!(sigma >= 0 && isfinite(sigma)))
-        return UF_ERR(err, UF_EINVAL, NULL, "the field's smoothing sigma must be finite and ≥ 0, got '%g'", sigma);
+        return UF_ERR(err, UF_EINVAL, NULL, "the field's smoothing sigma must be finite and >= 0, got '%g'", sigma);
     size_t n = 1;
     for (int d = 0; d < 3; d++) {
         if (dims[d] < 2)

@@ -1,5 +1,5 @@
 /* stages/core/topography/field.h: the unit vector fields that drive the propagations of
- * build_topography_space_from_Suv (spec step5-7 §4.3.B steps 3-6 and §4.3.D.4).
+ * build_topography_space_from_Suv.
  *
  * From a scalar volume f (the signed distance of the padded S_ref binary for the outward
  * field, the up-sampled Poisson distance for the inward one), in the reference's arithmetic:

@@ -1,5 +1,5 @@
 /* stages/core/topography/flat_resample.h: the tutorial's Step 7 resampling of a flattened
- * topographic sheet onto the 2-D (u, v) image grid (spec step5-7 §10, "2-D resampling").
+ * topographic sheet onto the 2-D (u, v) image grid.
  *
  * With d̄ = numpy.nanmean of the sheet's d column, every pixel (r, c) of the M×N grid is the
  * query (d̄, r, c); its closest point on the sheet (trimesh's ProximityQuery.on_surface:

@@ -1,6 +1,6 @@
 /* stages/core/topography/interp.h: the look-ups of Steps 5-7 — u-Unwrap3D's map_intensity_interp3
  * (image_fn) and uv_depth_pts3D_to_xyz_pts3D (topo_tools), and the sampling of 3-component
- * vector fields that the propagations do at every step (spec step5-7 §3.7, §5, §6).
+ * vector fields that the propagations do at every step.
  *
  * Grid: the voxel index grid 0..n_d−1 per axis (unit spacing, origin 0), as
  * scipy.interpolate.RegularGridInterpolator((arange(n0), arange(n1), arange(n2)), …) with

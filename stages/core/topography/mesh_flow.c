@@ -6,25 +6,19 @@
  * products in the same order and S is exactly symmetric.  Positions are kept column-major
  * (one column per axis) for the solver and as rows for the look-ups.
  */
+#include "stages/core/base/clock.h"
 #include "stages/core/topography/mesh_flow.h"
 
 #include <cholmod.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "stages/core/sparse/laplacian.h"
 #include "stages/core/sparse/robust_laplacian.h"
 
-void geo_topo_flow_opts_default(geo_topo_flow_opts *o) {
-    *o = (geo_topo_flow_opts){10, 1.0, 1.0, 0.1, 0.5, 1e-20, 1, 1e-5, NULL, NULL, NULL};
-}
-
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+geo_topo_flow_opts geo_topo_flow_opts_default(void) {
+    return (geo_topo_flow_opts){10, 1.0, 1.0, 0.1, 0.5, 1e-20, 1, 1e-5, NULL, NULL, NULL};
 }
 
 /* S = γI − αL + βL² (full symmetric CSC, rows ascending) into *S. */
@@ -83,11 +77,11 @@ nomem:
 
 static int check(const double *V0, int nv, const int32_t *F, int nf, const geo_topo_flow_opts *o, uf_error *err) {
     if (nv < 1 || nf < 1) return UF_ERR(err, UF_EINVAL, NULL, "the flow needs a mesh, got %d vertices and %d faces", nv, nf);
-    if (o->niters < 0) return UF_ERR(err, UF_EINVAL, NULL, "the number of steps must be ≥ 0, got '%d'", o->niters);
+    if (o->niters < 0) return UF_ERR(err, UF_EINVAL, NULL, "the number of steps must be >= 0, got '%d'", o->niters);
     if (!isfinite(o->step_size)) return UF_ERR(err, UF_EINVAL, NULL, "the step size must be finite");
     if (!(o->gamma > 0) || !(o->alpha >= 0) || !(o->beta >= 0) || !isfinite(o->gamma + o->alpha + o->beta))
-        return UF_ERR(err, UF_EINVAL, NULL, "'gamma' must be > 0 and 'alpha', 'beta' ≥ 0, all finite");
-    if (!(o->eps >= 0 && isfinite(o->eps))) return UF_ERR(err, UF_EINVAL, NULL, "'eps' must be finite and ≥ 0");
+        return UF_ERR(err, UF_EINVAL, NULL, "'gamma' must be > 0 and 'alpha', 'beta' >= 0, all finite");
+    if (!(o->eps >= 0 && isfinite(o->eps))) return UF_ERR(err, UF_EINVAL, NULL, "'eps' must be finite and >= 0");
     for (long k = 0; k < 3L * nf; k++)
         if (F[k] < 0 || F[k] >= nv) return UF_ERR(err, UF_EINVAL, NULL, "face %ld has vertex '%d' out of range", k / 3, F[k]);
     for (long k = 0; k < 3L * nv; k++)
@@ -155,7 +149,7 @@ geo_topo_flow *geo_topo_flow_new(const double *V0, int nv, const int32_t *F, int
     cholmod_start(&fl->c);
     fl->c.print = 0, fl->c.error_handler = NULL, fl->n = nv;
     geo_csc L = {0}, S = {0};
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     int rc;
     if (o->robust_L) {
         geo_robust_stats rs = {0};
@@ -166,10 +160,10 @@ geo_topo_flow *geo_topo_flow_new(const double *V0, int nv, const int32_t *F, int
     if (!rc && !geo_csc_finite(&L))
         rc = UF_ERR(err, UF_ENUMERIC, NULL, "the Laplacian has non-finite entries (degenerate triangles); use robust_L");
     if (!rc) rc = assemble(&L, o->gamma, o->alpha, o->beta, &S, err);
-    st->t_laplacian = now() - t0, t0 = now();
+    st->t_laplacian = geo_wall_seconds() - t0, t0 = geo_wall_seconds();
     if (!rc) rc = factorise(fl, &S, err);
     if (!rc) st->nnz_factor = fl->c.lnz;
-    st->t_factor = now() - t0;
+    st->t_factor = geo_wall_seconds() - t0;
     geo_csc_free(&L), geo_csc_free(&S);
     free(M);
     if (rc) {
@@ -190,7 +184,7 @@ int geo_topo_flow_run(geo_topo_flow *fl, const double *V0, const geo_topo_field 
         cholmod_free_dense(&B, c), free(g);
         return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the flow of %d vertices", nv);
     }
-    double *b = B->x, t0 = now();
+    double *b = B->x, t0 = geo_wall_seconds();
     int rc = 0;
     memcpy(Usteps, V0, sizeof *Usteps * n3);
     for (int k = 0; k < o->niters && !rc; k++) {
@@ -219,7 +213,7 @@ int geo_topo_flow_run(geo_topo_flow *fl, const double *V0, const geo_topo_field 
         cholmod_free_dense(&X, c);
         if (o->progress) o->progress(o->user, (double)(k + 1) / o->niters);
     }
-    if (st) st->t_steps += now() - t0;
+    if (st) st->t_steps += geo_wall_seconds() - t0;
     cholmod_free_dense(&B, c);
     free(g);
     return rc;

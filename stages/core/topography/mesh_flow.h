@@ -1,7 +1,7 @@
 /* stages/core/topography/mesh_flow.h: the implicit active-contour flow of a closed mesh along a
  * unit vector field — u-Unwrap3D's parametric_mesh_constant_img_flow as build_topography_
  * space_from_Suv calls it through parametric_uv_unwrap_mesh_constant_img_flow (method
- * 'implicit', conformalize False; spec step5-7 §4.3.E.2-3, §4.4).
+ * 'implicit', conformalize False).
  *
  * L = the Laplacian of the start positions V0 in libigl's sign (negative semi-definite):
  * the robust Laplacian (Sharp & Crane, sparse/robust_laplacian.h) when robust_L, else the
@@ -44,7 +44,7 @@ typedef struct geo_topo_flow_opts {
 
 /* Step 5's inward call: niters 10, step 1, γ 1, α 0.1, β 0.5, eps 1e-20, robust_L,
  * mollify 1e-5, no hooks. */
-void geo_topo_flow_opts_default(geo_topo_flow_opts *o);
+geo_topo_flow_opts geo_topo_flow_opts_default(void);
 
 typedef struct geo_topo_flow_stats {
     long flips;            /* intrinsic Delaunay flips of the robust Laplacian */

@@ -13,8 +13,8 @@
 
 #include "stages/core/sparse/sparse.h"
 
-void geo_topo_poisson_opts_default(geo_topo_poisson_opts *o) {
-    *o = (geo_topo_poisson_opts){GEO_TOPO_POISSON_AUTO, 60000, 1e-13, 20000, 0, NULL, NULL};
+geo_topo_poisson_opts geo_topo_poisson_opts_default(void) {
+    return (geo_topo_poisson_opts){GEO_TOPO_POISSON_AUTO, 60000, 1e-13, 20000, 0, NULL, NULL};
 }
 
 typedef struct psystem {
@@ -222,7 +222,7 @@ out:
 int geo_topo_poisson_distance(const uint8_t *Bd, const size_t q[3], const uint8_t *src,
                               const geo_topo_poisson_opts *o, double *u, geo_topo_poisson_stats *st, uf_error *err) {
     geo_topo_poisson_opts def;
-    if (!o) geo_topo_poisson_opts_default(&def), o = &def;
+    if (!o) def = geo_topo_poisson_opts_default(), o = &def;
     geo_topo_poisson_stats local;
     if (!st) st = &local;
     memset(st, 0, sizeof *st);

@@ -1,5 +1,5 @@
 /* stages/core/topography/poisson.h: the "harmonic" inner distance of Step 5 — u-Unwrap3D's
- * poisson_dist_tform_3D(Bd, pts) with laplacian_3D_kron (spec step5-7 §4.3.D.2).
+ * poisson_dist_tform_3D(Bd, pts) with laplacian_3D_kron.
  *
  * The reference pads the down-sampled binary Bd (dims q) by one layer of ones, builds the
  * 7-point Laplacian of the padded grid (diagonal 6, −1 to each in-array neighbour, nothing
@@ -49,7 +49,7 @@ typedef struct geo_topo_poisson_opts {
     void *user;
 } geo_topo_poisson_opts;
 
-void geo_topo_poisson_opts_default(geo_topo_poisson_opts *o);
+geo_topo_poisson_opts geo_topo_poisson_opts_default(void);
 
 typedef struct geo_topo_poisson_stats {
     long unknowns;        /* |U| */

@@ -52,7 +52,7 @@ int geo_topo_given_steps(double n_dist, int *n, uf_error *err) {
 
 int geo_topo_prop_ref_surface(const double *X0, int M, int N, const geo_topo_field *field,
                               const geo_topo_prop_opts *o, double *stack, uf_error *err) {
-    if (o->n_steps < 0) return UF_ERR(err, UF_EINVAL, NULL, "the number of steps must be ≥ 0, got '%d'", o->n_steps);
+    if (o->n_steps < 0) return UF_ERR(err, UF_EINVAL, NULL, "the number of steps must be >= 0, got '%d'", o->n_steps);
     if (!isfinite(o->d_step)) return UF_ERR(err, UF_EINVAL, NULL, "the step must be finite, got '%g'", o->d_step);
     geo_topo_uv_smoother *sm = geo_topo_uv_smoother_new(M, N, o->smooth_win, o->antipodal_padding, err);
     if (!sm) return err && err->code ? err->code : UF_EINVAL;
@@ -60,7 +60,7 @@ int geo_topo_prop_ref_surface(const double *X0, int M, int N, const geo_topo_fie
     double *g = malloc(sizeof *g * n3);
     if (!g) {
         geo_topo_uv_smoother_free(sm);
-        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the propagation of a %d×%d grid", M, N);
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the propagation of a %dx%d grid", M, N);
     }
     memcpy(stack, X0, sizeof *stack * n3);
     const double hi[3] = {o->clip_dims[0] - 1, o->clip_dims[1] - 1, o->clip_dims[2] - 1};

@@ -1,6 +1,6 @@
 /* stages/core/topography/propagate.h: the explicit propagation of a uv surface along a vector
  * field — u-Unwrap3D's prop_ref_surface with a given gradient (binary_vol_grad), the
- * 'uniform' smoothing and unit normalisation (spec step5-7 §4.3.C) — and the step count it
+ * 'uniform' smoothing and unit normalisation — and the step count it
  * infers from a Hausdorff distance.
  *
  * X_0 = the M×N×3 grid of points; for k = 0..n−1:

@@ -1,5 +1,5 @@
 /* stages/core/topography/resample.h: the two re-samplings around the Poisson distance of Step 5,
- * with the reference's (different) conventions (spec step5-7 §3.5, §3.6, §4.3.D.1, D.3).
+ * with the reference's (different) conventions.
  *
  * Down: scipy.ndimage.zoom(a, 1/ds, order=1) (grid_mode False, mode 'constant', cval 0):
  *     output length Q = round(P/ds), Python's round (half to even, on the double P·(1/ds));

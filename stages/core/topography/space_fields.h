@@ -1,6 +1,5 @@
 /* stages/core/topography/space_fields.h: the two fields of build_topography_space_from_Suv, computed
- * only on the box of the padded volume that the propagations can reach (spec step5-7 §4.3.B,
- * D.3-D.4; §11.10 calls the full-volume fields needless work).
+ * only on the box of the padded volume that the propagations can reach.
  *
  * Every step of a field is local except the distance transform: the gradient reads ±1 voxel,
  * the Gaussian (radius r = int(4σ + 0.5)) ±r along each axis, the resize 2 input samples.  So

@@ -1,13 +1,15 @@
 /* stages/core/topography/topo_cmcf.c: the boundary-fixed topographic cMCF as the block system it is
  * (see topo_cmcf.h): the loop's d by a small cyclic SPD solve, the rest by an SPD solve on the
  * interior vertices with the loop's new values moved to the right-hand side. */
+#include "stages/core/base/clock.h"
+#include "stages/core/base/vec3.h"
 #include "stages/core/topography/topo_cmcf.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "stages/core/base/face_measures.h"
 #include "stages/core/curvature/curvature_measures.h"
 #include "stages/core/curvature/principal_curvature.h"
 #include "stages/core/sparse/laplacian.h"
@@ -15,8 +17,8 @@
 #include "stages/core/sparse/sparse.h"
 #include "stages/core/topography/np_sum.h"
 
-void geo_topo_cmcf_opts_default(geo_topo_cmcf_opts *o) {
-    *o = (geo_topo_cmcf_opts){50, 5e-4, 1, 0, 1e-5, 1, NULL, NULL, NULL};
+geo_topo_cmcf_opts geo_topo_cmcf_opts_default(void) {
+    return (geo_topo_cmcf_opts){50, 5e-4, 1, 0, 1e-5, 1, NULL, NULL, NULL};
 }
 
 void geo_topo_cmcf_result_free(geo_topo_cmcf_result *r) {
@@ -24,12 +26,6 @@ void geo_topo_cmcf_result_free(geo_topo_cmcf_result *r) {
     free(r->Usteps), free(r->mean_curvature_iter), free(r->max_curvature_iter), free(r->gauss_curvature_iter);
     free(r->canonical_area_all), free(r->flow_d_all);
     memset(r, 0, sizeof *r);
-}
-
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 /* ---- libigl's boundary_loop ---- */
@@ -134,9 +130,9 @@ static void flow_free(flow *f) {
 /* Edge lengths of the loop at positions U (nv×3 row-major): len[t] = |U_{b_t} − U_{b_{t+1}}|. */
 static void loop_lengths(const flow *f, const double *U, double *len) {
     for (int t = 0; t < f->nb; t++) {
-        const double *a = U + 3 * (size_t)f->loop[t], *b = U + 3 * (size_t)f->loop[(t + 1) % f->nb];
-        const double d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
-        len[t] = sqrt((d0 * d0 + d1 * d1) + d2 * d2);
+        double d[3];
+        geo_vec3_sub(U + 3 * (size_t)f->loop[t], U + 3 * (size_t)f->loop[(t + 1) % f->nb], d);
+        len[t] = geo_vec3_norm(d);
     }
 }
 
@@ -282,12 +278,12 @@ int geo_topo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_t
                   geo_topo_cmcf_result *out, uf_error *err) {
     geo_topo_cmcf_result_free(out);
     if (nv < 3 || nf < 1) return UF_ERR(err, UF_EINVAL, NULL, "the flow needs a mesh, got %d vertices and %d faces", nv, nf);
-    if (o->max_iter < 0) return UF_ERR(err, UF_EINVAL, NULL, "'max_iter' must be ≥ 0, got '%d'", o->max_iter);
-    if (!(o->delta >= 0 && isfinite(o->delta))) return UF_ERR(err, UF_EINVAL, NULL, "'delta' must be finite and ≥ 0");
+    if (o->max_iter < 0) return UF_ERR(err, UF_EINVAL, NULL, "'max_iter' must be >= 0, got '%d'", o->max_iter);
+    if (!(o->delta >= 0 && isfinite(o->delta))) return UF_ERR(err, UF_EINVAL, NULL, "'delta' must be finite and >= 0");
     for (long k = 0; k < 3L * nv; k++)
         if (!isfinite(V[k])) return UF_ERR(err, UF_EINVAL, NULL, "vertex %ld has a non-finite coordinate", k / 3);
     const size_t n3 = 3 * (size_t)nv, K = (size_t)o->max_iter;
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     flow f = {0};
     double *rows = malloc(sizeof *rows * n3 * (K + 1)), *A2 = malloc(sizeof *A2 * (size_t)nf);
     double *k1 = malloc(sizeof *k1 * (size_t)nv), *k2 = malloc(sizeof *k2 * (size_t)nv);
@@ -304,7 +300,7 @@ int geo_topo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_t
     const double d_mean = geo_topo_np_nanmean(V, (size_t)nv, 3);
     memcpy(rows, V, sizeof *rows * n3);
     for (int v = 0; v < nv; v++) rows[3 * (size_t)v] = V[3 * (size_t)v] - d_mean;
-    out->t_setup = now() - t0, t0 = now();
+    out->t_setup = geo_wall_seconds() - t0, t0 = geo_wall_seconds();
     int k = 0;
     for (; k < o->max_iter && !rc; k++) {
         if (o->cancelled && o->cancelled(o->user)) {
@@ -345,7 +341,7 @@ int geo_topo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_t
     }
     if (!rc && k == 0 && o->max_iter > 0 && out->stopped_on_nan)
         rc = UF_ERR(err, UF_ENUMERIC, NULL, "the first step of the topographic flow gave NaN");
-    out->t_steps = now() - t0;
+    out->t_steps = geo_wall_seconds() - t0;
     if (!rc) {
         out->nv = nv, out->n_iter = k, out->n_loop = f.nb;
         out->Usteps = malloc(sizeof *out->Usteps * n3 * ((size_t)k + 1));

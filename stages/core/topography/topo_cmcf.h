@@ -1,5 +1,5 @@
 /* stages/core/topography/topo_cmcf.h: u-Unwrap3D's conformalized_mean_curvature_flow_topography —
- * the boundary-fixed cMCF that flattens the topographic sheet S(d,u,v) (spec step5-7 §10), and
+ * the boundary-fixed cMCF that flattens the topographic sheet S(d,u,v), and
  * libigl's boundary_loop it relies on.
  *
  * V: the sheet's vertices (d, u, v) in index units, F its faces.  b = the longest boundary
@@ -14,7 +14,7 @@
  *     U_0      = V with the mean of its d column subtracted from that column
  * Step k: M = the barycentric lumped mass of U_k (robust_L: the robust one), its loop rows
  * replaced by M_b(U_k); S = M − δL; the right-hand side M·U_k plus, on the loop rows of the
- * u and v columns, −δ(L·U_k).  Solved as the block system it is (§10):
+ * u and v columns, −δ(L·U_k).  Solved as the block system it is :
  *   loop, u and v:  (M_b − δL_b)(U_{k+1} − U_k) = 0, so they stay exactly where they are;
  *   loop, d:        (M_b − δL_b) d_{k+1} = M_b d_k   (SPD cyclic, CHOLMOD);
  *   the rest:       (M_II − δL_II) U_I = M_II U_I,k + δ L_IB U_B,k+1   (SPD, CHOLMOD, the
@@ -53,7 +53,7 @@ typedef struct geo_topo_cmcf_opts {
     void *user;
 } geo_topo_cmcf_opts;
 
-void geo_topo_cmcf_opts_default(geo_topo_cmcf_opts *o);
+geo_topo_cmcf_opts geo_topo_cmcf_opts_default(void);
 
 typedef struct geo_topo_cmcf_result {
     int nv, n_iter;          /* K completed steps */

@@ -1,6 +1,6 @@
 /* stages/core/topography/topo_surface.h: the seed's Step 6 glue around the topographic surface —
  * the cell binary mapped into topography space, and the orientation fix of the sheet by the
- * sign of trimesh's volume (spec step5-7 §2, §8, §9).
+ * sign of trimesh's volume.
  *
  * Topographic binary: for every (d, u, v) of the space T (D×M×N×3, mesh-frame (x,y,z)),
  *     binary[d,u,v] = trilinear(255·[cell > 0]) at index (z, y, x) / 255 > 0.5

@@ -3,6 +3,8 @@
  * stacking (see topography_space.h).  The outward stack is written straight into its slices
  * of T; the fields are built one after the other, the outward one freed before the inward
  * one when it is no longer needed. */
+#include "stages/core/base/clock.h"
+#include "stages/core/base/vec3.h"
 #include "stages/core/topography/topography_space.h"
 
 #include <math.h>
@@ -13,7 +15,6 @@
 #endif
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "stages/core/topography/field.h"
 #include "stages/core/topography/mesh_flow.h"
@@ -23,19 +24,21 @@
 #include "stages/core/topography/space_fields.h"
 #include "stages/core/topography/uv_mesh.h"
 
-void geo_topo_space_opts_default(geo_topo_space_opts *o) {
-    memset(o, 0, sizeof *o);
-    o->pad_size = 50;
-    o->alpha_auto = 1;
-    o->outer_n_auto = 1;
-    o->outer_pad_dist = 20;
-    o->outer_method = GEO_TOPO_FORWARD_EULER;
-    o->outer_smooth_win_factor = 16;
-    o->inner_n_dists = 10;
-    o->inner_harmonic = 1;
-    o->inner_harmonic_ds = 4;
-    o->inner_method = GEO_TOPO_ACTIVE_CONTOURS;
-    o->poisson_solver = GEO_TOPO_POISSON_AUTO;
+geo_topo_space_opts geo_topo_space_opts_default(void) {
+    geo_topo_space_opts o;
+    memset(&o, 0, sizeof o);
+    o.pad_size = 50;
+    o.alpha_auto = 1;
+    o.outer_n_auto = 1;
+    o.outer_pad_dist = 20;
+    o.outer_method = GEO_TOPO_FORWARD_EULER;
+    o.outer_smooth_win_factor = 16;
+    o.inner_n_dists = 10;
+    o.inner_harmonic = 1;
+    o.inner_harmonic_ds = 4;
+    o.inner_method = GEO_TOPO_ACTIVE_CONTOURS;
+    o.poisson_solver = GEO_TOPO_POISSON_AUTO;
+    return o;
 }
 
 void geo_topo_space_result_free(geo_topo_space_result *r) {
@@ -45,15 +48,10 @@ void geo_topo_space_result_free(geo_topo_space_result *r) {
     memset(r, 0, sizeof *r);
 }
 
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 static double dist3(const double *a, const double *b) {
-    const double d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
-    return sqrt((d0 * d0 + d1 * d1) + d2 * d2);
+    double d[3];
+    geo_vec3_sub(a, b, d);
+    return geo_vec3_norm(d); /* sqrt((d0² + d1²) + d2²), numpy's norm */
 }
 
 double geo_topo_auto_alpha(const double *S, int M, int N) {
@@ -114,16 +112,16 @@ typedef struct build {
 
 static int check_inputs(const geo_topo_space_inputs *in, const geo_topo_space_opts *o, uf_error *err) {
     if (!in->Sref_uv || in->M < 3 || in->N < 3)
-        return UF_ERR(err, UF_EINVAL, NULL, "'Sref_uv' must be a uv grid of at least 3×3 points, got %d×%d", in->M, in->N);
+        return UF_ERR(err, UF_EINVAL, NULL, "'Sref_uv' must be a uv grid of at least 3x3 points, got %dx%d", in->M, in->N);
     for (size_t k = 0; k < 3 * (size_t)in->M * in->N; k++)
         if (!isfinite(in->Sref_uv[k])) return UF_ERR(err, UF_EINVAL, NULL, "'Sref_uv' has a non-finite coordinate");
     for (int d = 0; d < 3; d++)
         if (in->dims[d] < 2) return UF_ERR(err, UF_EINVAL, NULL, "'Sref_binary' must have at least 2 voxels per axis");
-    if (!in->external && o->pad_size < 0) return UF_ERR(err, UF_EINVAL, NULL, "'pad_size' must be ≥ 0, got '%d'", o->pad_size);
+    if (!in->external && o->pad_size < 0) return UF_ERR(err, UF_EINVAL, NULL, "'pad_size' must be >= 0, got '%d'", o->pad_size);
     if (!o->alpha_auto && !(o->alpha_step > 0 && isfinite(o->alpha_step)))
         return UF_ERR(err, UF_EINVAL, NULL, "'alpha_step' must be > 0, got '%g'", o->alpha_step);
     if (!(o->outer_smooth_win_factor >= 1 && o->outer_smooth_win_factor < 1e9))
-        return UF_ERR(err, UF_EINVAL, NULL, "'outer_smooth_win_factor' must be ≥ 1, got '%g'", o->outer_smooth_win_factor);
+        return UF_ERR(err, UF_EINVAL, NULL, "'outer_smooth_win_factor' must be >= 1, got '%g'", o->outer_smooth_win_factor);
     if (o->inner_harmonic && !(o->inner_harmonic_ds > 0 && isfinite(o->inner_harmonic_ds)))
         return UF_ERR(err, UF_EINVAL, NULL, "'inner_harmonic_ds' must be > 0, got '%g'", o->inner_harmonic_ds);
     if (!isfinite(o->outer_pad_dist)) return UF_ERR(err, UF_EINVAL, NULL, "'outer_pad_dist' must be finite");
@@ -177,10 +175,10 @@ static int outer_field(build *b, double margin, int whole, uf_error *err) {
     if (b->in->external) return 0;
     geo_topo_vfield_free(&b->out_field);
     const geo_topo_box reach = whole ? geo_topo_box_whole(b->P) : geo_topo_box_of_points(b->X0, (size_t)b->M * b->N, margin, b->P);
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     int rc = geo_topo_sdf_field(b->B, b->P, reach, 1.0, b->o->cancelled, b->o->user, &b->out_field, err);
     b->G_out = geo_topo_vfield_view(&b->out_field);
-    b->r->t_outer_field += now() - t0;
+    b->r->t_outer_field += geo_wall_seconds() - t0;
     return rc;
 }
 
@@ -190,7 +188,7 @@ static int harmonic_distance(build *b, uf_error *err) {
     geo_topo_space_result *r = b->r;
     uint8_t *Bd = NULL, *src = NULL, *srcp = NULL;
     size_t q[3] = {0}, q2[3];
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     int rc = geo_topo_downsample_binary(b->B, b->P, o->inner_harmonic_ds, &Bd, q, err);
     if (!rc && b->in->source_mask) {
         const uint8_t *m = b->in->source_mask;
@@ -213,13 +211,13 @@ static int harmonic_distance(build *b, uf_error *err) {
         if (!r->poisson_u) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the harmonic distance");
     }
     geo_topo_poisson_opts po;
-    geo_topo_poisson_opts_default(&po);
+    po = geo_topo_poisson_opts_default();
     po.solver = o->poisson_solver, po.fix_source_offset = o->fix_source_offset;
     po.cancelled = o->cancelled, po.user = o->user;
     if (!rc && b->in->poisson_u) memcpy(r->poisson_u, b->in->poisson_u, sizeof *r->poisson_u * nq);
     else if (!rc) rc = geo_topo_poisson_distance(Bd, q, src, &po, r->poisson_u, &r->poisson, err);
     free(Bd), free(src), free(srcp);
-    r->t_poisson = now() - t0;
+    r->t_poisson = geo_wall_seconds() - t0;
     return rc;
 }
 
@@ -233,18 +231,18 @@ static int inner_field(build *b, double margin, int whole, uf_error *err) {
     }
     geo_topo_vfield_free(&b->in_field);
     const geo_topo_box reach = whole ? geo_topo_box_whole(b->P) : geo_topo_box_of_points(b->X0, (size_t)b->M * b->N, margin, b->P);
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     int rc = geo_topo_resized_field(b->r->poisson_u, b->r->poisson_dims, b->P, reach, 3.0, b->o->cancelled, b->o->user,
                                     &b->in_field, err);
     b->G_in = geo_topo_vfield_view(&b->in_field);
-    b->r->t_inner_field += now() - t0;
+    b->r->t_inner_field += geo_wall_seconds() - t0;
     return rc;
 }
 
 /* ---- the active-contour system, on a second thread while the fields are built ---- */
 
 static void flow_options(const build *b, geo_topo_flow_opts *fo) {
-    geo_topo_flow_opts_default(fo);
+    *fo = geo_topo_flow_opts_default();
     (void)b;
 }
 
@@ -345,7 +343,7 @@ static int run(build *b, uf_error *err) {
     r->N_in = n_in, r->N_out = n_out, r->D = n_in + n_out + 1, r->M = M, r->N = N;
     const size_t slice = 3 * (size_t)M * N;
     r->T = malloc(sizeof *r->T * slice * (size_t)r->D);
-    if (!r->T) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %d×%d×%d topography space", r->D, M, N);
+    if (!r->T) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %dx%dx%d topography space", r->D, M, N);
     if (b->outer_ac && !o->fix_outer_active_contours) b->harmonic = 0, b->inner_ac = 1; /* the reference's tuples */
     /* the Poisson problem before the system's thread starts: both order by METIS, whose random
      * generator is process-wide, so they must not run at the same time */
@@ -357,7 +355,7 @@ static int run(build *b, uf_error *err) {
     phase ph = {o, 0.0, 0.3};
     if (!rc) rc = outer_field(b, out_margin, 0, err);
     join_if_done(b);
-    const double t_out0 = now();
+    const double t_out0 = geo_wall_seconds();
     for (int attempt = 0; attempt < 2 && !rc; attempt++) {
         if (b->outer_ac) {
             rc = join_system(b, err);
@@ -367,7 +365,7 @@ static int run(build *b, uf_error *err) {
         if (rc != GEO_TOPO_OUTSIDE_BOX) break;
         rc = outer_field(b, 0, 1, err); /* a point left the box: the whole volume */
     }
-    r->t_outer = now() - t_out0;
+    r->t_outer = geo_wall_seconds() - t_out0;
     /* the inward field */
     phase_progress(&ph, 1.0);
     const double in_margin = (b->inner_ac ? 4 : n_in * a + 2);
@@ -384,9 +382,9 @@ static int run(build *b, uf_error *err) {
             if (!rc) rc = ac_stack(b, &b->G_in, a, n_in, n_in, -1, &ph, err);
         } else {
             const double step = (b->harmonic || o->fix_inner_forward_euler_sign) ? a : -a;
-            double t0 = now();
+            double t0 = geo_wall_seconds();
             rc = fe_stack(b, &b->G_in, step, n_in, w, n_in, -1, &ph, err);
-            r->t_inner_steps += now() - t0;
+            r->t_inner_steps += geo_wall_seconds() - t0;
         }
         if (rc != GEO_TOPO_OUTSIDE_BOX) break;
         rc = inner_field(b, 0, 1, err);
@@ -414,7 +412,7 @@ int geo_topo_build_space(const geo_topo_space_inputs *in, const geo_topo_space_o
     if (rc) return rc;
     build b = {.in = in, .o = o, .r = out, .M = in->M, .N = in->N, .harmonic = o->inner_harmonic,
                .inner_ac = o->inner_method == GEO_TOPO_ACTIVE_CONTOURS, .outer_ac = o->outer_method == GEO_TOPO_ACTIVE_CONTOURS};
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     rc = run(&b, err);
     join_system(&b, NULL); /* after an error: the thread still has to finish */
     geo_topo_flow_free(b.flow);
@@ -422,7 +420,7 @@ int geo_topo_build_space(const geo_topo_space_inputs *in, const geo_topo_space_o
     free(b.X0), free(b.V0), free(b.F);
     geo_topo_vfield_free(&b.out_field);
     geo_topo_vfield_free(&b.in_field);
-    out->t_total = now() - t0;
+    out->t_total = geo_wall_seconds() - t0;
     if (rc) {
         const double h = out->hausdorff;
         geo_topo_space_result_free(out);

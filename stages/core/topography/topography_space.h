@@ -1,5 +1,5 @@
 /* stages/core/topography/topography_space.h: u-Unwrap3D's build_topography_space_from_Suv — the
- * (d, u, v) topography space of a uv-parameterised reference surface (spec step5-7 §4).
+ * (d, u, v) topography space of a uv-parameterised reference surface.
  *
  * Inputs (mesh frame: the volume's axis i is the points' coordinate i, voxel centres at
  * integers):
@@ -85,7 +85,7 @@ typedef struct geo_topo_space_opts {
 } geo_topo_space_opts;
 
 /* The signature's defaults (not the seed's call). */
-void geo_topo_space_opts_default(geo_topo_space_opts *o);
+geo_topo_space_opts geo_topo_space_opts_default(void);
 
 typedef struct geo_topo_space_inputs {
     const double *Sref_uv;

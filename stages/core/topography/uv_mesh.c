@@ -6,11 +6,11 @@
 
 int geo_topo_uv_mesh_faces(int M, int N, int32_t **F, int *nf, int *nv, uf_error *err) {
     *F = NULL;
-    if (M < 3 || N < 3) return UF_ERR(err, UF_EINVAL, NULL, "a uv grid needs at least 3×3 points, got %d×%d", M, N);
+    if (M < 3 || N < 3) return UF_ERR(err, UF_EINVAL, NULL, "a uv grid needs at least 3x3 points, got %dx%d", M, N);
     const long W = N - 1, nvl = (long)(M - 2) * W + 2, nfl = 2L * (M - 2) * W;
-    if (nfl > 0x3fffffffL) return UF_ERR(err, UF_ENOMEM, NULL, "a %d×%d uv grid is too large for a mesh", M, N);
+    if (nfl > 0x3fffffffL) return UF_ERR(err, UF_ENOMEM, NULL, "a %dx%d uv grid is too large for a mesh", M, N);
     int32_t *f = malloc(sizeof *f * 3 * (size_t)nfl);
-    if (!f) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the uv mesh of a %d×%d grid", M, N);
+    if (!f) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the uv mesh of a %dx%d grid", M, N);
     const long nq = (long)(M - 3) * W;
     for (int r = 0; r < M - 3; r++) /* interior rows r+1, r+2 of the grid */
         for (long c = 0; c < W; c++) {

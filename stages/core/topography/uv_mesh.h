@@ -1,6 +1,6 @@
 /* stages/core/topography/uv_mesh.h: the closed triangle mesh of a spherical uv grid and the way
  * back to the grid — u-Unwrap3D's get_uv_grid_tri_connectivity and the reassembly at the end
- * of parametric_uv_unwrap_mesh_constant_img_flow (spec step5-7 §4.3.E.1, E.4).
+ * of parametric_uv_unwrap_mesh_constant_img_flow.
  *
  * Grid: M rows (u) × N columns (v); column N−1 duplicates column 0 (the seam), rows 0 and M−1
  * are the poles.  Mesh vertices, n_v = (M−2)(N−1) + 2:

@@ -20,12 +20,12 @@ struct geo_topo_uv_smoother {
 
 geo_topo_uv_smoother *geo_topo_uv_smoother_new(int M, int N, int w, int antipodal, uf_error *err) {
     if (M < 2 || N < 2) {
-        UF_ERR(err, UF_EINVAL, NULL, "the uv grid must be at least 2×2, got %d×%d", M, N);
+        UF_ERR(err, UF_EINVAL, NULL, "the uv grid must be at least 2x2, got %dx%d", M, N);
         return NULL;
     }
     if (w < 0 || (long)3 * w > N || (long)3 * w + 1 > M) {
         UF_ERR(err, UF_EINVAL, NULL,
-               "smoothing half-window '%d' is too wide for a %d×%d uv grid (needs 3·w ≤ %d and 3·w + 1 ≤ %d)", w, M,
+               "smoothing half-window '%d' is too wide for a %dx%d uv grid (needs 3*w <= %d and 3*w + 1 <= %d)", w, M,
                N, N, M);
         return NULL;
     }
@@ -38,7 +38,7 @@ geo_topo_uv_smoother *geo_topo_uv_smoother_new(int M, int N, int w, int antipoda
     return s;
 nomem:
     geo_topo_uv_smoother_free(s);
-    UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the uv smoothing of a %d×%d grid", M, N);
+    UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the uv smoothing of a %dx%d grid", M, N);
     return NULL;
 }
 

@@ -1,7 +1,7 @@
 /* stages/core/topography/uv_smooth.h: the "spherical" box smoothing of a uv grid of vectors —
  * u-Unwrap3D's smooth_unwrap_params_3D_spherical(x, sigma_window=w, filter1d=True,
  * filter2d=False, filterALS=False) with its padding pad_unwrap_params_3D_spherical(x, 3w)
- * (spec step5-7 §4.3.C.3), which the outward propagation applies to its step directions.
+ *, which the outward propagation applies to its step directions.
  *
  * Input x: an M×N grid of 3-vectors (row r = u, column c = v; M·N·3 doubles, row-major,
  * component fastest).  With p = 3w the grid is extended to (M+2p)×(N+2p):

@@ -72,7 +72,7 @@ static void a_uniform_field_should_translate_the_mesh_and_the_solve_should_hold(
     for (size_t e = 0; e < n; e++) gy[e] = 0.5;
     geo_topo_field up = geo_topo_field_of(d, gx, gy, gx, 1), none = geo_topo_field_of(d, g0, g0, g0, 1);
     geo_topo_flow_opts o;
-    geo_topo_flow_opts_default(&o);
+    o = geo_topo_flow_opts_default();
     o.niters = K, o.step_size = 0.7;
     CHECK_OK(geo_topo_mesh_flow(V, nv, F, nf, &up, &o, U, NULL, &err), &err);
     CHECK_OK(geo_topo_mesh_flow(V, nv, F, nf, &none, &o, W, NULL, &err), &err);
@@ -123,7 +123,7 @@ static void the_flow_should_stop_when_cancelled(void) {
     geo_topo_uv_mesh_vertices(X, M, N, V);
     geo_topo_field f = geo_topo_field_of((const size_t[3]){2, 2, 2}, g, g, g, 1);
     geo_topo_flow_opts o;
-    geo_topo_flow_opts_default(&o);
+    o = geo_topo_flow_opts_default();
     int calls = 0;
     o.cancelled = stop, o.user = &calls;
     CHECK(geo_topo_mesh_flow(V, nv, F, nf, &f, &o, U, NULL, &err) == UF_ECANCEL);

@@ -118,7 +118,7 @@ static double compare(const uint8_t *Bd, const size_t q[3], const uint8_t *src, 
     double *ref = malloc(n * sizeof *ref), *u = malloc(n * sizeof *u);
     reference_poisson(Bd, q, src, ref);
     geo_topo_poisson_opts o;
-    geo_topo_poisson_opts_default(&o);
+    o = geo_topo_poisson_opts_default();
     o.solver = solver;
     uf_error err = {0};
     CHECK_OK(geo_topo_poisson_distance(Bd, q, src, &o, u, st, &err), &err);
@@ -166,7 +166,7 @@ static void the_source_offset_fix_should_move_the_sources_by_one_voxel(void) {
     src[(4 * 9 + 4) * 9 + 4] = 1, shifted[(5 * 9 + 5) * 9 + 5] = 1;
     double u1[729], u2[729];
     geo_topo_poisson_opts o;
-    geo_topo_poisson_opts_default(&o);
+    o = geo_topo_poisson_opts_default();
     uf_error err = {0};
     CHECK_OK(geo_topo_poisson_distance(Bd, q, shifted, &o, u1, NULL, &err), &err); /* reference: lands on (4,4,4) */
     o.fix_source_offset = 1;
@@ -185,7 +185,7 @@ static void a_digital_ball_should_give_the_torsion_maximum(void) {
             for (int c = 0; c < 27; c++) Bd[(a * 27 + i) * 27 + c] = (a - 13) * (a - 13) + (i - 13) * (i - 13) + (c - 13) * (c - 13) <= 100;
     double *u = malloc(n * sizeof *u), *v = malloc(n * sizeof *v);
     geo_topo_poisson_opts o;
-    geo_topo_poisson_opts_default(&o);
+    o = geo_topo_poisson_opts_default();
     geo_topo_poisson_stats st;
     uf_error err = {0};
     CHECK_OK(geo_topo_poisson_distance(Bd, q, NULL, &o, u, &st, &err), &err);

@@ -66,7 +66,7 @@ static void the_sheet_should_flatten_with_its_boundary_fixed(void) {
     int32_t *F = malloc(sizeof *F * 3 * nf);
     sheet(V, F);
     geo_topo_cmcf_opts o;
-    geo_topo_cmcf_opts_default(&o);
+    o = geo_topo_cmcf_opts_default();
     o.max_iter = 3, o.delta = 1e4;
     geo_topo_cmcf_result r = {0};
     uf_error err = {0};
@@ -163,7 +163,7 @@ static void the_flow_should_equal_the_reference_full_system(void) {
     CHECK_INT(pycheck_run(dir, script), 0);
     CHECK_INT(pycheck_read(dir, "U.f8", ref, sizeof *ref * 3 * nv * (K + 1)), 0);
     geo_topo_cmcf_opts o;
-    geo_topo_cmcf_opts_default(&o);
+    o = geo_topo_cmcf_opts_default();
     o.max_iter = K, o.delta = 1e4, o.measures = 0;
     geo_topo_cmcf_result r = {0};
     CHECK_OK(geo_topo_cmcf(V, nv, F, nf, &o, &r, &err), &err);

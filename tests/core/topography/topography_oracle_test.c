@@ -57,7 +57,7 @@ static void unload(oracle *x) {
 }
 
 static void seed_options(geo_topo_space_opts *o) {
-    geo_topo_space_opts_default(o);
+    *o = geo_topo_space_opts_default();
     o->pad_size = 50, o->outer_pad_dist = 10, o->outer_smooth_win_factor = 16, o->inner_n_dists = 25;
     o->inner_harmonic_ds = 4;
 }

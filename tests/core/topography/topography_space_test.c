@@ -42,7 +42,7 @@ static void setup(fixture *f) {
         f->pts[3 * i] = C + (R + 2) * rho * cos(ph), f->pts[3 * i + 1] = C + (R + 2) * rho * sin(ph), f->pts[3 * i + 2] = C + (R + 2) * z;
     }
     f->in = (geo_topo_space_inputs){f->X, M, N, f->B, {S, S, S}, NULL, f->pts, 600, NULL, NULL};
-    geo_topo_space_opts_default(&f->o);
+    f->o = geo_topo_space_opts_default();
     f->o.pad_size = 8, f->o.outer_pad_dist = 1, f->o.inner_n_dists = 6, f->o.inner_harmonic_ds = 2;
 }
 
