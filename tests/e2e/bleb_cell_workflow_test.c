@@ -140,10 +140,14 @@ static void seed_workflow_should_publish_steps_5_to_7(void) {
                     worst = fmax(worst, fabs(AT((size_t)N_in, u, v, c) - s[u + M * (v + N * c)]));
                     o[c] = AT((size_t)N_in + 1, u, v, c) - AT((size_t)N_in - 1, u, v, c);
                 }
-                for (size_t d = 0; d + 1 < D; d++) { /* every step moves along the local outward direction */
-                    double dot = 0;
-                    for (int c = 0; c < 3; c++) dot += (AT(d + 1, u, v, c) - AT(d, u, v, c)) * o[c];
-                    against += !(dot > 0), steps++;
+                for (size_t d = 0; d + 1 < D; d++) { /* every step moves along the local outward direction, */
+                    double dot = 0;                  /* except where clipping flattened it onto a box face */
+                    int clipped = 0;
+                    for (int c = 0; c < 3; c++) {
+                        dot += (AT(d + 1, u, v, c) - AT(d, u, v, c)) * o[c];
+                        clipped |= AT(d + 1, u, v, c) == 0 || AT(d, u, v, c) == 0;
+                    }
+                    if (!clipped) against += !(dot > 0), steps++;
                 }
             }
 #undef AT
