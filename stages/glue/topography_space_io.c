@@ -51,27 +51,33 @@ out:
     return rc;
 }
 
-/* A scalar field as a double, or `dflt` when absent. */
-static double scalar(const geo_record *r, const char *name, double dflt) {
-    const geo_field *f = geo_record_get(r, name);
-    if (!f || f->cls == GEO_CLASS_CHAR || f->cls == GEO_CLASS_STRUCT || !f->data) return dflt;
-    switch (f->cls) {
-    case GEO_CLASS_DOUBLE: return ((const double *)f->data)[0];
-    case GEO_CLASS_SINGLE: return ((const float *)f->data)[0];
-    case GEO_CLASS_INT64: return (double)((const int64_t *)f->data)[0];
-    case GEO_CLASS_INT32: return ((const int32_t *)f->data)[0];
-    case GEO_CLASS_UINT8: return ((const uint8_t *)f->data)[0];
-    default: return dflt;
-    }
+/* A scalar variable of the open MAT file as a double, or `dflt` when absent. */
+static double mat_scalar(mat_t *mat, const char *name, double dflt) {
+    matvar_t *v = Mat_VarRead(mat, name);
+    double x = dflt;
+    if (v && v->data && v->rank == 2 && v->dims[0] * v->dims[1] >= 1) switch (v->data_type) {
+        case MAT_T_DOUBLE: x = ((const double *)v->data)[0]; break;
+        case MAT_T_SINGLE: x = ((const float *)v->data)[0]; break;
+        case MAT_T_INT64: x = (double)((const int64_t *)v->data)[0]; break;
+        case MAT_T_INT32: x = ((const int32_t *)v->data)[0]; break;
+        case MAT_T_UINT8: x = ((const uint8_t *)v->data)[0]; break;
+        default: break;
+        }
+    Mat_VarFree(v);
+    return x;
 }
 
+/* Only the fields it needs, straight from matio (a whole record would copy uv_map and the map
+ * once more). */
 int uf_read_topo_space_input(uf_stage_ctx *sc, const char *port, uf_topo_space *s, uf_error *err) {
     memset(s, 0, sizeof *s);
-    geo_record *r = uf_read_record_input(sc, port, err);
-    if (!r) return err->code ? err->code : UF_EIO;
-    const geo_field *f = geo_record_get(r, "topographic_map");
+    const char *path = uf_input_path(sc, port);
+    if (!path) return UF_ERR(err, UF_EINVAL, NULL, "input '%s' is not connected", port);
+    mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
+    if (!mat) return UF_ERR(err, UF_EIO, NULL, "cannot open the record of input '%s'", port);
+    matvar_t *f = Mat_VarRead(mat, "topographic_map");
     int rc = 0;
-    if (!f || f->rank != 4 || f->dims[3] != 3 || (f->cls != GEO_CLASS_SINGLE && f->cls != GEO_CLASS_DOUBLE)) {
+    if (!f || f->rank != 4 || f->dims[3] != 3 || !f->data || (f->data_type != MAT_T_SINGLE && f->data_type != MAT_T_DOUBLE)) {
         rc = UF_ERR(err, UF_EINVAL, NULL, "input '%s' has no field 'topographic_map' of shape (D, M, N, 3)", port);
         goto out;
     }
@@ -81,6 +87,7 @@ int uf_read_topo_space_input(uf_stage_ctx *sc, const char *port, uf_topo_space *
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu topography space", D, M, N);
         goto out;
     }
+    const int single = f->data_type == MAT_T_SINGLE;
     for (size_t c = 0; c < 3; c++) /* tiles of d and v, as the writer */
         for (size_t u = 0; u < M; u++)
             for (size_t d0 = 0; d0 < D; d0 += TILE)
@@ -89,13 +96,15 @@ int uf_read_topo_space_input(uf_stage_ctx *sc, const char *port, uf_topo_space *
                         for (size_t d = d0; d < D && d < d0 + TILE; d++) {
                             const size_t e = d + D * (u + M * (v + N * c));
                             s->T[((d * M + u) * N + v) * 3 + c] =
-                                f->cls == GEO_CLASS_SINGLE ? (double)((const float *)f->data)[e] : ((const double *)f->data)[e];
+                                single ? (double)((const float *)f->data)[e] : ((const double *)f->data)[e];
                         }
     s->dims[0] = D, s->dims[1] = M, s->dims[2] = N;
-    s->N_in = (int)scalar(r, "N_inside", 0), s->N_out = (int)scalar(r, "N_outside", 0);
-    s->alpha_step = scalar(r, "alpha_step", NAN);
+    s->N_in = (int)mat_scalar(mat, "N_inside", 0), s->N_out = (int)mat_scalar(mat, "N_outside", 0);
+    s->alpha_step = mat_scalar(mat, "alpha_step", NAN);
 out:
-    geo_record_free(r);
+    Mat_VarFree(f);
+    Mat_Close(mat);
+    if (rc) uf_topo_space_free(s);
     return rc;
 }
 
