@@ -150,7 +150,7 @@ uf_cache *uf_cache_open(const char *dir, uf_error *err) {
         UF_ERR(err, UF_ENOMEM, NULL, "out of memory opening cache '%s'", dir);
         return NULL;
     }
-    c->lock_fd = c->objects_fd = -1;
+    c->lock_fd = c->objects_fd = c->tmp_lock = -1;
     c->flags = UF_FS_DURABLE;
     size_t n = strlen(c->dir);
     while (n > 1 && c->dir[n - 1] == '/') c->dir[--n] = '\0';
@@ -175,6 +175,7 @@ uf_cache *uf_cache_open(const char *dir, uf_error *err) {
 
 void uf_cache_close(uf_cache *c) {
     if (!c) return;
+    uf_cache_tmp_close_(c); /* before the shared lock goes: gc may run once it has */
     if (c->lock_fd >= 0) close(c->lock_fd);
     if (c->objects_fd >= 0) close(c->objects_fd);
     free(c->memo);
@@ -210,19 +211,30 @@ int uf_cache_has_object(const uf_cache *c, const uf_hash *h) {
     return access(path, F_OK) == 0;
 }
 
-char *uf_cache_tmp_path(uf_cache *c, const char *suffix, uf_error *err) {
-    char dir[UF_CACHE_PATH], *path = NULL;
-    if (uf_cache_path_(c, dir, "tmp", err)) return NULL;
-    int fd = uf_fs_open_tmp(dir, "", suffix, &path, err);
-    if (fd < 0) return NULL;
-    close(fd);
-    return path;
-}
-
 /* 1 when path lies under c's tmp/ folder (so a failed put may remove it). */
 static int in_tmp(const uf_cache *c, const char *path) {
     size_t n = strlen(c->dir);
     return strncmp(path, c->dir, n) == 0 && strncmp(path + n, "/tmp/", 5) == 0;
+}
+
+int uf_cache_verify_object(uf_cache *c, const uf_hash *h, uf_error *err) {
+    char path[UF_CACHE_PATH], hex[65], got_hex[65];
+    uf_cache_object_path(c, h, path, sizeof path);
+    uf_hash_hex(h, hex);
+    uf_hash got;
+    uf_error he;
+    uf_error_clear(&he);
+    if (uf_hash_file(path, &got, &he) != 0) {
+        UF_ERR(err, UF_EIO, NULL, "cache object 'objects/sha256/%.2s/%.12s...' cannot be read: %s", hex, hex + 2, he.msg);
+    } else if (!uf_hash_equal(&got, h)) {
+        uf_hash_hex(&got, got_hex);
+        UF_ERR(err, UF_EIO, NULL, "cache object 'objects/sha256/%.2s/%.12s...' is corrupt: its bytes hash to '%.12s...'",
+               hex, hex + 2, got_hex);
+    } else {
+        return 0;
+    }
+    uf_error_hint(err, "'unwrapflow fsck --repair --cache %s' removes it; the next run computes it again", c->dir);
+    return UF_EIO;
 }
 
 int uf_cache_put_file(uf_cache *c, const char *path, uf_hash *out, uf_error *err) {
@@ -232,8 +244,11 @@ int uf_cache_put_file(uf_cache *c, const char *path, uf_hash *out, uf_error *err
     int rc = uf_hash_fd(fd, path, out, err);
     if (rc) goto fail;
     uf_cache_object_path(c, out, dst, sizeof dst);
-    if (access(dst, F_OK) == 0) {
-        /* already stored: same bytes by construction; refresh its mtime for gc's grace */
+    uf_error ve;
+    uf_error_clear(&ve);
+    if (access(dst, F_OK) == 0 && uf_cache_verify_object(c, out, &ve) == 0) {
+        /* already stored and intact (a corrupt one is replaced below); refresh its mtime
+         * for gc's grace */
         (void)utimensat(AT_FDCWD, dst, NULL, 0);
         close(fd);
         if (unlink(path) != 0 && errno != ENOENT) return io_fail(err, "remove", path);
@@ -291,7 +306,7 @@ static cJSON *read_json(const char *path, uf_error *err) {
 /* Writes v as canonical JSON plus a newline to path, atomically through tmp/. */
 static int write_json(uf_cache *c, const char *path, const cJSON *v, uf_error *err) {
     char tmpdir[UF_CACHE_PATH];
-    int rc = uf_cache_path_(c, tmpdir, "tmp", err);
+    int rc = uf_cache_tmp_dir_(c, tmpdir, err);
     if (rc) return rc;
     char *text = uf_json_canonical(v);
     if (!text) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory writing '%s'", path);
@@ -392,7 +407,7 @@ int uf_cache_write_state_text(uf_cache *c, const char *name, const char *text, s
     int rc = check_state_name(name, err);
     if (rc) return rc;
     snprintf(rel, sizeof rel, "state/%s", name);
-    if ((rc = uf_cache_path_(c, path, rel, err)) || (rc = uf_cache_path_(c, tmpdir, "tmp", err))) return rc;
+    if ((rc = uf_cache_path_(c, path, rel, err)) || (rc = uf_cache_tmp_dir_(c, tmpdir, err))) return rc;
     char *slash = strrchr(path, '/');
     *slash = '\0';
     rc = uf_fs_mkdir_p(path, 0777, err);

@@ -14,8 +14,12 @@
  *     state/yaml/<path id>.ydoc   each workflow file's parsed tree, by content (yaml_memo.h)
  *     state/libraries.tsv         the linked libraries' versions, with the identity of every
  *                                 file loaded when they were asked (stages/lazy.c)
- *     memo                        (dev, inode, size, mtime_ns) -> SHA-256 of input files
- *     tmp/                        files being written; never referenced by name elsewhere
+ *     memo                        (dev, inode, size, mtime_ns, ctime_ns) -> SHA-256 of input files
+ *     tmp/run-XXXXXX/             files being written by one open handle (and its stages'
+ *                                 folders); never referenced by name elsewhere
+ *     tmp/run-XXXXXX.lock         flock()ed by that handle while open: one that can be taken
+ *                                 marks the folder of a handle that is gone (cache_tmp.c),
+ *                                 removed by the next handle that needs tmp/ and by gc
  *
  * Crash safety: every file is written under tmp/ and rename(2)d into place after fsync, so
  * a SIGKILL at any instant leaves either the old state or the new one, never a partial
@@ -81,15 +85,24 @@ int uf_cache_has_object(const uf_cache *c, const uf_hash *h);
  * is borrowed and must outlive its use here. */
 typedef int (*uf_cache_known_fn)(void *ctx, const uf_hash *h);
 void uf_cache_set_known(uf_cache *c, uf_cache_known_fn fn, void *ctx);
-/* A fresh unique path under tmp/ ending in `suffix` (e.g. ".ply"); the file exists, empty,
- * so the name is reserved (open it with O_TRUNC, or replace it); caller frees the string
- * and, if it never puts the file, unlinks it (gc removes tmp/ files older than an hour). */
+/* A fresh unique path in this handle's folder under tmp/ ending in `suffix` (e.g. ".ply");
+ * the file exists, empty, so the name is reserved (open it with O_TRUNC, or replace it);
+ * caller frees the string and, if it never puts the file, unlinks it (the folder goes when
+ * the handle closes, or after a crash when the next handle needs tmp/, or at gc). */
 char *uf_cache_tmp_path(uf_cache *c, const char *suffix, uf_error *err);
 /* Hashes the file at `path` (normally a tmp path) and moves it into the store (rename,
- * or unlink when the object already exists; a file on another file system is copied in
- * and then removed); the object is made read-only (0444).  Fills *out.  On failure a file
+ * or unlink when the object already exists and is intact, which costs a hash of it: a
+ * corrupt one is replaced; a file on another file system is copied in and then removed);
+ * the object is made read-only (0444).  Fills *out.  On failure a file
  * under tmp/ is removed, any other is left; UF_ENOSPC says the cache is unchanged. */
 int uf_cache_put_file(uf_cache *c, const char *path, uf_hash *out, uf_error *err);
+
+/* Hashes object h's bytes: 0 when they hash to its name; UF_EIO naming the object
+ * ("cache object 'objects/sha256/ab/cdef...' is corrupt: its bytes hash to '...'") when they
+ * do not or it cannot be read (a hand edit, a bad disk), with a hint to run fsck --repair.
+ * Costs a read of the object (uf_hash_file, about 1.4 GB/s here): done when a stage reads its
+ * inputs and when an output is published anew, never on a hit that publishes nothing. */
+int uf_cache_verify_object(uf_cache *c, const uf_hash *h, uf_error *err);
 
 /* ---- actions ---- */
 /* The action recorded for `key`, or NULL when there is none or it is unreadable (a corrupt
@@ -120,9 +133,9 @@ int uf_cache_write_state_text(uf_cache *c, const char *name, const char *text, s
 /* Removes a state file if it exists (err only for errors other than ENOENT). */
 int uf_cache_remove_state(uf_cache *c, const char *name, uf_error *err);
 
-/* ---- input files: content hash memoised by (dev, inode, size, mtime_ns) ---- */
+/* ---- input files: content hash memoised by (dev, inode, size, mtime_ns, ctime_ns) ---- */
 /* SHA-256 of the file's content (symlinks followed), from the memo when the file's identity,
- * size and mtime are unchanged since it was hashed.  A file modified less than 2 s before it
+ * size, mtime and ctime are unchanged since it was hashed.  A file modified less than 2 s before it
  * is hashed is not memoised (its mtime could repeat; see file_hashes.c), so it is hashed
  * again next time.  The memo is read from disk on the first call. */
 int uf_cache_hash_input_file(uf_cache *c, const char *path, uf_hash *out, uf_error *err);
@@ -155,5 +168,20 @@ typedef struct uf_gc_stats {
  * cache to itself: another open handle (any process) makes it UF_EIO "in use", removing
  * nothing; an unreadable run record also stops it before anything is removed. */
 int uf_cache_gc(uf_cache *c, double keep_days, uf_gc_stats *stats, uf_error *err);
+
+/* ---- fsck ---- */
+typedef struct uf_fsck_stats {
+    size_t objects, actions, states; /* checked */
+    size_t problems, repaired;
+} uf_fsck_stats;
+/* One problem found ("cache object '...' is corrupt: ..."); repaired: it was removed. */
+typedef void (*uf_fsck_report_fn)(void *ctx, const char *problem, int repaired);
+/* Checks every object (it hashes to its name), action (it parses and names objects that are
+ * there and intact) and plan state (every line reads back and agrees with its key's action),
+ * reporting each problem through report (may be NULL).  repair: removes what is corrupt so
+ * the next run recomputes it (needs the cache to itself, as gc: else UF_EIO "in use").
+ * Returns 0 (problems or not: see stats) or an error that stopped the check (cache_fsck.c). */
+int uf_cache_fsck(uf_cache *c, int repair, uf_fsck_report_fn report, void *ctx, uf_fsck_stats *stats,
+                  uf_error *err);
 
 #endif

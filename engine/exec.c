@@ -1,6 +1,7 @@
 /* engine/exec.c: the local executor (see exec.h).
  *
- * One loop, no threads: signals (SIGCHLD, SIGINT, SIGTERM) arrive on a signalfd, so the
+ * One loop, no threads: signals (SIGCHLD, and SIGINT, SIGTERM, SIGHUP and SIGPIPE, which all
+ * cancel the run) arrive on a signalfd, so the
  * engine keeps no global flag; children's progress arrives on pipes; poll(2) waits on
  * both with a timeout set by the nearest stage deadline.  Each pass over the topological
  * order decides every stage whose inputs are known, so the number of passes is bounded by
@@ -141,6 +142,17 @@ static void restore_from_state(const uf_wf_stage *st, uf_stage_result *r, const 
     r->peak_rss_kb = pe->peak_rss_kb;
 }
 
+void uf_exec_say_warnings(const uf_exec_opts *o, const char *id, const uf_stage_result *r) {
+    if (!o->progress || o->dry_run) return;
+    cJSON *parsed = NULL;
+    const cJSON *w = r->warnings;
+    if (!w && r->warnings_json && r->warnings_len > 2) /* "[]" on most hits: nothing to parse */
+        w = parsed = cJSON_ParseWithLength(r->warnings_json, r->warnings_len);
+    for (const cJSON *e = cJSON_IsArray(w) ? w->child : NULL; e; e = e->next)
+        if (cJSON_IsString(e)) uf_progress_warning(o->progress, id, e->valuestring);
+    cJSON_Delete(parsed);
+}
+
 /* ---- the loop ---- */
 
 /* Computes the key and looks it up; returns 1 when decided (hit, or key failure), 0 when
@@ -163,6 +175,7 @@ static int decide(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
     if (!r->forced && state_hit(c, st, &r->key, pe)) {
         restore_from_state(st, r, pe);
         if (o->progress && !o->dry_run) uf_progress_cached(o->progress, st->id, st->def->name);
+        uf_exec_say_warnings(o, st->id, r);
         return 1;
     }
     if (!r->forced) {
@@ -172,6 +185,7 @@ static int decide(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
         if (hit) {
             restore_hit(st, r, a);
             if (o->progress && !o->dry_run) uf_progress_cached(o->progress, st->id, st->def->name);
+            uf_exec_say_warnings(o, st->id, r);
             return 1;
         }
     }
@@ -286,6 +300,7 @@ static int launch(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, size
             if (hit < 0) return hit;
             restore_hit(st, r, a);
             if (o->progress) uf_progress_cached(o->progress, st->id, st->def->name);
+            uf_exec_say_warnings(o, st->id, r);
             sched_done(s, res, i);
             return 1;
         }
@@ -316,10 +331,11 @@ typedef struct exec_loop {
     struct pollfd *pfds; /* sfd and each running child's pipe */
     sched s;
     int rc, failed, cancelling, running;
+    int cancel_sig;      /* the signal that cancelled the run */
     double kill_at;      /* when cancelling: SIGKILL for children still running */
 } exec_loop;
 
-/* Blocks SIGCHLD, SIGINT and SIGTERM into a signalfd and allocates the slots and the
+/* Blocks SIGCHLD and the cancelling signals into a signalfd and allocates the slots and the
  * scheduler; on failure L->rc says why (and exec_cleanup still undoes what was done). */
 static int exec_setup(exec_loop *L, uf_cache *c, const uf_workflow *wf, uf_stage_result *res,
                       const uf_exec_opts *o, uf_error *err) {
@@ -331,6 +347,9 @@ static int exec_setup(exec_loop *L, uf_cache *c, const uf_workflow *wf, uf_stage
     sigaddset(&L->mask, SIGCHLD);
     sigaddset(&L->mask, SIGINT);
     sigaddset(&L->mask, SIGTERM);
+    sigaddset(&L->mask, SIGHUP);  /* the terminal closed */
+    sigaddset(&L->mask, SIGPIPE); /* `run ... 2>&1 | head -1`: the reader left (a blocked SIGPIPE is
+                                     queued even when ignored, and the write gets EPIPE) */
     sigprocmask(SIG_BLOCK, &L->mask, &L->old);
     L->sfd = signalfd(-1, &L->mask, SFD_CLOEXEC | SFD_NONBLOCK);
     L->kids = calloc((size_t)L->jobs, sizeof *L->kids);
@@ -419,13 +438,16 @@ static int wait_for_event(exec_loop *L) {
     return 0;
 }
 
-/* Drains the signalfd: the first SIGINT or SIGTERM cancels — SIGTERM to every child now,
- * SIGKILL after the grace period (reap).  SIGCHLD needs nothing: reap polls every child. */
+/* Drains the signalfd: the first SIGINT, SIGTERM, SIGHUP or SIGPIPE cancels — SIGTERM to
+ * every child now, SIGKILL after the grace period (reap).  SIGCHLD needs nothing: reap polls
+ * every child. */
 static void take_signals(exec_loop *L) {
     struct signalfd_siginfo si;
     while (read(L->sfd, &si, sizeof si) == (ssize_t)sizeof si) {
-        if ((si.ssi_signo == SIGINT || si.ssi_signo == SIGTERM) && !L->cancelling) {
+        int sig = (int)si.ssi_signo;
+        if ((sig == SIGINT || sig == SIGTERM || sig == SIGHUP || sig == SIGPIPE) && !L->cancelling) {
             L->cancelling = 1;
+            L->cancel_sig = sig;
             L->kill_at = uf_mono_now() + L->grace;
             for (int j = 0; j < L->jobs; j++)
                 if (L->kids[j].pid > 0) kill(L->kids[j].pid, SIGTERM);
@@ -474,13 +496,20 @@ static int exec_cleanup(exec_loop *L) {
         }
     }
     if (L->o->progress) uf_progress_end(L->o->progress);
-    if (L->sfd >= 0) close(L->sfd);
+    if (L->sfd >= 0) {
+        struct signalfd_siginfo si; /* a SIGPIPE of the last lines: read, not delivered on unblocking */
+        while (read(L->sfd, &si, sizeof si) == (ssize_t)sizeof si) {}
+        close(L->sfd);
+    }
     sigprocmask(SIG_SETMASK, &L->old, NULL);
     sched_free(&L->s);
     free(L->kids);
     free(L->pfds);
     if (L->rc) return L->rc;
-    if (L->cancelling) return UF_ERR(L->err, UF_ECANCEL, NULL, "cancelled");
+    char sig[32];
+    if (L->cancelling)
+        return UF_ERR(L->err, UF_ECANCEL, NULL, "cancelled (%s%s)", uf_signal_name(L->cancel_sig, sig, sizeof sig),
+                      L->cancel_sig == SIGHUP ? ": the terminal closed" : L->cancel_sig == SIGPIPE ? ": the output closed" : "");
     return L->failed ? UF_ESTAGE : 0;
 }
 

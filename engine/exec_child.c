@@ -33,6 +33,36 @@ static void close_fds_from(int lowfd) {
     for (int fd = lowfd; fd < 1024; fd++) close(fd);
 }
 
+/* In the child, when the result file cannot be written (a full cache disk): the reason, and
+ * the stage's own error if it had one, as a "!" line on the progress pipe, so the engine
+ * says more than "exited with status 124". */
+static void say_why(int pfd, const uf_error *werr, const uf_error *stage_err) {
+    char line[UF_FAILURE_MAX], a[UF_FAILURE_MAX], b[UF_FAILURE_MAX];
+    uf_error_one_line(werr, a, sizeof a);
+    if (stage_err) uf_error_one_line(stage_err, b, sizeof b);
+    int n = snprintf(line, sizeof line - 1, "!%s%s%s", a, stage_err ? "; the stage's error: " : "", stage_err ? b : "");
+    if (n < 0) return;
+    if ((size_t)n > sizeof line - 2) n = (int)sizeof line - 2;
+    line[n++] = '\n';
+    fcntl(pfd, F_SETFL, 0); /* blocking, so the line is not lost to a full pipe */
+    ssize_t w = write(pfd, line, (size_t)n);
+    (void)w;
+}
+
+/* In the child, before the stage runs: every input object hashes to its name (the cost is
+ * one read of the inputs, small beside the stage that reads them). */
+static int verify_inputs(uf_cache *c, const uf_workflow *wf, const uf_stage_result *res, size_t i, uf_error *err) {
+    const uf_wf_stage *st = &wf->stages[i];
+    for (size_t e = 0; e < st->n_inputs; e++) {
+        int connected = 0;
+        for (size_t b = 0; b < sizeof res[i].in_hashes[e].b; b++) connected |= res[i].in_hashes[e].b[b];
+        if (!connected || uf_cache_verify_object(c, &res[i].in_hashes[e], err) == 0) continue;
+        uf_error_context(err, "input '%s' from stage '%s'", st->inputs[e].port, st->inputs[e].from_stage);
+        return err->code;
+    }
+    return 0;
+}
+
 /* In the child: never returns. */
 static void child_main(const uf_workflow *wf, uf_stage_result *res, size_t i, uf_child *ch,
                        uf_cache *c, int sfd, const sigset_t *blocked) {
@@ -68,12 +98,14 @@ static void child_main(const uf_workflow *wf, uf_stage_result *res, size_t i, uf
     uf_error e;
     uf_error_clear(&e);
     if (uf_stage_ctx_init(&sc, st->def, st->params, in_paths, ch->out_tmp, ch->scratch, pfd, &e) != 0) _exit(122);
-    int rc = st->def->run(&sc, &e);
+    int rc = verify_inputs(c, wf, res, i, &e); /* a hand-edited object is not computed on */
+    if (!rc) rc = st->def->run(&sc, &e);
     if (rc == 0 && e.code != UF_OK) rc = e.code;
     uf_error werr;
     uf_error_clear(&werr);
     int wrc = uf_stage_ctx_write_result(&sc, rc, &e, ch->result_path, &werr);
     fflush(NULL);
+    if (wrc != 0) say_why(pfd, &werr, rc ? &e : NULL);
     _exit(wrc != 0 ? 124 : rc == 0 ? 0 : 3);
 }
 
@@ -184,6 +216,7 @@ static void judge_exit(const uf_wf_stage *st, uf_stage_result *r, const uf_child
                      uf_signal_name(s, sig, sizeof sig), s == SIGKILL ? "; out of memory?" : "");
     } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
         if (have_result && !ok) uf_error_one_line(se, r->failure, UF_FAILURE_MAX);
+        else if (ch->why[0]) snprintf(r->failure, UF_FAILURE_MAX, "%s", ch->why);
         else snprintf(r->failure, UF_FAILURE_MAX, "exited with status %d", WEXITSTATUS(status));
     } else if (!have_result || !ok) {
         snprintf(r->failure, UF_FAILURE_MAX, "exited without a result");
@@ -280,6 +313,7 @@ static void settle(const uf_wf_stage *st, uf_stage_result *r, int cancelling, co
     } else {
         r->outcome = UF_OUT_RAN;
         if (o->progress) uf_progress_ran(o->progress, st->id, st->def->name, r->wall_s);
+        uf_exec_say_warnings(o, st->id, r);
     }
 }
 
@@ -321,7 +355,8 @@ void uf_child_read_progress(const uf_workflow *wf, uf_child *ch, const uf_exec_o
         double last = -1;
         while ((nl = strchr(start, '\n'))) {
             *nl = '\0';
-            last = strtod(start, NULL);
+            if (start[0] == '!') snprintf(ch->why, sizeof ch->why, "%s", start + 1);
+            else last = strtod(start, NULL);
             start = nl + 1;
         }
         ch->plen = strlen(start);

@@ -226,12 +226,19 @@ typedef struct frame {
     uf_ynode *node;    /* the open container */
     size_t first;      /* its children start at builder.kids[first] */
     char *anchor;      /* anchor of the container, registered when it closes */
+    size_t size;       /* nodes in it so far, aliases expanded (1 for itself) */
 } frame;
 
 typedef struct anchor_def {
     char *name;
     uf_ynode *node;
+    size_t size;       /* nodes in the anchored value, aliases expanded */
 } anchor_def;
+
+/* How many nodes aliases may add, all together: a tree walked as a tree (var substitution,
+ * the params' JSON) costs its expanded size, and nine aliases of nine aliases of ... make a
+ * 561-byte file expand to 9^11 nodes.  A million is far beyond any workflow's needs. */
+enum { MAX_ALIAS_NODES = 1000000 };
 
 typedef struct builder {
     uf_arena *arena;
@@ -245,6 +252,8 @@ typedef struct builder {
     size_t n_kids, cap_kids;
     anchor_def *anchors;
     size_t n_anchors, cap_anchors;
+    uf_strmap anchor_index; /* name → the latest anchors[] entry of that name (cap 0: none yet) */
+    size_t alias_nodes; /* nodes added by aliases so far */
     uf_ynode *root;
 } builder;
 
@@ -270,7 +279,7 @@ static int push_ptr(void ***v, size_t *n, size_t *cap, void *p) {
     return 0;
 }
 
-static int add_anchor(builder *b, char *name, uf_ynode *node) {
+static int add_anchor(builder *b, char *name, uf_ynode *node, size_t size) {
     if (!name) return 0;
     if (b->n_anchors == b->cap_anchors) {
         size_t c = b->cap_anchors ? 2 * b->cap_anchors : 8;
@@ -278,17 +287,23 @@ static int add_anchor(builder *b, char *name, uf_ynode *node) {
         if (!na) return oom(b);
         b->anchors = na, b->cap_anchors = c;
     }
-    b->anchors[b->n_anchors++] = (anchor_def){uf_arena_strdup(b->arena, name), node};
+    char *copy = uf_arena_strdup(b->arena, name);
+    if (!copy || (!b->anchor_index.cap && uf_strmap_init(&b->anchor_index, 16) != 0) ||
+        uf_strmap_set(&b->anchor_index, copy, b->n_anchors) != 0)
+        return oom(b);
+    b->anchors[b->n_anchors++] = (anchor_def){copy, node, size};
     return 0;
 }
 
-/* Hands a finished node to its parent (or makes it the root). */
-static int attach(builder *b, uf_ynode *node) {
+/* Hands a finished node (of `size` nodes, aliases expanded) to its parent (or makes it the
+ * root). */
+static int attach(builder *b, uf_ynode *node, size_t size) {
     if (b->depth == 0) {
         b->root = node;
         return 0;
     }
     frame *f = &b->stack[b->depth - 1];
+    f->size = f->size + size < f->size ? SIZE_MAX : f->size + size;
     if (f->node->kind == UF_YMAP && (b->n_kids - f->first) % 2 == 0 && node->kind != UF_YSCALAR)
         return uf_ynode_fail(b->err, node, "expected a scalar key, got %s", uf_ynode_describe(node));
     if (push_ptr(&b->kids, &b->n_kids, &b->cap_kids, node) != 0) return oom(b);
@@ -345,9 +360,10 @@ static int close_container(builder *b) {
         if (!node->items) rc = oom(b);
         else if (node->n) memcpy(node->items, kids, node->n * sizeof *node->items);
     }
-    if (!rc) rc = add_anchor(b, f->anchor, node);
+    size_t size = f->size;
+    if (!rc) rc = add_anchor(b, f->anchor, node, size);
     free(f->anchor);
-    return rc ? rc : attach(b, node);
+    return rc ? rc : attach(b, node, size);
 }
 
 static int tag_type(const char *tag, uf_scalar_type *out) {
@@ -383,8 +399,8 @@ static int on_scalar(builder *b, const yaml_event_t *ev) {
             !(n->tag_type == UF_SFLOAT && uf_scalar_resolve(n->text, n->len) == UF_SINT))
             return uf_ynode_fail(b->err, n, "'%s' is not a valid value for tag '%s'", n->text, tag);
     }
-    int rc = add_anchor(b, (char *)ev->data.scalar.anchor, n);
-    return rc ? rc : attach(b, n);
+    int rc = add_anchor(b, (char *)ev->data.scalar.anchor, n, 1);
+    return rc ? rc : attach(b, n, 1);
 }
 
 static int on_open(builder *b, const yaml_event_t *ev, uf_ynode_kind kind) {
@@ -402,16 +418,62 @@ static int on_open(builder *b, const yaml_event_t *ev, uf_ynode_kind kind) {
         if (!ns) return oom(b);
         b->stack = ns, b->cap = c;
     }
-    b->stack[b->depth++] = (frame){n, b->n_kids, anchor ? strdup(anchor) : NULL};
+    b->stack[b->depth++] = (frame){n, b->n_kids, anchor ? strdup(anchor) : NULL, 1};
     return 0;
 }
 
 static int on_alias(builder *b, const yaml_event_t *ev) {
     const char *name = (const char *)ev->data.alias.anchor;
-    for (size_t i = b->n_anchors; i-- > 0;)
-        if (strcmp(b->anchors[i].name, name) == 0) return attach(b, b->anchors[i].node);
     uf_loc loc = {b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1};
-    return UF_ERR(b->err, UF_EINVAL, b->origin ? NULL : &loc, "unknown anchor '%s'", name);
+    size_t i;
+    if (b->anchor_index.cap && uf_strmap_get(&b->anchor_index, name, &i)) { /* a map: 10^5 aliases stay fast */
+        size_t size = b->anchors[i].size;
+        b->alias_nodes = b->alias_nodes + size < b->alias_nodes ? SIZE_MAX : b->alias_nodes + size;
+        if (b->alias_nodes > MAX_ALIAS_NODES) {
+            UF_ERR(b->err, UF_EINVAL, b->origin ? NULL : &loc,
+                   "yaml aliases expand to more than %d values here ('*%.100s' adds %zu%s): an alias bomb?",
+                   MAX_ALIAS_NODES, name, size, size == SIZE_MAX ? " or more" : "");
+            uf_error_hint(b->err, "write the repeated values out, or alias fewer levels of aliases");
+            if (b->origin) uf_error_context(b->err, "in override '%s'", b->origin);
+            return UF_EINVAL;
+        }
+        return attach(b, b->anchors[i].node, size);
+    }
+    UF_ERR(b->err, UF_EINVAL, b->origin ? NULL : &loc, "unknown anchor '%s'", name);
+    if (b->origin) uf_error_context(b->err, "in override '%s'", b->origin);
+    return UF_EINVAL;
+}
+
+/* When libyaml failed on a key longer than its limit of 1024 characters for a simple key:
+ * the key's length, with *at its start; else 0.  libyaml then says "could not find expected
+ * ':'" (at the key) or "mapping values are not allowed in this context" (at its ':'). */
+static size_t long_key(const yaml_parser_t *p, const char *data, size_t len, yaml_mark_t *at) {
+    if (!p->problem) return 0;
+    size_t start, colon;
+    if (p->context && !strcmp(p->context, "while scanning a simple key") &&
+        !strcmp(p->problem, "could not find expected ':'")) {
+        *at = p->context_mark;
+        start = colon = at->index;
+        while (colon < len && data[colon] != '\n' &&
+               !(data[colon] == ':' && (colon + 1 == len || data[colon + 1] == ' ' || data[colon + 1] == '\n')))
+            colon++;
+        if (colon >= len || data[colon] != ':') return 0;
+    } else if (!strcmp(p->problem, "mapping values are not allowed in this context") ||
+               !strcmp(p->problem, "did not find expected ',' or '}'")) { /* block or flow: at the ':' */
+        colon = p->problem_mark.index;
+        if (colon >= len || data[colon] != ':') return 0;
+        size_t line = colon - p->problem_mark.column;
+        start = colon; /* back to the line's start or the flow's '{', ',' or '[' */
+        while (start > line && !strchr("{,[", data[start - 1])) start--;
+        while (start < colon && (data[start] == ' ' || ((data[start] == '-' || data[start] == '?') &&
+                                                       start + 1 < colon && data[start + 1] == ' ')))
+            start++;
+        *at = p->problem_mark;
+        at->column -= colon - start;
+    } else {
+        return 0;
+    }
+    return colon - start > 1024 ? colon - start : 0;
 }
 
 static int syntax_error(builder *b, const yaml_parser_t *p, const char *data, size_t len) {
@@ -424,7 +486,13 @@ static int syntax_error(builder *b, const yaml_parser_t *p, const char *data, si
     uf_loc loc = {b->file, (int)m.line + 1, (int)m.column + 1};
     const uf_loc *where = b->origin ? NULL : &loc;
     const char *problem = p->problem ? p->problem : "unreadable input";
-    if (p->context)
+    yaml_mark_t key_at;
+    size_t key_len = p->error == YAML_READER_ERROR ? 0 : long_key(p, data, len, &key_at);
+    if (key_len) { /* libyaml's words would not say why */
+        loc = (uf_loc){b->file, (int)key_at.line + 1, (int)key_at.column + 1};
+        UF_ERR(b->err, UF_EINVAL, where, "key of %zu characters is too long: yaml allows at most 1024 in a key", key_len);
+        uf_error_hint(b->err, "shorten it (stage ids, params and vars are short names, e.g. 'cmcf')");
+    } else if (p->context)
         UF_ERR(b->err, UF_EINVAL, where, "invalid yaml: %s (%s at line %d)", problem, p->context,
                (int)p->context_mark.line + 1);
     else
@@ -479,6 +547,7 @@ uf_ynode *uf_ydoc_parse(const char *data, size_t len, const char *file, const ch
     free(b.stack);
     free(b.kids);
     free(b.anchors);
+    uf_strmap_free(&b.anchor_index);
     if (rc) return NULL;
     if (!b.root) { /* empty document */
         yaml_mark_t start = {0, 0, 0};
