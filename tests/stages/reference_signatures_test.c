@@ -33,6 +33,10 @@ static const exception_t kSignatureExceptions[] = {
      "a data array: the source mesh's vertex scalars (port 'source', chosen by 'labels')"},
     {"remove_nonshrinkwrap_triangles", "max_dist_cutoff",
      "default 1.25, the seed's value (reference 1.5): docs/COMPATIBILITY.md"},
+    {"build_topography_space_from_Suv", "external_gradient_field",
+     "a data array: the optional record input of that name (a (3, S0, S1, S2) field)"},
+    {"build_topography_space_from_Suv", "outer_surf_pts", "a data array: the optional mesh input of that name (its vertices)"},
+    {"build_topography_space_from_Suv", "inner_source_mask", "a data array: the optional volume input of that name"},
     {NULL, NULL, NULL},
 };
 
@@ -74,11 +78,15 @@ static const translation_t kTranslations[] = {
      "another volume's shape comes through the input port 'like'"},
     {"transfer_mesh_measurements", "source_mesh_vertex_scalars", "python:surf_H[:,None]", NULL,
      "a data array: the source mesh's vertex scalar (port 'source')"},
+    {"map_intensity_interp3", "grid_shape", "python:mesh_S_binary.shape", NULL,
+     "the grid is the volume's (port 'I_ref'); the parameter, when given, must equal its shape"},
+    {"map_intensity_interp3", "grid_shape", "python:H_binary.shape", NULL,
+     "the grid is the volume's (port 'I_ref'); the parameter, when given, must equal its shape"},
     {NULL, NULL, NULL, NULL, NULL},
 };
 
-/* Seed calls to reference functions that are not stages yet (README: Steps 5-7 not built). */
-static const char *const kNotStages[] = {"build_topography_space_from_Suv", "map_intensity_interp3", NULL};
+/* Seed calls to reference functions that are not stages. */
+static const char *const kNotStages[] = {NULL};
 
 typedef struct {
     char *text;
@@ -188,6 +196,7 @@ static void every_reference_keyword_should_be_a_parameter_with_its_default(void)
 /* Appends "arg: value, " for one seed keyword; 1 when it goes through a port instead. */
 static int seed_value(const uf_stage *s, const char *arg, const char *value, char *yaml, size_t cap) {
     const char *v = value;
+    if (has_port(s, arg) && !strcmp(value, "null")) return 1; /* an optional data input left out */
     if (!strncmp(value, "python:", 7)) {
         const translation_t *x = translation(s->name, arg, value);
         if (x && !x->yaml) return 1;
