@@ -31,6 +31,7 @@ uf_add_library(uf_engine
     engine/strmap.c
     engine/vars.c
     engine/versions.c
+    engine/wf_metadata.c
     engine/wf_stage.c
     engine/workflow.c
     engine/yaml_doc.c
@@ -50,6 +51,7 @@ uf_add_test(spell_test SOURCES tests/engine/spell_test.c LIBS uf_engine)
 uf_add_test(schema_test SOURCES tests/engine/schema_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(graph_test SOURCES tests/engine/graph_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(workflow_test SOURCES tests/engine/workflow_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
+uf_add_test(wf_metadata_test SOURCES tests/engine/wf_metadata_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(cache_test SOURCES tests/engine/cache_test.c tests/engine/cache_fixture.c LIBS uf_engine)
 uf_add_test(cache_gc_test SOURCES tests/engine/cache_gc_test.c tests/engine/cache_fixture.c LIBS uf_engine)
 # engine run tests (helper "run"): the test-only registry, a CLI binary on it, and the tests

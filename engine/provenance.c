@@ -521,6 +521,8 @@ static void emit(jw *w, const uf_workflow *wf, const uf_stage_result *res, const
     end(w, ']');
     str(w, "results", wf->results_dir);
     str(w, "cache", info->cache_dir ? info->cache_dir : "");
+    if (wf->metadata) value(w, "metadata", wf->metadata);
+    else { begin(w, "metadata", '{'); end(w, '}'); }
     end(w, '}');
     stages_array(w, wf, res, info->one_thread);
     end(w, '}');

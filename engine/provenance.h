@@ -8,7 +8,7 @@
  *    "command_line": [...], "cwd",
  *    "started", "finished" (UTC ISO 8601), "status" ("ok" | "failed" | "cancelled"),
  *    "workflow": {"name", "description", "path", "files": [{"path", "sha256"}],
- *                 "vars", "overrides", "results", "cache"},
+ *                 "vars", "overrides", "results", "cache", "metadata"},
  *    "stages": [{"id", "stage", "version", "key", "cache" ("hit"|"miss"|"failed"|"skipped"),
  *                "reason", "failure", "params", "input_files": {param: {"path", "sha256"}},
  *                "inputs": {port: {"from", "sha256"}}, "outputs": {port: {"sha256", "published"}},

@@ -26,11 +26,12 @@
 #include "engine/lexpath.h"
 #include "engine/strmap.h"
 #include "engine/vars.h"
+#include "engine/wf_metadata.h"
 #include "engine/wf_stage.h"
 #include "engine/yaml_doc.h"
 #include "engine/yaml_memo.h"
 
-static const char *const kTopKeys[] = {"name", "description", "vars", "results", "extends", "stages"};
+static const char *const kTopKeys[] = {"name", "description", "vars", "results", "extends", "stages", "metadata"};
 enum { kNumTopKeys = sizeof kTopKeys / sizeof kTopKeys[0] };
 
 typedef struct loader {
@@ -364,9 +365,11 @@ static int load(loader *ld, const char *path, const uf_load_opts *o, uf_error *e
     static const char *const kSubst[] = {"name", "description", "results"};
     for (size_t i = 0; !rc && i < 3; i++) rc = uf_vars_substitute(vars, uf_ynode_get(root, kSubst[i]), ld->a, err);
     if (!rc) rc = uf_vars_substitute(vars, stages, ld->a, err);
+    if (!rc) rc = uf_vars_substitute(vars, uf_ynode_get(root, "metadata"), ld->a, err);
     if (!rc && !(wf->vars = uf_vars_json(vars))) rc = oom(err);
     uf_vars_free(vars);
     if (!rc) rc = build_top(ld, root, o, err);
+    if (!rc) rc = uf_wf_metadata_build(uf_ynode_get(root, "metadata"), &wf->metadata, err);
     if (!rc) rc = build_stages(ld, stages, err);
     if (!rc) rc = uf_graph_build(wf, err);
     return rc;
@@ -393,6 +396,7 @@ void uf_workflow_free(uf_workflow *wf) {
     if (!wf) return;
     for (size_t i = 0; wf->stages && i < wf->n_stages; i++) cJSON_Delete(wf->stages[i].params);
     cJSON_Delete(wf->vars);
+    cJSON_Delete(wf->metadata);
     free(wf->files);
     if (wf->index_) uf_strmap_free(wf->index_);
     free(wf->index_);

@@ -74,6 +74,8 @@ typedef struct uf_workflow {
     char *results_dir;         /* absolute (from `results:` or --results) */
     uf_wf_file *files;         size_t n_files;   /* the file and every file it extends */
     struct cJSON *vars;        /* resolved vars, object */
+    struct cJSON *metadata;    /* the `metadata:` block, checked (engine/wf_metadata.h); an
+                                  empty object when the file has none */
     char **overrides;          size_t n_overrides; /* "--set a.b=c" / "--var k=v" as given */
     uf_wf_stage *stages;       size_t n_stages;  /* in file order */
     size_t *order;             /* n_stages indices: a topological order, stable by file order */
