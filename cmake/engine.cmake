@@ -8,6 +8,9 @@ uf_add_library(uf_engine
     engine/cache_gc.c
     engine/cli.c
     engine/clock.c
+    engine/crate.c
+    engine/crate_actions.c
+    engine/crate_graph.c
     engine/exec.c
     engine/exec_child.c
     engine/exec_results.c

@@ -15,6 +15,7 @@
 
 #include "engine/cache.h"
 #include "engine/clock.h"
+#include "engine/crate.h"
 #include "engine/exec.h"
 #include "engine/fs.h"
 #include "engine/lexpath.h"
@@ -231,12 +232,23 @@ static void record_run(run_ctx *R) {
     uf_cache_flush_memo(R->c, &we);
 }
 
+static int memo_hash(void *cache, const char *path, uf_hash *out, uf_error *err) {
+    return uf_cache_hash_input_file(cache, path, out, err);
+}
+
+/* provenance.json, then what is built from it: ro-crate-metadata.json (its files hashed
+ * through the cache's memo, so an unchanged file is not read again; engine/crate.h). */
 static int write_provenance(const run_ctx *R, const char *started, const char *status, uf_error *ve) {
     char finished[32];
     uf_utc_now_iso(finished);
     uf_prov_info info = {R->o->argc, R->o->argv, uf_cache_dir(R->c), started, finished, status, R->o->libs, 0};
     uf_error_clear(ve);
-    return uf_provenance_write(R->wf, R->res, &info, ve);
+    int rc = uf_provenance_write(R->wf, R->res, &info, ve);
+    if (!rc) rc = uf_crate_write(R->wf->results_dir, R->reg, memo_hash, R->c, ve);
+    uf_error we;
+    uf_error_clear(&we);
+    uf_cache_flush_memo(R->c, &we); /* the hashes of the files new since record_run's flush */
+    return rc;
 }
 
 /* The run's status, most telling error first: the executor's own (not a stage's), the

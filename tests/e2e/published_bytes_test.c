@@ -47,7 +47,8 @@ static int collect(const char *path, const struct stat *st, int type, struct FTW
     (void)st, (void)ftw;
     if (type != FTW_F) return 0;
     const char *rel = path + strlen(g_results) + 1;
-    if (strcmp(rel, "provenance.json") == 0) return 0;
+    /* what the engine writes about the run (provenance, crate, report), not a stage's output */
+    if (!strcmp(rel, "provenance.json") || !strcmp(rel, "ro-crate-metadata.json") || !strcmp(rel, "report.html")) return 0;
     if (g_nfound == MAX_FILES) return 1;
     entry *e = &g_found[g_nfound++];
     snprintf(e->path, sizeof e->path, "%s", rel);
