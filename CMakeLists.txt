@@ -44,6 +44,7 @@ pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(ZIP REQUIRED IMPORTED_TARGET libzip)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
@@ -65,22 +66,24 @@ set(UF_KERNEL_FLAGS -O3 -ffp-contract=off)
 #   uf_<area>     stages/core/<area>/: pure kernels (cmake/core.cmake)          -> uf_base, other areas
 #   uf_glue       stages/glue/: artifacts and what stages share                 -> kernels, uf_engine
 #   uf_stages     stages/*.c, the generated stage table, the embedded schemas   -> uf_glue
+#   uf_report     report/: the report's figures (cairo) and the zip writer      -> uf_io, uf_engine, libzip
 include(cmake/functions.cmake)
 include(cmake/tests.cmake)
 include(cmake/engine.cmake)
 include(cmake/cgal.cmake)
 include(cmake/core.cmake)
 include(cmake/stages.cmake)
+include(cmake/report.cmake)
 
 # The executable: the engine and the stage tables; the stages' code is the module
 # libunwrapflow_stages.so beside it, loaded when a stage runs (stages/lazy.h).  The tables
 # are generated from the module's own registry by uf_registry_gen.
 add_library(unwrapflow_stages MODULE stages/module.c)
 target_compile_options(unwrapflow_stages PRIVATE ${UF_WARNINGS})
-target_link_libraries(unwrapflow_stages PRIVATE uf_stages uf_engine)
+target_link_libraries(unwrapflow_stages PRIVATE uf_stages uf_report uf_engine)
 add_executable(uf_registry_gen stages/registry_gen.c stages/c_literal.c stages/module.c)
 target_compile_options(uf_registry_gen PRIVATE ${UF_WARNINGS})
-target_link_libraries(uf_registry_gen PRIVATE uf_stages uf_engine)
+target_link_libraries(uf_registry_gen PRIVATE uf_stages uf_report uf_engine)
 add_custom_command(
   OUTPUT ${CMAKE_BINARY_DIR}/gen/registry_lazy.c
   COMMAND uf_registry_gen ${CMAKE_BINARY_DIR}/gen/registry_lazy.c

@@ -6,7 +6,9 @@ uf_add_library(uf_engine
   SOURCES
     engine/cache.c
     engine/cache_gc.c
+    engine/cite.c
     engine/cli.c
+    engine/cli_results.c
     engine/clock.c
     engine/crate.c
     engine/crate_actions.c
@@ -27,6 +29,9 @@ uf_add_library(uf_engine
     engine/provenance.c
     engine/publish.c
     engine/registry.c
+    engine/report.c
+    engine/report_compare.c
+    engine/report_html.c
     engine/run.c
     engine/schema.c
     engine/spell.c

@@ -1,5 +1,6 @@
-/* engine/cli.c: `unwrapflow` commands — run, status, dag, validate, stages, schema, gc —
- * their options and help texts, and the mapping from errors to exit statuses. */
+/* engine/cli.c: `unwrapflow` commands — run, status, dag, validate, stages, schema, gc;
+ * cite, report and export-crate are in engine/cli_results.c — their options and help
+ * texts, and the mapping from errors to exit statuses. */
 #include "engine/cli.h"
 
 #include <stdio.h>
@@ -10,6 +11,7 @@
 #include <cjson/cJSON.h>
 
 #include "engine/cache.h"
+#include "engine/cli_results.h"
 #include "engine/fs.h"
 #include "engine/graph.h"
 #include "engine/heap.h"
@@ -32,7 +34,8 @@ static const struct { const char *name, *usage, *help; } kCommands[] = {
      "  --dry-run                print what would run, run nothing\n"
      "  --explain                print why each stage runs\n"
      "  --cache DIR              cache folder (default $UNWRAPFLOW_CACHE or .unwrapflow next to the workflow)\n"
-     "  --results DIR            results folder (default the workflow's `results:`)\n"},
+     "  --results DIR            results folder (default the workflow's `results:`)\n"
+     "  --report                 also write RESULTS/report.html (see 'unwrapflow report')\n"},
     {"status", "status WORKFLOW [--set ...] [--var ...] [--target STAGE] [--cache DIR]",
      "Prints each stage: up to date, or why it would run.  Runs nothing.\n"},
     {"dag", "dag WORKFLOW [--format dot|mermaid] [--set ...] [--var ...]",
@@ -44,6 +47,9 @@ static const struct { const char *name, *usage, *help; } kCommands[] = {
     {"gc", "gc [--cache DIR] [--keep-days N]",
      "Removes cached objects and actions no run used in the last N days (default 30),\n"
      "never what the newest run of a workflow used.\n"},
+    {"cite", UF_CLI_CITE_USAGE, UF_CLI_CITE_HELP},
+    {"report", UF_CLI_REPORT_USAGE, UF_CLI_REPORT_HELP},
+    {"export-crate", UF_CLI_EXPORT_USAGE, UF_CLI_EXPORT_HELP},
 };
 enum { N_COMMANDS = sizeof kCommands / sizeof kCommands[0] };
 
@@ -90,7 +96,7 @@ typedef struct opts {
     const char *positional;
     const char **sets, **vars, **targets, **forces;
     size_t n_sets, n_vars, n_targets, n_forces;
-    int force_all, jobs, dry_run, explain, help;
+    int force_all, jobs, dry_run, explain, help, report;
     const char *cache, *results, *format;
     double keep_days;
 } opts;
@@ -148,6 +154,7 @@ static int parse(int argc, char **argv, int first, const char *cmd, unsigned all
             if (!strcmp(name, "--force-all")) { o->force_all = 1; continue; }
             if (!strcmp(name, "--dry-run")) { o->dry_run = 1; continue; }
             if (!strcmp(name, "--explain")) { o->explain = 1; continue; }
+            if (!strcmp(name, "--report")) { o->report = 1; continue; }
             if (!strcmp(name, "-j") || !strcmp(name, "--jobs") || (!strncmp(a, "-j", 2) && a[2] >= '0' && a[2] <= '9')) {
                 if (a[1] == 'j' && a[2]) val = a + 2;
                 VALUE();
@@ -180,7 +187,8 @@ static int parse(int argc, char **argv, int first, const char *cmd, unsigned all
 
 /* ---- commands ---- */
 
-static int cmd_run(int argc, char **argv, const uf_registry *reg, const uf_lib_versions *libs, int status) {
+static int cmd_run(int argc, char **argv, const uf_registry *reg, const uf_lib_versions *libs, const uf_report_kit *kit,
+                   int status) {
     opts o;
     const char *cmd = status ? "status" : "run";
     int p = parse(argc, argv, 2, cmd, O_WF | O_LOAD | O_CACHE | O_TARGET | (status ? 0 : O_RUN), &o);
@@ -207,6 +215,8 @@ static int cmd_run(int argc, char **argv, const uf_registry *reg, const uf_lib_v
     ro.log = stderr;
     ro.log_tty = -1;
     ro.libs = libs;
+    ro.report = o.report;
+    ro.kit = kit;
     /* a big workflow (some 600 stages and more): its no-op rerun is mostly fresh memory */
     struct stat sb;
     if (ro.workflow && stat(ro.workflow, &sb) == 0 && sb.st_size >= (64 << 10)) ro.heap_tuned = uf_heap_prepare((size_t)64 << 20);
@@ -351,7 +361,7 @@ static int cmd_version(const uf_lib_versions *libs) {
     return EXIT_OK;
 }
 
-int uf_main_with_versions(int argc, char **argv, const uf_registry *reg, const uf_lib_versions *libs) {
+int uf_main_with_kit(int argc, char **argv, const uf_registry *reg, const uf_lib_versions *libs, const uf_report_kit *kit) {
     if (argc < 2) {
         usage(stderr);
         return EXIT_USAGE;
@@ -364,13 +374,16 @@ int uf_main_with_versions(int argc, char **argv, const uf_registry *reg, const u
         return argc > 2 ? EXIT_USAGE : EXIT_OK;
     }
     if (!strcmp(cmd, "--version") || !strcmp(cmd, "version")) return cmd_version(libs);
-    if (!strcmp(cmd, "run")) return cmd_run(argc, argv, reg, libs, 0);
-    if (!strcmp(cmd, "status")) return cmd_run(argc, argv, reg, libs, 1);
+    if (!strcmp(cmd, "run")) return cmd_run(argc, argv, reg, libs, kit, 0);
+    if (!strcmp(cmd, "status")) return cmd_run(argc, argv, reg, libs, kit, 1);
     if (!strcmp(cmd, "dag")) return cmd_dag(argc, argv, reg);
     if (!strcmp(cmd, "validate")) return cmd_validate(argc, argv, reg);
     if (!strcmp(cmd, "stages")) return cmd_stages(argc, argv, reg);
     if (!strcmp(cmd, "schema")) return cmd_schema(argc, argv, reg);
     if (!strcmp(cmd, "gc")) return cmd_gc(argc, argv);
+    if (!strcmp(cmd, "cite")) return uf_cli_cite(argc, argv, reg);
+    if (!strcmp(cmd, "report")) return uf_cli_report(argc, argv, reg, kit);
+    if (!strcmp(cmd, "export-crate")) return uf_cli_export_crate(argc, argv, reg, kit);
     const char *names[N_COMMANDS];
     for (size_t i = 0; i < N_COMMANDS; i++) names[i] = kCommands[i].name;
     const char *close = uf_spell_closest(cmd, names, N_COMMANDS);
@@ -378,6 +391,10 @@ int uf_main_with_versions(int argc, char **argv, const uf_registry *reg, const u
     if (close) fprintf(stderr, "  note: did you mean '%s'?\n", close);
     fprintf(stderr, "see 'unwrapflow --help'\n");
     return EXIT_USAGE;
+}
+
+int uf_main_with_versions(int argc, char **argv, const uf_registry *reg, const uf_lib_versions *libs) {
+    return uf_main_with_kit(argc, argv, reg, libs, NULL);
 }
 
 int uf_main(int argc, char **argv, const uf_registry *reg) {

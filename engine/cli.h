@@ -10,9 +10,15 @@
 #include "engine/registry.h"
 #include "engine/versions.h"
 
+struct uf_report_kit;
+
 int uf_main(int argc, char **argv, const uf_registry *reg);
 /* The same, with the versions of the stages' libraries for --version and the provenance
  * (libs may be NULL). */
 int uf_main_with_versions(int argc, char **argv, const uf_registry *reg, const uf_lib_versions *libs);
+/* The same, with the kit that draws the report's figures and writes zip files
+ * (engine/report_kit.h; may be NULL). */
+int uf_main_with_kit(int argc, char **argv, const uf_registry *reg, const uf_lib_versions *libs,
+                     const struct uf_report_kit *kit);
 
 #endif

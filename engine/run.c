@@ -25,6 +25,7 @@
 #include "engine/progress.h"
 #include "engine/provenance.h"
 #include "engine/publish.h"
+#include "engine/report.h"
 #include "engine/workflow.h"
 
 static void print_plan(FILE *out, const uf_workflow *wf, const uf_stage_result *res) {
@@ -237,13 +238,19 @@ static int memo_hash(void *cache, const char *path, uf_hash *out, uf_error *err)
 }
 
 /* provenance.json, then what is built from it: ro-crate-metadata.json (its files hashed
- * through the cache's memo, so an unchanged file is not read again; engine/crate.h). */
+ * through the cache's memo, so an unchanged file is not read again) and, with --report,
+ * report.html (engine/crate.h, engine/report.h). */
 static int write_provenance(const run_ctx *R, const char *started, const char *status, uf_error *ve) {
     char finished[32];
     uf_utc_now_iso(finished);
     uf_prov_info info = {R->o->argc, R->o->argv, uf_cache_dir(R->c), started, finished, status, R->o->libs, 0};
     uf_error_clear(ve);
     int rc = uf_provenance_write(R->wf, R->res, &info, ve);
+    if (!rc && R->o->report) {
+        uf_report_opts ro = {.results_a = R->wf->results_dir, .reg = R->reg, .kit = R->o->kit, .hash = memo_hash,
+                             .hash_ctx = R->c};
+        rc = uf_report_write(&ro, ve);
+    }
     if (!rc) rc = uf_crate_write(R->wf->results_dir, R->reg, memo_hash, R->c, ve);
     uf_error we;
     uf_error_clear(&we);

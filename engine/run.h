@@ -38,6 +38,8 @@ typedef struct uf_run_opts {
     const uf_lib_versions *libs; /* libraries of the stages, for the provenance; may be NULL */
     double cancel_grace;       /* seconds from SIGTERM to SIGKILL of children (0: 2 s) */
     int heap_tuned;            /* the program called uf_heap_prepare: children restore (heap.h) */
+    int report;                /* also write <results>/report.html (engine/report.h) */
+    const struct uf_report_kit *kit; /* the report's figures (may be NULL: none) */
 } uf_run_opts;
 
 /* Returns 0 when every stage succeeded (or would be up to date), UF_ESTAGE when a stage

@@ -30,6 +30,8 @@
 
 #include "engine/fs.h"
 
+struct cJSON;
+
 #define MODULE_NAME "libunwrapflow_stages.so"
 #define MEMO_HEADER "unwrapflow libraries v1"
 
@@ -103,6 +105,26 @@ void uf_lazy_lib_version(size_t i, char *buf, size_t n) {
     uf_error_clear(&e);
     if (tables(&t, &e) == 0 && t.libs.libs[i].get) t.libs.libs[i].get(buf, n);
     else snprintf(buf, n, "unknown (%s)", e.msg);
+}
+
+static int lazy_figures(const struct cJSON *prov, const char *results_dir, uf_figures *out, uf_error *err) {
+    uf_module_tables t;
+    int rc = tables(&t, err);
+    memset(out, 0, sizeof *out);
+    return rc ? rc : t.kit && t.kit->figures ? t.kit->figures(prov, results_dir, out, err) : 0;
+}
+
+static int lazy_zip(const char *path, const uf_zip_entry *entries, size_t n, long long mtime, uf_error *err) {
+    uf_module_tables t;
+    int rc = tables(&t, err);
+    if (rc) return rc;
+    if (!t.kit || !t.kit->zip) return UF_ERR(err, UF_ENOTBUILT, NULL, "the stages' code has no zip writer");
+    return t.kit->zip(path, entries, n, mtime, err);
+}
+
+const uf_report_kit *uf_lazy_report_kit(void) {
+    static const uf_report_kit kKit = {lazy_figures, lazy_zip};
+    return &kKit;
 }
 
 static int lazy_load(uf_error *err) {

@@ -24,11 +24,15 @@
 #include <stddef.h>
 
 #include "engine/registry.h"
+#include "engine/report_kit.h"
 #include "engine/versions.h"
 
 /* The executable's registry and library table (static const tables, generated). */
 void uf_lazy_registry(uf_registry *out);
 void uf_lazy_lib_versions(uf_lib_versions *out);
+/* The report kit, whose entries load the module when first called (a report or an
+ * export-crate; a run without --report never does). */
+const uf_report_kit *uf_lazy_report_kit(void);
 
 /* ---- for the generated tables (build/gen/registry_lazy.c) ---- */
 extern const uf_stage uf_lazy_stages[];
@@ -46,6 +50,7 @@ void uf_lazy_lib_version(size_t i, char *buf, size_t n);
 typedef struct uf_module_tables {
     uf_registry reg;
     uf_lib_versions libs;
+    const uf_report_kit *kit;  /* the report's figures and the zip writer (report/kit.h) */
 } uf_module_tables;
 /* Exported by the module under this name: fills t with its registry and library table. */
 void uf_module_tables_get(uf_module_tables *t);
