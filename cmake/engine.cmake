@@ -76,5 +76,7 @@ uf_add_test(planstate_test SOURCES tests/engine/planstate_test.c LIBS uf_test_st
 uf_add_test(heap_test SOURCES tests/engine/heap_test.c LIBS uf_engine)
 uf_add_test(prefetch_test SOURCES tests/engine/prefetch_test.c LIBS uf_test_stages)
 uf_add_test(provenance_test SOURCES tests/engine/provenance_test.c LIBS uf_test_stages)
+uf_add_test(crate_test SOURCES tests/engine/crate_test.c LIBS uf_test_stages)
+uf_add_test(report_test SOURCES tests/engine/report_test.c LIBS uf_test_stages)
 uf_add_test(yaml_memo_test SOURCES tests/engine/yaml_memo_test.c LIBS uf_test_stages)
 add_dependencies(cli_test uf_test_cli)

@@ -136,10 +136,13 @@ char *uf_cite_text(const cJSON *prov, const char *prov_hex, const uf_registry *r
     rb_put(&b, " The libraries used were ");
     int nl = 0, total = cJSON_GetArraySize(J(prov, "libraries"));
     cJSON_ArrayForEach(f, J(prov, "libraries")) {
+        const char *v = cJSON_IsString(f) ? f->valuestring : "?";
         rb_put(&b, nl++ ? (nl == total ? " and " : ", ") : "");
-        rb_put(&b, f->string);
-        rb_put(&b, " ");
-        rb_put(&b, cJSON_IsString(f) ? f->valuestring : "?");
+        if (strncmp(v, f->string, strlen(f->string)) != 0) { /* "OpenSSL 3.0.19 ..." names itself */
+            rb_put(&b, f->string);
+            rb_put(&b, " ");
+        }
+        rb_put(&b, v);
     }
     rb_put(&b, ". The run's provenance record (");
     name(&c, "provenance.json");

@@ -21,6 +21,7 @@ const char *cg_s(const cJSON *o, const char *key) {
 
 /* ---- descriptor, root, profiles ---- */
 
+static const struct { const char *id, *name, *version; } kSpec = {"https://w3id.org/ro/crate/1.1", "RO-Crate", "1.1"};
 static const struct { const char *id, *name, *version; } kProfiles[] = {
     {"https://w3id.org/ro/wfrun/process/0.5", "Process Run Crate", "0.5"},
     {"https://w3id.org/ro/wfrun/workflow/0.5", "Workflow Run Crate", "0.5"},
@@ -44,6 +45,9 @@ static void descriptor_and_root(crate_ctx *c, const cJSON *wf) {
     if (!when || !when[0]) when = cg_s(c->prov, "started");
     if (when && when[0]) cg_str(c, r, "datePublished", when);
     for (size_t i = 0; i < sizeof kProfiles / sizeof kProfiles[0]; i++) cg_refs(c, r, "conformsTo", kProfiles[i].id, 1);
+    cJSON *spec = cg_entity(c, kSpec.id, "CreativeWork", NULL);
+    cg_str(c, spec, "name", kSpec.name);
+    cg_str(c, spec, "version", kSpec.version);
     for (size_t i = 0; i < sizeof kProfiles / sizeof kProfiles[0]; i++) {
         cJSON *p = cg_entity(c, kProfiles[i].id, "CreativeWork", NULL);
         cg_str(c, p, "name", kProfiles[i].name);

@@ -264,7 +264,8 @@ static void run_and_engine(acts *A) {
     const cJSON *a;
     cJSON_ArrayForEach(a, cJSON_GetObjectItemCaseSensitive(prov, "command_line"))
         if (cJSON_IsString(a) && k < sizeof text) k += (size_t)snprintf(text + k, sizeof text - k, "%s%s", k ? " " : "", a->valuestring);
-    if (k) cg_str(c, A->run, "description", text);
+    if (!k) snprintf(text, sizeof text, "run through unwrapflow's library (no command line recorded)");
+    cg_str(c, A->run, "description", text);
     cg_ref(c, A->run, "instrument", id_of(A->wfe));
     A->org = cg_entity(c, A->org_id, "OrganizeAction", NULL);
     snprintf(text, sizeof text, "Run of unwrapflow %s", cg_s(engine, "version") ? cg_s(engine, "version") : "");
