@@ -11,3 +11,7 @@ add_test(NAME layout_test COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -P 
 # the seed workflow's published bytes and keys against the kept list (tests/data/published)
 uf_add_test(published_bytes_test SOURCES tests/e2e/published_bytes_test.c LIBS uf_engine)
 add_dependencies(published_bytes_test unwrapflow)
+# the report, the crate and export-crate of a real run, the report in headless chromium
+# (tests/e2e/report_browser_test.c; its screenshots stay in the build folder)
+uf_add_test(report_browser_test SOURCES tests/e2e/report_browser_test.c LIBS uf_engine)
+add_dependencies(report_browser_test unwrapflow)

@@ -7,6 +7,6 @@ target_include_directories(uf_testkit PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(uf_testkit PRIVATE ${UF_WARNINGS})
 # over a few seconds each
 set(UF_SLOW_TESTS run_test cli_test marching_cubes_test shrinkwrap_test marching_cubes_mesh_binary_test
-    shrinkwrap_genus0_basic_test attract_surface_mesh_test bleb_cell_workflow_test)
+    shrinkwrap_genus0_basic_test attract_surface_mesh_test bleb_cell_workflow_test report_browser_test)
 # left out of the sanitizer run (`make test-asan`): heap_test measures the allocator itself
 set(UF_NOSAN_TESTS heap_test)

@@ -190,10 +190,16 @@ int rp_compare(rb *b, const uf_report_opts *o, const cJSON *pa, const cJSON *pb,
     cJSON_ArrayForEach(x, J(wa, "overrides")) { rb_value(b, x); rb_put(b, "<br>"); }
     rb_put(b, "</td><td>");
     cJSON_ArrayForEach(x, J(wb, "overrides")) { rb_value(b, x); rb_put(b, "<br>"); }
-    rb_put(b, "</td></tr>\n</table>\n<h3>libraries that differ</h3>\n<table>\n<tr><th>library</th><th>A</th><th>B</th></tr>\n");
-    int nl = pair_rows(b, J(pa, "libraries"), J(pb, "libraries"), 1);
-    rb_put(b, "</table>\n");
-    if (!nl) rb_put(b, "<p class=\"muted\">the same library versions</p>\n");
+    rb_put(b, "</td></tr>\n</table>\n<h3>libraries that differ</h3>\n");
+    rb libs = {0};
+    int nl = pair_rows(&libs, J(pa, "libraries"), J(pb, "libraries"), 1);
+    if (nl) {
+        rb_put(b, "<table>\n<tr><th>library</th><th>A</th><th>B</th></tr>\n");
+        rb_put(b, libs.p);
+        rb_put(b, "</table>\n");
+    } else rb_put(b, "<p class=\"muted\">the same library versions</p>\n");
+    b->oom |= libs.oom;
+    free(libs.p);
     rb_put(b, "<h2 id=\"stages\">Stages</h2>\n<table>\n<tr><th>stage</th><th>function</th><th>A</th><th>B</th>"
               "<th>parameters that differ (A &rarr; B)</th><th>metrics that changed</th><th>outputs whose hash changed</th></tr>\n");
     totals t = {0};

@@ -159,6 +159,7 @@ static const char kStyle[] =
     ".ran{background:#2e7d32}.cached{background:#1565c0}.failed{background:#c62828}.skipped,.not-run{background:#8a939c}\n"
     ".ok{background:#2e7d32}.cancelled{background:#c62828}\n"
     "tr.changed td{background:#fff6d6}tr.changed td:first-child{font-weight:600}.mark{color:#a15c00;font-weight:600}\n"
+    "img.figure[src^=\"data:image/png\"]{image-rendering:pixelated}\n"
     ".grid{display:flex;flex-wrap:wrap;gap:18px}figure{margin:0;max-width:100%}figure img{max-width:100%;height:auto;"
     "border:1px solid #e3e7eb;background:#fff}figcaption{font-size:12px;color:#4a545e;max-width:620px}\n"
     ".note{border:1px dashed #c9a227;padding:8px 10px;background:#fffbea;font-size:13px;max-width:620px}\n"

@@ -236,6 +236,7 @@ static void uv_map(figs *F, const cJSON *s) {
         h = (int)((unsigned)u[20] << 24 | (unsigned)u[21] << 16 | (unsigned)u[22] << 8 | u[23]);
     }
     if (w > 1100) h = (int)((double)h * 1100 / w), w = 1100;
+    if (w > 0 && w < 512) h = (int)((double)h * 512 / w), w = 512; /* small maps shown larger (pixelated) */
     add(F, id, "run", title, dupf("%s as the stage published it", strrchr(path, '/') + 1), "image/png",
         (unsigned char *)data, n, w, h);
 }
