@@ -330,6 +330,14 @@ static void engine(crate_ctx *c) {
 static void steps(crate_ctx *c, const cJSON *stages, cJSON *wfe) {
     const cJSON *s;
     int pos = 0;
+    size_t n = (size_t)cJSON_GetArraySize(stages), k = 0, at;
+    const cJSON **list = calloc(n ? n : 1, sizeof *list);
+    uf_strmap by_id;
+    if (!list || uf_strmap_init(&by_id, n) != 0) { free(list); cg_oom(c); return; }
+    cJSON_ArrayForEach(s, stages) {
+        if (cg_s(s, "id") && uf_strmap_put(&by_id, cg_s(s, "id"), k, NULL) < 0) cg_oom(c);
+        list[k++] = s;
+    }
     cJSON_ArrayForEach(s, stages) {
         const char *id = cg_s(s, "id"), *fn = cg_s(s, "stage");
         if (!id || !fn) continue;
@@ -341,15 +349,13 @@ static void steps(crate_ctx *c, const cJSON *stages, cJSON *wfe) {
         cg_str(c, st, "name", id);
         cJSON_AddNumberToObject(st, "position", pos++);
         cg_ref(c, st, "workExample", tid);
-        cg_refs(c, wfe, "step", sid, 0);
+        cg_refs(c, wfe, "step", sid, 1); /* stage ids are unique */
         const cJSON *in;
         cJSON_ArrayForEach(in, cJSON_GetObjectItemCaseSensitive(s, "inputs")) {
             const char *from = cg_s(in, "from"), *dot = from ? strchr(from, '.') : NULL;
-            const cJSON *up = NULL, *u;
-            cJSON_ArrayForEach(u, stages) {
-                const char *uid = cg_s(u, "id");
-                if (dot && uid && strlen(uid) == (size_t)(dot - from) && !strncmp(uid, from, (size_t)(dot - from))) up = u;
-            }
+            char uid[256];
+            snprintf(uid, sizeof uid, "%.*s", dot ? (int)(dot - from) : 0, dot ? from : "");
+            const cJSON *up = dot && uf_strmap_get(&by_id, uid, &at) ? list[at] : NULL;
             if (!up || !cg_s(up, "stage")) continue;
             char cid[700], src[700], dst[700];
             snprintf(cid, sizeof cid, "#connection/%s/%s", id, in->string);
@@ -361,6 +367,8 @@ static void steps(crate_ctx *c, const cJSON *stages, cJSON *wfe) {
             cg_refs(c, st, "connection", cid, 0);
         }
     }
+    uf_strmap_free(&by_id);
+    free(list);
 }
 
 /* ---- the build ---- */

@@ -78,7 +78,7 @@ static const char *wf_param(acts *A, char *id, size_t n, const char *kind, const
                                                    : "output '%s' of stage '%s', published in the results folder",
                  name, stage);
         cg_str(A->c, p, "description", text);
-        cg_refs(A->c, A->wfe, kind[0] == 'i' ? "input" : "output", id, 0);
+        cg_refs(A->c, A->wfe, kind[0] == 'i' ? "input" : "output", id, 1); /* just made */
     }
     return id;
 }
@@ -226,7 +226,7 @@ static void stage(acts *A, const cJSON *s) {
     cg_ref(c, ca, "object", aid);
     status(c, ca, ok, cg_s(s, "failure"));
     if (A->agent) cg_ref(c, ca, "agent", A->agent);
-    cg_refs(c, A->org, "object", cid, 0);
+    cg_refs(c, A->org, "object", cid, 1); /* one per stage id */
     if (failed) {
         size_t k = strlen(A->errors);
         if (k < sizeof A->errors)
