@@ -3,8 +3,9 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config clang git
       libyaml-dev libcjson-dev libssl-dev libsuitesparse-dev libcgal-dev libtiff-dev libmatio-dev
-      libcairo2-dev libpng-dev
-      python3-numpy python3-scipy python3-skimage)
+      libcairo2-dev libpng-dev libzip-dev
+      python3-numpy python3-scipy python3-skimage
+      python3-rdflib python3-pyld chromium)  # the crate's JSON-LD check and the report's browser test
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
