@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 
 #include <cjson/cJSON.h>
 
@@ -208,11 +209,69 @@ static void two_runs_compared_should_show_what_differs(void) {
     free(t);
 }
 
+/* the CLI's words for the three commands (the test CLI has no report kit) */
+static int cli(const char *args, char **out) {
+    char cmd[32768], path[4300];
+    th_path(path, sizeof path, g_fx.dir, "cli.out");
+    snprintf(cmd, sizeof cmd, "'%s/uf_test_cli' %s >'%s' 2>&1", getenv("UF_BINARY_DIR") ? getenv("UF_BINARY_DIR") : ".",
+             args, path);
+    int rc = system(cmd);
+    *out = th_read(path);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+static void the_commands_should_answer_on_the_command_line(void) {
+    fx *f = &g_fx;
+    char args[12800], *out = NULL;
+    snprintf(args, sizeof args, "cite '%s' --markdown", f->res);
+    CHECK_INT(cli(args, &out), 0);
+    uf_error err;
+    uf_error_clear(&err);
+    cJSON *prov = uf_crate_read_provenance(f->res, &err);
+    char path[4300], hex[65];
+    uf_hash h;
+    th_path(path, sizeof path, f->res, "provenance.json");
+    CHECK_OK(uf_hash_file(path, &h, &err), &err);
+    uf_hash_hex(&h, hex);
+    uf_registry reg;
+    uf_test_registry(&reg, 1);
+    char *md = uf_cite_text(prov, hex, &reg, 1);
+    CHECK_STR(out, md);
+    free(md), free(out);
+    cJSON_Delete(prov);
+    CHECK_INT(cli("cite", &out), 2);
+    CHECK(out && strstr(out, "unwrapflow: error: missing RESULTS\nsee 'unwrapflow cite --help'"));
+    free(out);
+    snprintf(args, sizeof args, "cite '%s/nowhere'", f->dir);
+    CHECK_INT(cli(args, &out), 2);
+    CHECK(out && strstr(out, "/nowhere' has no provenance.json: not a results folder of unwrapflow"));
+    free(out);
+    snprintf(args, sizeof args, "export-crate '%s'", f->res);
+    CHECK_INT(cli(args, &out), 2);
+    CHECK(out && strstr(out, "this program cannot write zip files"));
+    free(out);
+    snprintf(args, sizeof args, "report '%s' -o '%s/page.html'", f->res, f->dir);
+    CHECK_INT(cli(args, &out), 0);
+    CHECK(out && strstr(out, "wrote '") && strstr(out, "/page.html'"));
+    free(out);
+    snprintf(path, sizeof path, "%s/page.html", f->dir);
+    char *page = th_read(path);
+    CHECK(page && strstr(page, "<title>report_demo: unwrapflow report</title>"));
+    free(page);
+    CHECK_INT(cli("report --bogus x", &out), 2);
+    CHECK(out && strstr(out, "unknown option '--bogus'"));
+    free(out);
+    CHECK_INT(cli("help export-crate", &out), 0);
+    CHECK(out && strstr(out, "usage: unwrapflow export-crate RESULTS [--zip FILE]"));
+    free(out);
+}
+
 int main(void) {
     setup(&g_fx);
     UF_RUN(cite_should_say_what_ran_with_the_provenance_numbers);
     UF_RUN(report_should_show_each_stage_and_be_deterministic);
     UF_RUN(two_runs_compared_should_show_what_differs);
+    UF_RUN(the_commands_should_answer_on_the_command_line);
     th_remove_dir(g_fx.dir);
     return uf_test_done();
 }
