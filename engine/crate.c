@@ -155,7 +155,7 @@ static cJSON *workflow(crate_ctx *c, const cJSON *wf) {
         cJSON *e = cg_outside_file(c, p, cg_s(f, "sha256"), "workflow", rel_to_common(c, p));
         if (!e) return NULL;
         if (!main) main = e;
-        else cg_refs(c, main, "isBasedOn", cJSON_GetObjectItemCaseSensitive(e, "@id")->valuestring, 0);
+        else cg_refs(c, main, "isBasedOn", cg_id(e), 0);
     }
     if (!main) {
         cg_fail(c, UF_ERR(c->err, UF_EINVAL, NULL, "provenance.json names no workflow file"));
@@ -171,7 +171,7 @@ static cJSON *workflow(crate_ctx *c, const cJSON *wf) {
     cg_str(c, lang, "name", "unwrapflow workflow");
     cg_str(c, lang, "description", "YAML file listing stages named after u-Unwrap3D's functions, with their parameters "
                                    "and connections (unwrapflow's docs/workflow-format.md)");
-    cg_ref(c, c->root, "mainEntity", cJSON_GetObjectItemCaseSensitive(main, "@id")->valuestring);
+    cg_ref(c, c->root, "mainEntity", cg_id(main));
     return main;
 }
 
@@ -347,7 +347,8 @@ static void steps(crate_ctx *c, const cJSON *stages, cJSON *wfe) {
         snprintf(tid, sizeof tid, "#tool/%s", fn);
         cJSON *st = cg_entity(c, sid, "HowToStep", NULL);
         cg_str(c, st, "name", id);
-        cJSON_AddNumberToObject(st, "position", pos++);
+        if (st && !cJSON_AddNumberToObject(st, "position", pos)) cg_oom(c);
+        pos++;
         cg_ref(c, st, "workExample", tid);
         cg_refs(c, wfe, "step", sid, 1); /* stage ids are unique */
         const cJSON *in;
@@ -406,12 +407,11 @@ int uf_crate_build(const cJSON *prov, const uf_crate_opts *o, uf_crate *out, uf_
         c.graph = NULL;
     }
     char *text = ctx ? cJSON_Print(doc) : NULL;
-    if (!c.rc && text) {
+    if (!c.rc && text) { /* with the final newline */
         size_t n = strlen(text);
-        out->json = realloc(text, n + 2);
-        if (out->json) memcpy(out->json + n, "\n", 2);
-        else free(text);
-    } else free(text);
+        if ((out->json = malloc(n + 2))) memcpy(out->json, text, n), memcpy(out->json + n, "\n", 2);
+    }
+    free(text);
     if (!c.rc && !out->json) cg_oom(&c);
     cJSON_Delete(doc);
     cJSON_Delete(c.graph);

@@ -26,7 +26,7 @@ typedef struct acts {
     char errors[1024];         /* the workflow run's error text */
 } acts;
 
-static const char *id_of(const cJSON *e) { return cJSON_GetObjectItemCaseSensitive(e, "@id")->valuestring; }
+static const char *id_of(const cJSON *e) { return cg_id(e); }
 
 /* A parameter or metric value: scalars and flat lists as they are, anything nested (which
  * JSON-LD would flatten) as its JSON text; null gives no value. */

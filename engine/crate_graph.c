@@ -30,34 +30,36 @@ cJSON *cg_find(crate_ctx *c, const char *id) {
 }
 
 cJSON *cg_entity(crate_ctx *c, const char *id, const char *type, int *created) {
-    static cJSON *scratch; /* never written to the crate: a failed build returns no text */
     if (created) *created = 0;
     cJSON *e = cg_find(c, id);
-    if (e) return e;
+    if (e || c->rc) return e;
     if (c->n == c->cap) {
         size_t cap = c->cap ? 2 * c->cap : 256;
         cJSON **ne = realloc(c->ents, cap * sizeof *ne);
-        if (!ne) goto oom;
+        if (!ne) { cg_oom(c); return NULL; }
         c->ents = ne, c->cap = cap;
     }
     e = cJSON_CreateObject();
     cJSON *idv = e ? cJSON_AddStringToObject(e, "@id", id) : NULL;
     if (!idv || (type && !cJSON_AddStringToObject(e, "@type", type)) || !cJSON_AddItemToArray(c->graph, e)) {
         cJSON_Delete(e);
-        goto oom;
+        cg_oom(c);
+        return NULL;
     }
     c->ents[c->n] = e;
-    if (uf_strmap_put(&c->ids, idv->valuestring, c->n, NULL) < 0) goto oom;
+    if (uf_strmap_put(&c->ids, idv->valuestring, c->n, NULL) < 0) { cg_oom(c); return NULL; }
     c->n++;
     if (created) *created = 1;
     return e;
-oom:
-    cg_oom(c);
-    if (!scratch) scratch = cJSON_CreateObject(); /* only reached out of memory */
-    return scratch ? scratch : cJSON_CreateNull();
+}
+
+const char *cg_id(const cJSON *e) {
+    const cJSON *id = e ? cJSON_GetObjectItemCaseSensitive(e, "@id") : NULL;
+    return cJSON_IsString(id) ? id->valuestring : "";
 }
 
 static void put(crate_ctx *c, cJSON *e, const char *key, cJSON *v) {
+    if (!e) { cJSON_Delete(v); return; } /* out of memory already (c->rc says so) */
     if (!v) { cg_oom(c); return; }
     if (cJSON_GetObjectItemCaseSensitive(e, key)) cJSON_ReplaceItemInObjectCaseSensitive(e, key, v);
     else if (!cJSON_AddItemToObject(e, key, v)) { cJSON_Delete(v); cg_oom(c); }
@@ -80,6 +82,7 @@ static cJSON *ref(const char *id) {
 void cg_ref(crate_ctx *c, cJSON *e, const char *key, const char *id) { put(c, e, key, ref(id)); }
 
 void cg_refs(crate_ctx *c, cJSON *e, const char *key, const char *id, int unique) {
+    if (!e) return;
     cJSON *a = cJSON_GetObjectItemCaseSensitive(e, key);
     if (!a) {
         if (!(a = cJSON_AddArrayToObject(e, key))) { cg_oom(c); return; }
@@ -202,7 +205,7 @@ cJSON *cg_result_file(crate_ctx *c, const char *published) {
     int made;
     cJSON *e = cg_entity(c, id, "File", &made);
     free(id);
-    if (!made) return e;
+    if (!e || !made) return e;
     const char *slash = strrchr(rel, '/');
     cg_str(c, e, "name", slash ? slash + 1 : rel);
     uf_hash h;
@@ -210,7 +213,7 @@ cJSON *cg_result_file(crate_ctx *c, const char *published) {
         if (!c->rc) cg_oom(c);
         return NULL;
     }
-    cg_refs(c, c->root, "hasPart", cJSON_GetObjectItemCaseSensitive(e, "@id")->valuestring, 1);
+    cg_refs(c, c->root, "hasPart", cg_id(e), 1);
     return add_member(c, rel, path, NULL, 0) ? NULL : e;
 }
 
@@ -238,6 +241,7 @@ cJSON *cg_outside_file(crate_ctx *c, const char *abs, const char *hex, const cha
     char *id = c->o->packed ? cg_uri_path(rel) : strdup(uri);
     if (!id) { free(uri); cg_oom(c); return NULL; }
     e = cg_entity(c, id, "File", NULL);
+    if (!e) { free(id), free(uri); return NULL; }
     const char *slash = strrchr(abs, '/');
     cg_str(c, e, "name", slash ? slash + 1 : abs);
     uf_hash h, want;
@@ -267,8 +271,9 @@ cJSON *cg_trace_file(crate_ctx *c, const char *rel) {
     struct stat sb;
     if (uf_fs_join_buf(path, sizeof path, c->o->results_dir, rel) != 0 || stat(path, &sb) != 0) return NULL;
     cJSON *e = cg_entity(c, rel, "File", NULL);
-    cg_str(c, e, "name", rel);
     uf_hash h;
+    if (!e) return NULL;
+    cg_str(c, e, "name", rel);
     if (describe(c, e, path, rel, &h)) return NULL;
     cg_refs(c, c->root, "hasPart", rel, 0);
     return add_member(c, rel, path, NULL, 0) ? NULL : e;
@@ -276,6 +281,7 @@ cJSON *cg_trace_file(crate_ctx *c, const char *rel) {
 
 cJSON *cg_memory_file(crate_ctx *c, const char *rel, const char *data, size_t n) {
     cJSON *e = cg_entity(c, rel, "File", NULL);
+    if (!e) return NULL;
     uf_hash h;
     char hex[65], size[32];
     uf_hash_bytes(data, n, &h);

@@ -31,8 +31,11 @@ typedef struct crate_ctx {
 /* The entity with this @id, or NULL. */
 struct cJSON *cg_find(crate_ctx *c, const char *id);
 /* The entity with this @id, made with @type `type` when new (*created = 1 then; created may
- * be NULL).  Never NULL: out of memory sets c->rc and returns a scratch object. */
+ * be NULL).  NULL (c->rc set) when out of memory: the setters below do nothing on NULL, so
+ * a build runs on to its end and returns the error. */
 struct cJSON *cg_entity(crate_ctx *c, const char *id, const char *type, int *created);
+/* Its @id ("" for NULL). */
+const char *cg_id(const struct cJSON *e);
 /* @type as a list. */
 void cg_types(crate_ctx *c, struct cJSON *e, const char *const *types, size_t n);
 /* e[key] = string (replacing any earlier value). */

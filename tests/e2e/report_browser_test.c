@@ -107,6 +107,15 @@ static void cite_should_name_the_stages(void) {
     free(t);
 }
 
+static void report_should_be_the_same_bytes_in_another_process(void) {
+    char args[8192], cmd[32768];
+    /* in the results folder, so its links are relative as run --report made them */
+    snprintf(args, sizeof args, "report '%s' -o '%s/again.html'", g_res, g_res);
+    CHECK_INT(unwrapflow(args, "again.log"), 0);
+    snprintf(cmd, sizeof cmd, "cmp -s '%s/report.html' '%s/again.html' && rm '%s/again.html'", g_res, g_res, g_res);
+    CHECK_INT(sh(cmd), 0); /* the figures too: cairo's surface numbers are renumbered */
+}
+
 /* chromium with the flags of a test: headless, no sandbox (containers), no network of its
  * own, a fresh profile */
 static void chromium(char *out, size_t n, const char *profile, const char *extra, const char *url, const char *log) {
@@ -212,6 +221,7 @@ int main(void) {
     UF_RUN(runs_should_write_a_crate_that_meets_the_profiles);
     UF_RUN(export_should_pack_a_crate_that_meets_the_profiles);
     UF_RUN(cite_should_name_the_stages);
+    UF_RUN(report_should_be_the_same_bytes_in_another_process);
     UF_RUN(report_should_load_in_a_browser_with_every_figure_drawn);
     char cmd[2048];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
