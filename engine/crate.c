@@ -287,8 +287,8 @@ static void tool(crate_ctx *c, const cJSON *s, cJSON *wfe) {
     cg_ref(c, t, "isPartOf", "#unwrapflow");
     const uf_stage *def = c->o->reg && fn ? uf_registry_stage(c->o->reg, fn) : NULL;
     char text[600];
-    snprintf(text, sizeof text, "%s%sa stage of unwrapflow, named after the u-Unwrap3D function it reproduces "
-             "(version %s of the stage)", def && def->summary ? def->summary : "", def && def->summary ? "; " : "", v);
+    snprintf(text, sizeof text, "%s%sa stage of unwrapflow (version %s of the stage)", def && def->summary ? def->summary : "",
+             def && def->summary ? "; " : "", v);
     cg_str(c, t, "description", text);
     if (def) port_params(c, t, tid, "in", def->inputs);
     schema_params(c, t, tid, def ? uf_registry_schema(c->o->reg, fn) : NULL, cJSON_GetObjectItemCaseSensitive(s, "params"));
