@@ -12,3 +12,7 @@ add_test(NAME layout_test COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -P 
 # the standing corpus of bad inputs (tests/data/bad/README.md), through the real CLI
 uf_add_test(bad_inputs_test SOURCES tests/e2e/bad_inputs_test.c LIBS uf_base)
 add_dependencies(bad_inputs_test unwrapflow)
+# the report, the crate and export-crate of a real run, the report in headless chromium
+# (tests/e2e/report_browser_test.c; its screenshots stay in the build folder)
+uf_add_test(report_browser_test SOURCES tests/e2e/report_browser_test.c LIBS uf_engine)
+add_dependencies(report_browser_test unwrapflow)

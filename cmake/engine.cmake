@@ -8,8 +8,13 @@ uf_add_library(uf_engine
     engine/cache_fsck.c
     engine/cache_gc.c
     engine/cache_tmp.c
+    engine/cite.c
     engine/cli.c
+    engine/cli_results.c
     engine/clock.c
+    engine/crate.c
+    engine/crate_actions.c
+    engine/crate_graph.c
     engine/exec.c
     engine/exec_child.c
     engine/exec_results.c
@@ -27,6 +32,9 @@ uf_add_library(uf_engine
     engine/provenance.c
     engine/publish.c
     engine/registry.c
+    engine/report.c
+    engine/report_compare.c
+    engine/report_html.c
     engine/run.c
     engine/schema.c
     engine/spell.c
@@ -34,6 +42,7 @@ uf_add_library(uf_engine
     engine/strmap.c
     engine/vars.c
     engine/versions.c
+    engine/wf_metadata.c
     engine/wf_stage.c
     engine/workflow.c
     engine/yaml_doc.c
@@ -54,6 +63,7 @@ uf_add_test(schema_test SOURCES tests/engine/schema_test.c tests/engine/workflow
 uf_add_test(graph_test SOURCES tests/engine/graph_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(workflow_test SOURCES tests/engine/workflow_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(hostile_load_test SOURCES tests/engine/hostile_load_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
+uf_add_test(wf_metadata_test SOURCES tests/engine/wf_metadata_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(cache_test SOURCES tests/engine/cache_test.c tests/engine/cache_fixture.c LIBS uf_engine)
 uf_add_test(cache_gc_test SOURCES tests/engine/cache_gc_test.c tests/engine/cache_fixture.c LIBS uf_engine)
 # engine run tests (helper "run"): the test-only registry, a CLI binary on it, and the tests
@@ -70,7 +80,10 @@ uf_add_test(planstate_test SOURCES tests/engine/planstate_test.c LIBS uf_test_st
 uf_add_test(heap_test SOURCES tests/engine/heap_test.c LIBS uf_engine)
 uf_add_test(prefetch_test SOURCES tests/engine/prefetch_test.c LIBS uf_test_stages)
 uf_add_test(provenance_test SOURCES tests/engine/provenance_test.c LIBS uf_test_stages)
+uf_add_test(crate_test SOURCES tests/engine/crate_test.c LIBS uf_test_stages)
+uf_add_test(report_test SOURCES tests/engine/report_test.c LIBS uf_test_stages)
 uf_add_test(yaml_memo_test SOURCES tests/engine/yaml_memo_test.c LIBS uf_test_stages)
 add_dependencies(cli_test uf_test_cli)
 uf_add_test(hostile_run_test SOURCES tests/engine/hostile_run_test.c LIBS uf_test_stages)
 add_dependencies(hostile_run_test uf_test_cli)
+add_dependencies(report_test uf_test_cli)
