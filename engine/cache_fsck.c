@@ -65,24 +65,24 @@ static int is_hex(const char *s, size_t n) {
 
 /* objects/sha256/<2 hex>/<62 hex> */
 static int check_objects(fsck *f) {
-    char top[UF_CACHE_PATH], sub[UF_CACHE_PATH + 8], path[UF_CACHE_PATH + 300], hex[65], rel[100];
+    char top[UF_CACHE_PATH], sub[UF_CACHE_PATH + 264], path[UF_CACHE_PATH + 528], hex[65], rel[100];
     snprintf(top, sizeof top, "%s/objects/sha256", f->c->dir);
     DIR *d = opendir(top);
     struct dirent *e;
     while (d && (e = readdir(d)) != NULL) {
         if (strlen(e->d_name) != 2 || !is_hex(e->d_name, 2)) continue;
-        snprintf(sub, sizeof sub, "%s/%s", top, e->d_name);
+        snprintf(sub, sizeof sub, "%s/%.2s", top, e->d_name);
         DIR *s = opendir(sub);
         struct dirent *o;
         while (s && (o = readdir(s)) != NULL) {
             if (o->d_name[0] == '.') continue;
             snprintf(path, sizeof path, "%s/%s", sub, o->d_name);
-            snprintf(rel, sizeof rel, "objects/sha256/%s/%.70s", e->d_name, o->d_name);
+            snprintf(rel, sizeof rel, "objects/sha256/%.2s/%.70s", e->d_name, o->d_name);
             if (strlen(o->d_name) != 62 || !is_hex(o->d_name, 62)) {
                 problem(f, NULL, "'%s' is not an object name (left alone)", rel);
                 continue;
             }
-            snprintf(hex, sizeof hex, "%s%s", e->d_name, o->d_name);
+            snprintf(hex, sizeof hex, "%.2s%.62s", e->d_name, o->d_name);
             uf_hash h;
             uf_error ve;
             uf_error_clear(&ve);

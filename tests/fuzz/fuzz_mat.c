@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "stages/core/io/mat_io.h"
+#include "stages/core/io/record_json.h"
 #include "tests/fuzz/fuzz_file.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
