@@ -3,6 +3,7 @@
  * texts, and the mapping from errors to exit statuses. */
 #include "engine/cli.h"
 
+#include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -125,67 +126,123 @@ static void opts_free(opts *o) {
 /* Which options a command takes. */
 enum { O_WF = 1, O_RUN = 2, O_LOAD = 4, O_CACHE = 8, O_TARGET = 16, O_FORMAT = 32, O_GC = 64, O_STAGE = 128, O_FSCK = 256 };
 
+/* The long options, each with the commands (O_ flags) that take it; getopt_long sees only
+ * those of the command at hand, so another command's option is "unknown" there. */
+enum { OPT_SET = 256, OPT_VAR, OPT_TARGET, OPT_FORCE, OPT_FORCE_ALL, OPT_DRY_RUN, OPT_EXPLAIN, OPT_REPORT, OPT_CACHE,
+       OPT_RESULTS, OPT_FORMAT, OPT_KEEP_DAYS, OPT_REPAIR };
+static const struct { struct option opt; unsigned want; } kOptions[] = {
+    {{"help", no_argument, NULL, 'h'}, ~0u},
+    {{"set", required_argument, NULL, OPT_SET}, O_LOAD},
+    {{"var", required_argument, NULL, OPT_VAR}, O_LOAD},
+    {{"target", required_argument, NULL, OPT_TARGET}, O_TARGET},
+    {{"cache", required_argument, NULL, OPT_CACHE}, O_CACHE | O_GC | O_FSCK},
+    {{"results", required_argument, NULL, OPT_RESULTS}, O_CACHE},
+    {{"format", required_argument, NULL, OPT_FORMAT}, O_FORMAT},
+    {{"force", required_argument, NULL, OPT_FORCE}, O_RUN},
+    {{"force-all", no_argument, NULL, OPT_FORCE_ALL}, O_RUN},
+    {{"dry-run", no_argument, NULL, OPT_DRY_RUN}, O_RUN},
+    {{"explain", no_argument, NULL, OPT_EXPLAIN}, O_RUN},
+    {{"report", no_argument, NULL, OPT_REPORT}, O_RUN},
+    {{"jobs", required_argument, NULL, 'j'}, O_RUN},
+    {{"keep-days", required_argument, NULL, OPT_KEEP_DAYS}, O_GC},
+    {{"repair", no_argument, NULL, OPT_REPAIR}, O_FSCK},
+};
+enum { N_OPTIONS = sizeof kOptions / sizeof kOptions[0] };
+
+/* The option getopt_long stopped at, as the user wrote it ("--cache=x" → "--cache"). */
+static const char *option_name(char **argv, int at, char *buf, size_t n) {
+    const char *a = argv[at];
+    const char *eq = strncmp(a, "--", 2) == 0 ? strchr(a, '=') : NULL;
+    snprintf(buf, n, "%.*s", eq ? (int)(eq - a) : (int)strlen(a), a);
+    return buf;
+}
+
+/* "unknown option", or "ambiguous" for a prefix of several, with the closest name. */
+static int unknown_option(const char *given, const struct option *longs, const char *cmd) {
+    const char *names[N_OPTIONS + 1], *match[N_OPTIONS];
+    size_t n = 0, nm = 0, len = strlen(given) > 2 ? strlen(given) - 2 : 0;
+    for (; longs[n].name; n++)
+        if (!strncmp(given, "--", 2) && len && !strncmp(longs[n].name, given + 2, len)) match[nm++] = longs[n].name;
+    for (size_t i = 0; i < n; i++) names[i] = longs[i].name;
+    fprintf(stderr, "unwrapflow: error: ");
+    if (nm > 1) {
+        fprintf(stderr, "option '%s' is ambiguous:", given);
+        for (size_t i = 0; i < nm; i++) fprintf(stderr, "%s --%s", i ? "," : "", match[i]);
+        fprintf(stderr, "\n");
+    } else {
+        fprintf(stderr, "unknown option '%s'\n", given);
+        const char *close = !strncmp(given, "--", 2) && given[2] ? uf_spell_closest(given + 2, names, n) : NULL;
+        if (close) fprintf(stderr, "  note: did you mean '--%s'?\n", close);
+    }
+    fprintf(stderr, "see 'unwrapflow %s --help'\n", cmd);
+    return EXIT_USAGE;
+}
+
 static int parse(int argc, char **argv, int first, const char *cmd, unsigned allowed, opts *o) {
     memset(o, 0, sizeof *o);
     o->jobs = 1;
     o->keep_days = 30;
-    for (int i = first; i < argc; i++) {
-        const char *a = argv[i], *val = NULL;
-        char name[64];
-        const char *eq = strncmp(a, "--", 2) == 0 ? strchr(a, '=') : NULL;
-        if (eq && (size_t)(eq - a) < sizeof name) {
-            memcpy(name, a, (size_t)(eq - a));
-            name[eq - a] = '\0';
-            val = eq + 1;
-        } else {
-            snprintf(name, sizeof name, "%s", a);
+    struct option longs[N_OPTIONS + 1];
+    size_t nl = 0;
+    for (size_t i = 0; i < N_OPTIONS; i++)
+        if ((kOptions[i].want & allowed) || kOptions[i].opt.val == 'h') longs[nl++] = kOptions[i].opt;
+    memset(&longs[nl], 0, sizeof longs[nl]);
+    /* "-": operands in order (argv is not permuted: the provenance records it as given);
+     * ":": a missing value is reported here, not by getopt */
+    const char *shorts = allowed & O_RUN ? "-:hj:" : "-:h";
+    char **av = argv + first - 1; /* getopt skips av[0] */
+    int ac = argc - first + 1, c;
+    optind = 0; /* a full re-initialisation (GNU): the CLI may be called more than once */
+    opterr = 0;
+    char name[64];
+    while ((c = getopt_long(ac, av, shorts, longs, NULL)) != -1) {
+        const char *val = optarg;
+        switch (c) {
+        case 'h': o->help = 1; break;
+        case OPT_SET: if (push(&o->sets, &o->n_sets, val)) return EXIT_USAGE; break;
+        case OPT_VAR: if (push(&o->vars, &o->n_vars, val)) return EXIT_USAGE; break;
+        case OPT_TARGET: if (push(&o->targets, &o->n_targets, val)) return EXIT_USAGE; break;
+        case OPT_FORCE: if (push(&o->forces, &o->n_forces, val)) return EXIT_USAGE; break;
+        case OPT_FORCE_ALL: o->force_all = 1; break;
+        case OPT_DRY_RUN: o->dry_run = 1; break;
+        case OPT_EXPLAIN: o->explain = 1; break;
+        case OPT_REPORT: o->report = 1; break;
+        case OPT_CACHE: o->cache = val; break;
+        case OPT_RESULTS: o->results = val; break;
+        case OPT_FORMAT: o->format = val; break;
+        case OPT_REPAIR: o->repair = 1; break;
+        case 'j': {
+            char *end;
+            long j = strtol(val, &end, 10);
+            if (!val[0] || *end || j < 1 || j > 1024) return usage_error("-j needs a number of jobs from 1 to 1024, not '%s'", val, cmd);
+            o->jobs = (int)j;
+            break;
         }
-#define WANT(flag) (allowed & (flag))
-#define VALUE()                                                                       \
-    do {                                                                              \
-        if (!val) {                                                                   \
-            if (i + 1 >= argc) return usage_error("option '%s' needs a value", name, cmd); \
-            val = argv[++i];                                                          \
-        }                                                                             \
-    } while (0)
-        if (!strcmp(name, "--help") || !strcmp(name, "-h")) { o->help = 1; continue; }
-        if (WANT(O_LOAD) && !strcmp(name, "--set")) { VALUE(); if (push(&o->sets, &o->n_sets, val)) return EXIT_USAGE; continue; }
-        if (WANT(O_LOAD) && !strcmp(name, "--var")) { VALUE(); if (push(&o->vars, &o->n_vars, val)) return EXIT_USAGE; continue; }
-        if (WANT(O_TARGET) && !strcmp(name, "--target")) { VALUE(); if (push(&o->targets, &o->n_targets, val)) return EXIT_USAGE; continue; }
-        if (WANT(O_CACHE) && !strcmp(name, "--cache")) { VALUE(); o->cache = val; continue; }
-        if (WANT(O_CACHE) && !strcmp(name, "--results")) { VALUE(); o->results = val; continue; }
-        if (WANT(O_FORMAT) && !strcmp(name, "--format")) { VALUE(); o->format = val; continue; }
-        if (WANT(O_RUN)) {
-            if (!strcmp(name, "--force")) { VALUE(); if (push(&o->forces, &o->n_forces, val)) return EXIT_USAGE; continue; }
-            if (!strcmp(name, "--force-all")) { o->force_all = 1; continue; }
-            if (!strcmp(name, "--dry-run")) { o->dry_run = 1; continue; }
-            if (!strcmp(name, "--explain")) { o->explain = 1; continue; }
-            if (!strcmp(name, "--report")) { o->report = 1; continue; }
-            if (!strcmp(name, "-j") || !strcmp(name, "--jobs") || (!strncmp(a, "-j", 2) && a[2] >= '0' && a[2] <= '9')) {
-                if (a[1] == 'j' && a[2]) val = a + 2;
-                VALUE();
-                char *end;
-                long j = strtol(val, &end, 10);
-                if (*end || j < 1 || j > 1024) return usage_error("-j needs a number of jobs from 1 to 1024, not '%s'", val, cmd);
-                o->jobs = (int)j;
-                continue;
-            }
-        }
-        if (WANT(O_GC) && !strcmp(name, "--keep-days")) {
-            VALUE();
+        case OPT_KEEP_DAYS: {
             char *end;
             double d = strtod(val, &end);
-            if (*end || !(d >= 0)) return usage_error("--keep-days needs a number of days ≥ 0, not '%s'", val, cmd);
+            if (!val[0] || *end || !(d >= 0)) return usage_error("--keep-days needs a number of days ≥ 0, not '%s'", val, cmd);
             o->keep_days = d;
-            continue;
+            break;
         }
-        if ((WANT(O_GC) || WANT(O_FSCK)) && !strcmp(name, "--cache")) { VALUE(); o->cache = val; continue; }
-        if (WANT(O_FSCK) && !strcmp(name, "--repair")) { o->repair = 1; continue; }
-        if (a[0] == '-' && a[1]) return usage_error("unknown option '%s'", a, cmd);
-        if ((WANT(O_WF) || WANT(O_STAGE)) && !o->positional) { o->positional = a; continue; }
-        return usage_error("unexpected argument '%s'", a, cmd);
-#undef WANT
-#undef VALUE
+        case 1: /* an operand */
+            if ((allowed & (O_WF | O_STAGE)) && !o->positional) { o->positional = val; break; }
+            return usage_error("unexpected argument '%s'", val, cmd);
+        case ':':
+            return usage_error("option '%s' needs a value", option_name(av, optind - 1, name, sizeof name), cmd);
+        default: /* '?': unknown, ambiguous, or a value given to a flag */
+            if (optopt && optopt < 256 && strncmp(av[optind - 1], "--", 2) != 0) {
+                snprintf(name, sizeof name, "-%c", optopt);
+                return usage_error("unknown option '%s'", name, cmd);
+            }
+            if (optopt >= 256 && strchr(av[optind - 1], '='))
+                return usage_error("option '%s' takes no value", option_name(av, optind - 1, name, sizeof name), cmd);
+            return unknown_option(option_name(av, optind - 1, name, sizeof name), longs, cmd);
+        }
+    }
+    for (int i = optind; i < ac; i++) { /* operands after "--" */
+        if ((allowed & (O_WF | O_STAGE)) && !o->positional) o->positional = av[i];
+        else return usage_error("unexpected argument '%s'", av[i], cmd);
     }
     if (!o->help && (allowed & (O_WF | O_STAGE)) && !o->positional)
         return usage_error("%s", allowed & O_WF ? "missing WORKFLOW" : "missing STAGE", cmd);

@@ -2,6 +2,7 @@
  * `export-crate` (the CLI's other commands are engine/cli.c). */
 #include "engine/cli_results.h"
 
+#include <getopt.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,24 +34,38 @@ static int usage(const char *cmd, const char *fmt, const char *a) {
     return EXIT_USAGE;
 }
 
-/* The positional arguments (up to max) and the value of one option (`opt`, with a value;
- * `flag` without); -1 when parsed, else the exit status; *help set for --help. */
+/* The positional arguments (up to max) and the value of one option (`opt`, with a value,
+ * "-o" or "--zip"; `flag` without, "--markdown"); -1 when parsed, else the exit status;
+ * *help set for --help.  Parsed with getopt_long, as engine/cli.c's options. */
 static int args(int argc, char **argv, const char *cmd, const char **pos, int max, int *npos, const char *opt,
                 const char **optval, const char *flag, int *flagval, int *help) {
     *npos = 0;
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { *help = 1; continue; }
-        if (opt && !strcmp(a, opt)) {
-            if (i + 1 >= argc) return usage(cmd, "option '%s' needs a value", a);
-            *optval = argv[++i];
-            continue;
-        }
-        if (opt && !strncmp(a, opt, strlen(opt)) && a[strlen(opt)] == '=') { *optval = a + strlen(opt) + 1; continue; }
-        if (flag && !strcmp(a, flag)) { *flagval = 1; continue; }
-        if (a[0] == '-' && a[1]) return usage(cmd, "unknown option '%s'", a);
-        if (*npos == max) return usage(cmd, "unexpected argument '%s'", a);
-        pos[(*npos)++] = a;
+    struct option longs[4] = {{"help", no_argument, NULL, 'h'}};
+    int nl = 1;
+    char shorts[8] = "-:h";
+    if (opt && opt[1] != '-') { shorts[3] = opt[1], shorts[4] = ':', shorts[5] = '\0'; }
+    else if (opt) longs[nl++] = (struct option){opt + 2, required_argument, NULL, 'O'};
+    if (flag) longs[nl++] = (struct option){flag + 2, no_argument, NULL, 'F'};
+    char **av = argv + 1; /* the command is av[0], which getopt skips */
+    int ac = argc - 1, c;
+    optind = 0;
+    opterr = 0;
+    while ((c = getopt_long(ac, av, shorts, longs, NULL)) != -1) {
+        if (c == 'h') *help = 1;
+        else if (c == 'F') *flagval = 1;
+        else if (c == 'O' || (opt && c == opt[1] && opt[1] != '-')) *optval = optarg;
+        else if (c == 1 && *npos < max) pos[(*npos)++] = optarg;
+        else if (c == 1) return usage(cmd, "unexpected argument '%s'", optarg);
+        else if (c == ':') return usage(cmd, "option '%s' needs a value", opt ? opt : av[optind - 1]);
+        else if (optopt && optopt < 256 && strncmp(av[optind - 1], "--", 2) != 0) {
+            char name[3] = {'-', (char)optopt, '\0'};
+            return usage(cmd, "unknown option '%s'", name);
+        } else if (optopt == 'F') return usage(cmd, "option '%s' takes no value", flag);
+        else return usage(cmd, "unknown option '%s'", av[optind - 1]);
+    }
+    for (int i = optind; i < ac; i++) { /* operands after "--" */
+        if (*npos == max) return usage(cmd, "unexpected argument '%s'", av[i]);
+        pos[(*npos)++] = av[i];
     }
     if (!*help && *npos == 0) return usage(cmd, "%s", "missing RESULTS");
     return -1;

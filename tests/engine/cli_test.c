@@ -433,6 +433,47 @@ static void gc_removes_what_no_recent_run_used_and_keeps_the_newest_run(void) {
     cleanup(dir);
 }
 
+/* getopt_long's conventions: --opt=value and -jN, "--" before operands, a prefix of one
+ * option, and clear words for an ambiguous prefix, a value given to a flag, a near miss. */
+static void options_follow_getopt_long_conventions(void) {
+    char wf[4200];
+    char *dir = fixture(kChain, wf, sizeof wf), *out = NULL, *err = NULL;
+    CHECK_INT(cli(dir, (const char *[]){"run", "--jobs=2", "--explain", "--", wf, NULL}, NULL, &err), 0);
+    CHECK(has(err, "  ran     a (t_count) in "));
+    free(err);
+    CHECK_INT(cli(dir, (const char *[]){"status", wf, "--targ=b", NULL}, &out, NULL), 0);
+    CHECK(has(out, "up to date  b (t_count)") && !strstr(out, " d (t_count)"));
+    free(out);
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "--forc", "a", NULL}, NULL, &err), 2);
+    CHECK(has(err, "unwrapflow: error: option '--forc' is ambiguous: --force, --force-all"));
+    free(err);
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "--dry-run=yes", NULL}, NULL, &err), 2);
+    CHECK(has(err, "unwrapflow: error: option '--dry-run' takes no value"));
+    free(err);
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "--targt", "a", NULL}, NULL, &err), 2);
+    CHECK(has(err, "unknown option '--targt'") && has(err, "did you mean '--target'?"));
+    free(err);
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "-j", NULL}, NULL, &err), 2);
+    CHECK(has(err, "unwrapflow: error: option '-j' needs a value"));
+    free(err);
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "-j0", NULL}, NULL, &err), 2);
+    CHECK(has(err, "-j needs a number of jobs from 1 to 1024, not '0'"));
+    free(err);
+    CHECK_INT(cli(dir, (const char *[]){"run", "--", wf, "extra", NULL}, NULL, &err), 2);
+    CHECK(has(err, "unwrapflow: error: unexpected argument 'extra'"));
+    free(err);
+    CHECK_INT(cli(dir, (const char *[]){"status", wf, "--force", "a", NULL}, NULL, &err), 2);
+    CHECK(has(err, "unknown option '--force'") && has(err, "see 'unwrapflow status --help'"));
+    free(err);
+    CHECK_INT(cli(dir, (const char *[]){"gc", "--cache", NULL}, NULL, &err), 2);
+    CHECK(has(err, "option '--cache' needs a value"));
+    free(err);
+    CHECK_INT(cli(dir, (const char *[]){"cite", "res", "--markdown=1", NULL}, NULL, &err), 2);
+    CHECK(has(err, "option '--markdown' takes no value"));
+    free(err);
+    cleanup(dir);
+}
+
 int main(void) {
     const char *bin = getenv("UF_BINARY_DIR");
     snprintf(g_cli, sizeof g_cli, "%s/uf_test_cli", bin ? bin : ".");
@@ -442,6 +483,7 @@ int main(void) {
     }
     UF_RUN(exit_status_is_0_on_success_1_on_a_failed_stage_2_on_usage_or_workflow_errors);
     UF_RUN(help_stages_schema_version_and_dag_print_what_they_should);
+    UF_RUN(options_follow_getopt_long_conventions);
     UF_RUN(kill_9_of_the_engine_leaves_a_consistent_cache_and_the_next_run_resumes);
     UF_RUN(two_concurrent_runs_on_one_cache_compute_each_key_once);
     UF_RUN(j2_gives_byte_identical_results_to_j1_and_runs_independent_stages_at_once);
