@@ -25,6 +25,8 @@ uf_add_library(uf_engine
     engine/heap.c
     engine/lexpath.c
     engine/owners.c
+    engine/published.c
+    engine/show.c
     engine/plan.c
     engine/planstate.c
     engine/prefetch.c
@@ -81,6 +83,7 @@ uf_add_test(heap_test SOURCES tests/engine/heap_test.c LIBS uf_engine)
 uf_add_test(prefetch_test SOURCES tests/engine/prefetch_test.c LIBS uf_test_stages)
 uf_add_test(provenance_test SOURCES tests/engine/provenance_test.c LIBS uf_test_stages)
 uf_add_test(crate_test SOURCES tests/engine/crate_test.c LIBS uf_test_stages)
+uf_add_test(published_test SOURCES tests/engine/published_test.c LIBS uf_test_stages)
 uf_add_test(report_test SOURCES tests/engine/report_test.c LIBS uf_test_stages)
 uf_add_test(yaml_memo_test SOURCES tests/engine/yaml_memo_test.c LIBS uf_test_stages)
 add_dependencies(cli_test uf_test_cli)

@@ -1,4 +1,4 @@
-/* engine/cli.c: `unwrapflow` commands — run, status, dag, validate, stages, schema, gc, fsck;
+/* engine/cli.c: `unwrapflow` commands — run, status, show, dag, validate, stages, schema, gc, fsck;
  * cite, report and export-crate are in engine/cli_results.c — their options and help
  * texts, and the mapping from errors to exit statuses. */
 #include "engine/cli.h"
@@ -37,9 +37,20 @@ static const struct { const char *name, *usage, *help; } kCommands[] = {
      "  --explain                print why each stage runs\n"
      "  --cache DIR              cache folder (default $UNWRAPFLOW_CACHE or .unwrapflow next to the workflow)\n"
      "  --results DIR            results folder (default the workflow's `results:`)\n"
-     "  --report                 also write RESULTS/report.html (see 'unwrapflow report')\n"},
+     "  --report                 also write RESULTS/report.html (see 'unwrapflow report')\n"
+     "  --publish-all            also publish the outputs the workflow does not list, into\n"
+     "                           RESULTS/debug/STAGE/PORT.EXT (else they stay in the cache: see 'show')\n"
+     "  --overwrite              replace published files changed by hand since they were published\n"
+     "                           (without it they are kept and the run fails; with it each is first\n"
+     "                           moved to RESULTS/replaced/TIME/PATH)\n"},
     {"status", "status WORKFLOW [--set ...] [--var ...] [--target STAGE] [--cache DIR]",
-     "Prints each stage: up to date, or why it would run.  Runs nothing.\n"},
+     "Prints each stage: up to date, or why it would run; then the published files that are not\n"
+     "as published: modified (by hand: run keeps them), missing (run publishes them again), or\n"
+     "left over (published by an earlier run, no longer by the workflow).  Runs nothing.\n"},
+    {"show", "show WORKFLOW STAGE [PORT] [-o DIR] [--set ...] [--var ...] [--cache DIR]",
+     "Prints where STAGE's outputs (or PORT's) are in the cache, for the workflow as it is now,\n"
+     "with their types, sizes and published paths.  Runs nothing.\n\n"
+     "  -o DIR                   also copy them to DIR/PORT.EXT\n"},
     {"dag", "dag WORKFLOW [--format dot|mermaid] [--set ...] [--var ...]",
      "Prints the dependency graph as Graphviz dot (default) or a Mermaid flowchart.\n"},
     {"validate", "validate WORKFLOW [--set ...] [--var ...]",
@@ -101,10 +112,12 @@ static int report(const uf_error *err) {
 
 typedef struct opts {
     const char *positional;
+    const char *more[2]; /* `show`'s STAGE and PORT after its WORKFLOW */
+    size_t n_more;
     const char **sets, **vars, **targets, **forces;
     size_t n_sets, n_vars, n_targets, n_forces;
-    int force_all, jobs, dry_run, explain, help, repair, report;
-    const char *cache, *results, *format;
+    int force_all, jobs, dry_run, explain, help, repair, report, publish_all, overwrite;
+    const char *cache, *results, *format, *out_dir;
     double keep_days;
 } opts;
 
@@ -124,12 +137,13 @@ static void opts_free(opts *o) {
 }
 
 /* Which options a command takes. */
-enum { O_WF = 1, O_RUN = 2, O_LOAD = 4, O_CACHE = 8, O_TARGET = 16, O_FORMAT = 32, O_GC = 64, O_STAGE = 128, O_FSCK = 256 };
+enum { O_WF = 1, O_RUN = 2, O_LOAD = 4, O_CACHE = 8, O_TARGET = 16, O_FORMAT = 32, O_GC = 64, O_STAGE = 128, O_FSCK = 256,
+       O_SHOW = 512 };
 
 /* The long options, each with the commands (O_ flags) that take it; getopt_long sees only
  * those of the command at hand, so another command's option is "unknown" there. */
 enum { OPT_SET = 256, OPT_VAR, OPT_TARGET, OPT_FORCE, OPT_FORCE_ALL, OPT_DRY_RUN, OPT_EXPLAIN, OPT_REPORT, OPT_CACHE,
-       OPT_RESULTS, OPT_FORMAT, OPT_KEEP_DAYS, OPT_REPAIR };
+       OPT_RESULTS, OPT_FORMAT, OPT_KEEP_DAYS, OPT_REPAIR, OPT_PUBLISH_ALL, OPT_OVERWRITE };
 static const struct { struct option opt; unsigned want; } kOptions[] = {
     {{"help", no_argument, NULL, 'h'}, ~0u},
     {{"set", required_argument, NULL, OPT_SET}, O_LOAD},
@@ -143,6 +157,8 @@ static const struct { struct option opt; unsigned want; } kOptions[] = {
     {{"dry-run", no_argument, NULL, OPT_DRY_RUN}, O_RUN},
     {{"explain", no_argument, NULL, OPT_EXPLAIN}, O_RUN},
     {{"report", no_argument, NULL, OPT_REPORT}, O_RUN},
+    {{"publish-all", no_argument, NULL, OPT_PUBLISH_ALL}, O_RUN},
+    {{"overwrite", no_argument, NULL, OPT_OVERWRITE}, O_RUN},
     {{"jobs", required_argument, NULL, 'j'}, O_RUN},
     {{"keep-days", required_argument, NULL, OPT_KEEP_DAYS}, O_GC},
     {{"repair", no_argument, NULL, OPT_REPAIR}, O_FSCK},
@@ -189,7 +205,7 @@ static int parse(int argc, char **argv, int first, const char *cmd, unsigned all
     memset(&longs[nl], 0, sizeof longs[nl]);
     /* "-": operands in order (argv is not permuted: the provenance records it as given);
      * ":": a missing value is reported here, not by getopt */
-    const char *shorts = allowed & O_RUN ? "-:hj:" : "-:h";
+    const char *shorts = allowed & O_RUN ? "-:hj:" : allowed & O_SHOW ? "-:ho:" : "-:h";
     char **av = argv + first - 1; /* getopt skips av[0] */
     int ac = argc - first + 1, c;
     optind = 0; /* a full re-initialisation (GNU): the CLI may be called more than once */
@@ -211,6 +227,9 @@ static int parse(int argc, char **argv, int first, const char *cmd, unsigned all
         case OPT_RESULTS: o->results = val; break;
         case OPT_FORMAT: o->format = val; break;
         case OPT_REPAIR: o->repair = 1; break;
+        case OPT_PUBLISH_ALL: o->publish_all = 1; break;
+        case OPT_OVERWRITE: o->overwrite = 1; break;
+        case 'o': o->out_dir = val; break;
         case 'j': {
             char *end;
             long j = strtol(val, &end, 10);
@@ -227,6 +246,7 @@ static int parse(int argc, char **argv, int first, const char *cmd, unsigned all
         }
         case 1: /* an operand */
             if ((allowed & (O_WF | O_STAGE)) && !o->positional) { o->positional = val; break; }
+            if ((allowed & O_SHOW) && o->n_more < 2) { o->more[o->n_more++] = val; break; }
             return usage_error("unexpected argument '%s'", val, cmd);
         case ':':
             return usage_error("option '%s' needs a value", option_name(av, optind - 1, name, sizeof name), cmd);
@@ -242,10 +262,12 @@ static int parse(int argc, char **argv, int first, const char *cmd, unsigned all
     }
     for (int i = optind; i < ac; i++) { /* operands after "--" */
         if ((allowed & (O_WF | O_STAGE)) && !o->positional) o->positional = av[i];
+        else if ((allowed & O_SHOW) && o->n_more < 2) o->more[o->n_more++] = av[i];
         else return usage_error("unexpected argument '%s'", av[i], cmd);
     }
     if (!o->help && (allowed & (O_WF | O_STAGE)) && !o->positional)
         return usage_error("%s", allowed & O_WF ? "missing WORKFLOW" : "missing STAGE", cmd);
+    if (!o->help && (allowed & O_SHOW) && !o->n_more) return usage_error("%s", "missing STAGE", cmd);
     return -1; /* parsed */
 }
 
@@ -281,6 +303,8 @@ static int cmd_run(int argc, char **argv, const uf_registry *reg, const uf_lib_v
     ro.libs = libs;
     ro.report = o.report;
     ro.kit = kit;
+    ro.publish_all = o.publish_all;
+    ro.overwrite = o.overwrite;
     /* a big workflow (some 600 stages and more): its no-op rerun is mostly fresh memory */
     struct stat sb;
     if (ro.workflow && stat(ro.workflow, &sb) == 0 && sb.st_size >= (64 << 10)) ro.heap_tuned = uf_heap_prepare((size_t)64 << 20);
@@ -288,6 +312,34 @@ static int cmd_run(int argc, char **argv, const uf_registry *reg, const uf_lib_v
      * provenance: writes then fail with EPIPE, and the executor, which keeps SIGPIPE
      * blocked while stages run, still reads it and cancels (exec.c) */
     signal(SIGPIPE, SIG_IGN);
+    uf_error err;
+    uf_error_clear(&err);
+    int rc = uf_run(&ro, reg, &err);
+    opts_free(&o);
+    fflush(stdout);
+    return rc ? report(&err) : EXIT_OK;
+}
+
+static int cmd_show(int argc, char **argv, const uf_registry *reg, const uf_lib_versions *libs) {
+    opts o;
+    int p = parse(argc, argv, 2, "show", O_WF | O_LOAD | O_CACHE | O_SHOW, &o);
+    if (p >= 0 || o.help) { opts_free(&o); return p >= 0 ? p : command_help("show"); }
+    uf_run_opts ro = {0};
+    ro.workflow = o.positional;
+    ro.sets = o.sets; ro.n_sets = o.n_sets;
+    ro.vars = o.vars; ro.n_vars = o.n_vars;
+    ro.targets = &o.more[0]; ro.n_targets = 1; /* plan only what the stage needs */
+    ro.jobs = 1;
+    ro.status = 1;
+    ro.cache_dir = o.cache;
+    ro.results_dir = o.results;
+    ro.argc = argc, ro.argv = argv;
+    ro.out = stdout;
+    ro.log_tty = -1;
+    ro.libs = libs;
+    ro.show_stage = o.more[0];
+    ro.show_port = o.n_more > 1 ? o.more[1] : NULL;
+    ro.show_dir = o.out_dir;
     uf_error err;
     uf_error_clear(&err);
     int rc = uf_run(&ro, reg, &err);
@@ -477,6 +529,7 @@ int uf_main_with_kit(int argc, char **argv, const uf_registry *reg, const uf_lib
     if (!strcmp(cmd, "--version") || !strcmp(cmd, "version")) return cmd_version(libs);
     if (!strcmp(cmd, "run")) return cmd_run(argc, argv, reg, libs, kit, 0);
     if (!strcmp(cmd, "status")) return cmd_run(argc, argv, reg, libs, kit, 1);
+    if (!strcmp(cmd, "show")) return cmd_show(argc, argv, reg, libs);
     if (!strcmp(cmd, "dag")) return cmd_dag(argc, argv, reg);
     if (!strcmp(cmd, "validate")) return cmd_validate(argc, argv, reg);
     if (!strcmp(cmd, "stages")) return cmd_stages(argc, argv, reg);

@@ -111,6 +111,24 @@ static const cJSON *published(const acts *A, const char *id, size_t n_id, const 
     return cJSON_GetObjectItemCaseSensitive(o, "published");
 }
 
+/* An output the run did not publish: a contextual entity for the cache's artifact (not a
+ * member of the crate), so the stage still has its result and its consumers their object. */
+static cJSON *artifact(acts *A, const char *hex, const char *stage, const char *port) {
+    char id[100], text[900];
+    snprintf(id, sizeof id, "#artifact/%.64s", hex ? hex : "");
+    int made;
+    cJSON *e = cg_entity(A->c, id, "CreativeWork", &made);
+    if (e && made) {
+        snprintf(text, sizeof text, "%s.%s", stage, port);
+        cg_str(A->c, e, "name", text);
+        snprintf(text, sizeof text, "output '%s' of stage '%s', kept in the cache only (not published: see "
+                 "'unwrapflow show WORKFLOW %s' or 'run --publish-all')", port, stage, stage);
+        cg_str(A->c, e, "description", text);
+        cg_str(A->c, e, "sha256", hex ? hex : "");
+    }
+    return e;
+}
+
 static void inputs(acts *A, const cJSON *s, cJSON *a, const char *tid) {
     const cJSON *in, *p;
     cJSON_ArrayForEach(in, cJSON_GetObjectItemCaseSensitive(s, "inputs")) {
@@ -118,11 +136,18 @@ static void inputs(acts *A, const cJSON *s, cJSON *a, const char *tid) {
         if (!dot) continue;
         char fp[700];
         snprintf(fp, sizeof fp, "%s/in/%s", tid, in->string);
-        cJSON_ArrayForEach(p, published(A, from, (size_t)(dot - from), dot + 1)) {
+        const cJSON *pub = published(A, from, (size_t)(dot - from), dot + 1);
+        cJSON_ArrayForEach(p, pub) {
             cJSON *e = cJSON_IsString(p) ? cg_result_file(A->c, p->valuestring) : NULL;
             if (!e) continue;
             cg_refs(A->c, e, "exampleOfWork", fp, 0);
             cg_refs(A->c, a, "object", id_of(e), 0);
+        }
+        if (!cJSON_GetArraySize(pub) && cg_s(in, "sha256")) {
+            char up[256];
+            snprintf(up, sizeof up, "%.*s", (int)(dot - from), from);
+            cJSON *e = artifact(A, cg_s(in, "sha256"), up, dot + 1);
+            if (e) cg_refs(A->c, e, "exampleOfWork", fp, 0), cg_refs(A->c, a, "object", id_of(e), 0);
         }
     }
 }
@@ -159,6 +184,10 @@ static void outputs(acts *A, const cJSON *s, cJSON *a, const char *aid, const ch
             if (!cJSON_GetObjectItemCaseSensitive(e, "description")) cg_str(c, e, "description", text);
             cg_refs(c, a, "result", id_of(e), 1); /* a published path belongs to one output */
             cg_refs(c, A->run, "result", id_of(e), 1);
+        }
+        if (!cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(o, "published")) && object_hex) {
+            cJSON *e = artifact(A, object_hex, sid, o->string);
+            if (e) cg_refs(c, e, "exampleOfWork", fp, 0), cg_refs(c, a, "result", id_of(e), 1);
         }
     }
     cJSON_ArrayForEach(o, cJSON_GetObjectItemCaseSensitive(s, "metrics")) {

@@ -21,13 +21,13 @@ const char *const uf_reserved_results_names[] = {"provenance.json", "ro-crate-me
 void uf_default_publish_path(const uf_wf_stage *st, size_t port, const uf_registry *reg, char *out, size_t n) {
     const uf_port *p = &st->def->outputs[port];
     const uf_format *fmt = uf_registry_format(reg, p->type);
-    snprintf(out, n, "%s/%s.%s", st->id, p->name, fmt ? fmt->canonical_ext : "bin");
+    snprintf(out, n, "debug/%s/%s.%s", st->id, p->name, fmt ? fmt->canonical_ext : "bin");
 }
 
 typedef struct owner {
     char *path;          /* malloc'd */
     size_t stage, port;  /* the output */
-    const uf_loc *loc;   /* the publish entry, or NULL for a default path */
+    const uf_loc *loc;   /* the publish entry */
 } owner;
 
 typedef struct owners {
@@ -47,11 +47,11 @@ static int add(owners *s, char *path, size_t stage, size_t port, const uf_loc *l
     return 0;
 }
 
-/* "output 'mesh' of stage 's' (published as 'x.obj')" / "(its default path)" */
+/* "output 'mesh' of stage 's' (its publish entry)" */
 static void describe(const uf_workflow *wf, const owner *o, char *buf, size_t n) {
     const uf_wf_stage *st = &wf->stages[o->stage];
     snprintf(buf, n, "output '%s' of stage '%s' (%s)", st->def->outputs[o->port].name, st->id,
-             o->loc ? "its publish entry" : "its default path");
+             "its publish entry");
 }
 
 /* The location a user would change: a publish entry (the later one), else the later stage. */
@@ -105,31 +105,24 @@ static int reserved(const uf_workflow *wf, const owner *o, uf_error *err) {
     return 0;
 }
 
-static int collect(const uf_workflow *wf, const uf_registry *reg, owners *s) {
+static int collect(const uf_workflow *wf, owners *s) {
     for (size_t i = 0; i < wf->n_stages; i++) {
         const uf_wf_stage *st = &wf->stages[i];
         for (size_t p = 0; p < st->n_publish; p++) {
             long k = uf_port_index(st->def->outputs, st->publish[p].port);
             if (k >= 0 && add(s, strdup(st->publish[p].path), i, (size_t)k, &st->publish[p].loc)) return -1;
         }
-        for (size_t k = 0; st->def->outputs && st->def->outputs[k].name; k++) {
-            int named = 0;
-            for (size_t p = 0; p < st->n_publish && !named; p++) named = !strcmp(st->publish[p].port, st->def->outputs[k].name);
-            if (named) continue;
-            char path[1024];
-            uf_default_publish_path(st, k, reg, path, sizeof path);
-            if (add(s, strdup(path), i, k, NULL)) return -1;
-        }
     }
     return 0;
 }
 
 int uf_owners_check(const uf_workflow *wf, const uf_registry *reg, uf_error *err) {
+    (void)reg; /* the default paths it named are debug/'s now, which no entry may use */
     owners s = {0};
     uf_strmap map;
     int rc = 0;
     if (uf_strmap_init(&map, 3 * wf->n_stages + 8) != 0) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
-    if (collect(wf, reg, &s) != 0) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
+    if (collect(wf, &s) != 0) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
     for (size_t i = 0; !rc && i < s.n; i++) {
         if ((rc = reserved(wf, &s.o[i], err))) break;
         size_t other;

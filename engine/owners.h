@@ -1,9 +1,10 @@
 /* engine/owners.h: every path in the results folder has one owner, checked while loading.
  *
- * The owners are the publish entries, the default path <stage id>/<port>.<canonical ext> of
- * every output no entry names, and the engine itself, which reserves the names it writes or
- * will write at the top of the results folder: provenance.json, ro-crate-metadata.json,
- * report.html, batch.csv, batch.json and the folder debug/.  Two owners of one path, or a
+ * The owners are the publish entries and the engine itself, which reserves the names it
+ * writes or will write at the top of the results folder: provenance.json,
+ * ro-crate-metadata.json, report.html, batch.csv, batch.json and the folder debug/, where
+ * `run --publish-all` puts the outputs no entry names (debug/<stage id>/<port>.<ext>: one
+ * path per output, so they cannot collide).  Two owners of one path, or a
  * path that needs another owner's file to be a folder ('a' and 'a/b.obj'), fail the load with
  * both owners named, before anything runs: otherwise one file silently replaces the other.
  */
@@ -19,7 +20,7 @@
 /* The names the engine keeps for itself (a trailing '/' marks a folder); NULL-terminated. */
 extern const char *const uf_reserved_results_names[];
 
-/* "<id>/<port>.<canonical ext>" ("bin" when the type has no format) into out (n bytes,
+/* "debug/<id>/<port>.<canonical ext>" (--publish-all's path of an unlisted output; "bin" when the type has no format) into out (n bytes,
  * always NUL-terminated; cut when too small). */
 void uf_default_publish_path(const uf_wf_stage *st, size_t port, const uf_registry *reg, char *out, size_t n);
 

@@ -382,23 +382,34 @@ static void stage_json(jw *w, const uf_workflow *wf, const uf_wf_stage *st, cons
         if (!r->out_present[k]) continue;
         begin(w, st->def->outputs[k].name, '{');
         hash(w, "sha256", &r->out_hashes[k]);
-        /* every published copy, as absolute paths (empty when not published) */
-        begin(w, "published", '[');
-        for (const char *p = r->published[k]; p && *p;) {
-            const char *nl = strchr(p, '\n');
-            size_t len = nl ? (size_t)(nl - p) : strlen(p);
-            char full[PATH_MAX + 512]; /* results_dir "/" the line, cut as snprintf would */
-            size_t nd = strlen(wf->results_dir), cap = sizeof full - 1;
-            if (nd > cap) nd = cap;
-            memcpy(full, wf->results_dir, nd);
-            if (nd < cap) full[nd++] = '/';
-            size_t nr = len > cap - nd ? cap - nd : len;
-            memcpy(full + nd, p, nr);
-            full[nd + nr] = '\0';
-            str(w, NULL, full);
-            p = nl ? nl + 1 : p + len;
+        /* every published copy, as absolute paths (empty when not published), then each
+         * with the sha256 of its bytes (a converted copy's differs from the artifact's) */
+        for (int pass = 0; pass < 2; pass++) {
+            begin(w, pass ? "published_files" : "published", '[');
+            for (const char *p = r->published[k]; p && *p;) {
+                const char *nl = strchr(p, '\n'), *tab = memchr(p, '\t', nl ? (size_t)(nl - p) : strlen(p));
+                size_t len = tab ? (size_t)(tab - p) : nl ? (size_t)(nl - p) : strlen(p);
+                char full[PATH_MAX + 512]; /* results_dir "/" the path, cut as snprintf would */
+                size_t nd = strlen(wf->results_dir), cap = sizeof full - 1;
+                if (nd > cap) nd = cap;
+                memcpy(full, wf->results_dir, nd);
+                if (nd < cap) full[nd++] = '/';
+                size_t nr = len > cap - nd ? cap - nd : len;
+                memcpy(full + nd, p, nr);
+                full[nd + nr] = '\0';
+                if (!pass) str(w, NULL, full);
+                else {
+                    char hex[65] = "";
+                    if (tab && (size_t)(nl ? nl - tab - 1 : (long)strlen(tab + 1)) == 64) memcpy(hex, tab + 1, 64), hex[64] = '\0';
+                    begin(w, NULL, '{');
+                    str(w, "path", full);
+                    str(w, "sha256", hex);
+                    end(w, '}');
+                }
+                p = nl ? nl + 1 : p + strlen(p);
+            }
+            end(w, ']');
         }
-        end(w, ']');
         end(w, '}');
     }
     end(w, '}');

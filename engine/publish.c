@@ -45,7 +45,9 @@
 #include "engine/lexpath.h"
 #include "engine/plan.h"
 #include "engine/planstate.h"
+#include "engine/owners.h"
 #include "engine/prefetch.h"
+#include "engine/published.h"
 #include "engine/stagectx.h"
 
 typedef struct dest {
@@ -304,52 +306,100 @@ static void join(char *out, size_t n, size_t *k, const char *const *parts) {
     out[*k] = '\0';
 }
 
-static const char *udec(unsigned long long v, char buf[24]) {
-    char *p = buf + 23;
-    *p = '\0';
-    do { *--p = (char)('0' + v % 10); v /= 10; } while (v);
-    return p;
+/* The note list's words for a path (shortened for the console). */
+static void note(cJSON *notes, const char *fmt, const char *rel, const char *extra) {
+    if (!notes) return;
+    char line[1400], shown[300];
+    snprintf(line, sizeof line, fmt, uf_text_short(rel, shown, sizeof shown), extra ? extra : "");
+    cJSON_AddItemToArray(notes, cJSON_CreateString(line));
 }
 
-static void stamp(const struct stat *sb, const char *hex, char *out, size_t n) {
-    char a[24], b[24], c[24], d[24];
-    long long mt = (long long)sb->st_mtim.tv_sec * 1000000000LL + sb->st_mtim.tv_nsec;
-    const char *parts[] = {hex, " ", udec((unsigned long long)sb->st_dev, a), ":", udec((unsigned long long)sb->st_ino, b), ":",
-                           udec((unsigned long long)sb->st_size, c), ":", mt < 0 ? "-" : "",
-                           udec(mt < 0 ? 0ull - (unsigned long long)mt : (unsigned long long)mt, d), NULL};
-    size_t k = 0;
-    join(out, n, &k, parts);
-}
-
-/* rfd: the results folder, open (or -1), so the unchanged-copy check is a short fstatat */
+/* Publishes one path (see published.h for the states).  Returns 0 (file_hex: the sha256 of
+ * the file as published), 1 when a hand-edited file was kept over new contents, 2 when it
+ * was kept and the artifact is the one it was published from (file_hex ""), or an error.
+ * rfd: the results folder, open (or -1), so the unchanged-copy check is a short fstatat. */
 static int publish_one(const uf_workflow *wf, const uf_format *fmt, uf_cache *c, int rfd, const char *rel,
                        const uf_hash *h, const uf_pstate *memo_prev, cJSON *memo_new, uf_prefetch *pf,
-                       uf_error *err) {
-    char hex[65], full[PATH_MAX + 512], st_now[200];
+                       const uf_publish_ctl *ctl, char file_hex[65], uf_error *err) {
+    char hex[65], full[PATH_MAX + 512], st_now[UF_PUB_STAMP_MAX], cur[65];
     uf_hash_hex(h, hex);
     size_t k = 0;
     join(full, sizeof full, &k, (const char *const[]){wf->results_dir, "/", rel, NULL});
     struct stat sb;
     uf_span old = uf_pstate_published(memo_prev, rel);
-    int known = old.p ? uf_prefetch_stat(pf, rel, &sb) : 0; /* 1, -1 (no such file), 0: not known */
-    if (old.p && !known) known = (rfd >= 0 ? fstatat(rfd, rel, &sb, AT_SYMLINK_NOFOLLOW) : lstat(full, &sb)) == 0 ? 1 : -1;
-    if (old.p && known == 1 && S_ISREG(sb.st_mode)) {
-        stamp(&sb, hex, st_now, sizeof st_now);
-        if (strlen(st_now) == old.n && memcmp(st_now, old.p, old.n) == 0) return 0; /* unchanged: not re-listed */
+    uf_pub_stamp ps;
+    int recorded = uf_pub_stamp_parse(old, &ps) == 0;
+    int known = recorded ? uf_prefetch_stat(pf, rel, &sb) : 0; /* 1, -1 (no such file), 0: not known */
+    if (!known) known = (rfd >= 0 ? fstatat(rfd, rel, &sb, AT_SYMLINK_NOFOLLOW) : lstat(full, &sb)) == 0 ? 1 : -1;
+    /* the common case first: the copy this artifact was published as, untouched */
+    if (recorded && known == 1 && S_ISREG(sb.st_mode) && !strcmp(ps.obj, hex) && ps.file[0] && uf_pub_stamp_stat_is(&ps, &sb)) {
+        memcpy(file_hex, ps.file, 65);
+        return 0; /* unchanged: not re-listed */
+    }
+    const char *ext = strrchr(rel, '.');
+    int plain = !fmt || (ext && !strcmp(ext + 1, fmt->canonical_ext)); /* a copy: the file's bytes are the object's */
+    /* a symlink in its place is publish()'s to judge (refused when it points out) */
+    uf_pub_state state = known == 1 && S_ISLNK(sb.st_mode) ? UF_PUB_NEW : uf_pub_check(full, old, &sb, known, cur);
+    if (state == UF_PUB_SAME && !strcmp(ps.obj, hex)) { /* touched, or a legacy stamp: re-stamped */
+        if (!cur[0]) {
+            uf_hash fh;
+            if (plain) memcpy(cur, hex, 65);
+            else if (uf_hash_file(full, &fh, err) == 0) uf_hash_hex(&fh, cur);
+            else return err->code;
+        }
+        uf_pub_stamp_make(&sb, hex, cur, st_now, sizeof st_now);
+        cJSON_AddStringToObject(memo_new, rel, st_now);
+        memcpy(file_hex, cur, 65);
+        return 0;
+    }
+    if (state == UF_PUB_FOREIGN && plain && !strcmp(cur, hex)) { /* already the bytes this run writes */
+        uf_pub_stamp_make(&sb, hex, cur, st_now, sizeof st_now);
+        cJSON_AddStringToObject(memo_new, rel, st_now);
+        memcpy(file_hex, cur, 65);
+        return 0;
+    }
+    if (state == UF_PUB_MODIFIED && !ctl->overwrite) {
+        file_hex[0] = '\0';
+        if (!strcmp(ps.obj, hex)) { /* nothing new for it: the edit stays, and is not an error */
+            note(ctl->notes, "kept '%s': it was changed by hand since it was published (this run's result for it is "
+                             "the same as then; run --overwrite to publish it again)%s", rel, NULL);
+            return 2;
+        }
+        return 1; /* new contents for it: the run's error lists it */
+    }
+    char backup[PATH_MAX] = "";
+    if (state == UF_PUB_MODIFIED || state == UF_PUB_FOREIGN) {
+        int rc = uf_pub_backup(wf->results_dir, rel, ctl->run_stamp, backup, sizeof backup, err);
+        if (rc) { uf_error_context(err, "while publishing '%s'", rel); return rc; }
     }
     char src[PATH_MAX];
     uf_cache_object_path(c, h, src, sizeof src);
     int rc = uf_cache_verify_object(c, h, err); /* a hand-edited object is not handed out */
+    if (!rc) rc = uf_publish_file(wf->results_dir, rel, src, fmt, err);
     if (rc) {
-        uf_error_context(err, "while publishing '%s'", rel);
+        if (backup[0]) { /* put it back: nothing is lost to a failed write */
+            char b[PATH_MAX];
+            if (uf_fs_join_buf(b, sizeof b, wf->results_dir, backup) == 0) rename(b, full);
+        }
+        if (err->code && !strstr(err->msg, "while publishing")) uf_error_context(err, "while publishing '%s'", rel);
         return rc;
     }
-    rc = uf_publish_file(wf->results_dir, rel, src, fmt, err);
-    if (rc) return rc;
-    if (lstat(full, &sb) == 0 && S_ISREG(sb.st_mode)) {
-        stamp(&sb, hex, st_now, sizeof st_now);
-        cJSON_AddStringToObject(memo_new, rel, st_now);
+    if (lstat(full, &sb) != 0 || !S_ISREG(sb.st_mode)) return UF_ERR(err, UF_EIO, NULL, "'%s' vanished as it was published", rel);
+    if (plain) memcpy(file_hex, hex, 65);
+    else {
+        uf_hash fh;
+        if (uf_hash_file(full, &fh, err) != 0) return err->code;
+        uf_hash_hex(&fh, file_hex);
     }
+    if (backup[0] && cur[0] && !strcmp(cur, file_hex)) { /* the same bytes after all: no backup needed */
+        uf_pub_backup_undo(wf->results_dir, backup);
+        backup[0] = '\0';
+    }
+    if (state == UF_PUB_MISSING) note(ctl->notes, "restored '%s' (it had been removed)%s", rel, NULL);
+    if (backup[0] && state == UF_PUB_MODIFIED) note(ctl->notes, "replaced '%s' (--overwrite); your version is now '%s'", rel, backup);
+    else if (backup[0]) note(ctl->notes, "replaced '%s', which this workflow had not published; it is now '%s'", rel, backup);
+    uf_pub_stamp_make(&sb, hex, file_hex, st_now, sizeof st_now);
+    cJSON_AddStringToObject(memo_new, rel, st_now);
     return 0;
 }
 
@@ -407,10 +457,40 @@ static void sweep_written(const char *results_dir, const cJSON *memo_new, const 
     close(rfd);
 }
 
+static void note_leftover(void *ctx, uf_pub_state state, const char *rel) {
+    (void)state;
+    cJSON *list = ctx;
+    cJSON_AddItemToArray(list, cJSON_CreateString(rel));
+}
+
+/* "left in place: ..." for the recorded paths the workflow no longer publishes. */
+static int note_leftovers(const uf_workflow *wf, const uf_registry *reg, const uf_pstate *prev, const uf_publish_ctl *ctl,
+                          uf_error *err) {
+    cJSON *list = ctl->notes ? cJSON_CreateArray() : NULL;
+    if (!list) return 0;
+    int rc = uf_pub_review(wf, reg, prev, ctl->publish_all, 1, note_leftover, list, err);
+    int n = cJSON_GetArraySize(list);
+    if (!rc && n) {
+        char line[1400];
+        size_t k = (size_t)snprintf(line, sizeof line, "left in place: %d file%s an earlier run published and this workflow "
+                                    "no longer does (remove them, or publish them again):", n, n == 1 ? "" : "s");
+        int shown = 0;
+        for (const cJSON *e = list->child; e && k < sizeof line; e = e->next, shown++) {
+            if (shown == 8) { k += (size_t)snprintf(line + k, sizeof line - k, " and %d more", n - shown); break; }
+            k += (size_t)snprintf(line + k, sizeof line - k, "%s %s", shown ? "," : "", e->valuestring);
+        }
+        cJSON_AddItemToArray(ctl->notes, cJSON_CreateString(line));
+    }
+    cJSON_Delete(list);
+    return rc;
+}
+
 int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, uf_stage_result *res,
                    const uf_pstate *memo_prev, cJSON *memo_new, uf_prefetch *pf, const struct timespec *started,
-                   uf_error *err) {
+                   const uf_publish_ctl *ctl, uf_error *err) {
     int first = 0, rfd = open(wf->results_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC); /* may not exist yet */
+    size_t n_kept = 0;
+    char kept[512] = "";
     for (size_t i = 0; i < wf->n_stages; i++) {
         const uf_wf_stage *st = &wf->stages[i];
         uf_stage_result *r = &res[i];
@@ -420,7 +500,7 @@ int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, u
             const uf_port *port = &st->def->outputs[k];
             const uf_format *fmt = uf_registry_format(reg, port->type);
             /* every publish entry of this port (one output may be written in several
-             * formats), or the default <stage id>/<port>.<ext> */
+             * formats), or with --publish-all debug/<stage id>/<port>.<ext> */
             size_t n_paths = 0;
             free(r->published[k]);
             r->published[k] = NULL;
@@ -430,16 +510,24 @@ int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, u
                     if (strcmp(st->publish[p].port, port->name) != 0) continue;
                     size_t rk = 0;
                     join(rel, sizeof rel, &rk, (const char *const[]){st->publish[p].path, NULL});
-                } else if (n_paths == 0) {
-                    size_t rk = 0;
-                    join(rel, sizeof rel, &rk, (const char *const[]){st->id, "/", port->name, ".", fmt ? fmt->canonical_ext : "bin", NULL});
+                } else if (n_paths == 0 && ctl->publish_all) {
+                    uf_default_publish_path(st, k, reg, rel, sizeof rel);
                 } else {
                     break;
                 }
                 n_paths++;
                 uf_error e;
                 uf_error_clear(&e);
-                int rc = publish_one(wf, fmt, c, rfd, rel, &r->out_hashes[k], memo_prev, memo_new, pf, &e);
+                char file_hex[65];
+                int rc = publish_one(wf, fmt, c, rfd, rel, &r->out_hashes[k], memo_prev, memo_new, pf, ctl, file_hex, &e);
+                if (rc == 2) continue; /* a hand edit kept, with nothing new for it */
+                if (rc == 1) { /* a hand edit kept, where the run has new contents */
+                    size_t kl = strlen(kept);
+                    const char *parts[] = {n_kept ? ", '" : "'", rel, "'", NULL};
+                    join(kept, sizeof kept, &kl, parts);
+                    n_kept++;
+                    continue;
+                }
                 if (rc) {
                     if (!first) {
                         *err = e;
@@ -448,20 +536,31 @@ int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, u
                     }
                     continue;
                 }
-                /* published[k]: the paths, '\n'-separated (provenance lists them) */
+                /* published[k]: "<path>\t<file sha256>" lines (provenance lists them) */
                 size_t old = r->published[k] ? strlen(r->published[k]) : 0;
-                char *joined = realloc(r->published[k], old + strlen(rel) + 2);
+                char *joined = realloc(r->published[k], old + strlen(rel) + 67);
                 if (!joined) {
                     if (rfd >= 0) close(rfd);
                     return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
                 }
                 if (old) joined[old++] = '\n';
-                strcpy(joined + old, rel);
+                sprintf(joined + old, "%s\t%s", rel, file_hex);
                 r->published[k] = joined;
             }
         }
     }
     if (rfd >= 0) close(rfd);
     sweep_written(wf->results_dir, memo_new, started);
+    uf_error le;
+    uf_error_clear(&le);
+    note_leftovers(wf, reg, memo_prev, ctl, &le); /* only words: never fails the run */
+    if (n_kept && !first) {
+        first = UF_ERR(err, UF_EINVAL, NULL,
+                       "%zu published file%s changed by hand since the last run and not overwritten: %s%s", n_kept,
+                       n_kept == 1 ? " was" : "s were", kept, strlen(kept) >= sizeof kept - 1 ? "..." : "");
+        uf_error_hint(err, "the other results were published; to replace the edited file%s with this run's, rerun with "
+                           "--overwrite (the edited file%s then moved to %s/<time of the run>/ in the results folder)",
+                      n_kept == 1 ? "" : "s", n_kept == 1 ? " is" : "s are", UF_BACKUP_FOLDER);
+    }
     return first;
 }

@@ -1,7 +1,7 @@
 /* engine/publish.h: copies outputs from the store into the results folder.
  *
- * Named outputs go to their `publish` path, every other output of a stage that ran or hit
- * to <stage id>/<port>.<canonical ext>.  A path whose extension differs from the artifact's
+ * Outputs go to their `publish` paths; an output no entry names stays in the cache only
+ * (`unwrapflow show`), or with --publish-all goes to debug/<stage id>/<port>.<canonical ext>.  A path whose extension differs from the artifact's
  * canonical one is converted through the registry's uf_format.convert.  A published file is
  * a copy (or a reflink): editing or deleting it never changes the cache.
  *
@@ -12,7 +12,10 @@
  * renamed into place, so a reader sees the old file or the new one.
  *
  * Rewriting is skipped for a file the previous run published and nobody touched since: the
- * memo maps each published path to "<object hash> <dev>:<ino>:<size>:<mtime ns>".
+ * memo maps each published path to its stamp (published.h), which also holds the sha256 of
+ * the file as published.  A file changed by hand since it was published is kept (and the
+ * run fails with the list) unless ctl->overwrite; a file replaced, hand-edited or not ours,
+ * is first moved to replaced/<time of the run>/; a missing one is published again.
  */
 #ifndef UF_ENGINE_PUBLISH_H
 #define UF_ENGINE_PUBLISH_H
@@ -38,9 +41,17 @@ struct uf_prefetch;
  * runs left (older than `started`, the run's start on CLOCK_REALTIME, and locked by no one)
  * are removed from the results folder and from each folder a file was written into. */
 struct timespec;
+typedef struct uf_publish_ctl {
+    int publish_all;       /* --publish-all: unlisted outputs into debug/ */
+    int overwrite;         /* --overwrite: replace hand-edited files (backed up first) */
+    const char *run_stamp; /* "YYYY-MM-DDTHH-MM-SSZ": the backup folder of this run */
+    struct cJSON *notes;   /* an array that receives the lines the user should read (restored,
+                              kept, replaced, left over); may be NULL */
+} uf_publish_ctl;
+/* res[i].published[k] becomes "<path>\t<sha256 of the file as published>" lines. */
 int uf_publish_all(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, uf_stage_result *res,
                    const struct uf_pstate *memo_prev, struct cJSON *memo_new, struct uf_prefetch *pf,
-                   const struct timespec *started, uf_error *err);
+                   const struct timespec *started, const uf_publish_ctl *ctl, uf_error *err);
 
 /* Publishes the canonical file `src` of an artifact of format `fmt` (may be NULL: a plain
  * copy) to results_dir/rel, converting by rel's extension.  results_dir is created. */

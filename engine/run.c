@@ -25,7 +25,9 @@
 #include "engine/progress.h"
 #include "engine/provenance.h"
 #include "engine/publish.h"
+#include "engine/published.h"
 #include "engine/report.h"
+#include "engine/show.h"
 #include "engine/workflow.h"
 
 static void print_plan(FILE *out, const uf_workflow *wf, const uf_stage_result *res) {
@@ -160,6 +162,8 @@ static int load_prev_state(run_ctx *R, uf_error *err) {
 /* The results, with --target and --force applied. */
 static int select_stages(run_ctx *R, uf_error *err) {
     const uf_run_opts *o = R->o;
+    if (o->show_stage && uf_workflow_find(R->wf, o->show_stage) < 0) /* its words, not --target's */
+        return uf_show(R->wf, R->reg, R->c, NULL, o->show_stage, NULL, NULL, o->out, err);
     if (!(R->res = uf_exec_results_new(R->wf))) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
     return uf_exec_select(R->wf, R->res, o->targets, o->n_targets, o->forces, o->n_forces, o->force_all, err);
 }
@@ -176,9 +180,22 @@ static int execute(run_ctx *R, uf_error *xe) {
     return uf_exec_run(R->c, R->wf, R->res, &eo, xe);
 }
 
+static void print_published(void *ctx, uf_pub_state state, const char *rel) {
+    FILE *out = ctx;
+    if (state == UF_PUB_MODIFIED)
+        fprintf(out, "  modified    %s (changed since it was published: run keeps it, run --overwrite replaces it)\n", rel);
+    else if (state == UF_PUB_MISSING) fprintf(out, "  missing     %s (run publishes it again)\n", rel);
+    else fprintf(out, "  left over   %s (published by an earlier run; the workflow no longer publishes it)\n", rel);
+}
+
 /* Dry run and status: the plan on o->out; an engine error, else the stages that cannot run. */
 static int report_plan(const run_ctx *R, int xrc, const uf_error *xe, uf_error *err) {
     print_plan(R->o->out, R->wf, R->res);
+    if (R->o->status && R->o->out) {
+        uf_error ignored;
+        uf_error_clear(&ignored);
+        uf_pub_review(R->wf, R->reg, R->prev, R->o->publish_all, 0, print_published, R->o->out, &ignored);
+    }
     if (xrc && xrc != UF_ESTAGE) { *err = *xe; return xrc; }
     return summarise(R->wf, R->res, err);
 }
@@ -192,8 +209,17 @@ static int publish(run_ctx *R, uf_error *pe) {
     int ran = 0;
     for (size_t i = 0; i < R->wf->n_stages; i++)
         ran |= R->res[i].outcome == UF_OUT_RAN || R->res[i].outcome == UF_OUT_FAILED;
-    return R->memo ? uf_publish_all(R->wf, R->reg, R->c, R->res, R->prev, R->memo, ran ? NULL : R->pf, &R->started, pe)
-                   : UF_ERR(pe, UF_ENOMEM, NULL, "out of memory");
+    char stamp[32];
+    struct tm tm;
+    gmtime_r(&R->started.tv_sec, &tm);
+    strftime(stamp, sizeof stamp, "%Y-%m-%dT%H-%M-%SZ", &tm); /* no ':' in a folder name (Windows shares) */
+    cJSON *notes = cJSON_CreateArray();
+    uf_publish_ctl ctl = {R->o->publish_all, R->o->overwrite, stamp, notes};
+    int rc = R->memo ? uf_publish_all(R->wf, R->reg, R->c, R->res, R->prev, R->memo, ran ? NULL : R->pf, &R->started, &ctl, pe)
+                     : UF_ERR(pe, UF_ENOMEM, NULL, "out of memory");
+    for (const cJSON *n = notes ? notes->child : NULL; R->o->log && n; n = n->next) fprintf(R->o->log, "note: %s\n", n->valuestring);
+    cJSON_Delete(notes);
+    return rc;
 }
 
 /* Collects the keys of the stages that have outputs (gc's roots) and marks hits as used for
@@ -309,7 +335,9 @@ int uf_run(const uf_run_opts *o, const uf_registry *reg, uf_error *err) {
     if (!rc) {
         uf_error xe;
         int xrc = execute(&R, &xe);
-        if (o->dry_run || o->status) rc = report_plan(&R, xrc, &xe, err);
+        if (o->show_stage) rc = xrc && xrc != UF_ESTAGE ? (*err = xe, xrc)
+                                : uf_show(R.wf, reg, R.c, R.res, o->show_stage, o->show_port, o->show_dir, o->out, err);
+        else if (o->dry_run || o->status) rc = report_plan(&R, xrc, &xe, err);
         else rc = publish_and_record(&R, started, xrc, &xe, err);
     }
     if (err->code != UF_OK && err->where.file) err->where.file = err->file; /* the workflow goes next */

@@ -7,6 +7,11 @@
  *     "  up to date  surface (read_mesh)"
  *     "  would run   cmcf (conformalized_mean_curvature_flow): param 'delta' changed 1e-4 → 5e-4"
  *     "  may run     uv (uv_map): after 'cmcf' runs (its key needs that stage's outputs; ...)"
+ * then, from `status`, the published files that are not as published:
+ *     "  modified    Step0/input_mesh_S.obj (changed since it was published: run keeps it, ...)"
+ *     "  missing     Step0/mesh_S_binary.tif (run publishes it again)"
+ *     "  left over   binary/binary.tif (published by an earlier run; the workflow no longer ...)"
+ * A run's notes on the published files go to `log` as "note: ..." lines.
  */
 #ifndef UF_ENGINE_RUN_H
 #define UF_ENGINE_RUN_H
@@ -40,6 +45,11 @@ typedef struct uf_run_opts {
     int heap_tuned;            /* the program called uf_heap_prepare: children restore (heap.h) */
     int report;                /* also write <results>/report.html (engine/report.h) */
     const struct uf_report_kit *kit; /* the report's figures (may be NULL: none) */
+    int publish_all;           /* also the outputs no publish entry names, into <results>/debug/ */
+    int overwrite;             /* replace published files changed by hand (moved to replaced/ first) */
+    const char *show_stage;    /* `show`: where STAGE's cached outputs are (run.h's uf_run decides */
+    const char *show_port;     /* as `status` does, then lists them, or copies them to show_dir); */
+    const char *show_dir;      /* port and dir may be NULL */
 } uf_run_opts;
 
 /* Returns 0 when every stage succeeded (or would be up to date), UF_ESTAGE when a stage

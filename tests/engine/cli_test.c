@@ -130,10 +130,10 @@ static int cache_consistent(const char *dir) {
 
 static const char kChain[] =
     "name: chain\nresults: res\nstages:\n"
-    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n"
-    "  b:\n    run: t_count\n    inputs: {in: a.out}\n    params: {counter: %1$s/count, tag: b}\n"
-    "  c:\n    run: t_const\n    inputs: {in: b.out}\n    params: {counter: %1$s/count, tag: c}\n"
-    "  d:\n    run: t_count\n    inputs: {in: c.out}\n    params: {counter: %1$s/count, tag: d}\n";
+    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n    publish: {out: a/out.txt}\n"
+    "  b:\n    run: t_count\n    inputs: {in: a.out}\n    params: {counter: %1$s/count, tag: b}\n    publish: {out: b/out.txt}\n"
+    "  c:\n    run: t_const\n    inputs: {in: b.out}\n    params: {counter: %1$s/count, tag: c}\n    publish: {out: c/out.txt}\n"
+    "  d:\n    run: t_count\n    inputs: {in: c.out}\n    params: {counter: %1$s/count, tag: d}\n    publish: {out: d/out.txt}\n";
 
 static const char kCrash[] =
     "name: crash\nresults: res\nstages:\n"
@@ -231,9 +231,9 @@ static void help_stages_schema_version_and_dag_print_what_they_should(void) {
 
 static const char kSlow[] =
     "name: slow\nresults: res\nstages:\n"
-    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n"
-    "  s:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: s, seconds: 0.6}\n"
-    "  d:\n    run: t_pair\n    inputs: {a: a.out, b: s.out}\n    params: {counter: %1$s/count, tag: d}\n";
+    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n    publish: {out: a/out.txt}\n"
+    "  s:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: s, seconds: 0.6}\n    publish: {out: s/out.txt}\n"
+    "  d:\n    run: t_pair\n    inputs: {a: a.out, b: s.out}\n    params: {counter: %1$s/count, tag: d}\n    publish: {out: d/out.txt}\n";
 
 static int wait_for_tag(const char *counter, const char *tag, double timeout) {
     double t0 = now_s();
@@ -310,12 +310,12 @@ static void two_concurrent_runs_on_one_cache_compute_each_key_once(void) {
 
 static const char kDiamond[] =
     "name: diamond\nresults: res\nstages:\n"
-    "  z1:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z1, seconds: 0.4}\n"
-    "  z2:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z2, seconds: 0.4}\n"
-    "  src:\n    run: t_count\n    params: {counter: %1$s/count, tag: src}\n"
-    "  l:\n    run: t_count\n    inputs: {in: src.out}\n    params: {counter: %1$s/count, tag: l, value: 2}\n"
-    "  r:\n    run: t_count\n    inputs: {in: src.out}\n    params: {counter: %1$s/count, tag: r, value: 3}\n"
-    "  p:\n    run: t_pair\n    inputs: {a: l.out, b: r.out}\n    params: {counter: %1$s/count, tag: p}\n";
+    "  z1:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z1, seconds: 0.4}\n    publish: {out: z1/out.txt}\n"
+    "  z2:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z2, seconds: 0.4}\n    publish: {out: z2/out.txt}\n"
+    "  src:\n    run: t_count\n    params: {counter: %1$s/count, tag: src}\n    publish: {out: src/out.txt}\n"
+    "  l:\n    run: t_count\n    inputs: {in: src.out}\n    params: {counter: %1$s/count, tag: l, value: 2}\n    publish: {out: l/out.txt}\n"
+    "  r:\n    run: t_count\n    inputs: {in: src.out}\n    params: {counter: %1$s/count, tag: r, value: 3}\n    publish: {out: r/out.txt}\n"
+    "  p:\n    run: t_pair\n    inputs: {a: l.out, b: r.out}\n    params: {counter: %1$s/count, tag: p}\n    publish: {out: p/out.txt}\n";
 
 /* When stage `id` ran, from the provenance in `results`: [*t0, *t1] in seconds since 1970
  * (start is to the millisecond); 0 when it is not there. */

@@ -40,8 +40,8 @@ static const char kWorkflow[] =
     "    params: {counter: %1$s/count, tag: \"${tag}\", value: \"${v}\"}\n"
     "    publish: {out: [a/out.txt, a/copy.up]}\n"
     "  b: {run: t_count, inputs: {in: a.out}, params: {counter: %1$s/count, value: -1}}\n"
-    "  c1: {run: t_const, inputs: {in: a.out}, params: {counter: %1$s/count}}\n"
-    "  c2: {run: t_const, inputs: {in: a.out}, params: {counter: %1$s/count}}\n"
+    "  c1: {run: t_const, inputs: {in: a.out}, params: {counter: %1$s/count}, publish: {out: c1/out.txt}}\n"
+    "  c2: {run: t_const, inputs: {in: a.out}, params: {counter: %1$s/count}, publish: {out: c2/out.txt}}\n"
     "  pair: {run: t_pair, inputs: {a: b.out, b: c1.out}, params: {counter: %1$s/count}}\n"
     "  bad: {run: t_fail, params: {counter: %1$s/count, tag: boom}}\n"
     "  after_bad: {run: t_count, inputs: {in: bad.out}, params: {counter: %1$s/count}}\n";

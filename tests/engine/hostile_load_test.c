@@ -49,7 +49,8 @@ static const char kSurface[] = "stages:\n"
 
 static void results_paths_should_have_one_owner(void) {
     char yaml[2048];
-    /* a publish path equal to another output's default path */
+    /* an unlisted output has no path in the results (only debug/ with --publish-all), so a
+     * publish path like the old default path of another output is no conflict */
     snprintf(yaml, sizeof yaml, "%s"
              "  binary:\n"
              "    run: voxelize_image_mesh_pts\n"
@@ -58,12 +59,10 @@ static void results_paths_should_have_one_owner(void) {
              "    run: voxelize_image_mesh_pts\n"
              "    inputs: {mesh: surface.mesh}\n"
              "    publish: {binary: binary/binary.tif}\n", kSurface);
-    WF_EXPECT_ERROR(yaml, NULL,
-                    "{F}:11:23: results path 'binary/binary.tif' has two owners: output 'binary' of stage 'binary' "
-                    "(its default path) and output 'binary' of stage 'binary_image' (its publish entry)\n"
-                    "      publish: {binary: binary/binary.tif}\n"
-                    "                        ^\n"
-                    "  note: publish one of them to another path\n");
+    uf_error lerr;
+    uf_workflow *ok = wf_load_text(yaml, NULL, &lerr, NULL);
+    CHECK_OK(ok ? 0 : -1, &lerr);
+    uf_workflow_free(ok);
     /* the engine's own names, and its folder */
     snprintf(yaml, sizeof yaml, "%s    publish: {mesh: provenance.json}\n", kSurface);
     uf_error err;
@@ -93,14 +92,11 @@ static void results_paths_should_have_one_owner(void) {
                     "                      ^\n"
                     "  note: the engine keeps provenance.json, ro-crate-metadata.json, report.html, batch.csv, "
                     "batch.json and debug/ at the top of the results folder\n");
-    /* a stage called debug: its default paths are in the engine's folder */
-    WF_EXPECT_ERROR("stages:\n  debug:\n    run: read_mesh\n    params: {meshfile: cell.obj}\n", NULL,
-                    "{F}:2:3: results path 'debug/mesh.ply' of output 'mesh' of stage 'debug' (its default path) is "
-                    "the engine's own: it writes 'debug/' there\n"
-                    "    debug:\n"
-                    "    ^\n"
-                    "  note: the engine keeps provenance.json, ro-crate-metadata.json, report.html, batch.csv, "
-                    "batch.json and debug/ at the top of the results folder\n");
+    /* a stage called debug: its outputs are not published, nor under --publish-all, where
+     * they go to debug/debug/ (one folder per stage id) */
+    ok = wf_load_text("stages:\n  debug:\n    run: read_mesh\n    params: {meshfile: cell.obj}\n", NULL, &lerr, NULL);
+    CHECK_OK(ok ? 0 : -1, &lerr);
+    uf_workflow_free(ok);
     /* a file where another path needs a folder */
     snprintf(yaml, sizeof yaml, "%s    publish: {mesh: [a.obj, a.obj/b.ply]}\n", kSurface);
     WF_EXPECT_ERROR(yaml, NULL,

@@ -301,7 +301,7 @@ static int tmp_files(const char *dir) {
 
 static const char kPub[] =
     "name: pub\nresults: res\nstages:\n"
-    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n";
+    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n    publish: {out: a/out.txt}\n";
 
 static void the_next_run_removes_the_temporaries_a_dead_run_left_in_the_results(void) {
     char wf[4200], dead[4400], live[4400], young[4400], prov[4400];
@@ -358,7 +358,7 @@ static void the_next_run_or_gc_removes_what_a_killed_run_left_in_the_cache(void)
 
 static const char kRead[] =
     "name: read\nresults: res\nstages:\n"
-    "  r:\n    run: t_read\n    params: {counter: %1$s/count, tag: r, file: %1$s/in.txt}\n";
+    "  r:\n    run: t_read\n    params: {counter: %1$s/count, tag: r, file: %1$s/in.txt}\n    publish: {out: r/out.txt}\n";
 
 static void an_input_edited_in_place_with_its_size_and_mtime_restored_is_hashed_again(void) {
     char wf[4200], in[4300], out[4400];
@@ -384,8 +384,8 @@ static void an_input_edited_in_place_with_its_size_and_mtime_restored_is_hashed_
 
 static const char kAB[] =
     "name: ab\nresults: res\nstages:\n"
-    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n"
-    "  b:\n    run: t_count\n    inputs: {in: a.out}\n    params: {counter: %1$s/count, tag: b}\n";
+    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n    publish: {out: a/out.txt}\n"
+    "  b:\n    run: t_count\n    inputs: {in: a.out}\n    params: {counter: %1$s/count, tag: b}\n    publish: {out: b/out.txt}\n";
 
 /* The cache path of the object holding the bytes of the results file rel. */
 static void object_of(const char *dir, const char *rel, char *out, size_t n) {

@@ -22,9 +22,9 @@ static const char kWf[] =
     "name: pf\n"
     "results: res\n"
     "stages:\n"
-    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n"
-    "  b:\n    run: t_count\n    inputs: {in: a.out}\n    params: {counter: %1$s/count, tag: b}\n"
-    "  c:\n    run: t_count\n    inputs: {in: b.out}\n    params: {counter: %1$s/count, tag: c}\n";
+    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n    publish: {out: a/out.txt}\n"
+    "  b:\n    run: t_count\n    inputs: {in: a.out}\n    params: {counter: %1$s/count, tag: b}\n    publish: {out: b/out.txt}\n"
+    "  c:\n    run: t_count\n    inputs: {in: b.out}\n    params: {counter: %1$s/count, tag: c}\n    publish: {out: c/out.txt}\n";
 
 typedef struct fx { char *dir; char wf[4096], cache[4096], res[4096], name[160]; } fx;
 
@@ -186,12 +186,12 @@ static void a_big_rerun_through_the_thread_notices_what_went_missing(void) {
     th_path(wf, sizeof wf, dir, "big.yaml");
     th_path(counter, sizeof counter, dir, "count");
     enum { N = 300 };
-    size_t cap = N * 128 + 256, k = 0;
+    size_t cap = N * 160 + 256, k = 0;
     char *text = malloc(cap);
     CHECK(text != NULL);
     k += (size_t)snprintf(text + k, cap - k, "name: big\nresults: res\nstages:\n");
     for (int i = 0; i < N; i++)
-        k += (size_t)snprintf(text + k, cap - k, "  s%d:\n    run: t_count\n    params: {counter: %s, tag: s%d}\n", i, counter, i);
+        k += (size_t)snprintf(text + k, cap - k, "  s%d:\n    run: t_count\n    params: {counter: %s, tag: s%d}\n    publish: {out: s%d/out.txt}\n", i, counter, i, i);
     th_write(wf, text);
     free(text);
     uf_run_opts o = {0};

@@ -29,11 +29,11 @@ static const char kChain[] =
     "name: chain\n"
     "results: res\n"
     "stages:\n"
-    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n"
+    "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n    publish: {out: a/out.txt}\n"
     "  b:\n    run: t_count\n    inputs: {in: a.out}\n    params: {counter: %1$s/count, tag: b}\n"
     "    publish: {out: named/b.up}\n"
-    "  c:\n    run: t_const\n    inputs: {in: b.out}\n    params: {counter: %1$s/count, tag: c}\n"
-    "  d:\n    run: t_count\n    inputs: {in: c.out}\n    params: {counter: %1$s/count, tag: d}\n";
+    "  c:\n    run: t_const\n    inputs: {in: b.out}\n    params: {counter: %1$s/count, tag: c}\n    publish: {out: c/out.txt}\n"
+    "  d:\n    run: t_count\n    inputs: {in: c.out}\n    params: {counter: %1$s/count, tag: d}\n    publish: {out: d/out.txt}\n";
 
 static void fx_init(fx *f, const char *yaml_fmt) {
     f->dir = uf_test_tmpdir();
@@ -348,9 +348,18 @@ static void published_files_are_copies_in_the_results_folder(void) {
     uf_error_clear(&e);
     CHECK_OK(uf_hash_file(unnamed, &before, &e), &e);
     th_write(unnamed, "edited\n");
-    run_set(&f, &r, NULL, NULL, 0);
+    run_set(&f, &r, NULL, NULL, 0); /* a hand edit is kept (published.h), and said so */
     CHECK_INT(r.rc, 0);
     CHECK(!strstr(r.log, "ran"));
+    CHECK(contains(r.log, "note: kept 'a/out.txt': it was changed by hand since it was published"));
+    th_run_free(&r);
+    char *kept = th_read(unnamed);
+    CHECK_STR(kept, "edited\n");
+    free(kept);
+    unlink(unnamed); /* a removed one is restored */
+    run_set(&f, &r, NULL, NULL, 0);
+    CHECK_INT(r.rc, 0);
+    CHECK(contains(r.log, "note: restored 'a/out.txt' (it had been removed)"));
     th_run_free(&r);
     CHECK_OK(uf_hash_file(unnamed, &after, &e), &e);
     CHECK(uf_hash_equal(&before, &after));
