@@ -1,7 +1,11 @@
 # workflows/bleb_cell.yaml: u-Unwrap3D's "Example 1: Cell with blebs" as a workflow.
 #
 # Each stage is one call of the seed notebook, with the seed's parameters; outputs are
-# published under the seed's folder and file names.  Run it on another cell with
+# published under the seed's folder and file names (every one of the seed's files, and only
+# the outputs listed here: the rest stays in the cache, see `unwrapflow show` and
+# `run --publish-all`).  Beyond the seed's files: a .ply beside each mesh people look at
+# (Debian's MeshLab 2020.09 opens PLY, not OBJ: docs/data.md), the SVG of each plot, PNG
+# previews of the TIFF images, and the tutorial's Step 7.  Run it on another cell with
 #     unwrapflow run workflows/bleb_cell.yaml --var meshfile=path/to/cell.obj
 # (output names follow the mesh's base name, as the seed's `basefname`).
 name: bleb_cell
@@ -33,7 +37,7 @@ stages:
     run: get_colors
     inputs: {mesh: curvature.mesh}
     params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${voxel_size}"}
-    publish: {mesh: Step0_input_surface_S/input_mesh_S.obj}
+    publish: {mesh: [Step0_input_surface_S/input_mesh_S.obj, Step0_input_surface_S/input_mesh_S.ply]}
 
   curvature_stats:
     run: savemat
@@ -58,7 +62,7 @@ stages:
     run: select_cmcf_reference
     inputs: {mesh: curvature_colors.mesh, iterations: cmcf.iterations, measures: cmcf.measures, inds: cutoff.inds}
     publish:
-      mesh: Step1_cMCF_reference/cMCF_mesh_S.obj
+      mesh: [Step1_cMCF_reference/cMCF_mesh_S.obj, Step1_cMCF_reference/cMCF_mesh_S.ply]
       measures: "Step1_cMCF_reference/MCF_convergence_measures_${basefname}.mat"
       plot: "Step1_cMCF_reference/MCF_iterations_${basefname}.png"   # the seed's file is a .png (see docs/COMPATIBILITY.md)
 
@@ -97,7 +101,8 @@ stages:
     run: select_genus0_reference
     inputs: {iterations: shrinkwrap.iterations}
     params: {remesh: true, n_iters: 5}
-    publish: {mesh: "Step1_cMCF_reference/final_shrinkwrap_${basefname}_cMCF_Sref.obj"}
+    publish: {mesh: ["Step1_cMCF_reference/final_shrinkwrap_${basefname}_cMCF_Sref.obj",
+                     "Step1_cMCF_reference/final_shrinkwrap_${basefname}_cMCF_Sref.ply"]}
 
   # ---- The genus-0 reference S_ref, re-extracted as the seed does ---------------------------
   sref_binary:                       # voxelize the reference with mesh_S_binary's shape
@@ -125,7 +130,7 @@ stages:
     run: get_colors
     inputs: {mesh: sref_curvature.mesh}
     params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${voxel_size}"}
-    publish: {mesh: Step1_cMCF_reference/unwrap_cMCF_Sref_mesh.obj}
+    publish: {mesh: [Step1_cMCF_reference/unwrap_cMCF_Sref_mesh.obj, Step1_cMCF_reference/unwrap_cMCF_Sref_mesh.ply]}
 
   sref_stats:
     run: savemat
@@ -138,7 +143,8 @@ stages:
     run: iterative_tutte_spherical_map
     inputs: {mesh: sref_colors.mesh}
     params: {deltaL: 5.0e-3, min_iter: 5, max_iter: 25, mollify_factor: 1.0e-5, scale: 1.0}
-    publish: {mesh: "Step2_conformal_sphere/conformal_sphere_param_Sref_${basefname}.obj"}
+    publish: {mesh: ["Step2_conformal_sphere/conformal_sphere_param_Sref_${basefname}.obj",
+                     "Step2_conformal_sphere/conformal_sphere_param_Sref_${basefname}.ply"]}
 
   # ---- 3. Equiareal spherical parameterization ------------------------------------------
   equiareal:
@@ -146,8 +152,10 @@ stages:
     inputs: {mesh: conformal.mesh, mesh_orig: sref_colors.mesh}
     params: {max_iter: 500, delta: 0.1, stepsize: 1, debugviz: false}
     publish:
-      mesh: "Step3_equiareal_sphere/equiareal_sphere_param_Sref_${basefname}.obj"
-      plot: "Step3_equiareal_sphere/area-distortion_relax_iterations_${basefname}.svg"
+      mesh: ["Step3_equiareal_sphere/equiareal_sphere_param_Sref_${basefname}.obj",
+             "Step3_equiareal_sphere/equiareal_sphere_param_Sref_${basefname}.ply"]
+      plot: ["Step3_equiareal_sphere/area-distortion_relax_iterations_${basefname}.png",   # the seed's file is a .png
+             "Step3_equiareal_sphere/area-distortion_relax_iterations_${basefname}.svg"]   # and the same plot as vectors
 
   # ---- 4. UV map ----------------------------------------------------------------------------
   sref_H:                            # H_Sref = compute_mean_curvature(S_ref, radius=5)
@@ -228,7 +236,8 @@ stages:
     run: get_colors
     inputs: {mesh: topo_H.mesh}
     params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${voxel_size}"}
-    publish: {mesh: "Step6_topography_mesh/curvature_topographic_mesh_${basefname}.obj"}
+    publish: {mesh: ["Step6_topography_mesh/curvature_topographic_mesh_${basefname}.obj",
+                     "Step6_topography_mesh/curvature_topographic_mesh_${basefname}.ply"]}
 
   # ---- 7. Topographic cMCF to flatten (the tutorial's Step 7) ------------------------------
   topo_flat:
@@ -238,7 +247,8 @@ stages:
     publish:
       iterations: "Step7_topographic_cMCF/Topo_cMCF_iterations_${basefname}.mat"
       measures: "Step7_topographic_cMCF/Topo_cMCF_convergence_measures_${basefname}.mat"
-      mesh: "Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_${basefname}.obj"
+      mesh: ["Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_${basefname}.obj",
+             "Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_${basefname}.ply"]
 
   topo_flat_image:                   # the flattened mesh's colours on the (u, v) grid
     run: sample_flattened_topography

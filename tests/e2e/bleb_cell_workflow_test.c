@@ -64,7 +64,7 @@ static void seed_workflow_should_publish_steps_0_and_1_as_the_reference(void) {
         "Step1_cMCF_reference/curvature_stats_genus0_Sref.mat",
         "Step2_conformal_sphere/conformal_sphere_param_Sref_blobby_vox.obj",
         "Step3_equiareal_sphere/equiareal_sphere_param_Sref_blobby_vox.obj",
-        "Step3_equiareal_sphere/area-distortion_relax_iterations_blobby_vox.svg", "Step4_uv_map/uv_H_color.tif",
+        "Step3_equiareal_sphere/area-distortion_relax_iterations_blobby_vox.png", "Step4_uv_map/uv_H_color.tif",
         "Step4_uv_map/uv_H_color.png", "Step4_uv_map/uv_mapping_params.mat", "provenance.json"};
     for (size_t i = 0; i < sizeof kFiles / sizeof kFiles[0]; i++)
         if (!exists(kFiles[i])) uf_test_fail_(__FILE__, __LINE__, "missing %s", kFiles[i]);
@@ -169,6 +169,85 @@ static void seed_workflow_should_publish_steps_5_to_7(void) {
     geo_record_free(it);
 }
 
+/* The seed's own files (the "Example 1" text, /work/shared/seed: every skio.imsave,
+ * spio.savemat, plt.savefig and mesh.export, matplotlib's extension-less names as .png),
+ * for a cell whose cMCF reference is genus 0: the seed then skips the shrinkwrap's four
+ * exports (shrinkwrap_, input_Sref_to_shrinkwrapping_, initial_genus0_shrinkwrap_Sref_,
+ * shrinkwrap_final-iter_), so 18 of its 22. */
+static const char *const kSeedFiles[] = {
+    "Step0_input_surface_S/mesh_S_binary.tif", "Step0_input_surface_S/input_mesh_S.obj",
+    "Step0_input_surface_S/curvature_stats.mat", "Step1_cMCF_reference/MCF_iterations_blobby_vox.mat",
+    "Step1_cMCF_reference/cMCF_mesh_S.obj", "Step1_cMCF_reference/MCF_convergence_measures_blobby_vox.mat",
+    "Step1_cMCF_reference/MCF_iterations_blobby_vox.png",
+    "Step1_cMCF_reference/final_shrinkwrap_blobby_vox_cMCF_Sref.obj",
+    "Step1_cMCF_reference/unwrap_cMCF_Sref_mesh.obj", "Step1_cMCF_reference/curvature_stats_genus0_Sref.mat",
+    "Step2_conformal_sphere/conformal_sphere_param_Sref_blobby_vox.obj",
+    "Step3_equiareal_sphere/area-distortion_relax_iterations_blobby_vox.png",
+    "Step3_equiareal_sphere/equiareal_sphere_param_Sref_blobby_vox.obj", "Step4_uv_map/uv_mapping_params.mat",
+    "Step4_uv_map/uv_H_color.tif", "Step5_topography_space/topographic_volume_space.mat",
+    "Step6_topography_mesh/curvature_topographic_mesh_blobby_vox.obj", "Step6_topography_mesh/topography_binary.tif"};
+/* What the workflow lists beyond them, each for a reason its comments give: a .ply beside
+ * each mesh people look at (MeshLab), the plots as SVG, PNG previews, the tutorial's Step 7. */
+static const char *const kExtraFiles[] = {
+    "Step0_input_surface_S/input_mesh_S.ply", "Step1_cMCF_reference/cMCF_mesh_S.ply",
+    "Step1_cMCF_reference/final_shrinkwrap_blobby_vox_cMCF_Sref.ply", "Step1_cMCF_reference/unwrap_cMCF_Sref_mesh.ply",
+    "Step2_conformal_sphere/conformal_sphere_param_Sref_blobby_vox.ply",
+    "Step3_equiareal_sphere/equiareal_sphere_param_Sref_blobby_vox.ply",
+    "Step3_equiareal_sphere/area-distortion_relax_iterations_blobby_vox.svg", "Step4_uv_map/uv_H_color.png",
+    "Step6_topography_mesh/curvature_topographic_mesh_blobby_vox.ply",
+    "Step6_topography_mesh/topographic_binary_mid_cross_sections.png",
+    "Step7_topographic_cMCF/Topo_cMCF_iterations_blobby_vox.mat",
+    "Step7_topographic_cMCF/Topo_cMCF_convergence_measures_blobby_vox.mat",
+    "Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_blobby_vox.obj",
+    "Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_blobby_vox.ply",
+    "Step7_topographic_cMCF/remapped_curvature_color.tif", "Step7_topographic_cMCF/remapped_curvature_color.png"};
+
+static int in_list(const char *rel, const char *const *list, size_t n) {
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp(rel, list[i])) return 1;
+    return 0;
+}
+
+/* By default the results hold the seed's files and what the workflow lists, nothing else:
+ * no per-stage folders of intermediate outputs (they stay in the cache). */
+static void seed_workflow_should_publish_the_seeds_files_and_nothing_else(void) {
+    enum { NS = sizeof kSeedFiles / sizeof kSeedFiles[0], NE = sizeof kExtraFiles / sizeof kExtraFiles[0] };
+    CHECK_INT(NS, 18);
+    for (size_t i = 0; i < NS; i++)
+        if (!exists(kSeedFiles[i])) uf_test_fail_(__FILE__, __LINE__, "the seed's %s is not published", kSeedFiles[i]);
+    char cmd[8400], line[4096];
+    snprintf(cmd, sizeof cmd, "cd '%s' && find . -type f", g_results);
+    FILE *p = popen(cmd, "r");
+    int n = 0;
+    while (p && fgets(line, sizeof line, p)) {
+        line[strcspn(line, "\n")] = '\0';
+        const char *rel = line + 2;
+        if (!strcmp(rel, "provenance.json") || !strcmp(rel, "ro-crate-metadata.json")) continue;
+        n++;
+        if (!in_list(rel, kSeedFiles, NS) && !in_list(rel, kExtraFiles, NE))
+            uf_test_fail_(__FILE__, __LINE__, "'%s' is published, but is neither the seed's nor listed", rel);
+    }
+    if (p) pclose(p);
+    CHECK_INT(n, NS + NE);
+}
+
+/* Every published file's hash in provenance.json is its sha256sum (coreutils, not ours). */
+static void provenance_should_give_every_published_file_its_sha256sum(void) {
+    char cmd[24000], line[8400];
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && python3 -c \"import json; d = json.load(open('provenance.json')); "
+             "[print(f['sha256'] + '  ' + f['path']) for s in d['stages'] for o in s['outputs'].values() "
+             "for f in o['published_files']]\" > '%s/claimed.sha256' && sha256sum --quiet -c '%s/claimed.sha256' && "
+             "wc -l < '%s/claimed.sha256'",
+             g_results, g_tmp, g_tmp, g_tmp);
+    FILE *p = popen(cmd, "r");
+    int n = 0;
+    if (p && fgets(line, sizeof line, p)) n = atoi(line);
+    int rc = p ? pclose(p) : -1;
+    CHECK_INT(rc, 0);
+    CHECK_INT(n, (int)(sizeof kSeedFiles / sizeof kSeedFiles[0] + sizeof kExtraFiles / sizeof kExtraFiles[0]));
+}
+
 /* after the first test's run: the same results folder, byte for byte as the kept list */
 static void seed_workflow_should_publish_the_listed_bytes_under_the_listed_keys(void) {
     uf_check_published(g_results, "blobby_vox");
@@ -188,6 +267,8 @@ int main(void) {
     }
     UF_RUN(seed_workflow_should_publish_steps_0_and_1_as_the_reference);
     UF_RUN(seed_workflow_should_publish_steps_5_to_7);
+    UF_RUN(seed_workflow_should_publish_the_seeds_files_and_nothing_else);
+    UF_RUN(provenance_should_give_every_published_file_its_sha256sum);
     UF_RUN(seed_workflow_should_publish_the_listed_bytes_under_the_listed_keys);
     char cmd[8300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
