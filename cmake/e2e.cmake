@@ -6,7 +6,7 @@ add_dependencies(bleb_cell_workflow_test unwrapflow)
 # the executable's registry with the stages' code on demand (stages/lazy.c) against the linked one
 uf_add_test(lazy_test SOURCES tests/stages/lazy_test.c stages/lazy.c ${CMAKE_BINARY_DIR}/gen/registry_lazy.c
             LIBS uf_test_stages uf_stages uf_engine ${CMAKE_DL_LIBS})
-add_dependencies(lazy_test unwrapflow_stages uf_registry_lazy)
+add_dependencies(lazy_test unwrapflow_stages uf_registry_lazy unwrapflow)
 # the layout rules: kernels include no engine header (tests/tools/check_layout.cmake)
 add_test(NAME layout_test COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/tests/tools/check_layout.cmake)
 # the standing corpus of bad inputs (tests/data/bad/README.md), through the real CLI

@@ -52,7 +52,7 @@ uf_add_library(uf_stages
     ${UF_GEN_INCLUDE}/stages/stages.h
     ${UF_STAGE_SOURCES}
   DEPS uf_glue uf_topography uf_shrinkwrap uf_sphere uf_curvature uf_isosurface uf_remesh uf_spatial uf_sparse uf_volume uf_io
-       uf_plot uf_mesh uf_cgal uf_engine PkgConfig::TIFF PkgConfig::MATIO PkgConfig::CAIRO)
+       uf_plot uf_mesh uf_cgal uf_engine PkgConfig::TIFF PkgConfig::MATIO PkgConfig::CAIRO PkgConfig::ZIP)
 target_include_directories(uf_stages PUBLIC ${UF_GEN_INCLUDE})
 
 # ---- stage tests: one per tests/stages/*_test.c, on the in-process harness ----
@@ -67,3 +67,7 @@ foreach(t ${UF_STAGE_TESTS})
   get_filename_component(name ${t} NAME_WE)
   uf_add_test(${name} SOURCES ${t} LIBS uf_stage_harness PkgConfig::MATIO PkgConfig::PNG)
 endforeach()
+# the OpenMP version the kernels are built for, for --version and the provenance
+if(OpenMP_C_FOUND)
+  set_source_files_properties(stages/versions.c PROPERTIES COMPILE_DEFINITIONS "UF_OPENMP_VERSION=\"${OpenMP_C_VERSION}\"")
+endif()

@@ -507,9 +507,11 @@ static int cmd_fsck(int argc, char **argv) {
 }
 
 static int cmd_version(const uf_lib_versions *libs) {
-    printf("unwrapflow %s (commit %s)\n", uf_engine_version(), uf_engine_commit());
+    const uf_reference_version *ref = uf_reference();
+    printf("unwrapflow %s (commit %s)\nfollows %s %s (commit %.12s, %s)\nlinked with:\n", uf_engine_version(),
+           uf_engine_commit(), ref->name, ref->version, ref->commit, ref->url);
     cJSON *v = uf_versions_json(libs, NULL);
-    for (const cJSON *e = v ? v->child : NULL; e; e = e->next) printf("  %-10s %s\n", e->string, e->valuestring);
+    for (const cJSON *e = v ? v->child : NULL; e; e = e->next) printf("  %-12s %s\n", e->string, e->valuestring);
     cJSON_Delete(v);
     return EXIT_OK;
 }

@@ -121,8 +121,8 @@ static cJSON *artifact(acts *A, const char *hex, const char *stage, const char *
     if (e && made) {
         snprintf(text, sizeof text, "%s.%s", stage, port);
         cg_str(A->c, e, "name", text);
-        snprintf(text, sizeof text, "output '%s' of stage '%s', kept in the cache only (not published: see "
-                 "'unwrapflow show WORKFLOW %s' or 'run --publish-all')", port, stage, stage);
+        snprintf(text, sizeof text, "output '%s' of stage '%s' in the stage's own format, kept in the cache (see "
+                 "'unwrapflow show WORKFLOW %s'; 'run --publish-all' publishes it)", port, stage, stage);
         cg_str(A->c, e, "description", text);
         cg_str(A->c, e, "sha256", hex ? hex : "");
     }
@@ -182,6 +182,10 @@ static void outputs(acts *A, const cJSON *s, cJSON *a, const char *aid, const ch
             snprintf(text, sizeof text, "output '%s' of stage '%s'%s", o->string, sid,
                      hex && object_hex && strcmp(hex, object_hex) ? ", converted from the stage's own format" : "");
             if (!cJSON_GetObjectItemCaseSensitive(e, "description")) cg_str(c, e, "description", text);
+            if (hex && object_hex && strcmp(hex, object_hex) && !cJSON_GetObjectItemCaseSensitive(e, "isBasedOn")) {
+                cJSON *art = artifact(A, object_hex, sid, o->string); /* both hashes: the file's and the artifact's */
+                if (art) cg_ref(c, e, "isBasedOn", id_of(art));
+            }
             cg_refs(c, a, "result", id_of(e), 1); /* a published path belongs to one output */
             cg_refs(c, A->run, "result", id_of(e), 1);
         }

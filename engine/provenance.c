@@ -47,6 +47,8 @@ cJSON *uf_provenance_host(void) {
     cJSON_AddStringToObject(h, "os", os);
     cJSON_AddStringToObject(h, "cpu", cpu);
     cJSON_AddNumberToObject(h, "cores", (double)sysconf(_SC_NPROCESSORS_ONLN));
+    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    cJSON_AddNumberToObject(h, "memory_bytes", pages > 0 && page > 0 ? (double)pages * (double)page : 0);
     return h;
 }
 
@@ -495,6 +497,13 @@ static void emit(jw *w, const uf_workflow *wf, const uf_stage_result *res, const
     str(w, "name", "unwrapflow");
     str(w, "version", uf_engine_version());
     str(w, "commit", uf_engine_commit());
+    const uf_reference_version *ref = uf_reference();
+    begin(w, "follows", '{'); /* the u-Unwrap3D the stages follow */
+    str(w, "name", ref->name);
+    str(w, "version", ref->version);
+    str(w, "commit", ref->commit);
+    str(w, "url", ref->url);
+    end(w, '}');
     end(w, '}');
     char state[4200] = "";
     if (info->cache_dir) snprintf(state, sizeof state, "%s/state", info->cache_dir);

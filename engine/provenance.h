@@ -2,16 +2,18 @@
  *
  * Keys in a fixed order, so two runs differ only where they really differ:
  *   {"format": "unwrapflow-provenance/1",
- *    "engine": {"name", "version", "commit"},
- *    "libraries": {"libyaml", "cJSON", "OpenSSL", ...stage libraries},
- *    "host": {"hostname", "os", "cpu", "cores"},
+ *    "engine": {"name", "version", "commit", "follows": {"name", "version", "commit", "url"}},
+ *    "libraries": {"compiler", "libyaml", "cJSON", "OpenSSL", ...stage libraries},
+ *    "host": {"hostname", "os", "cpu", "cores", "memory_bytes"},
  *    "command_line": [...], "cwd",
  *    "started", "finished" (UTC ISO 8601), "status" ("ok" | "failed" | "cancelled"),
  *    "workflow": {"name", "description", "path", "files": [{"path", "sha256"}],
  *                 "vars", "overrides", "results", "cache", "metadata"},
  *    "stages": [{"id", "stage", "version", "key", "cache" ("hit"|"miss"|"failed"|"skipped"),
  *                "reason", "failure", "params", "input_files": {param: {"path", "sha256"}},
- *                "inputs": {port: {"from", "sha256"}}, "outputs": {port: {"sha256", "published"}},
+ *                "inputs": {port: {"from", "sha256"}},
+ *                "outputs": {port: {"sha256" (the artifact's), "published" (absolute paths),
+ *                                   "published_files": [{"path", "sha256" (the file's bytes)}]}},
  *                "start", "wall_s", "cpu_s", "peak_rss_kb", "metrics", "warnings"}]}
  * Stages appear in the workflow's topological order; stages outside --target are left out.
  * On a hit, start, wall, cpu and memory are those of the run that computed the outputs.
@@ -46,7 +48,7 @@ char *uf_provenance_text(const uf_workflow *wf, const uf_stage_result *res, cons
 int uf_provenance_write(const uf_workflow *wf, const uf_stage_result *res, const uf_prov_info *info,
                         uf_error *err);
 
-/* Host description for provenance and --version: {"hostname", "os", "cpu", "cores"}. */
+/* Host description for provenance and --version: {"hostname", "os", "cpu", "cores", "memory_bytes"}. */
 struct cJSON *uf_provenance_host(void);
 
 #endif

@@ -19,9 +19,26 @@
 const char *uf_engine_version(void) { return UF_VERSION; }
 const char *uf_engine_commit(void) { return UF_GIT_COMMIT[0] ? UF_GIT_COMMIT : "unknown"; }
 
+/* pyproject.toml's version at that commit; the reference docs (shared/reference) and the
+ * oracle were made from it */
+static const uf_reference_version kReference = {"u-Unwrap3D", "1.0.1", "496a468dcd47e76ea4d0873a3de12caa6d4b6f9c",
+                                                "https://github.com/DanuserLab/u-unwrap3D"};
+const uf_reference_version *uf_reference(void) { return &kReference; }
+
+const char *uf_compiler_version(void) {
+#if defined(__clang__)
+    return "Clang " __clang_version__;
+#elif defined(__GNUC__)
+    return "GCC " __VERSION__;
+#else
+    return "unknown";
+#endif
+}
+
 cJSON *uf_versions_json(const uf_lib_versions *extra, const char *state_dir) {
     cJSON *v = cJSON_CreateObject();
     if (!v) return NULL;
+    cJSON_AddStringToObject(v, "compiler", uf_compiler_version());
     cJSON_AddStringToObject(v, "libyaml", yaml_get_version_string());
     cJSON_AddStringToObject(v, "cJSON", cJSON_Version());
     cJSON_AddStringToObject(v, "OpenSSL", OpenSSL_version(OPENSSL_VERSION));

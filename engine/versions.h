@@ -31,7 +31,15 @@ typedef struct uf_lib_versions {
 const char *uf_engine_version(void);
 const char *uf_engine_commit(void);
 
-/* An object {name: version} of libyaml, cJSON, OpenSSL and then every entry of `extra`
+/* The u-Unwrap3D the stages follow (their names, arguments and results): its name, release,
+ * the git commit of DanuserLab/u-unwrap3D the stages were written and checked against, and
+ * its home page. */
+typedef struct uf_reference_version { const char *name, *version, *commit, *url; } uf_reference_version;
+const uf_reference_version *uf_reference(void);
+/* "GCC 12.2.0" (the compiler that built the engine; the stages are built by the same). */
+const char *uf_compiler_version(void);
+
+/* An object {name: version} of the compiler, libyaml, cJSON, OpenSSL and then every entry of `extra`
  * (may be NULL), in that order; state_dir as for ask_all (may be NULL).  Caller frees
  * with cJSON_Delete. */
 struct cJSON *uf_versions_json(const uf_lib_versions *extra, const char *state_dir);

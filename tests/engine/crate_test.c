@@ -138,6 +138,15 @@ static void a_run_with_hits_misses_and_a_failure_should_meet_the_profiles(void) 
     /* a converted copy says so; report.html made from this provenance is listed */
     f = entity(doc, "a/copy.up");
     CHECK(f && strstr(str(f, "description"), "converted"));
+    /* ... and records both hashes: its bytes' (sha256) and the artifact's it was converted from */
+    const cJSON *art = f ? entity(doc, ref(f, "isBasedOn") ? ref(f, "isBasedOn") : "") : NULL;
+    const cJSON *plain = entity(doc, "a/out.txt");
+    CHECK(art && plain && str(art, "sha256") && str(plain, "sha256") && !strcmp(str(art, "sha256"), str(plain, "sha256")));
+    CHECK(f && str(f, "sha256") && art && strcmp(str(f, "sha256"), str(art, "sha256")) != 0);
+    /* an output nobody published is its cache artifact, the result of its stage */
+    const cJSON *b_act = entity(doc, ref(entity(doc, "#control/b"), "object") ? ref(entity(doc, "#control/b"), "object") : "");
+    const char *b_res = b_act ? ref(b_act, "result") : NULL;
+    CHECK(b_res && !strncmp(b_res, "#artifact/", 10) && entity(doc, b_res) && str(entity(doc, b_res), "sha256"));
     CHECK(entity(doc, "report.html") != NULL);
     cJSON_Delete(doc);
     CHECK_INT(check_profiles(res, 0), 0);

@@ -463,6 +463,12 @@ static void provenance_records_every_field(void) {
     CHECK_STR(cJSON_GetStringValue(GET(libsj, "FakeLib")), "9.9.9-fake");
     CHECK(strstr(cJSON_GetStringValue(GET(libsj, "OpenSSL")), "OpenSSL") != NULL);
     CHECK(cJSON_IsString(GET(GET(p, "host"), "hostname")) && cJSON_IsString(GET(GET(p, "host"), "cpu")));
+    /* what a methods section needs: the memory, the compiler, the u-Unwrap3D followed */
+    CHECK(cJSON_IsNumber(GET(GET(p, "host"), "memory_bytes")) && GET(GET(p, "host"), "memory_bytes")->valuedouble > 1e8);
+    CHECK(strncmp(cJSON_GetStringValue(GET(libsj, "compiler")) ? cJSON_GetStringValue(GET(libsj, "compiler")) : "", "GCC ", 4) == 0);
+    const cJSON *follows = GET(GET(p, "engine"), "follows");
+    CHECK_STR(cJSON_GetStringValue(GET(follows, "name")), "u-Unwrap3D");
+    CHECK_STR(cJSON_GetStringValue(GET(follows, "commit")), "496a468dcd47e76ea4d0873a3de12caa6d4b6f9c");
     CHECK_INT(cJSON_GetArraySize(GET(p, "command_line")), 3);
     CHECK_STR(cJSON_GetStringValue(cJSON_GetArrayItem(GET(p, "command_line"), 2)), f.wf);
     CHECK(is_iso_utc(GET(p, "started")) && is_iso_utc(GET(p, "finished")));

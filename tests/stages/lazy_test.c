@@ -185,9 +185,58 @@ static void lazy_versions_memo_holds_while_files_stay_the_same(void) {
     CHECK_INT(th_remove_dir(dir), 0);
 }
 
+/* `unwrapflow --version` names every library the program and the stages' module link
+ * (readelf's NEEDED entries), and the ones reached through them that a methods section
+ * names (BLAS, METIS), each with a version. */
+static void version_lists_every_linked_library(void) {
+    static const struct { const char *soname, *entry; } kMap[] = {
+        {"libcholmod.so", "CHOLMOD"}, {"libumfpack.so", "SuiteSparse"}, {"libsuitesparseconfig.so", "SuiteSparse"},
+        {"libmpfr.so", "MPFR"},       {"libgmp.so", "GMP"},             {"libyaml-0.so", "libyaml"},
+        {"libcrypto.so", "OpenSSL"},  {"liblapack.so", "LAPACK"},       {"libtiff.so", "libtiff"},
+        {"libmatio.so", "matio"},     {"libgomp.so", "OpenMP"},         {"libcairo.so", "cairo"},
+        {"libpng16.so", "libpng"},    {"libzip.so", "libzip"},          {"libcjson.so", "cJSON"},
+        {"libstdc++.so", "compiler"}, {"libgcc_s.so", "compiler"},      {"libm.so", "compiler"},
+        {"libc.so", "compiler"},      {"ld-linux", "compiler"},         {"libblas.so", "BLAS"},
+        {"libmetis.so", "METIS"},     {"libz.so", "zlib"},              {"libhdf5", "HDF5"}};
+    const char *bin = getenv("UF_BINARY_DIR") ? getenv("UF_BINARY_DIR") : ".";
+    char cmd[4400], line[1024];
+    snprintf(cmd, sizeof cmd, "'%s/unwrapflow' --version", bin);
+    FILE *p = popen(cmd, "r");
+    static char text[16384];
+    size_t n = p ? fread(text, 1, sizeof text - 1, p) : 0;
+    text[n] = '\0';
+    CHECK(p && pclose(p) == 0);
+    CHECK(strstr(text, "follows u-Unwrap3D 1.0.1 (commit 496a468dcd47") != NULL);
+    /* the NEEDED libraries of both files, plus what a methods section names */
+    snprintf(cmd, sizeof cmd, "(readelf -d '%s/unwrapflow'; readelf -d '%s/libunwrapflow_stages.so') | "
+                              "sed -n 's/.*Shared library: \\[\\(.*\\)\\]/\\1/p'; echo libblas.so.3; echo libmetis.so.5",
+             bin, bin);
+    p = popen(cmd, "r");
+    int seen = 0;
+    while (p && fgets(line, sizeof line, p)) {
+        line[strcspn(line, "\n")] = '\0';
+        const char *entry = NULL;
+        for (size_t i = 0; i < sizeof kMap / sizeof kMap[0] && !entry; i++)
+            if (!strncmp(line, kMap[i].soname, strlen(kMap[i].soname))) entry = kMap[i].entry;
+        if (!entry) { uf_test_fail_(__FILE__, __LINE__, "%s is linked, and --version has no entry for it", line); continue; }
+        char want[64];
+        snprintf(want, sizeof want, "\n  %s ", entry);
+        const char *at = strstr(text, want);
+        if (!at) { uf_test_fail_(__FILE__, __LINE__, "--version does not list %s (for %s)", entry, line); continue; }
+        at += strlen(want);
+        while (*at == ' ') at++;
+        if (!(*at >= '0' && *at <= '9') && strncmp(at, "GCC ", 4) && strncmp(at, "OpenSSL ", 8))
+            uf_test_fail_(__FILE__, __LINE__, "--version gives %s no version: '%.40s'", entry, at);
+        seen++;
+    }
+    if (p) pclose(p);
+    CHECK(seen >= 20);
+}
+
 int main(void) {
     UF_RUN(lazy_tables_equal_the_linked_registry);
     UF_RUN(lazy_run_matches_the_linked_run);
     UF_RUN(lazy_versions_memo_holds_while_files_stay_the_same);
+    UF_RUN(version_lists_every_linked_library);
     return uf_test_done();
 }
