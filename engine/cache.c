@@ -142,6 +142,30 @@ static int check_version(uf_cache *c, uf_error *err) {
     return rc;
 }
 
+int uf_cache_expect(const char *dir, uf_error *err) {
+    struct stat sb;
+    char path[UF_CACHE_PATH];
+    if (!dir || !dir[0]) return UF_ERR(err, UF_EINVAL, NULL, "empty cache folder name");
+    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        UF_ERR(err, UF_EINVAL, NULL, "no cache at '%s': %s", dir, stat(dir, &sb) != 0 ? strerror(errno) : "not a folder");
+        uf_error_hint(err, "give the cache with --cache DIR (a run's default is .unwrapflow next to its workflow, "
+                           "or $UNWRAPFLOW_CACHE)");
+        return UF_EINVAL;
+    }
+    snprintf(path, sizeof path, "%s/version", dir);
+    int enoent = 0;
+    uf_error local = {0};
+    char *text = read_version(path, &enoent, &local);
+    int ok = text && !strncmp(text, "unwrapflow cache ", 17);
+    free(text);
+    if (ok) return 0;
+    UF_ERR(err, UF_EINVAL, NULL, "folder '%s' is not an unwrapflow cache: it has no 'version' file saying "
+           "'" UF_CACHE_VERSION "'", dir);
+    uf_error_hint(err, "give the cache with --cache DIR (a run's default is .unwrapflow next to its workflow, "
+                       "or $UNWRAPFLOW_CACHE)");
+    return UF_EINVAL;
+}
+
 uf_cache *uf_cache_open(const char *dir, uf_error *err) {
     if (!dir || !dir[0]) { UF_ERR(err, UF_EINVAL, NULL, "empty cache folder name"); return NULL; }
     uf_cache *c = calloc(1, sizeof *c);

@@ -62,6 +62,9 @@ typedef struct uf_cache uf_cache;
  * to do.  The handle holds locks/cache.lock shared until closed (gc needs it exclusively;
  * open waits while a gc runs).  Writes are durable by default (see uf_cache_set_durable). */
 uf_cache *uf_cache_open(const char *dir, uf_error *err);
+/* 0 when `dir` holds a cache (its version file), else UF_EINVAL saying what is there: for
+ * the commands that look at a cache and must not make one (gc, fsck). */
+int uf_cache_expect(const char *dir, uf_error *err);
 /* Closes the handle and releases its lock; does not write the memo (uf_cache_flush_memo). */
 void uf_cache_close(uf_cache *c);
 const char *uf_cache_dir(const uf_cache *c);

@@ -460,6 +460,10 @@ static int cmd_gc(int argc, char **argv) {
     const char *dir = o.cache ? o.cache : env && env[0] ? env : ".unwrapflow";
     uf_error err;
     uf_error_clear(&err);
+    if (uf_cache_expect(dir, &err) != 0) { /* gc looks; it does not make a cache */
+        opts_free(&o);
+        return report(&err);
+    }
     uf_cache *c = uf_cache_open(dir, &err);
     uf_gc_stats s = {0};
     int rc = c ? uf_cache_gc(c, o.keep_days, &s, &err) : err.code;
@@ -486,10 +490,9 @@ static int cmd_fsck(int argc, char **argv) {
     const char *dir = o.cache ? o.cache : env && env[0] ? env : ".unwrapflow";
     uf_error err;
     uf_error_clear(&err);
-    struct stat sb;
-    if (stat(dir, &sb) != 0) { /* fsck looks; it does not make a cache */
+    if (uf_cache_expect(dir, &err) != 0) { /* fsck looks; it does not make a cache */
         opts_free(&o);
-        return usage_error("no cache at '%s'", dir, "fsck");
+        return report(&err);
     }
     uf_cache *c = uf_cache_open(dir, &err);
     uf_fsck_stats s = {0};

@@ -430,6 +430,24 @@ static void gc_removes_what_no_recent_run_used_and_keeps_the_newest_run(void) {
     free(err);
     CHECK_INT(th_count(counter, "b"), 3);
     CHECK_INT(cli(dir, (const char *[]){"gc", "--keep-days", "-1", NULL}, NULL, NULL), 2);
+    /* a mistyped --cache is an error, and no folder is made for it */
+    char typo[4300];
+    th_path(typo, sizeof typo, dir, ".unwrapflwo");
+    CHECK_INT(cli(dir, (const char *[]){"gc", "--cache", typo, NULL}, NULL, &err), 2);
+    CHECK(has(err, "unwrapflow: error: no cache at '") && has(err, ".unwrapflwo': No such file or directory"));
+    free(err);
+    CHECK(access(typo, F_OK) != 0);
+    CHECK_INT(cli(dir, (const char *[]){"fsck", "--cache", typo, NULL}, NULL, NULL), 2);
+    CHECK(access(typo, F_OK) != 0);
+    /* a folder that is not a cache (no version file) is not made one */
+    CHECK_INT(cli(dir, (const char *[]){"gc", "--cache", dir, NULL}, NULL, &err), 2);
+    CHECK(has(err, "is not an unwrapflow cache: it has no 'version' file"));
+    free(err);
+    th_path(typo, sizeof typo, dir, "empty");
+    CHECK_INT(mkdir(typo, 0777), 0);
+    CHECK_INT(cli(dir, (const char *[]){"gc", "--cache", typo, NULL}, NULL, NULL), 2);
+    th_path(counter, sizeof counter, typo, "version");
+    CHECK(access(counter, F_OK) != 0);
     cleanup(dir);
 }
 
