@@ -351,17 +351,23 @@ void uf_child_read_progress(const uf_workflow *wf, uf_child *ch, const uf_exec_o
         }
         ch->plen += (size_t)k;
         ch->pbuf[ch->plen] = '\0';
-        char *nl, *start = ch->pbuf;
+        char *nl, *start = ch->pbuf, phase[32] = "";
         double last = -1;
+        long iter = 0, n_iter = 0;
         while ((nl = strchr(start, '\n'))) {
             *nl = '\0';
             if (start[0] == '!') snprintf(ch->why, sizeof ch->why, "%s", start + 1);
-            else last = strtod(start, NULL);
+            else { /* "<fraction>" or "<fraction> <iter> <n_iter> <phase>" (stagectx.c) */
+                char *end;
+                last = strtod(start, &end);
+                iter = n_iter = 0, phase[0] = '\0';
+                if (sscanf(end, " %ld %ld %31s", &iter, &n_iter, phase) < 2) iter = n_iter = 0;
+            }
             start = nl + 1;
         }
         ch->plen = strlen(start);
         memmove(ch->pbuf, start, ch->plen + 1);
         if (ch->plen >= sizeof ch->pbuf - 1) ch->plen = 0;
-        if (last >= 0 && o->progress) uf_progress_update(o->progress, wf->stages[ch->stage].id, last);
+        if (last >= 0 && o->progress) uf_progress_step(o->progress, wf->stages[ch->stage].id, last, iter, n_iter, phase);
     }
 }

@@ -168,11 +168,30 @@ static int select_stages(run_ctx *R, uf_error *err) {
     return uf_exec_select(R->wf, R->res, o->targets, o->n_targets, o->forces, o->n_forces, o->force_all, err);
 }
 
+/* The stages the run needs and what their previous computations took (the plan state's
+ * wall time by stage id, whatever its key was then), for "k of N" and the ETA. */
+static void plan_progress(const run_ctx *R, uf_progress_sink *ps) {
+    const uf_workflow *wf = R->wf;
+    const char **ids = calloc(wf->n_stages + 1, sizeof *ids);
+    double *prev = calloc(wf->n_stages + 1, sizeof *prev);
+    size_t n = 0;
+    for (size_t i = 0; ids && prev && i < wf->n_stages; i++) {
+        if (!R->res[i].needed) continue;
+        const uf_pstate_entry *e = uf_pstate_find(R->prev, wf->stages[i].id);
+        ids[n] = wf->stages[i].id;
+        prev[n++] = e ? e->wall_s : -1;
+    }
+    if (ids && prev) (void)uf_progress_plan(ps, n, ids, prev, R->o->jobs); /* out of memory: no counter */
+    free(ids);
+    free(prev);
+}
+
 /* Decides (dry run, status) or runs the stages; xe gets the executor's error. */
 static int execute(run_ctx *R, uf_error *xe) {
     const uf_run_opts *o = R->o;
     uf_progress_sink ps;
     uf_progress_init(&ps, (o->dry_run || o->status) && !o->explain ? NULL : o->log, o->log_tty);
+    if (ps.f && !o->dry_run && !o->status) plan_progress(R, &ps);
     fork_prep fp = {R->pf, R->reg, 0};
     uf_exec_opts eo = {o->jobs, o->dry_run || o->status, o->explain, R->prev, R->reg, &ps, o->cancel_grace,
                        before_fork, &fp, o->heap_tuned};

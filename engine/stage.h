@@ -76,6 +76,10 @@ void uf_metric_bool(uf_stage_ctx *sc, const char *name, int value);
 void uf_metric_string(uf_stage_ctx *sc, const char *name, const char *value);
 void uf_warn(uf_stage_ctx *sc, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 void uf_progress(uf_stage_ctx *sc, double fraction); /* 0..1 */
+/* From now on the fractions uf_progress gets are iterations: fraction·n_iter of n_iter, in
+ * the phase named (a word, e.g. "cMCF"; may be NULL); the bar shows "12/50 cMCF" (as the
+ * seed's tqdm bars do).  n_iter 0 goes back to plain fractions.  Nothing is printed here. */
+void uf_progress_iterations(uf_stage_ctx *sc, long n_iter, const char *phase);
 /* Non-zero once the run has been cancelled (SIGINT/SIGTERM); long loops should check it. */
 int uf_cancelled(const uf_stage_ctx *sc);
 /* The two above with the kernels' hook signatures (`void (*progress)(void *user, double)`,

@@ -170,10 +170,21 @@ void uf_progress(uf_stage_ctx *sc, double fraction) {
     /* At most ~200 messages per stage: the pipe never fills and the parent stays idle. */
     if (fraction < 1.0 && fraction - sc->last_progress < 0.005) return;
     sc->last_progress = fraction;
-    char line[32];
-    int n = snprintf(line, sizeof line, "%.4f\n", fraction);
+    char line[96];
+    int n = sc->n_iter > 0 ? snprintf(line, sizeof line, "%.4f %ld %ld %s\n", fraction, (long)(fraction * (double)sc->n_iter + 0.5),
+                                      sc->n_iter, sc->phase)
+                           : snprintf(line, sizeof line, "%.4f\n", fraction);
     ssize_t w = write(sc->progress_fd, line, (size_t)n); /* non-blocking; a lost tick is fine */
     (void)w;
+}
+
+void uf_progress_iterations(uf_stage_ctx *sc, long n_iter, const char *phase) {
+    sc->n_iter = n_iter > 0 ? n_iter : 0;
+    size_t k = 0; /* one word of printable ASCII: the message is space-separated */
+    for (const char *c = phase ? phase : ""; *c && k + 1 < sizeof sc->phase; c++)
+        sc->phase[k++] = *c > ' ' && *c < 127 ? *c : '_';
+    sc->phase[k] = '\0';
+    sc->last_progress = -1.0; /* a new phase reports from its start */
 }
 
 int uf_cancelled(const uf_stage_ctx *sc) {

@@ -31,6 +31,8 @@ struct uf_stage_ctx {
     struct cJSON *warnings;           /* owned array of strings */
     int progress_fd;                  /* write end of the progress pipe, or -1 */
     double last_progress;             /* last fraction sent */
+    long n_iter;                      /* uf_progress_iterations: fractions are iterations of n_iter */
+    char phase[32];                   /* ... of this phase ("" none) */
 };
 
 /* Sets up sc over the borrowed arrays; returns 0 or UF_ENOMEM.  Free with

@@ -80,6 +80,7 @@ int conformalized_mean_curvature_flow_run(uf_stage_ctx *sc, uf_error *err) {
     o.mollify_factor = uf_param_number(sc, "mollify_factor");
     uf_param_unused(sc, "min_diff", "1e-13"); /* documented, never read by the reference */
     o.progress = uf_progress_hook, o.cancelled = uf_cancelled_hook, o.user = sc;
+    uf_progress_iterations(sc, o.max_iter, uf_param_bool(sc, "conformalize") ? "cMCF" : "MCF"); /* the kernel reports k / max_iter */
     const char *solver = uf_param_string(sc, "solver");
     geo_mesh m;
     geo_mesh_init(&m);

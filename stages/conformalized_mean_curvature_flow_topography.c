@@ -67,6 +67,7 @@ int conformalized_mean_curvature_flow_topography_run(uf_stage_ctx *sc, uf_error 
     o.mollify_factor = uf_param_number(sc, "mollify_factor");
     o.measures = uf_param_bool(sc, "measures");
     o.progress = uf_progress_hook, o.cancelled = uf_cancelled_hook, o.user = sc;
+    uf_progress_iterations(sc, o.max_iter, "topographic-cMCF"); /* the kernel reports (k + 1) / max_iter */
     geo_mesh m;
     geo_mesh_init(&m);
     geo_topo_cmcf_result r = {0};

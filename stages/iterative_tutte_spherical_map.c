@@ -47,6 +47,7 @@ int iterative_tutte_spherical_map_run(uf_stage_ctx *sc, uf_error *err) {
     o.mollify_factor = uf_param_number(sc, "mollify_factor");
     o.scale = uf_param_number(sc, "scale");
     o.progress = uf_progress_hook, o.cancelled = uf_cancelled_hook, o.user = sc;
+    uf_progress_iterations(sc, o.max_iter, "Tutte"); /* the kernel reports (ii + 1) / max_iter */
     geo_mesh m;
     geo_mesh_init(&m);
     geo_tutte_result r;

@@ -29,6 +29,7 @@ int uf_distortion_flow_params(uf_stage_ctx *sc, geo_adf_opts *o, uf_error *err) 
     o->lloyd_relax_iters = uf_param_count(sc, "lloyd_relax_iters", 1000000);
     o->lloyd_omega = uf_param_number(sc, "lloyd_omega");
     o->progress = uf_progress_hook, o->cancelled = uf_cancelled_hook, o->user = sc;
+    uf_progress_iterations(sc, o->max_iter, "relax"); /* the kernel reports (k + 1) / max_iter */
     /* flip_delaunay, eps, debugviz: accepted, no effect (as in the reference) */
     (void)uf_param_bool(sc, "flip_delaunay"), (void)uf_param_number(sc, "eps"), (void)uf_param_bool(sc, "debugviz");
     return 0;

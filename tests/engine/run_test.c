@@ -16,6 +16,7 @@
 #include "engine/plan.h"
 #include "engine/progress.h"
 #include "engine/provenance.h"
+#include "engine/stagectx.h"
 #include "tests/engine/run_helpers.h"
 #include "tests/test.h"
 
@@ -610,6 +611,55 @@ static void progress_draws_a_live_bar_on_a_terminal_and_plain_lines_otherwise(vo
     free(plain);
 }
 
+/* With the plan: k of N, the elapsed time and the ETA from the previous wall times on the
+ * lines and the bar, and a stage's iterations and phase on its bar. */
+static void progress_shows_stage_k_of_n_elapsed_eta_and_iterations(void) {
+    char *tty = NULL;
+    size_t n1 = 0;
+    FILE *f = open_memstream(&tty, &n1);
+    uf_progress_sink p;
+    uf_progress_init(&p, f, 1);
+    const char *ids[] = {"surface", "cmcf", "uv"};
+    const double prev[] = {0.5, 125.0, -1};
+    CHECK_INT(uf_progress_plan(&p, 3, ids, prev, 1), 0);
+    uf_progress_cached(&p, "surface", "read_mesh");
+    uf_progress_step(&p, "cmcf", 0.24, 12, 50, "cMCF"); /* its first report: drawn at once */
+    char where[96];
+    uf_progress_where(&p, where, sizeof where, 0);
+    CHECK_STR(where, "[2/3, 0:00 elapsed, ETA 2:05+]"); /* cmcf's 125 s still to come; uv unknown */
+    uf_progress_ran(&p, "cmcf", "conformalized_mean_curvature_flow", 1.25);
+    uf_progress_end(&p);
+    fclose(f);
+    CHECK(tty && strstr(tty, "  [2/3, 0:00, ETA 2:05+]  [######..................]  24%  cmcf 12/50 cMCF\033[K") != NULL);
+    CHECK(tty && strstr(tty, "  ran     cmcf (conformalized_mean_curvature_flow) in 1.25 s  [2/3, 0:00 elapsed]\n") != NULL);
+    free(tty);
+    /* a stage's context sends its iterations through the pipe */
+    int fds[2];
+    CHECK_INT(pipe(fds), 0);
+    uf_stage_ctx sc;
+    memset(&sc, 0, sizeof sc);
+    sc.progress_fd = fds[1], sc.last_progress = -1;
+    uf_progress_iterations(&sc, 50, "cMCF");
+    uf_progress(&sc, 0.5);
+    char buf[64] = "";
+    ssize_t k = read(fds[0], buf, sizeof buf - 1);
+    CHECK(k > 0);
+    CHECK_STR(buf, "0.5000 25 50 cMCF\n");
+    close(fds[0]), close(fds[1]);
+    /* a real run: the counter on each line, and the ETA once the cache knows the times */
+    fx fx1;
+    fx_init(&fx1, kChain);
+    th_run r;
+    run_set(&fx1, &r, NULL, NULL, 0);
+    CHECK(contains(r.log, "  ran     a (t_count) in ") && contains(r.log, "  [1/4, 0:00 elapsed]\n"));
+    CHECK(contains(r.log, "  [4/4, 0:00 elapsed]\n"));
+    th_run_free(&r);
+    run_set(&fx1, &r, "a.delta=1e-3", NULL, 0);
+    CHECK(contains(r.log, "  [1/4, 0:00 elapsed, ETA 0:00]\n"));
+    th_run_free(&r);
+    fx_free(&fx1);
+}
+
 int main(void) {
     UF_RUN(first_run_misses_and_rerun_hits_without_running_anything);
     UF_RUN(param_change_reruns_the_stage_and_explains_it_with_the_values_as_written);
@@ -626,5 +676,6 @@ int main(void) {
     UF_RUN(a_hit_writes_metrics_and_warnings_exactly_as_the_run_that_made_them);
     UF_RUN(values_print_as_the_user_writes_them);
     UF_RUN(progress_draws_a_live_bar_on_a_terminal_and_plain_lines_otherwise);
+    UF_RUN(progress_shows_stage_k_of_n_elapsed_eta_and_iterations);
     return uf_test_done();
 }
