@@ -100,9 +100,14 @@ target_include_directories(unwrapflow PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(unwrapflow PRIVATE uf_engine ${CMAKE_DL_LIBS})
 add_dependencies(unwrapflow unwrapflow_stages uf_registry_lazy)
 # installed: bin/unwrapflow and lib/unwrapflow/libunwrapflow_stages.so, where the executable
-# looks for its module (stages/lazy.c); the schemas are embedded, so nothing else is needed
+# looks for its module (stages/lazy.c; the schemas are embedded); and share/unwrapflow/ with
+# the example workflows, the bundled data they read (workflows/*.yaml name ../data/...), the
+# docs and the README, where the executable finds them (../share/unwrapflow beside bin/;
+# `unwrapflow --version` says where)
 install(TARGETS unwrapflow RUNTIME DESTINATION bin)
 install(TARGETS unwrapflow_stages LIBRARY DESTINATION lib/unwrapflow)
+install(DIRECTORY workflows data docs DESTINATION share/unwrapflow)
+install(FILES README.md LICENSE DESTINATION share/unwrapflow)
 
 include(cmake/e2e.cmake)
 include(cmake/bench.cmake)

@@ -16,3 +16,5 @@ add_dependencies(bad_inputs_test unwrapflow)
 # (tests/e2e/report_browser_test.c; its screenshots stay in the build folder)
 uf_add_test(report_browser_test SOURCES tests/e2e/report_browser_test.c LIBS uf_engine)
 add_dependencies(report_browser_test unwrapflow)
+# cmake --install into a temporary prefix: the program, its module and share/unwrapflow
+add_test(NAME install_test COMMAND sh ${CMAKE_SOURCE_DIR}/tests/e2e/install_test.sh ${CMAKE_BINARY_DIR})

@@ -9,6 +9,7 @@ uf_add_library(uf_engine
     engine/cache_gc.c
     engine/cache_tmp.c
     engine/cite.c
+    engine/datadir.c
     engine/cli.c
     engine/cli_results.c
     engine/clock.c
@@ -58,6 +59,8 @@ if(NOT UF_GIT_COMMIT)
   set(UF_GIT_COMMIT unknown)
 endif()
 set_source_files_properties(engine/versions.c PROPERTIES COMPILE_DEFINITIONS "UF_GIT_COMMIT=\"${UF_GIT_COMMIT}\"")
+# a build tree finds the examples in its source tree (an installed one in ../share/unwrapflow)
+set_source_files_properties(engine/datadir.c PROPERTIES COMPILE_DEFINITIONS "UF_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
 uf_add_test(hash_test SOURCES tests/engine/hash_test.c LIBS uf_engine)
 uf_add_test(fs_test SOURCES tests/engine/fs_test.c LIBS uf_engine)
 uf_add_test(spell_test SOURCES tests/engine/spell_test.c LIBS uf_engine)

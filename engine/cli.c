@@ -9,11 +9,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cjson/cJSON.h>
 
 #include "engine/cache.h"
 #include "engine/cli_results.h"
+#include "engine/datadir.h"
 #include "engine/fs.h"
 #include "engine/graph.h"
 #include "engine/heap.h"
@@ -106,6 +108,23 @@ static int report(const uf_error *err) {
     case UF_ESTAGE: case UF_ECANCEL: case UF_ENOSPC: return EXIT_FAILED;
     default: return EXIT_USAGE;
     }
+}
+
+/* After a workflow that is not there: where the installed examples are, and how to run one
+ * (copied with the data its paths name, as they resolve against the workflow's folder). */
+static void note_examples(const char *wf) {
+    struct stat sb;
+    char dir[4096], p[4400];
+    if (!wf || stat(wf, &sb) == 0 || uf_data_dir(dir, sizeof dir) != 0) return;
+    const char *base = strrchr(wf, '/');
+    base = base ? base + 1 : wf;
+    snprintf(p, sizeof p, "%s/workflows/%s%s", dir, base, strstr(base, ".yaml") ? "" : ".yaml");
+    if (access(p, R_OK) == 0)
+        fprintf(stderr, "  note: '%s' is an example workflow, installed in %s/workflows/; copy it with the data it "
+                        "reads and run the copy (its results and cache go next to it):\n"
+                        "    cp -r '%s/workflows' '%s/data' . && unwrapflow run workflows/%s\n",
+                base, dir, dir, dir, strrchr(p, '/') + 1);
+    else fprintf(stderr, "  note: the example workflows are in %s/workflows/\n", dir);
 }
 
 /* ---- options ---- */
@@ -315,9 +334,13 @@ static int cmd_run(int argc, char **argv, const uf_registry *reg, const uf_lib_v
     uf_error err;
     uf_error_clear(&err);
     int rc = uf_run(&ro, reg, &err);
-    opts_free(&o);
     fflush(stdout);
-    return rc ? report(&err) : EXIT_OK;
+    if (rc) {
+        rc = report(&err);
+        note_examples(o.positional);
+    }
+    opts_free(&o);
+    return rc;
 }
 
 static int cmd_show(int argc, char **argv, const uf_registry *reg, const uf_lib_versions *libs) {
@@ -374,9 +397,11 @@ static int cmd_validate(int argc, char **argv, const uf_registry *reg) {
     uf_error_clear(&err);
     uf_workflow *wf = load(&o, reg, &err);
     if (wf) printf("%s: ok (%zu stage%s)\n", o.positional, wf->n_stages, wf->n_stages == 1 ? "" : "s");
+    int rc = wf ? EXIT_OK : report(&err);
+    if (!wf) note_examples(o.positional);
     uf_workflow_free(wf);
     opts_free(&o);
-    return wf ? EXIT_OK : report(&err);
+    return rc;
 }
 
 static int cmd_stages(int argc, char **argv, const uf_registry *reg) {
@@ -515,6 +540,8 @@ static int cmd_version(const uf_lib_versions *libs) {
            uf_engine_commit(), ref->name, ref->version, ref->commit, ref->url);
     cJSON *v = uf_versions_json(libs, NULL);
     for (const cJSON *e = v ? v->child : NULL; e; e = e->next) printf("  %-12s %s\n", e->string, e->valuestring);
+    char data[4096];
+    if (uf_data_dir(data, sizeof data) == 0) printf("example workflows, data and docs: %s\n", data);
     cJSON_Delete(v);
     return EXIT_OK;
 }
