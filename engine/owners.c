@@ -16,7 +16,7 @@
 
 const char *const uf_reserved_results_names[] = {"provenance.json", "ro-crate-metadata.json", "report.html",
                                                  "batch.csv",       "batch.json",             "debug/",
-                                                 NULL};
+                                                 "replaced/",       NULL};
 
 void uf_default_publish_path(const uf_wf_stage *st, size_t port, const uf_registry *reg, char *out, size_t n) {
     const uf_port *p = &st->def->outputs[port];
@@ -99,7 +99,7 @@ static int reserved(const uf_workflow *wf, const owner *o, uf_error *err) {
         UF_ERR(err, UF_EINVAL, &loc, "results path '%s' of %s is the engine's own: it writes '%s' there",
                uf_text_short(o->path, shown, sizeof shown), d, *r);
         uf_error_hint(err, "the engine keeps provenance.json, ro-crate-metadata.json, report.html, batch.csv, "
-                           "batch.json and debug/ at the top of the results folder");
+                           "batch.json, debug/ and replaced/ at the top of the results folder");
         return UF_EINVAL;
     }
     return 0;

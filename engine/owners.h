@@ -2,7 +2,8 @@
  *
  * The owners are the publish entries and the engine itself, which reserves the names it
  * writes or will write at the top of the results folder: provenance.json,
- * ro-crate-metadata.json, report.html, batch.csv, batch.json and the folder debug/, where
+ * ro-crate-metadata.json, report.html, batch.csv, batch.json, the folder replaced/ (the files
+ * a run replaced, published.h) and the folder debug/, where
  * `run --publish-all` puts the outputs no entry names (debug/<stage id>/<port>.<ext>: one
  * path per output, so they cannot collide).  Two owners of one path, or a
  * path that needs another owner's file to be a folder ('a' and 'a/b.obj'), fail the load with

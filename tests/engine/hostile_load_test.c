@@ -80,7 +80,7 @@ static void results_paths_should_have_one_owner(void) {
                  "      publish: {mesh: %s/x.obj}\n"
                  "                      ^\n"
                  "  note: the engine keeps provenance.json, ro-crate-metadata.json, report.html, batch.csv, "
-                 "batch.json and debug/ at the top of the results folder\n",
+                 "batch.json, debug/ and replaced/ at the top of the results folder\n",
                  kReserved[i], kReserved[i], kReserved[i]);
         WF_EXPECT_ERROR(yaml, NULL, want);
     }
@@ -91,7 +91,15 @@ static void results_paths_should_have_one_owner(void) {
                     "      publish: {mesh: debug/x.obj}\n"
                     "                      ^\n"
                     "  note: the engine keeps provenance.json, ro-crate-metadata.json, report.html, batch.csv, "
-                    "batch.json and debug/ at the top of the results folder\n");
+                    "batch.json, debug/ and replaced/ at the top of the results folder\n");
+    snprintf(yaml, sizeof yaml, "%s    publish: {mesh: replaced/x.obj}\n", kSurface);
+    WF_EXPECT_ERROR(yaml, NULL,
+                    "{F}:5:21: results path 'replaced/x.obj' of output 'mesh' of stage 'surface' (its publish entry) is "
+                    "the engine's own: it writes 'replaced/' there\n"
+                    "      publish: {mesh: replaced/x.obj}\n"
+                    "                      ^\n"
+                    "  note: the engine keeps provenance.json, ro-crate-metadata.json, report.html, batch.csv, "
+                    "batch.json, debug/ and replaced/ at the top of the results folder\n");
     /* a stage called debug: its outputs are not published, nor under --publish-all, where
      * they go to debug/debug/ (one folder per stage id) */
     ok = wf_load_text("stages:\n  debug:\n    run: read_mesh\n    params: {meshfile: cell.obj}\n", NULL, &lerr, NULL);
