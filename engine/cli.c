@@ -45,10 +45,11 @@ static const struct { const char *name, *usage, *help; } kCommands[] = {
      "  --overwrite              replace published files changed by hand since they were published\n"
      "                           (without it they are kept and the run fails; with it each is first\n"
      "                           moved to RESULTS/replaced/TIME/PATH)\n"},
-    {"status", "status WORKFLOW [--set ...] [--var ...] [--target STAGE] [--cache DIR]",
+    {"status", "status WORKFLOW [--set ...] [--var ...] [--target STAGE] [--cache DIR] [--publish-all]",
      "Prints each stage: up to date, or why it would run; then the published files that are not\n"
      "as published: modified (by hand: run keeps them), missing (run publishes them again), or\n"
-     "left over (published by an earlier run, no longer by the workflow).  Runs nothing.\n"},
+     "left over (published by an earlier run, no longer by the workflow; with --publish-all,\n"
+     "debug/ counts as published).  Runs nothing.\n"},
     {"show", "show WORKFLOW STAGE [PORT] [-o DIR] [--set ...] [--var ...] [--cache DIR]",
      "Prints where STAGE's outputs (or PORT's) are in the cache, for the workflow as it is now,\n"
      "with their types, sizes and published paths.  Runs nothing.\n\n"
@@ -157,7 +158,7 @@ static void opts_free(opts *o) {
 
 /* Which options a command takes. */
 enum { O_WF = 1, O_RUN = 2, O_LOAD = 4, O_CACHE = 8, O_TARGET = 16, O_FORMAT = 32, O_GC = 64, O_STAGE = 128, O_FSCK = 256,
-       O_SHOW = 512 };
+       O_SHOW = 512, O_PUBLISH = 1024 };
 
 /* The long options, each with the commands (O_ flags) that take it; getopt_long sees only
  * those of the command at hand, so another command's option is "unknown" there. */
@@ -176,7 +177,7 @@ static const struct { struct option opt; unsigned want; } kOptions[] = {
     {{"dry-run", no_argument, NULL, OPT_DRY_RUN}, O_RUN},
     {{"explain", no_argument, NULL, OPT_EXPLAIN}, O_RUN},
     {{"report", no_argument, NULL, OPT_REPORT}, O_RUN},
-    {{"publish-all", no_argument, NULL, OPT_PUBLISH_ALL}, O_RUN},
+    {{"publish-all", no_argument, NULL, OPT_PUBLISH_ALL}, O_PUBLISH},
     {{"overwrite", no_argument, NULL, OPT_OVERWRITE}, O_RUN},
     {{"jobs", required_argument, NULL, 'j'}, O_RUN},
     {{"keep-days", required_argument, NULL, OPT_KEEP_DAYS}, O_GC},
@@ -296,7 +297,7 @@ static int cmd_run(int argc, char **argv, const uf_registry *reg, const uf_lib_v
                    int status) {
     opts o;
     const char *cmd = status ? "status" : "run";
-    int p = parse(argc, argv, 2, cmd, O_WF | O_LOAD | O_CACHE | O_TARGET | (status ? 0 : O_RUN), &o);
+    int p = parse(argc, argv, 2, cmd, O_WF | O_LOAD | O_CACHE | O_TARGET | O_PUBLISH | (status ? 0 : O_RUN), &o);
     if (p >= 0 || o.help) {
         opts_free(&o);
         return p >= 0 ? p : command_help(cmd);

@@ -11,14 +11,15 @@
  *            measure_parameterization_distortion the per-face area distortion and
  *            conformal error, as histograms, with the stage's means
  * Nothing is computed that the run did not record: the curves and histograms are the
- * stages' own numbers from their published .mat files; a figure whose file is missing or
- * unreadable becomes a note saying so. */
+ * stages' own numbers from their published .mat files (or, when not published, the run's
+ * cache objects); a figure whose file is missing or unreadable becomes a note saying so. */
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <cjson/cJSON.h>
 
@@ -92,7 +93,8 @@ static const cJSON *stage_by_id(const cJSON *prov, const char *id, size_t n) {
 }
 
 /* The published copy of output `port` of stage s ending in `ext`, as a path under the
- * results folder (into path); 0, or -1 when there is none. */
+ * results folder (into path), else for a .mat its artifact in the run's cache; 0, or -1
+ * when there is none. */
 static int published(const figs *F, const cJSON *s, const char *port, const char *ext, char *path, size_t n) {
     const char *res = S(J(F->prov, "workflow"), "results");
     const cJSON *p;
@@ -103,7 +105,13 @@ static int published(const figs *F, const cJSON *s, const char *port, const char
         const char *rel = lr && !strncmp(abs, res, lr) && abs[lr] == '/' ? abs + lr + 1 : abs;
         return uf_fs_join_buf(path, n, F->dir, rel) ? -1 : 0;
     }
-    return -1;
+    /* not published (a workflow lists only what people open): the numbers are read from the
+     * run's cache, whose object of a record is its canonical .mat (read, never written) */
+    const char *cache = S(J(F->prov, "workflow"), "cache"), *hex = S(J(J(s, "outputs"), port), "sha256");
+    if (!cache || !hex || strlen(hex) != 64 || strcmp(ext, ".mat") != 0) return -1;
+    struct stat sb;
+    if ((size_t)snprintf(path, n, "%s/objects/sha256/%.2s/%s", cache, hex, hex + 2) >= n || stat(path, &sb) != 0) return -1;
+    return 0;
 }
 
 /* field `name` of r as doubles (caller frees), its count in *n; NULL with e set */

@@ -3,6 +3,7 @@
  * --publish-all into debug/), files an earlier run published are reported, a hand edit is
  * kept and reported, a removed file is restored, --overwrite keeps a backup, and the
  * provenance's hash of every published file is its sha256sum. */
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +12,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "engine/published.h"
 #include "tests/engine/run_helpers.h"
 #include "tests/test.h"
 
@@ -248,7 +250,48 @@ static void every_published_file_has_its_sha256sum_in_the_provenance(void) {
     th_remove_dir(f.dir);
 }
 
+/* The stamps: this version's, and the earlier "<artifact> <stat>" a plan state written before
+ * it holds, which reads as recorded with the file's hash unknown (a file untouched since is
+ * the same; one whose bytes are no longer the artifact's is modified). */
+static void stamps_read_both_layouts_and_tell_same_from_modified(void) {
+    char *dir = uf_test_tmpdir(), path[4300], stamp[UF_PUB_STAMP_MAX], legacy[UF_PUB_STAMP_MAX], hex[65];
+    th_path(path, sizeof path, dir, "f.txt");
+    th_write(path, "abc");
+    /* sha256("abc") */
+    const char *h = "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad";
+    struct stat sb;
+    CHECK_INT(lstat(path, &sb), 0);
+    uf_pub_stamp_make(&sb, h, h, stamp, sizeof stamp);
+    uf_pub_stamp ps;
+    CHECK_INT(uf_pub_stamp_parse((uf_span){stamp, strlen(stamp)}, &ps), 0);
+    CHECK_STR(ps.obj, h);
+    CHECK_STR(ps.file, h);
+    CHECK(uf_pub_stamp_stat_is(&ps, &sb));
+    snprintf(legacy, sizeof legacy, "%s %s", h, strchr(strchr(stamp, ' ') + 1, ' ') + 1);
+    CHECK_INT(uf_pub_stamp_parse((uf_span){legacy, strlen(legacy)}, &ps), 0);
+    CHECK_STR(ps.file, "");
+    CHECK(uf_pub_stamp_stat_is(&ps, &sb));
+    CHECK(uf_pub_stamp_parse((uf_span){"junk", 4}, &ps) != 0);
+    struct stat now;
+    CHECK_INT(uf_pub_check(path, (uf_span){legacy, strlen(legacy)}, &now, 0, hex), UF_PUB_SAME);
+    CHECK_INT(uf_pub_check(path, (uf_span){stamp, strlen(stamp)}, &now, 0, hex), UF_PUB_SAME);
+    unlink(path);
+    th_write(path, "abc"); /* written again with the same bytes: another inode, the same hash */
+    CHECK_INT(uf_pub_check(path, (uf_span){stamp, strlen(stamp)}, &now, 0, hex), UF_PUB_SAME);
+    th_write(path, "abd");
+    struct timespec later[2] = {{sb.st_mtim.tv_sec + 5, 0}, {sb.st_mtim.tv_sec + 5, 0}}; /* an edit comes later */
+    CHECK_INT(utimensat(AT_FDCWD, path, later, 0), 0);
+    CHECK_INT(uf_pub_check(path, (uf_span){stamp, strlen(stamp)}, &now, 0, hex), UF_PUB_MODIFIED);
+    CHECK_INT(uf_pub_check(path, (uf_span){legacy, strlen(legacy)}, &now, 0, hex), UF_PUB_MODIFIED);
+    CHECK_INT(uf_pub_check(path, (uf_span){NULL, 0}, &now, 0, hex), UF_PUB_FOREIGN);
+    unlink(path);
+    CHECK_INT(uf_pub_check(path, (uf_span){stamp, strlen(stamp)}, &now, 0, hex), UF_PUB_MISSING);
+    CHECK_INT(uf_pub_check(path, (uf_span){NULL, 0}, &now, 0, hex), UF_PUB_NEW);
+    th_remove_dir(dir);
+}
+
 int main(void) {
+    UF_RUN(stamps_read_both_layouts_and_tell_same_from_modified);
     UF_RUN(only_the_listed_outputs_are_published_and_the_rest_is_reachable);
     UF_RUN(a_hand_edit_is_kept_and_reported_and_a_removed_file_restored);
     UF_RUN(overwrite_replaces_a_hand_edit_and_keeps_it_in_replaced);
