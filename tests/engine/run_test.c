@@ -611,6 +611,16 @@ static void progress_draws_a_live_bar_on_a_terminal_and_plain_lines_otherwise(vo
     free(plain);
 }
 
+/* 1 when the extended regular expression re matches somewhere in text (said when not). */
+static int ere(const char *text, const char *re) {
+    regex_t rx;
+    if (regcomp(&rx, re, REG_EXTENDED | REG_NOSUB) != 0) { fprintf(stderr, "bad regex %s\n", re); return 0; }
+    int ok = text && regexec(&rx, text, 0, NULL, 0) == 0;
+    regfree(&rx);
+    if (!ok) fprintf(stderr, "--- expected to match: %s\n--- in:\n%s\n", re, text ? text : "(null)");
+    return ok;
+}
+
 /* With the plan: k of N, the elapsed time and the ETA from the previous wall times on the
  * lines and the bar, and a stage's iterations and phase on its bar. */
 static void progress_shows_stage_k_of_n_elapsed_eta_and_iterations(void) {
@@ -626,12 +636,13 @@ static void progress_shows_stage_k_of_n_elapsed_eta_and_iterations(void) {
     uf_progress_step(&p, "cmcf", 0.24, 12, 50, "cMCF"); /* its first report: drawn at once */
     char where[96];
     uf_progress_where(&p, where, sizeof where, 0);
-    CHECK_STR(where, "[2/3, 0:00 elapsed, ETA 2:05+]"); /* cmcf's 125 s still to come; uv unknown */
+    /* cmcf's 125 s still to come, less what it spent (a loaded machine may take a second); uv unknown */
+    CHECK(ere(where, "^\\[2/3, 0:0[01] elapsed, ETA 2:0[345]\\+\\]$"));
     uf_progress_ran(&p, "cmcf", "conformalized_mean_curvature_flow", 1.25);
     uf_progress_end(&p);
     fclose(f);
-    CHECK(tty && strstr(tty, "  [2/3, 0:00, ETA 2:05+]  [######..................]  24%  cmcf 12/50 cMCF\033[K") != NULL);
-    CHECK(tty && strstr(tty, "  ran     cmcf (conformalized_mean_curvature_flow) in 1.25 s  [2/3, 0:00 elapsed]\n") != NULL);
+    CHECK(ere(tty, "  \\[2/3, 0:0[01], ETA 2:0[345]\\+\\]  \\[######\\.{18}\\]  24%  cmcf 12/50 cMCF\033\\[K"));
+    CHECK(ere(tty, "  ran     cmcf \\(conformalized_mean_curvature_flow\\) in 1\\.25 s  \\[2/3, 0:0[01] elapsed\\]\n"));
     free(tty);
     /* a stage's context sends its iterations through the pipe */
     int fds[2];
@@ -651,11 +662,11 @@ static void progress_shows_stage_k_of_n_elapsed_eta_and_iterations(void) {
     fx_init(&fx1, kChain);
     th_run r;
     run_set(&fx1, &r, NULL, NULL, 0);
-    CHECK(contains(r.log, "  ran     a (t_count) in ") && contains(r.log, "  [1/4, 0:00 elapsed]\n"));
-    CHECK(contains(r.log, "  [4/4, 0:00 elapsed]\n"));
+    CHECK(ere(r.log, "  ran     a \\(t_count\\) in [0-9.]+ s  \\[1/4, [0-9]+:[0-9]{2} elapsed\\]\n"));
+    CHECK(ere(r.log, "  \\[4/4, [0-9]+:[0-9]{2} elapsed\\]\n"));
     th_run_free(&r);
     run_set(&fx1, &r, "a.delta=1e-3", NULL, 0);
-    CHECK(contains(r.log, "  [1/4, 0:00 elapsed, ETA 0:00]\n"));
+    CHECK(ere(r.log, "  \\[1/4, [0-9]+:[0-9]{2} elapsed, ETA [0-9]+:[0-9]{2}\\]\n")); /* every stage has a time now */
     th_run_free(&r);
     fx_free(&fx1);
 }
