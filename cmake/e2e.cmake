@@ -18,3 +18,6 @@ uf_add_test(report_browser_test SOURCES tests/e2e/report_browser_test.c LIBS uf_
 add_dependencies(report_browser_test unwrapflow)
 # cmake --install into a temporary prefix: the program, its module and share/unwrapflow
 add_test(NAME install_test COMMAND sh ${CMAKE_SOURCE_DIR}/tests/e2e/install_test.sh ${CMAKE_BINARY_DIR})
+# the published .ply in Debian's MeshLab (skipped without meshlabserver and xvfb-run)
+add_test(NAME meshlab_test COMMAND sh ${CMAKE_SOURCE_DIR}/tests/e2e/meshlab_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(meshlab_test PROPERTIES SKIP_RETURN_CODE 77)
