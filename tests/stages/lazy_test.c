@@ -197,7 +197,10 @@ static void version_lists_every_linked_library(void) {
         {"libpng16.so", "libpng"},    {"libzip.so", "libzip"},          {"libcjson.so", "cJSON"},
         {"libstdc++.so", "compiler"}, {"libgcc_s.so", "compiler"},      {"libm.so", "compiler"},
         {"libc.so", "compiler"},      {"ld-linux", "compiler"},         {"libblas.so", "BLAS"},
-        {"libmetis.so", "METIS"},     {"libz.so", "zlib"},              {"libhdf5", "HDF5"}};
+        {"libmetis.so", "METIS"},     {"libz.so", "zlib"},              {"libhdf5", "HDF5"},
+        {"libgmpxx.so", "GMP"}, /* GMP's C++ classes, which a Debug build of CGAL links */
+        /* the sanitizers' runtimes (-DUF_SANITIZE=ON) are the compiler's */
+        {"libasan.so", "compiler"},   {"libubsan.so", "compiler"},      {"libtsan.so", "compiler"}};
     const char *bin = getenv("UF_BINARY_DIR") ? getenv("UF_BINARY_DIR") : ".";
     char cmd[4400], line[1024];
     snprintf(cmd, sizeof cmd, "'%s/unwrapflow' --version", bin);
