@@ -4,12 +4,16 @@ uf_add_library(uf_base SOURCES base/error.c base/numfmt.c)
 
 uf_add_library(uf_engine
   SOURCES
+    engine/batch.c
+    engine/batch_plan.c
+    engine/batch_table.c
     engine/cache.c
     engine/cache_fsck.c
     engine/cache_gc.c
     engine/cache_tmp.c
     engine/cite.c
     engine/cli.c
+    engine/cli_batch.c
     engine/cli_results.c
     engine/clock.c
     engine/crate.c
@@ -32,11 +36,16 @@ uf_add_library(uf_engine
     engine/provenance.c
     engine/publish.c
     engine/registry.c
+    engine/resources.c
     engine/report.c
     engine/report_compare.c
     engine/report_html.c
     engine/run.c
     engine/schema.c
+    engine/slurm.c
+    engine/slurm_cmd.c
+    engine/slurm_job.c
+    engine/slurm_loop.c
     engine/spell.c
     engine/stagectx.c
     engine/strmap.c

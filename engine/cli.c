@@ -12,6 +12,7 @@
 #include <cjson/cJSON.h>
 
 #include "engine/cache.h"
+#include "engine/cli_batch.h"
 #include "engine/cli_results.h"
 #include "engine/fs.h"
 #include "engine/graph.h"
@@ -36,7 +37,8 @@ static const struct { const char *name, *usage, *help; } kCommands[] = {
      "  --explain                print why each stage runs\n"
      "  --cache DIR              cache folder (default $UNWRAPFLOW_CACHE or .unwrapflow next to the workflow)\n"
      "  --results DIR            results folder (default the workflow's `results:`)\n"
-     "  --report                 also write RESULTS/report.html (see 'unwrapflow report')\n"},
+     "  --report                 also write RESULTS/report.html (see 'unwrapflow report')\n"
+     "  --executor slurm         run each stage as a Slurm job (see 'unwrapflow batch --help')\n"},
     {"status", "status WORKFLOW [--set ...] [--var ...] [--target STAGE] [--cache DIR]",
      "Prints each stage: up to date, or why it would run.  Runs nothing.\n"},
     {"dag", "dag WORKFLOW [--format dot|mermaid] [--set ...] [--var ...]",
@@ -53,6 +55,7 @@ static const struct { const char *name, *usage, *help; } kCommands[] = {
      "objects that are there and intact, every plan state agrees with the actions.  Exit status 1\n"
      "when something is wrong.\n\n"
      "  --repair                 remove what is corrupt, so the next run computes it again\n"},
+    {"batch", UF_CLI_BATCH_USAGE, UF_CLI_BATCH_HELP}, /* engine/cli_batch.c */
     {"cite", UF_CLI_CITE_USAGE, UF_CLI_CITE_HELP},
     {"report", UF_CLI_REPORT_USAGE, UF_CLI_REPORT_HELP},
     {"export-crate", UF_CLI_EXPORT_USAGE, UF_CLI_EXPORT_HELP},
@@ -418,6 +421,10 @@ int uf_main_with_kit(int argc, char **argv, const uf_registry *reg, const uf_lib
         return argc > 2 ? EXIT_USAGE : EXIT_OK;
     }
     if (!strcmp(cmd, "--version") || !strcmp(cmd, "version")) return cmd_version(libs);
+    /* batch, run --executor slurm and the jobs' hidden _job: engine/cli_batch.c */
+    if (!strcmp(cmd, "batch")) return uf_cli_batch(argc, argv, reg, libs, kit);
+    if (!strcmp(cmd, "_job")) return uf_cli_job(argc, argv, reg, libs);
+    if (!strcmp(cmd, "run") && uf_cli_wants_executor(argc, argv)) return uf_cli_run_executor(argc, argv, reg, libs, kit);
     if (!strcmp(cmd, "run")) return cmd_run(argc, argv, reg, libs, kit, 0);
     if (!strcmp(cmd, "status")) return cmd_run(argc, argv, reg, libs, kit, 1);
     if (!strcmp(cmd, "dag")) return cmd_dag(argc, argv, reg);

@@ -332,6 +332,8 @@ typedef struct exec_loop {
     sched s;
     int rc, failed, cancelling, running;
     int cancel_sig;      /* the signal that cancelled the run */
+    double *slot_mem, mem_running; /* memory needs of the running stages (opts.mem_mb), MB */
+    size_t *mem_wait;    /* fill_slots' stages waiting for memory */
     double kill_at;      /* when cancelling: SIGKILL for children still running */
 } exec_loop;
 
@@ -354,8 +356,10 @@ static int exec_setup(exec_loop *L, uf_cache *c, const uf_workflow *wf, uf_stage
     L->sfd = signalfd(-1, &L->mask, SFD_CLOEXEC | SFD_NONBLOCK);
     L->kids = calloc((size_t)L->jobs, sizeof *L->kids);
     L->pfds = calloc((size_t)L->jobs + 1, sizeof *L->pfds);
+    L->slot_mem = calloc((size_t)L->jobs, sizeof *L->slot_mem);
+    L->mem_wait = calloc(wf->n_stages + 1, sizeof *L->mem_wait);
     L->rc = sched_init(&L->s, wf, res);
-    if (L->rc || L->sfd < 0 || !L->kids || !L->pfds)
+    if (L->rc || L->sfd < 0 || !L->kids || !L->pfds || !L->slot_mem || !L->mem_wait)
         return L->rc = UF_ERR(err, L->sfd < 0 ? UF_EIO : UF_ENOMEM, NULL, "cannot set up the executor: %s",
                               strerror(errno));
     for (int j = 0; j < L->jobs; j++) L->kids[j].pipe_fd = L->kids[j].lock_fd = -1;
@@ -364,6 +368,24 @@ static int exec_setup(exec_loop *L, uf_cache *c, const uf_workflow *wf, uf_stage
 
 /* Nothing new starts once the run is cancelled or an engine error happened. */
 static int stopping(const exec_loop *L) { return L->cancelling || L->rc; }
+
+/* Queues a miss for a slot: at the tail, or with opts.priority before every stage of lower
+ * priority (the queue stays sorted, highest first; equal ones keep their order). */
+static void runq_push(exec_loop *L, size_t i) {
+    sched *s = &L->s;
+    size_t at = s->q_tail;
+    if (L->o->priority)
+        while (at > s->q_head && L->o->priority[s->runq[at - 1]] < L->o->priority[i]) at--;
+    memmove(s->runq + at + 1, s->runq + at, (s->q_tail - at) * sizeof *s->runq);
+    s->runq[at] = i;
+    s->q_tail++;
+}
+
+/* Whether stage i's memory need fits beside the running stages' (opts.mem_budget_mb). */
+static int mem_fits(const exec_loop *L, size_t i) {
+    if (!L->o->mem_mb || L->o->mem_budget_mb <= 0 || L->running == 0) return 1;
+    return L->mem_running + L->o->mem_mb[i] <= L->o->mem_budget_mb;
+}
 
 /* Decides every ready stage: hits and failures cascade at once, misses queue up. */
 static void decide_ready(exec_loop *L) {
@@ -385,7 +407,7 @@ static void decide_ready(exec_loop *L) {
             L->failed |= r->outcome == UF_OUT_FAILED;
             sched_done(s, L->res, i);
         } else {
-            s->runq[s->q_tail++] = i;
+            runq_push(L, i);
         }
     }
 }
@@ -396,7 +418,7 @@ static void fill_slots(exec_loop *L) {
     sched *s = &L->s;
     size_t n_lock = s->n_lock;
     s->n_lock = 0;
-    size_t total = n_lock + (s->q_tail - s->q_head);
+    size_t total = n_lock + (s->q_tail - s->q_head), n_mem = 0;
     for (size_t k = 0; k < total; k++) {
         int from_lockq = k < n_lock, full = stopping(L) || L->running >= L->jobs;
         if (!from_lockq && full) break;
@@ -405,14 +427,26 @@ static void fill_slots(exec_loop *L) {
             s->lockq[s->n_lock++] = i;
             continue;
         }
-        uf_child *slot = NULL;
-        for (int j = 0; j < L->jobs && !slot; j++)
-            if (L->kids[j].pid == 0) slot = &L->kids[j];
+        if (!mem_fits(L, i)) { /* waits for memory: back to the queue's head below */
+            if (from_lockq) s->lockq[s->n_lock++] = i;
+            else L->mem_wait[n_mem++] = i;
+            continue;
+        }
+        int j = 0;
+        while (j < L->jobs && L->kids[j].pid != 0) j++;
+        uf_child *slot = &L->kids[j];
         int l = launch(L->c, L->wf, L->res, i, L->o, slot, L->sfd, &L->mask, s, L->err);
         if (l < 0) L->rc = l;
         else if (l == 0) s->lockq[s->n_lock++] = i;
-        else if (slot->pid > 0) L->running++;
+        else if (slot->pid > 0) {
+            L->running++;
+            L->slot_mem[j] = L->o->mem_mb ? L->o->mem_mb[i] : 0;
+            L->mem_running += L->slot_mem[j];
+        }
     }
+    /* the stages that wait for memory go back to the head in their order: each had a
+     * priority at least that of every stage still queued, so the queue stays sorted */
+    for (size_t m = n_mem; m-- > 0;) s->runq[--s->q_head] = L->mem_wait[m];
 }
 
 /* Waits for a signal, a progress tick, a deadline, or the next lock retry; an error of
@@ -479,6 +513,8 @@ static void reap(exec_loop *L) {
         size_t i = ch->stage;
         int frc = uf_child_finish(L->c, L->wf, L->res, ch, status, &ru, L->cancelling, L->o, L->err);
         L->running--;
+        L->mem_running -= L->slot_mem[j];
+        L->slot_mem[j] = 0;
         if (frc && !L->rc) L->rc = frc;
         L->failed |= L->res[i].outcome == UF_OUT_FAILED;
         sched_done(&L->s, L->res, i);
@@ -505,6 +541,8 @@ static int exec_cleanup(exec_loop *L) {
     sched_free(&L->s);
     free(L->kids);
     free(L->pfds);
+    free(L->slot_mem);
+    free(L->mem_wait);
     if (L->rc) return L->rc;
     char sig[32];
     if (L->cancelling)

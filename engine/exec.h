@@ -66,6 +66,8 @@ typedef struct uf_stage_result {
     char start[32];           /* UTC ISO 8601 of the computation (from the action on hits) */
     double wall_s, cpu_s;     /* of the computation */
     long peak_rss_kb;         /* ru_maxrss of the child */
+    struct cJSON *executor;   /* where it ran when not here (a Slurm job: {"job_id", "node", ...});
+                                 owned, NULL for the local executor */
 } uf_stage_result;
 
 typedef struct uf_exec_opts {
@@ -79,6 +81,11 @@ typedef struct uf_exec_opts {
     void (*before_fork)(void *ctx); /* called before each stage's fork (may be NULL): the run */
     void *before_fork_ctx;          /* stops its other thread there (prefetch.h) */
     int heap_tuned;                 /* children call uf_heap_restore (heap.h) */
+    /* scheduling (engine/batch.h sets them; NULL/0: file order, no memory limit) */
+    const double *priority;         /* per stage: among stages waiting for a slot, the highest starts first */
+    const double *mem_mb;           /* per stage: its memory need in MB (0: not counted) */
+    double mem_budget_mb;           /* > 0: a stage starts only while the needs of the running ones and
+                                       its own fit in it (one that alone exceeds it runs alone) */
 } uf_exec_opts;
 
 /* Allocates the results for wf (all PENDING, needed = 1); NULL when out of memory. */

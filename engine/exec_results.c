@@ -66,6 +66,7 @@ void uf_exec_results_free(uf_stage_result *res, size_t n) {
         for (size_t k = 0; k < r->n_outputs; k++) free(r->published[k]);
         cJSON_Delete(r->metrics);
         cJSON_Delete(r->warnings);
+        cJSON_Delete(r->executor);
     }
     free(res[0].in_hashes);
     free(res[0].out_present);

@@ -24,12 +24,17 @@ static void erase_bar(uf_progress_sink *p) {
 
 
 static void draw_bars(uf_progress_sink *p) {
-    if (!p->tty || p->n_bars == 0) return;
+    if (!p->tty || (p->n_bars == 0 && !p->summary)) return;
     if (p->len) {
         erase_bar(p);
         uf_progress_flush(p);
     }
     fputs("\r", p->f);
+    if (p->summary) {
+        char sum[256] = "";
+        p->summary(p->summary_ctx, sum, sizeof sum);
+        fprintf(p->f, "  %s", sum);
+    }
     for (int i = 0; i < p->n_bars; i++) {
         int width = p->n_bars > 2 ? 10 : 24, fill = (int)(p->bars[i].fraction * width + 0.5);
         fprintf(p->f, "%s  [", i ? "  |" : "");
@@ -126,6 +131,7 @@ void uf_progress_warning(uf_progress_sink *p, const char *id, const char *text) 
 void uf_progress_started(uf_progress_sink *p, const char *id) {
     (void)id;
     uf_progress_flush(p); /* a stage that takes a while: show what came before it */
+    if (p->summary && p->f) draw_bars(p);
 }
 
 void uf_progress_update(uf_progress_sink *p, const char *id, double fraction) {

@@ -28,6 +28,10 @@ typedef struct uf_progress_sink {
     int n_bars;
     char buf[8192];   /* lines not yet written: cached lines batch into few writes */
     size_t len;
+    /* optional, set after init (engine/batch.h): on a terminal, the live line starts with
+     * what summary(summary_ctx, ...) writes ("datasets 3 done, 2 running ...; ETA 1m20s") */
+    void (*summary)(void *ctx, char *buf, size_t n);
+    void *summary_ctx;
 } uf_progress_sink;
 
 /* tty: 1 / 0, or -1 to ask isatty() of the stream. */

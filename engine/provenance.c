@@ -410,6 +410,7 @@ static void stage_json(jw *w, const uf_workflow *wf, const uf_wf_stage *st, cons
     num(w, "peak_rss_kb", computed ? (double)r->peak_rss_kb : 0);
     json_field(w, "metrics", r->metrics, r->metrics_json, r->metrics_len, 0);
     json_field(w, "warnings", r->warnings, r->warnings_json, r->warnings_len, 1);
+    if (r->executor) value(w, "executor", r->executor); /* hook: a Slurm job's id and node (engine/slurm.h) */
     end(w, '}');
 }
 

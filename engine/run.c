@@ -171,8 +171,9 @@ static int execute(run_ctx *R, uf_error *xe) {
     uf_progress_init(&ps, (o->dry_run || o->status) && !o->explain ? NULL : o->log, o->log_tty);
     fork_prep fp = {R->pf, R->reg, 0};
     uf_exec_opts eo = {o->jobs, o->dry_run || o->status, o->explain, R->prev, R->reg, &ps, o->cancel_grace,
-                       before_fork, &fp, o->heap_tuned};
+                       before_fork, &fp, o->heap_tuned, NULL, NULL, 0};
     uf_error_clear(xe);
+    if (o->executor && !eo.dry_run) return o->executor(o->executor_ctx, R->c, R->wf, R->res, &eo, xe);
     return uf_exec_run(R->c, R->wf, R->res, &eo, xe);
 }
 

@@ -15,8 +15,14 @@
 #include <stdio.h>
 
 #include "base/error.h"
+#include "engine/exec.h"
 #include "engine/registry.h"
 #include "engine/versions.h"
+
+/* Runs the stages in place of the local executor (engine/batch.h, engine/slurm.h): the same
+ * contract as uf_exec_run; ctx is uf_run_opts.executor_ctx. */
+typedef int (*uf_run_executor)(void *ctx, uf_cache *c, const uf_workflow *wf, uf_stage_result *res,
+                               const uf_exec_opts *eo, uf_error *err);
 
 typedef struct uf_run_opts {
     const char *workflow;                               /* path of the workflow file */
@@ -40,6 +46,8 @@ typedef struct uf_run_opts {
     int heap_tuned;            /* the program called uf_heap_prepare: children restore (heap.h) */
     int report;                /* also write <results>/report.html (engine/report.h) */
     const struct uf_report_kit *kit; /* the report's figures (may be NULL: none) */
+    uf_run_executor executor;  /* NULL: the local executor (uf_exec_run) */
+    void *executor_ctx;
 } uf_run_opts;
 
 /* Returns 0 when every stage succeeded (or would be up to date), UF_ESTAGE when a stage

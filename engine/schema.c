@@ -134,7 +134,7 @@ uf_schema *uf_schema_compile(const char *stage_name, const char *json, uf_error 
      * table is generated from them (stages/table_gen.c checks them); ignored here */
     static const char *const kTop[] = {"$schema", "$id", "title", "description", "type",
                                        "properties", "required", "additionalProperties",
-                                       "version", "summary", "inputs", "outputs", NULL};
+                                       "version", "summary", "inputs", "outputs", "resources", NULL};
     uf_schema *s = calloc(1, sizeof *s);
     if (!s || !(s->stage = strdup(stage_name))) {
         free(s);

@@ -1,7 +1,7 @@
 /* engine/wf_stage.c: one `stages:` entry → uf_wf_stage.
  *
  * The stage's keys are checked first, then run, inputs, params (in the order written),
- * publish and timeout; the first problem wins.  Strings are copied into the
+ * publish, timeout and resources; the first problem wins.  Strings are copied into the
  * workflow's arena; the params object is the stage's own cJSON tree.
  */
 #include "engine/wf_stage.h"
@@ -17,7 +17,7 @@
 #include "engine/schema.h"
 #include "engine/spell.h"
 
-static const char *const kStageKeys[] = {"run", "inputs", "params", "publish", "timeout"};
+static const char *const kStageKeys[] = {"run", "inputs", "params", "publish", "timeout", "resources"};
 enum { kNumStageKeys = sizeof kStageKeys / sizeof kStageKeys[0] };
 
 int uf_hint_closest(uf_error *err, const char *word, const char *const *cands, size_t n, int list) {
@@ -318,5 +318,10 @@ int uf_wf_stage_build(uf_stage_builder *b, uf_wf_stage *st, size_t index, const 
     if (!rc) rc = build_params(b, st, key, slots[2], err);
     if (!rc) rc = build_publish(b, st, index, slots[3], err);
     if (!rc) rc = build_timeout(st, slots[4], err);
+    if (!rc && slots[5]) { /* engine/resources.h */
+        char where[160];
+        snprintf(where, sizeof where, "stage '%s'", key->text);
+        rc = uf_resources_build(slots[5], where, b->arena, &st->resources, err);
+    }
     return rc;
 }

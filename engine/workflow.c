@@ -32,7 +32,7 @@
 #include "engine/yaml_doc.h"
 #include "engine/yaml_memo.h"
 
-static const char *const kTopKeys[] = {"name", "description", "vars", "results", "extends", "stages", "metadata"};
+static const char *const kTopKeys[] = {"name", "description", "vars", "results", "extends", "stages", "metadata", "resources"};
 enum { kNumTopKeys = sizeof kTopKeys / sizeof kTopKeys[0] };
 
 typedef struct loader {
@@ -384,10 +384,12 @@ static int load(loader *ld, const char *path, const uf_load_opts *o, uf_error *e
     for (size_t i = 0; !rc && i < 3; i++) rc = uf_vars_substitute(vars, uf_ynode_get(root, kSubst[i]), ld->a, err);
     if (!rc) rc = uf_vars_substitute(vars, stages, ld->a, err);
     if (!rc) rc = uf_vars_substitute(vars, uf_ynode_get(root, "metadata"), ld->a, err);
+    if (!rc) rc = uf_vars_substitute(vars, uf_ynode_get(root, "resources"), ld->a, err);
     if (!rc && !(wf->vars = uf_vars_json(vars))) rc = oom(err);
     uf_vars_free(vars);
     if (!rc) rc = build_top(ld, root, o, err);
     if (!rc) rc = uf_wf_metadata_build(uf_ynode_get(root, "metadata"), &wf->metadata, err);
+    if (!rc) rc = uf_resources_build(uf_ynode_get(root, "resources"), "the workflow", ld->a, &wf->resources, err);
     if (!rc) rc = build_stages(ld, stages, err);
     if (!rc) rc = uf_owners_check(wf, ld->reg, err);
     if (!rc) rc = uf_graph_build(wf, err);

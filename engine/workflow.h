@@ -15,6 +15,7 @@
 
 #include "base/error.h"
 #include "engine/registry.h"
+#include "engine/resources.h"
 
 struct cJSON;
 
@@ -53,6 +54,7 @@ typedef struct uf_wf_stage {
     uf_wf_input *inputs;       size_t n_inputs;
     uf_wf_publish *publish;    size_t n_publish;
     double timeout;            /* seconds; 0 = none */
+    uf_resources resources;    /* its `resources:` as written (engine/resources.h) */
 } uf_wf_stage;
 
 typedef struct uf_wf_file {
@@ -78,6 +80,7 @@ typedef struct uf_workflow {
                                   empty object when the file has none */
     char **overrides;          size_t n_overrides; /* "--set a.b=c" / "--var k=v" as given */
     uf_wf_stage *stages;       size_t n_stages;  /* in file order */
+    uf_resources resources;    /* the top-level `resources:`, every stage's default */
     size_t *order;             /* n_stages indices: a topological order, stable by file order */
     /* private to engine/workflow.c: the memory every string and array above lives in,
        and the id → index map behind uf_workflow_find */

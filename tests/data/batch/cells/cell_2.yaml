@@ -1,0 +1,3 @@
+# a dataset of the batch tests: fast_cell.yaml with seed 2
+extends: ../fast_cell.yaml
+vars: {seed: 2}
