@@ -16,3 +16,12 @@ add_dependencies(bad_inputs_test unwrapflow)
 # (tests/e2e/report_browser_test.c; its screenshots stay in the build folder)
 uf_add_test(report_browser_test SOURCES tests/e2e/report_browser_test.c LIBS uf_engine)
 add_dependencies(report_browser_test unwrapflow)
+# `unwrapflow batch` over four synthetic cells, one broken (tests/e2e/batch_local_test.sh), and
+# the Slurm executor on a real single-node Slurm that the test starts itself
+# (tests/slurm/slurm_test.sh; skipped, exit 77, where Slurm is not installed or cannot start)
+add_test(NAME batch_local_test COMMAND bash ${CMAKE_SOURCE_DIR}/tests/e2e/batch_local_test.sh
+         $<TARGET_FILE:unwrapflow> ${CMAKE_SOURCE_DIR})
+add_test(NAME slurm_test COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/slurm_test.sh
+         $<TARGET_FILE:unwrapflow> ${CMAKE_SOURCE_DIR})
+set_tests_properties(batch_local_test slurm_test PROPERTIES LABELS "e2e;slow" TIMEOUT 300)
+set_tests_properties(slurm_test PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

@@ -2,7 +2,7 @@
  *
  * The merged workflow is a view: its stages are shallow copies of the datasets' stages
  * (params, schema, publish entries borrowed from the datasets' loaded workflows), with ids
- * "<dataset>/<stage>" and input edges shifted to the merged indices; its order is the
+ * "<dataset>/<stage>" (the stage's own id when there is one dataset) and input edges shifted to the merged indices; its order is the
  * datasets' topological orders one after another.  It is never freed as a workflow.
  *
  * Priorities: a stage's expected time is what the same stage id took when it last ran
@@ -50,7 +50,8 @@ int uf_batch_merge(uf_batch_run *b, uf_error *err) {
             size_t len = strlen(d->name) + strlen(st->id) + 2;
             char *id = malloc(len);
             if (!id) return oom(err);
-            snprintf(id, len, "%s/%s", d->name, d->wf->stages[k].id);
+            if (b->n == 1) snprintf(id, len, "%s", d->wf->stages[k].id); /* one dataset: the ids of a run */
+            else snprintf(id, len, "%s/%s", d->name, d->wf->stages[k].id);
             st->id = id;
             st->inputs = edges + e;
             for (size_t q = 0; q < st->n_inputs; q++) {

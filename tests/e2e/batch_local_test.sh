@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# tests/e2e/batch_local_test.sh UNWRAPFLOW SRC: `unwrapflow batch -j 2` over four synthetic
+# cells (tests/data/batch), one broken on purpose (a tunnel: the conformal sphere map needs
+# genus 0).  The broken one fails with its error in the table, the exit status says one
+# failed, the other three finish and publish the same bytes and hashes as `unwrapflow run`
+# of each; never more than two stages at once, and with every stage needing 1G and a 1.5G
+# budget, one at a time; a second batch is all hits.
+TEST_NAME=batch_local_test
+UF=$1 SRC=$2
+. "$SRC/tests/e2e/batch_lib.sh"
+W=$(mktemp -d "${TMPDIR:-/tmp}/uf-batch-local.XXXXXX")
+trap 'rm -rf "$W"' EXIT
+cp -r "$SRC/tests/data/batch" "$W/batch"
+cd "$W/batch"
+
+rc=0; "$UF" batch fast_cell.yaml cells/*.yaml -j 2 --cache "$W/cache" >"$W/out" 2>"$W/err" || rc=$?
+cat "$W/out" >&2
+check "exit status 10+1: one dataset failed" is "$rc" 11
+T=cells/results/batch.csv
+check "batch.csv and batch.json written" test -s $T -a -s cells/results/batch.json
+for c in cell_1 cell_2 cell_3; do
+	check "$c ok in the table" is "$(csv_field $T $c status)" ok
+	check "$c: 7 stages ran" is "$(csv_field $T $c ran)" 7
+done
+check "cell_4_broken failed in the table" is "$(csv_field $T cell_4_broken status)" failed
+check "its error names the stage and says why" \
+	grep -q '^conformal: .*inverted' <<<"$(csv_field $T cell_4_broken error)"
+check "its Euler number (genus 1) in the table" is "$(csv_field $T cell_4_broken euler_number)" 0
+check "the others finished after it failed (their equiareal ran)" \
+	is "$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["status"])' cells/results/cell_3/provenance.json)" ok
+check "the broken dataset's provenance says failed" \
+	is "$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["status"])' cells/results/cell_4/provenance.json)" failed
+check "-j 2: never more than 2 stages at once" test "$(max_overlap cells/results/cell_*/provenance.json)" -le 2
+check "-j 2: 2 stages did run at once" is "$(max_overlap cells/results/cell_*/provenance.json)" 2
+check "the cache is consistent" fsck_clean "$W/cache"
+
+# the same datasets, one local run each on a cache of its own
+for c in cell_1 cell_2 cell_3; do
+	"$UF" run cells/$c.yaml --cache "$W/local-cache" --results "$W/local/$c" 2>/dev/null
+done
+"$UF" run cells/cell_1.yaml --cache "$W/local-cache2" --results "$W/local2/cell_1" 2>/dev/null
+EX=$(nondeterministic_files "$W/local/cell_1" "$W/local2/cell_1")
+say "files whose bytes vary between two local runs (left out): ${EX:-none}"
+for c in cell_1 cell_2 cell_3; do
+	# shellcheck disable=SC2086
+	check "$c: published files identical to a local run" same_results "$W/local/$c" cells/results/$c $EX
+	# shellcheck disable=SC2086
+	check "$c: provenance keys and hashes identical to a local run" \
+		same_hashes "$W/local/$c/provenance.json" cells/results/$c/provenance.json $EX
+done
+
+rc=0; "$UF" batch fast_cell.yaml cells/*.yaml -j 2 --cache "$W/cache" >"$W/out2" 2>"$W/err2" || rc=$?
+check "second batch: the same exit status" is "$rc" 11
+check "second batch: nothing ran" is "$(csv_field $T cell_2 ran)/$(csv_field $T cell_2 cached)" 0/7
+
+# memory: every stage needs 1G, the budget is 1.5G: one stage at a time despite -j 2
+mkdir -p mem
+for s in 5 6; do printf 'extends: ../fast_cell.yaml\nvars: {seed: %s}\nresources: {mem: 1G}\n' $s >mem/m$s.yaml; done
+rc=0; "$UF" batch fast_cell.yaml mem/m5.yaml mem/m6.yaml -j 2 --mem-limit 1500M --cache "$W/cache" >"$W/out3" 2>&1 || rc=$?
+check "memory batch ok" is "$rc" 0
+check "1G stages in a 1.5G budget: one at a time" is "$(max_overlap mem/results/*/provenance.json)" 1
+
+# bad input: a dataset that does not extend the base, a var pattern that matches nothing
+printf 'name: other\nstages: {c: {run: synthetic_cell}}\n' >other.yaml
+rc=0; "$UF" batch fast_cell.yaml other.yaml --cache "$W/cache" 2>"$W/err4" || rc=$?
+check "a dataset that does not extend the base: usage error" is "$rc" 2
+check "  ... saying so" grep -q "does not extend" "$W/err4"
+rc=0; "$UF" batch fast_mesh.yaml --var-from 'meshfile=nothing/*.obj' --cache "$W/cache" 2>"$W/err5" || rc=$?
+check "--var-from matching nothing: usage error" is "$rc" 2
+check "  ... saying so" grep -q "no file matches" "$W/err5"
+
+[ "$FAILS" = 0 ] || { say "$FAILS check(s) failed"; tail -40 "$W/err" >&2; exit 1; }
+say "all checks passed"
