@@ -215,7 +215,9 @@ static void judge_exit(const uf_wf_stage *st, uf_stage_result *r, const uf_child
             snprintf(r->failure, UF_FAILURE_MAX, "killed by signal %d (%s)%s", s,
                      uf_signal_name(s, sig, sizeof sig), s == SIGKILL ? "; out of memory?" : "");
     } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
-        if (have_result && !ok) uf_error_one_line(se, r->failure, UF_FAILURE_MAX);
+        if (have_result && !ok && cancelling && se->code == UF_ECANCEL) /* it saw the cancel and stopped */
+            snprintf(r->failure, UF_FAILURE_MAX, "cancelled");
+        else if (have_result && !ok) uf_error_one_line(se, r->failure, UF_FAILURE_MAX);
         else if (ch->why[0]) snprintf(r->failure, UF_FAILURE_MAX, "%s", ch->why);
         else snprintf(r->failure, UF_FAILURE_MAX, "exited with status %d", WEXITSTATUS(status));
     } else if (!have_result || !ok) {

@@ -231,6 +231,24 @@ int uf_slurm_run(uf_batch_run *b, const uf_exec_opts *eo, uf_error *err) {
             uf_error_hint(err, "run on a Slurm login node, or install slurm-client (and point SLURM_CONF at the cluster)");
             return UF_EINVAL;
         }
+    /* the jobs serialise on the keys' flock(2)s: a file system where a lock does not exclude
+     * a second holder (or flock fails, as on NFS without lockd) would let two nodes compute
+     * the same key at once */
+    uf_hash probe;
+    memset(&probe, 0xa5, sizeof probe);
+    int f1 = -1, f2 = -1;
+    uf_error le;
+    uf_error_clear(&le);
+    int got = uf_cache_lock(b->c, &probe, &f1, &le) == 0 ? uf_cache_trylock(b->c, &probe, &f2, &le) : -1;
+    uf_cache_unlock(b->c, f1);
+    uf_cache_unlock(b->c, f2);
+    if (got != 0) {
+        UF_ERR(err, UF_EIO, NULL, "--executor slurm: file locks do not work in the cache '%s'%s%s", b->cache_dir,
+               got < 0 ? ": " : " (a second lock of a held one succeeded)", got < 0 ? le.msg : "");
+        uf_error_hint(err, "put the cache (--cache) on a file system with working flock(2) across nodes: "
+                           "docs/batch-and-slurm.md lists them (NFS needs its lock service)");
+        return UF_EIO;
+    }
     sl_run S = {.b = b, .eo = eo, .sfd = -1};
     uf_exec_opts plan = *eo;
     plan.dry_run = 1, plan.progress = NULL;

@@ -53,6 +53,36 @@ rc=0; "$UF" batch fast_cell.yaml cells/*.yaml -j 2 --cache "$W/cache" >"$W/out2"
 check "second batch: the same exit status" is "$rc" 11
 check "second batch: nothing ran" is "$(csv_field $T cell_2 ran)/$(csv_field $T cell_2 cached)" 0/7
 
+# SIGINT mid-stage: running stages are cancelled, nothing half-written stays, the next batch
+# resumes (on a terminal, with the live line of datasets done / running / failed / left)
+SLOW=(--set equiareal.max_iter=400)
+"$UF" batch fast_cell.yaml cells/*.yaml -j 2 "${SLOW[@]}" --cache "$W/cache" >"$W/out5" 2>"$W/err5" &
+ENGINE=$!
+sleep 2.5 # the hits are decided in moments; the equiareal stages take seconds each
+kill -INT "$ENGINE"
+rc=0; wait "$ENGINE" || rc=$?
+check "SIGINT: exit status 1" is "$rc" 1
+check "  says cancelled" grep -q "cancelled (SIGINT)" "$W/err5"
+check "  a dataset's provenance says cancelled" grep -q '"status": "cancelled"' cells/results/cell_1/provenance.json cells/results/cell_2/provenance.json cells/results/cell_3/provenance.json
+check "  the cache is consistent" fsck_clean "$W/cache"
+rc=0; script -qfec "'$UF' batch fast_cell.yaml cells/cell_1.yaml cells/cell_2.yaml cells/cell_3.yaml cells/cell_4_broken.yaml -j 2 ${SLOW[*]} --cache '$W/cache'" /dev/null >"$W/tty" 2>&1 || rc=$?
+K=$(grep -c "skipped cell_./equiareal: cancelled" "$W/err5" || true)
+check "  the running stages were cancelled, not failed" test "$K" -ge 1 -a "$(grep -c 'FAILED  cell_[123]' "$W/err5" || true)" = 0
+FIN=$(grep -c "ran     cell_./equiareal" "$W/err5" || true)
+check "  the next batch resumes: only the equiareal stages that did not finish run" \
+	is "$(( $(csv_field $T cell_1 ran) + $(csv_field $T cell_2 ran) + $(csv_field $T cell_3 ran) ))" "$((3 - FIN))"
+check "  ... and all three finish" is "$(csv_field $T cell_1 status)$(csv_field $T cell_2 status)$(csv_field $T cell_3 status)" okokok
+check "  on a terminal: the live line" grep -q "datasets: [0-9]* done, [0-9]* running, [0-9]* failed, [0-9]* left; ETA" "$W/tty"
+check "  not on a terminal: no live line" bash -c "! grep -q 'ETA' '$W/err'"
+
+# two datasets with the same inputs: their stages' keys coincide and run once
+printf 'extends: ../fast_cell.yaml\nvars: {seed: 7}\n' >cells/seven_a.yaml
+printf 'extends: ../fast_cell.yaml\nvars: {seed: 7}\nresults: results/seven_b\n' >cells/seven_b.yaml
+rc=0; "$UF" batch fast_cell.yaml cells/seven_a.yaml cells/seven_b.yaml -j 2 --cache "$W/cache" >"$W/out6" 2>&1 || rc=$?
+check "same keys in two datasets: ok" is "$rc" 0
+check "  each stage ran once" is "$(( $(csv_field $T seven_a ran) + $(csv_field $T seven_b ran) ))" 7
+check "  both published" test -s cells/results/cell_7/Step0/cell_7.obj -a -s cells/results/seven_b/Step0/cell_7.obj
+
 # memory: every stage needs 1G, the budget is 1.5G: one stage at a time despite -j 2
 mkdir -p mem
 for s in 5 6; do printf 'extends: ../fast_cell.yaml\nvars: {seed: %s}\nresources: {mem: 1G}\n' $s >mem/m$s.yaml; done
@@ -68,6 +98,11 @@ check "  ... saying so" grep -q "does not extend" "$W/err4"
 rc=0; "$UF" batch fast_mesh.yaml --var-from 'meshfile=nothing/*.obj' --cache "$W/cache" 2>"$W/err5" || rc=$?
 check "--var-from matching nothing: usage error" is "$rc" 2
 check "  ... saying so" grep -q "no file matches" "$W/err5"
+
+printf 'extends: ../fast_cell.yaml\nresources: {mem: lots}\n' >mem/bad.yaml
+rc=0; "$UF" batch fast_cell.yaml mem/bad.yaml --cache "$W/cache" 2>"$W/err7" || rc=$?
+check "resources with a bad memory size: usage error" is "$rc" 2
+check "  saying where and what to write" grep -q "bad.yaml:2:.*cannot read memory 'lots'" "$W/err7"
 
 [ "$FAILS" = 0 ] || { say "$FAILS check(s) failed"; tail -40 "$W/err" >&2; exit 1; }
 say "all checks passed"
