@@ -6,7 +6,7 @@
 #   1. `run --executor slurm` of tests/data/batch/fast_cell.yaml: the published files and the
 #      provenance's hashes are those of a local run; every stage records its job and node.
 #   2. a 3-dataset batch (--var-from meshfile=...) through Slurm: one submission per stage,
-#      each dataset identical to the local batch's.
+#      each dataset identical to the local batch's, never more than --slurm-max-jobs at once.
 #   3. a job killed (SIGKILL of its process) and a job scancel'ed mid-stage: those datasets
 #      fail, the cache stays consistent (fsck), the next batch completes them.
 #   4. the engine interrupted (SIGINT) mid-stage: it cancels exactly its own jobs (a
@@ -71,7 +71,7 @@ done
 cp -r "$W/data" "$W/data-local"
 (cd "$W/data-local" && "$UF" batch fast_mesh.yaml --var-from "meshfile=$W/meshes/*.obj" -j 2 --cache "$W/lc" >/dev/null 2>&1)
 rc=0; "$UF" batch fast_mesh.yaml --var-from "meshfile=$W/meshes/*.obj" --executor slurm "${POLL[@]}" \
-	--cache "$W/sc" >"$W/o2" 2>"$W/e2" || rc=$?
+	--slurm-max-jobs 2 --cache "$W/sc" >"$W/o2" 2>"$W/e2" || rc=$?
 cat "$W/o2" >&2
 check "batch of 3 through Slurm: exit 0" is "$rc" 0
 check "  one job array per stage: 7 submissions for 21 tasks" grep -q "slurm: 7 submissions, 21 tasks" "$W/e2"
@@ -82,6 +82,8 @@ for c in cell_1 cell_2 cell_3; do
 	check "  $c: provenance hashes identical" same_hashes "$W/data-local/results/$c/provenance.json" "results/$c/provenance.json" $EX
 done
 check "  batch.csv lists the 3" is "$(csv_field results/batch.csv cell_2 status)" ok
+check "  --slurm-max-jobs 2: never more than 2 of its jobs at once (4 CPUs)" \
+	test "$(max_overlap results/cell_*/provenance.json)" -le 2
 
 # ---- 3. a job killed, a job scancel'ed, both mid-stage
 SLOW=(--set equiareal.max_iter=400)
