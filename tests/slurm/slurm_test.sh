@@ -39,12 +39,19 @@ cp -r "$SRC/tests/data/batch" "$W/data"
 cd "$W/data"
 POLL=(--slurm-poll 0.2)
 
-# ---- 1. one workflow
-"$UF" run fast_cell.yaml --cache "$W/lc" --results "$W/local/single" 2>/dev/null
-"$UF" run fast_cell.yaml --cache "$W/lc2" --results "$W/local2/single" 2>/dev/null
+# ---- 1. one workflow, with resources (the workflow's for every stage, cmcf's own)
+cat >fast_cell_res.yaml <<'YAML'
+extends: fast_cell.yaml
+resources: {time: "5", sbatch: ["--comment=uf-all"]}
+stages:
+  cmcf:
+    resources: {mem: 100M, cpus_per_task: 1, time: "00:07:00", sbatch: ["--comment=uf-cmcf"]}
+YAML
+"$UF" run fast_cell_res.yaml --cache "$W/lc" --results "$W/local/single" 2>/dev/null
+"$UF" run fast_cell_res.yaml --cache "$W/lc2" --results "$W/local2/single" 2>/dev/null
 EX=$(nondeterministic_files "$W/local/single" "$W/local2/single")
 say "files whose bytes vary between two local runs (left out): ${EX:-none}"
-rc=0; "$UF" run fast_cell.yaml --executor slurm "${POLL[@]}" --cache "$W/sc" --results "$W/slurm/single" 2>"$W/e1" || rc=$?
+rc=0; "$UF" run fast_cell_res.yaml --executor slurm "${POLL[@]}" --cache "$W/sc" --results "$W/slurm/single" 2>"$W/e1" || rc=$?
 check "run --executor slurm: exit 0" is "$rc" 0
 check "  one submission per stage (7)" grep -q "slurm: 7 submissions, 7 tasks" "$W/e1"
 # shellcheck disable=SC2086
@@ -57,7 +64,14 @@ import json, sys
 st = json.load(open(sys.argv[1]))["stages"]
 sys.exit(not all(s["cache"] == "miss" and s.get("executor", {}).get("job_id") and s["executor"].get("node") for s in st))
 PY
-rc=0; "$UF" run fast_cell.yaml --executor slurm "${POLL[@]}" --cache "$W/sc" --results "$W/slurm/single" 2>"$W/e1b" || rc=$?
+# the jobs asked for the resources: the stage's over the workflow's
+job_of() { python3 -c 'import json,sys; print([s for s in json.load(open(sys.argv[1]))["stages"] if s["id"] == sys.argv[2]][0]["executor"]["job_id"])' "$W/slurm/single/provenance.json" "$1"; }
+jc=$(scontrol -o show job "$(job_of cmcf)"); jx=$(scontrol -o show job "$(job_of cell)")
+check "  cmcf's job: its own time, memory and sbatch argument" \
+	bash -c "grep -q 'TimeLimit=00:07:00' <<<'$jc' && grep -q 'MinMemoryNode=100M' <<<'$jc' && grep -q 'Comment=uf-cmcf' <<<'$jc'"
+check "  another stage's job: the workflow's time and argument" \
+	bash -c "grep -q 'TimeLimit=00:05:00' <<<'$jx' && grep -q 'Comment=uf-all' <<<'$jx'"
+rc=0; "$UF" run fast_cell_res.yaml --executor slurm "${POLL[@]}" --cache "$W/sc" --results "$W/slurm/single" 2>"$W/e1b" || rc=$?
 check "  a second run submits nothing" grep -q "cached  equiareal" "$W/e1b"
 check "  ... and says so" bash -c "! grep -q 'submission' '$W/e1b'"
 
