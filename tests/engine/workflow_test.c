@@ -522,7 +522,7 @@ static void file_errors_should_quote_the_line_with_a_caret(void) {
                     "{F}:1:1: unknown top-level key 'colour'\n"
                     "  colour: x\n"
                     "  ^\n"
-                    "  note: expected one of 'name', 'description', 'vars', 'results', 'extends', 'stages', 'metadata'\n");
+                    "  note: expected one of 'name', 'description', 'vars', 'results', 'extends', 'stages', 'metadata', 'resources'\n");
     WF_EXPECT_ERROR("name: x\n", NULL,
                     "{F}:1:1: missing 'stages': a workflow needs at least one stage\n"
                     "  name: x\n"
