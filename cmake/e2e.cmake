@@ -23,5 +23,6 @@ add_test(NAME batch_local_test COMMAND bash ${CMAKE_SOURCE_DIR}/tests/e2e/batch_
          $<TARGET_FILE:unwrapflow> ${CMAKE_SOURCE_DIR})
 add_test(NAME slurm_test COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/slurm_test.sh
          $<TARGET_FILE:unwrapflow> ${CMAKE_SOURCE_DIR})
-set_tests_properties(batch_local_test slurm_test PROPERTIES LABELS "e2e;slow" TIMEOUT 300)
+set_tests_properties(batch_local_test slurm_test PROPERTIES LABELS "e2e;slow" TIMEOUT 300
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
 set_tests_properties(slurm_test PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

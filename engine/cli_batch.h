@@ -20,7 +20,7 @@ struct uf_report_kit;
     "  --summary DIR            where batch.csv and batch.json go (default: the results folders' parent)\n" \
     "  --executor local|slurm   run the stages here (default) or as Slurm job arrays\n"                   \
     "  --slurm-max-jobs N       at most N of our Slurm tasks queued or running at once\n"                 \
-    "  --slurm-poll SECONDS     how often to ask squeue (default 1)\n"                                    \
+    "  --slurm-poll SECONDS     how often to ask squeue (default 0.5)\n"                                    \
     "  --slurm-arg ARG          an extra sbatch argument for every job (repeatable)\n\n"                  \
     "exit status: 0 every dataset succeeded, 10+N when N datasets failed (110: 100 or more),\n"           \
     "1 cancelled or an engine error, 2 a usage or workflow error\n"

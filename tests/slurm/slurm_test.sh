@@ -11,6 +11,8 @@
 #      fail, the cache stays consistent (fsck), the next batch completes them.
 #   4. the engine interrupted (SIGINT) mid-stage: it cancels exactly its own jobs (a
 #      bystander job stays), the cache is consistent, the next batch completes.
+#   5. two datasets with the same inputs and new keys: the two jobs of each key run at once, one
+#      computes, the other waits on the key's lock and hits; fsck finds one valid entry each.
 TEST_NAME=slurm_test
 UF=$1 SRC=$2
 . "$SRC/tests/e2e/batch_lib.sh"
@@ -160,6 +162,15 @@ check "  the cache is consistent" fsck_clean "$W/sc"
 rc=0; "$UF" batch fast_mesh.yaml --var-from "meshfile=$W/meshes/*.obj" --executor slurm "${POLL[@]}" "${SLOW2[@]}" \
 	--cache "$W/sc" >"$W/o4b" 2>"$W/e4b" || rc=$?
 check "  the next batch completes: exit 0" is "$rc" 0
+
+# ---- 5. two datasets with the same inputs at once: two nodes' worth of jobs finishing the same keys
+mkdir -p "$W/twins" && cp "$W/meshes/cell_1.obj" "$W/twins/twin_a.obj" && cp "$W/meshes/cell_1.obj" "$W/twins/twin_b.obj"
+rc=0; "$UF" batch fast_mesh.yaml --var-from "meshfile=$W/twins/*.obj" --executor slurm "${POLL[@]}" --set cmcf.max_iter=9 \
+	--cache "$W/sc" >"$W/o5" 2>"$W/e5" || rc=$?
+check "twins (the same keys, 6 of them new) through Slurm: exit 0" is "$rc" 0
+check "  each new key computed once: the other job of it hit" \
+	is "$(( $(csv_field results/batch.csv twin_a ran) + $(csv_field results/batch.csv twin_b ran) ))" 6
+check "  one valid entry per key: the cache is consistent" fsck_clean "$W/sc"
 
 [ "$FAILS" = 0 ] || { say "$FAILS check(s) failed"; for f in "$W"/e*; do echo "== $f" >&2; tail -30 "$f" >&2; done; exit 1; }
 say "all checks passed"
