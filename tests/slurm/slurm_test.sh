@@ -102,7 +102,7 @@ check "  --slurm-max-jobs 2: never more than 2 of its jobs at once (4 CPUs)" \
 	test "$(max_overlap results/cell_*/provenance.json)" -le 2
 
 # ---- 3. a job killed, a job scancel'ed, both mid-stage
-SLOW=(--set equiareal.max_iter=400)
+SLOW=(--set equiareal.max_iter=800)
 # wait_running NAME TASK: the job id of array task TASK of job NAME once it runs (empty on timeout)
 wait_running() {
 	local id="" end=$(($(date +%s) + 60))
@@ -116,9 +116,11 @@ wait_running() {
 "$UF" batch fast_mesh.yaml --var-from "meshfile=$W/meshes/*.obj" --executor slurm "${POLL[@]}" "${SLOW[@]}" \
 	--cache "$W/sc" >"$W/o3" 2>"$W/e3" &
 ENGINE=$!
-j0=$(wait_running uf-equiareal 0)
 j1=$(wait_running uf-equiareal 1)
-sleep 1
+sleep 0.5
+[ -n "$j1" ] && scancel "$j1"
+j0=$(wait_running uf-equiareal 0)
+sleep 0.5
 # the job's own process (its command line names this test's folder and its description)
 # (the stage's child has the same command line; it is forked later, so the job's is the lowest)
 pids=()
@@ -128,7 +130,6 @@ done
 pid=$(printf '%s\n' "${pids[@]:-}" | sort -n | sed -n 1p)
 check "found the process of job $j0" test -n "$pid"
 [ -n "$pid" ] && kill -KILL "$pid"
-[ -n "$j1" ] && scancel "$j1"
 rc=0; wait "$ENGINE" || rc=$?
 cat "$W/o3" >&2
 check "killed + scancel'ed: exit status 10+2" is "$rc" 12
@@ -145,7 +146,7 @@ check "  ... running only the two equiareal stages" grep -q "slurm: 1 submission
 
 # ---- 4. the engine interrupted mid-stage
 BY=$(sbatch --parsable -J bystander -o /dev/null --wrap 'sleep 120')
-SLOW2=(--set equiareal.max_iter=401)
+SLOW2=(--set equiareal.max_iter=801)
 "$UF" batch fast_mesh.yaml --var-from "meshfile=$W/meshes/*.obj" --executor slurm "${POLL[@]}" "${SLOW2[@]}" \
 	--cache "$W/sc" >"$W/o4" 2>"$W/e4" &
 ENGINE=$!
