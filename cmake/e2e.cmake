@@ -21,3 +21,13 @@ add_test(NAME install_test COMMAND sh ${CMAKE_SOURCE_DIR}/tests/e2e/install_test
 # the published .ply in Debian's MeshLab (skipped without meshlabserver and xvfb-run)
 add_test(NAME meshlab_test COMMAND sh ${CMAKE_SOURCE_DIR}/tests/e2e/meshlab_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(meshlab_test PROPERTIES SKIP_RETURN_CODE 77)
+# `unwrapflow batch` over four synthetic cells, one broken (tests/e2e/batch_local_test.sh), and
+# the Slurm executor on a real single-node Slurm that the test starts itself
+# (tests/slurm/slurm_test.sh; skipped, exit 77, where Slurm is not installed or cannot start)
+add_test(NAME batch_local_test COMMAND bash ${CMAKE_SOURCE_DIR}/tests/e2e/batch_local_test.sh
+         $<TARGET_FILE:unwrapflow> ${CMAKE_SOURCE_DIR})
+add_test(NAME slurm_test COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/slurm_test.sh
+         $<TARGET_FILE:unwrapflow> ${CMAKE_SOURCE_DIR})
+set_tests_properties(batch_local_test slurm_test PROPERTIES LABELS "e2e;slow" TIMEOUT 300
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
+set_tests_properties(slurm_test PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

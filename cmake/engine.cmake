@@ -4,6 +4,9 @@ uf_add_library(uf_base SOURCES base/error.c base/numfmt.c)
 
 uf_add_library(uf_engine
   SOURCES
+    engine/batch.c
+    engine/batch_plan.c
+    engine/batch_table.c
     engine/cache.c
     engine/cache_fsck.c
     engine/cache_gc.c
@@ -11,6 +14,7 @@ uf_add_library(uf_engine
     engine/cite.c
     engine/datadir.c
     engine/cli.c
+    engine/cli_batch.c
     engine/cli_results.c
     engine/clock.c
     engine/crate.c
@@ -35,11 +39,16 @@ uf_add_library(uf_engine
     engine/provenance.c
     engine/publish.c
     engine/registry.c
+    engine/resources.c
     engine/report.c
     engine/report_compare.c
     engine/report_html.c
     engine/run.c
     engine/schema.c
+    engine/slurm.c
+    engine/slurm_cmd.c
+    engine/slurm_job.c
+    engine/slurm_loop.c
     engine/spell.c
     engine/stagectx.c
     engine/strmap.c
@@ -67,6 +76,7 @@ uf_add_test(spell_test SOURCES tests/engine/spell_test.c LIBS uf_engine)
 uf_add_test(schema_test SOURCES tests/engine/schema_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(graph_test SOURCES tests/engine/graph_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(workflow_test SOURCES tests/engine/workflow_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
+uf_add_test(resources_test SOURCES tests/engine/resources_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(hostile_load_test SOURCES tests/engine/hostile_load_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(wf_metadata_test SOURCES tests/engine/wf_metadata_test.c tests/engine/workflow_fixture.c LIBS uf_engine)
 uf_add_test(cache_test SOURCES tests/engine/cache_test.c tests/engine/cache_fixture.c LIBS uf_engine)
