@@ -5,7 +5,8 @@ pkgs=(build-essential cmake pkg-config clang git
       libyaml-dev libcjson-dev libssl-dev libsuitesparse-dev libcgal-dev libtiff-dev libmatio-dev
       libcairo2-dev libpng-dev libzip-dev
       python3-numpy python3-scipy python3-skimage
-      python3-rdflib python3-pyld chromium)  # the crate's JSON-LD check and the report's browser test
+      python3-rdflib python3-pyld chromium   # the crate's JSON-LD check and the report's browser test
+      python3-tifffile imagej openjdk-17-jdk-headless libtiff-tools) # the TIFF calibration test reads our files back
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,13 +1,19 @@
 /* stages/glue/artifact_volume.c: publishing a volume (or image) artifact.
  *
  * The canonical bytes are already the TIFF users open (pages along the first index, ImageJ
- * spacing), so publishing under another TIFF extension is a byte copy.  A stage that wants
+ * calibration when known, channels as an ImageJ hyperstack), so publishing under another
+ * TIFF extension is a byte copy — except float64, which ImageJ cannot open: published as
+ * float32 (7 significant digits: coordinates, curvatures, distances and colours lose
+ * nothing a viewer or a measurement needs; the stages keep reading the exact float64).  A stage that wants
  * the seed's published layout (mesh_S_binary.tif: transposed, uint8 0/255) produces that
  * volume as its own output with geo_volume_transpose and geo_volume_to_u8_255.
  */
 #include "stages/glue/artifact.h"
 
 #include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <tiffio.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -39,7 +45,44 @@ static int copy_file(const char *src, const char *dst, uf_error *err) {
     return 0;
 }
 
+/* float64 → float32, rounded to nearest; an error for a finite value beyond float32's range. */
+static int publish_f32(const char *src, const char *dst, uf_error *err) {
+    geo_volume v, f;
+    geo_volume_init(&v), geo_volume_init(&f);
+    int rc = geo_volume_read_tiff(src, &v, err);
+    if (!rc) rc = geo_volume_alloc(&f, v.dims[0], v.dims[1], v.dims[2], GEO_F32, err);
+    const size_t n = geo_volume_count(&v);
+    for (size_t i = 0; !rc && i < n; i++) {
+        const double x = ((const double *)v.data)[i];
+        if (isfinite(x) && fabs(x) > FLT_MAX)
+            rc = UF_ERR(err, UF_EINVAL, NULL, "'%s' holds %g, beyond float32: cannot publish it as a .tif ImageJ opens", src, x);
+        ((float *)f.data)[i] = (float)x;
+    }
+    if (!rc) {
+        memcpy(f.spacing, v.spacing, sizeof f.spacing);
+        f.calibrated = v.calibrated, f.channels_last = v.channels_last;
+        rc = geo_volume_write_tiff(dst, &f, err);
+    }
+    geo_volume_free(&v), geo_volume_free(&f);
+    return rc;
+}
+
+/* The dtype of a canonical volume TIFF's first page, without reading its pixels; -1 unknown. */
+static int first_dtype(const char *path) {
+    geo_tiff_msg m = {{0}};
+    TIFF *t = geo_tiff_open(path, "r", &m);
+    if (!t) return -1;
+    uint16_t bps = 0, fmt = SAMPLEFORMAT_UINT;
+    TIFFGetFieldDefaulted(t, TIFFTAG_BITSPERSAMPLE, &bps);
+    TIFFGetFieldDefaulted(t, TIFFTAG_SAMPLEFORMAT, &fmt);
+    TIFFClose(t);
+    return fmt == SAMPLEFORMAT_IEEEFP && bps == 64 ? GEO_F64 : 0;
+}
+
 int uf_convert_volume(const char *src, const char *dst, const char *ext, uf_error *err) {
-    if (!strcmp(ext, "tif") || !strcmp(ext, "tiff")) return copy_file(src, dst, err);
+    /* ImageJ opens no 64-bit float TIFF: a float64 volume (the cache keeps it, exact, for the
+     * stages) is published as float32; every other volume as its canonical bytes */
+    if (!strcmp(ext, "tif") || !strcmp(ext, "tiff"))
+        return first_dtype(src) == GEO_F64 ? publish_f32(src, dst, err) : copy_file(src, dst, err);
     return UF_ERR(err, UF_EINVAL, NULL, "a volume cannot be published as '.%s' (use .tif)", ext);
 }

@@ -56,12 +56,20 @@ static double *gather(uf_stage_ctx *sc, const geo_mesh *m, const char *param, in
     return v;
 }
 
-static int write_grid(uf_stage_ctx *sc, const char *port, const double *x, int M, int W, int D, uf_error *err) {
+/* An M×W×D grid as a channels-last volume (D pages of M×W, an ImageJ hyperstack of D
+ * channels); float32 when `f32` (every value exact in it), else float64. */
+static int write_grid(uf_stage_ctx *sc, const char *port, const double *x, int M, int W, int D, int f32,
+                      uf_error *err) {
     geo_volume v;
     geo_volume_init(&v);
-    int rc = geo_volume_alloc(&v, (size_t)M, (size_t)W, (size_t)D, GEO_F64, err);
+    const size_t n = (size_t)M * (size_t)W * (size_t)D;
+    int rc = geo_volume_alloc(&v, (size_t)M, (size_t)W, (size_t)D, f32 ? GEO_F32 : GEO_F64, err);
     if (!rc) {
-        memcpy(v.data, x, sizeof *x * (size_t)M * (size_t)W * (size_t)D);
+        if (f32)
+            for (size_t k = 0; k < n; k++) ((float *)v.data)[k] = (float)x[k];
+        else
+            memcpy(v.data, x, sizeof *x * n);
+        v.channels_last = 1;
         rc = uf_write_volume_output(sc, port, &v, err);
     }
     geo_volume_free(&v);
@@ -90,7 +98,7 @@ int uv_map_write_channels(uf_stage_ctx *sc, const geo_mesh *surf, const int32_t 
         else if (!out) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d uv channels", D);
         if (!rc) {
             geo_uv_interpolate(F, tri, bary, n, vals, D, out);
-            rc = write_grid(sc, "uv_scalars", out, M, W, D, err);
+            rc = write_grid(sc, "uv_scalars", out, M, W, D, 0, err);
         }
         if (!rc && (D == 1 || D == 3 || D == 4)) rc = write_image(sc, out, M, W, D, err);
         free(vals), free(out);
@@ -109,8 +117,12 @@ int uv_map_write_channels(uf_stage_ctx *sc, const geo_mesh *surf, const int32_t 
         }
         if (!rc) {
             geo_uv_labels(F, tri, n, lab, D, out);
-            for (size_t k = 0; k < n * (size_t)D; k++) outd[k] = (double)out[k];
-            rc = write_grid(sc, "uv_labels", outd, M, W, D, err);
+            int f32 = 1; /* integers up to 2^24 are exact in float32 */
+            for (size_t k = 0; k < n * (size_t)D; k++) {
+                outd[k] = (double)out[k];
+                f32 &= llabs((long long)out[k]) <= (1LL << 24);
+            }
+            rc = write_grid(sc, "uv_labels", outd, M, W, D, f32, err);
         }
         free(vals), free(lab), free(out), free(outd);
     }

@@ -22,6 +22,7 @@
 
 #include <errno.h>
 #include <locale.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -62,15 +63,22 @@ TIFF *geo_tiff_open(const char *path, const char *mode, geo_tiff_msg *m) {
 
 /* ---- writing ---------------------------------------------------------------------------- */
 
-static void description(const geo_volume *v, char *out, size_t n) {
-    char s[3][40];
-    for (int k = 0; k < 3; k++) uf_json_number(v->spacing[k], s[k], sizeof s[k]);
-    if (v->dims[0] > 1)
-        snprintf(out, n, "ImageJ=1.11a\nimages=%zu\nslices=%zu\nunit=micron\nspacing=%s\n"
-                 "loop=false\nuf_spacing=%s %s %s\n", v->dims[0], v->dims[0], s[0], s[0], s[1], s[2]);
-    else
-        snprintf(out, n, "ImageJ=1.11a\nunit=micron\nspacing=%s\nloop=false\nuf_spacing=%s %s %s\n",
-                 s[0], s[0], s[1], s[2]);
+static void description(const geo_volume *v, size_t channels, char *out, size_t n) {
+    size_t k = 0;
+#define PUT(...) (k += (size_t)snprintf(out + k, k < n ? n - k : 0, __VA_ARGS__))
+    PUT("ImageJ=1.11a\n");
+    if (channels) /* a hyperstack of `channels` pages, one slice, one frame */
+        PUT("images=%zu\nchannels=%zu\nslices=1\nframes=1\nhyperstack=true\nmode=grayscale\n"
+            "uf_layout=channels_last\n", channels, channels);
+    else if (v->dims[0] > 1)
+        PUT("images=%zu\nslices=%zu\n", v->dims[0], v->dims[0]);
+    if (v->calibrated) {
+        char s[3][40];
+        for (int d = 0; d < 3; d++) uf_json_number(v->spacing[d], s[d], sizeof s[d]);
+        PUT("unit=micron\nspacing=%s\nloop=false\nuf_spacing=%s %s %s\n", s[0], s[0], s[1], s[2]);
+    } else
+        PUT("loop=false\n");
+#undef PUT
 }
 
 /* Tags of page i0 (one strip of n1 rows); then the directory is written with its strip
@@ -87,8 +95,9 @@ static int write_directory(TIFF *t, const geo_volume *v, size_t i0, const char *
              TIFFSetField(t, TIFFTAG_PHOTOMETRIC, (uint16_t)PHOTOMETRIC_MINISBLACK) &&
              TIFFSetField(t, TIFFTAG_PLANARCONFIG, (uint16_t)PLANARCONFIG_CONTIG) &&
              TIFFSetField(t, TIFFTAG_COMPRESSION, (uint16_t)COMPRESSION_NONE) &&
-             TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, (uint32_t)v->dims[1]) &&
-             TIFFSetField(t, TIFFTAG_XRESOLUTION, 1.0 / v->spacing[2]) &&
+             TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, (uint32_t)v->dims[1]);
+    if (ok && v->calibrated)
+        ok = TIFFSetField(t, TIFFTAG_XRESOLUTION, 1.0 / v->spacing[2]) &&
              TIFFSetField(t, TIFFTAG_YRESOLUTION, 1.0 / v->spacing[1]) &&
              TIFFSetField(t, TIFFTAG_RESOLUTIONUNIT, (uint16_t)RESUNIT_NONE);
     if (ok && i0 == 0) ok = TIFFSetField(t, TIFFTAG_IMAGEDESCRIPTION, desc);
@@ -100,10 +109,11 @@ static int write_directory(TIFF *t, const geo_volume *v, size_t i0, const char *
  * page's offset, so the layout is: header, every directory, then the pages in order.
  * Pass 1 writes the directories with deferred strip offsets; pass 2 walks them once to
  * learn their offsets, then appends each page's strip and patches its directory in place. */
-static int write_pages(TIFF *t, const geo_volume *v, geo_tiff_msg *m, const char *path, uf_error *err) {
+static int write_pages(TIFF *t, const geo_volume *v, size_t channels, geo_tiff_msg *m, const char *path,
+                       uf_error *err) {
     const size_t n0 = v->dims[0], page = v->dims[1] * v->dims[2] * geo_dtype_size(v->dtype);
     char desc[512];
-    description(v, desc, sizeof desc);
+    description(v, channels, desc, sizeof desc);
     for (size_t i0 = 0; i0 < n0; i0++)
         if (!write_directory(t, v, i0, desc))
             return UF_ERR(err, UF_EIO, NULL, "cannot write page %zu of '%s': %s", i0, path,
@@ -148,7 +158,11 @@ int geo_volume_write_tiff_opts(const char *path, const geo_volume *v, const geo_
     if (!t)
         return UF_ERR(err, UF_EIO, NULL, "cannot create '%s': %s", path,
                       m.text[0] ? m.text : strerror(errno));
-    rc = write_pages(t, v, &m, path, err);
+    geo_volume planar; /* a channels-last image as one page per channel: (C, rows, columns) */
+    geo_volume_init(&planar);
+    if (v->channels_last) rc = geo_volume_transpose(v, (const int[3]){2, 0, 1}, &planar, err);
+    if (!rc) rc = write_pages(t, v->channels_last ? &planar : v, v->channels_last ? v->dims[2] : 0, &m, path, err);
+    geo_volume_free(&planar);
     TIFFClose(t);
     if (!rc && m.text[0]) rc = UF_ERR(err, UF_EIO, NULL, "cannot write '%s': %s", path, m.text);
     if (rc) unlink(path);
@@ -177,13 +191,53 @@ static double parse_number(const char *s, char **end) {
     return x;
 }
 
-/* Spacing from page 0's ImageJ metadata (uf_spacing, else spacing= and the resolutions). */
-static void read_spacing(TIFF *t, double spacing[3]) {
+/* The value of "\nkey=" in an ImageJ description (up to the line's end, at most n-1
+ * characters) into out; 0 when absent. */
+static int ij_value(const char *d, const char *key, char *out, size_t n) {
+    char pat[40];
+    snprintf(pat, sizeof pat, "\n%s=", key);
+    const char *p = strstr(d, pat);
+    if (!p) return 0;
+    p += strlen(pat);
+    size_t k = 0;
+    while (p[k] && p[k] != '\n' && k + 1 < n) k++;
+    memcpy(out, p, k);
+    out[k] = 0;
+    return 1;
+}
+
+/* Micrometres per ImageJ unit, or 0 for a unit that is not a length ("pixel", "inch" too). */
+static double unit_um(const char *u) {
+    if (!strcmp(u, "micron") || !strcmp(u, "um") || !strcmp(u, "\xc2\xb5m") || !strcmp(u, "\xb5m") ||
+        !strcmp(u, "microns") || !strcmp(u, "\\u00B5m"))
+        return 1.0;
+    if (!strcmp(u, "nm")) return 1e-3;
+    if (!strcmp(u, "mm")) return 1e3;
+    if (!strcmp(u, "cm")) return 1e4;
+    if (!strcmp(u, "m") || !strcmp(u, "meter")) return 1e6;
+    if (!strcmp(u, "inch")) return 25400.0;
+    return 0;
+}
+
+/* Spacing in µm from page 0: ImageJ's description (uf_spacing, else spacing= for axis 0
+ * and the resolutions for axes 1, 2, all in its unit=), else the resolution tags with
+ * ResolutionUnit centimetre or inch (axes 1, 2 only).  known[k] = 1 where found. */
+static void read_spacing(TIFF *t, double spacing[3], int known[3]) {
     const char *d = NULL;
-    if (!TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &d) || !d || strncmp(d, "ImageJ=", 7)) return;
-    const char *u = strstr(d, "\nuf_spacing=");
-    if (u) {
-        char *p = (char *)u + 12;
+    float xr = 0, yr = 0;
+    uint16_t ru = RESUNIT_NONE;
+    int have_x = TIFFGetField(t, TIFFTAG_XRESOLUTION, &xr) && xr > 0 && isfinite(xr);
+    int have_y = TIFFGetField(t, TIFFTAG_YRESOLUTION, &yr) && yr > 0 && isfinite(yr);
+    TIFFGetFieldDefaulted(t, TIFFTAG_RESOLUTIONUNIT, &ru);
+    if (!TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &d) || !d || strncmp(d, "ImageJ=", 7)) {
+        double per = ru == RESUNIT_CENTIMETER ? 1e4 : ru == RESUNIT_INCH ? 25400.0 : 0;
+        if (per > 0 && have_x) spacing[2] = per / xr, known[2] = 1;
+        if (per > 0 && have_y) spacing[1] = per / yr, known[1] = 1;
+        return;
+    }
+    char val[128];
+    if (ij_value(d, "uf_spacing", val, sizeof val)) {
+        char *p = val;
         double s[3];
         int k = 0;
         for (; k < 3 && p; k++) {
@@ -192,18 +246,17 @@ static void read_spacing(TIFF *t, double spacing[3]) {
         }
         if (k == 3 && p && s[0] > 0 && s[1] > 0 && s[2] > 0) {
             memcpy(spacing, s, sizeof s);
+            known[0] = known[1] = known[2] = 1;
             return;
         }
     }
-    const char *z = strstr(d, "\nspacing=");
-    if (z) {
-        char *e;
-        double s = parse_number(z + 9, &e);
-        if (e && s > 0) spacing[0] = s;
-    }
-    float xr = 0, yr = 0;
-    if (TIFFGetField(t, TIFFTAG_XRESOLUTION, &xr) && xr > 0) spacing[2] = 1.0 / xr;
-    if (TIFFGetField(t, TIFFTAG_YRESOLUTION, &yr) && yr > 0) spacing[1] = 1.0 / yr;
+    double um = ij_value(d, "unit", val, sizeof val) ? unit_um(val) : 0;
+    if (!(um > 0)) return; /* no unit or "pixel": uncalibrated */
+    char *e = NULL;
+    double z = ij_value(d, "spacing", val, sizeof val) ? parse_number(val, &e) : 0;
+    if (e && z > 0 && isfinite(z)) spacing[0] = z * um, known[0] = 1;
+    if (have_x) spacing[2] = um / xr, known[2] = 1;
+    if (have_y) spacing[1] = um / yr, known[1] = 1;
 }
 
 /* The dtype of the current page, or -1. */
@@ -280,7 +333,10 @@ static int read_pages(TIFF *t, const char *path, geo_volume *out, geo_tiff_msg *
     const size_t nimg = imagej_images(t);
     int rc = geo_volume_alloc(out, n == 1 && nimg > 1 ? nimg : n, h, w, (geo_dtype)dt, err);
     if (rc) return rc;
-    read_spacing(t, out->spacing);
+    int known[3] = {0, 0, 0};
+    read_spacing(t, out->spacing, known);
+    if (known[0] && known[1] && known[2]) out->calibrated = 1;
+    else out->spacing[0] = out->spacing[1] = out->spacing[2] = 1.0;
     if (n == 1 && nimg > 1) return read_imagej_block(t, path, nimg, out, err);
     const size_t row = (size_t)w * geo_dtype_size(out->dtype), page = (size_t)h * row;
     for (tdir_t p = 0; p < n; p++) {
@@ -308,6 +364,60 @@ static int read_pages(TIFF *t, const char *path, geo_volume *out, geo_tiff_msg *
     return 0;
 }
 
+/* ImageJ's hyperstack sizes from page 0's description (1 where absent). */
+static void imagej_sizes(TIFF *t, size_t *channels, size_t *slices, size_t *frames) {
+    const char *d = NULL;
+    *channels = *slices = *frames = 1;
+    if (!TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &d) || !d || strncmp(d, "ImageJ=", 7)) return;
+    char val[40];
+    size_t *dst[3] = {channels, slices, frames};
+    const char *keys[3] = {"channels", "slices", "frames"};
+    for (int k = 0; k < 3; k++)
+        if (ij_value(d, keys[k], val, sizeof val)) {
+            unsigned long long x = strtoull(val, NULL, 10);
+            if (x >= 1 && x < SIZE_MAX) *dst[k] = (size_t)x;
+        }
+}
+
+int geo_tiff_read_info(const char *path, geo_tiff_info *out, uf_error *err) {
+    memset(out, 0, sizeof *out);
+    out->spacing[0] = out->spacing[1] = out->spacing[2] = 1.0;
+    if (access(path, R_OK) != 0)
+        return UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", path, strerror(errno));
+    geo_tiff_msg m = {{0}};
+    TIFF *t = geo_tiff_open(path, "r", &m);
+    if (!t)
+        return UF_ERR(err, UF_EINVAL, NULL, "'%s' is not a TIFF file libtiff can read: %s", path,
+                      m.text[0] ? m.text : "unknown error");
+    const size_t nimg = imagej_images(t), ndir = TIFFNumberOfDirectories(t);
+    out->pages = ndir == 1 && nimg > 1 ? nimg : ndir;
+    imagej_sizes(t, &out->channels, &out->slices, &out->frames);
+    read_spacing(t, out->spacing, out->known);
+    TIFFClose(t);
+    return 0;
+}
+
+/* A file written with channels_last (uf_layout=channels_last): the pages (C, rows, columns)
+ * back to (rows, columns, C).  Other ImageJ files with channels= stay pages: tifffile's
+ * imwrite(imagej=True) of any 3-D array says channels=N, most often of a z-stack. */
+static int to_channels_last(TIFF *t, geo_volume *v, uf_error *err) {
+    size_t c, z, f;
+    imagej_sizes(t, &c, &z, &f);
+    const char *d = NULL;
+    char val[40];
+    int ours = TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &d) && d && !strncmp(d, "ImageJ=", 7) &&
+               ij_value(d, "uf_layout", val, sizeof val) && !strcmp(val, "channels_last");
+    if (!ours || z != 1 || f != 1 || c != v->dims[0]) return 0;
+    geo_volume img;
+    geo_volume_init(&img);
+    int rc = geo_volume_transpose(v, (const int[3]){1, 2, 0}, &img, err);
+    if (rc) return rc;
+    geo_volume_free(v);
+    *v = img;
+    v->channels_last = 1;
+    return 0;
+}
+
 int geo_volume_read_tiff(const char *path, geo_volume *out, uf_error *err) {
     geo_volume_free(out);
     if (access(path, R_OK) != 0)
@@ -318,6 +428,7 @@ int geo_volume_read_tiff(const char *path, geo_volume *out, uf_error *err) {
         return UF_ERR(err, UF_EINVAL, NULL, "'%s' is not a TIFF file libtiff can read: %s", path,
                       m.text[0] ? m.text : "unknown error");
     int rc = read_pages(t, path, out, &m, err);
+    if (!rc && TIFFSetDirectory(t, 0)) rc = to_channels_last(t, out, err);
     TIFFClose(t);
     if (rc) geo_volume_free(out);
     return rc;

@@ -103,7 +103,14 @@ int geo_volume_copy(geo_volume *dst, const geo_volume *src, uf_error *err) {
     if (rc) return rc;
     memcpy(dst->data, src->data, geo_volume_count(src) * geo_dtype_size(src->dtype));
     memcpy(dst->spacing, src->spacing, sizeof dst->spacing);
+    dst->calibrated = src->calibrated;
+    dst->channels_last = src->channels_last;
     return 0;
+}
+
+void geo_volume_set_spacing(geo_volume *v, const double spacing[3]) {
+    memcpy(v->spacing, spacing, sizeof v->spacing);
+    v->calibrated = 1;
 }
 
 /* Copies the output block j0 ∈ [a0,b0) × j1 ∈ [a1,b1) × j2 ∈ [a2,b2) of a transpose, with
@@ -139,6 +146,7 @@ int geo_volume_transpose(const geo_volume *in, const int perm[3], geo_volume *ou
     int rc = geo_volume_alloc(out, m[0], m[1], m[2], in->dtype, err);
     if (rc) return rc;
     for (int k = 0; k < 3; k++) out->spacing[k] = in->spacing[perm[k]];
+    out->calibrated = in->calibrated;
     enum { TILE = 64 };
     const int q = perm[0] == 2 ? 0 : perm[1] == 2 ? 1 : 2; /* output axis of the input's last */
     const int r = q == 2 ? 0 : 1 - q;                         /* the remaining axis when q < 2 */
@@ -169,6 +177,7 @@ int geo_volume_to_u8_255(const geo_volume *in, geo_volume *out, uf_error *err) {
     int rc = geo_volume_alloc(out, in->dims[0], in->dims[1], in->dims[2], GEO_U8, err);
     if (rc) return rc;
     memcpy(out->spacing, in->spacing, sizeof out->spacing);
+    out->calibrated = in->calibrated;
     const size_t n = geo_volume_count(in);
     uint8_t *o = out->data;
     switch (in->dtype) {

@@ -4,7 +4,12 @@
  *            last index fastest, as numpy.  Volumes made from meshes are in mesh axis order:
  *            voxel [i0,i1,i2] is the point (x0,x1,x2) = (i0,i1,i2).
  *   dtype    element type; data holds n0*n1*n2 elements of it
- *   spacing  physical size of a voxel per axis (1,1,1 when unknown); written to TIFF metadata
+ *   spacing  physical size of a voxel per axis in µm, (1,1,1) when unknown
+ *   calibrated  1 when spacing is known (the TIFF carries it as ImageJ calibration), 0 when
+ *            not (the TIFF then carries none: no calibration rather than a wrong one)
+ *   channels_last  1 for a multi-channel 2D image of dims (rows, columns, channels): the TIFF
+ *            holds one page per channel (an ImageJ hyperstack with channels=n2), so ImageJ
+ *            and napari show n2 channels of n0×n1 rather than n0 slices of n1×n2
  *
  * A geo_volume owns data.  geo_volume_alloc checks n0*n1*n2*size for overflow and for a size
  * larger than the machine's physical memory before it allocates, and reports either as a
@@ -28,6 +33,8 @@ typedef struct geo_volume {
     geo_dtype dtype;
     void *data;
     double spacing[3];
+    int calibrated;
+    int channels_last;
 } geo_volume;
 
 size_t geo_dtype_size(geo_dtype t);
@@ -41,18 +48,20 @@ int geo_volume_bytes(size_t n0, size_t n1, size_t n2, geo_dtype t, size_t *bytes
  * *n = dims[0]*dims[1]*dims[2], or UF_EINVAL when an axis is zero, UF_ENOMEM when n doubles
  * would not fit in a size_t. */
 int geo_volume_dims_count(const size_t dims[3], size_t *n, uf_error *err);
-/* Allocates a zeroed volume (after freeing what v held), spacing (1,1,1). */
+/* Allocates a zeroed volume (after freeing what v held), spacing (1,1,1), uncalibrated. */
 int geo_volume_alloc(geo_volume *v, size_t n0, size_t n1, size_t n2, geo_dtype t, uf_error *err);
 /* Number of elements (0 for an empty volume). */
 size_t geo_volume_count(const geo_volume *v);
-/* Deep copy (data, dims, dtype, spacing). */
+/* Deep copy (data, dims, dtype, spacing, calibrated, channels_last). */
+/* Sets spacing (µm, all > 0) and calibrated = 1. */
+void geo_volume_set_spacing(geo_volume *v, const double spacing[3]);
 int geo_volume_copy(geo_volume *dst, const geo_volume *src, uf_error *err);
 /* numpy's in.transpose(perm): out.dims[k] = in.dims[perm[k]], out[j0,j1,j2] = in[i] with
- * i[perm[k]] = j[k]; spacing permuted the same way.  The seed's published binary is
+ * i[perm[k]] = j[k]; spacing permuted the same way (calibrated kept, channels_last 0).  The seed's published binary is
  * transpose (2,1,0) of the mesh-axis-order volume. */
 int geo_volume_transpose(const geo_volume *in, const int perm[3], geo_volume *out, uf_error *err);
 /* uint8 volume of 255 where in is non-zero (NaN counts as non-zero) and 0 elsewhere: the
- * seed's uint8(255*B) for a binary B.  Spacing kept. */
+ * seed's uint8(255*B) for a binary B.  Spacing and calibration kept. */
 int geo_volume_to_u8_255(const geo_volume *in, geo_volume *out, uf_error *err);
 
 #endif

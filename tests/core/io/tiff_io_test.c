@@ -58,7 +58,7 @@ static void every_dtype_should_round_trip_with_its_spacing(void) {
         geo_volume v, back;
         uf_error err = {0};
         fill(&v, types[k], 7, 5, 3);
-        v.spacing[0] = 0.16; v.spacing[1] = 0.1234567; v.spacing[2] = 2.5;
+        geo_volume_set_spacing(&v, (const double[3]){0.16, 0.1234567, 2.5});
         geo_volume_init(&back);
         CHECK_OK(geo_volume_write_tiff(p, &v, &err), &err);
         CHECK_OK(geo_volume_read_tiff(p, &back, &err), &err);
@@ -66,6 +66,7 @@ static void every_dtype_should_round_trip_with_its_spacing(void) {
         CHECK(back.dims[0] == 7 && back.dims[1] == 5 && back.dims[2] == 3);
         CHECK(back.data && !memcmp(back.data, v.data, 105 * geo_dtype_size(types[k])));
         for (int a = 0; a < 3; a++) CHECK(back.spacing[a] == v.spacing[a]);
+        CHECK(back.calibrated);
         geo_volume_free(&v);
         geo_volume_free(&back);
     }
@@ -177,7 +178,7 @@ static void tifffile_and_skimage_should_read_our_layout_and_we_theirs(void) {
     geo_volume v, want;
     uf_error err = {0};
     fill(&v, GEO_U16, 6, 4, 5);
-    v.spacing[0] = 0.16; v.spacing[1] = 0.25; v.spacing[2] = 0.5;
+    geo_volume_set_spacing(&v, (const double[3]){0.16, 0.25, 0.5});
     CHECK_OK(geo_volume_write_tiff(order, &v, &err), &err);
     geo_volume_free(&v);
     fill(&v, GEO_U16, 3, 4, 5);
@@ -195,13 +196,14 @@ static void tifffile_and_skimage_should_read_our_layout_and_we_theirs(void) {
         CHECK_OK(geo_volume_read_tiff(sk, &v, &err), &err); /* zlib-compressed, not ImageJ */
         CHECK(v.dims[0] == 5 && v.dims[1] == 3 && v.dims[2] == 4 && v.dtype == GEO_U8);
         CHECK(v.data && !memcmp(v.data, want.data, 60));
-        CHECK(v.spacing[0] == 1 && v.spacing[1] == 1 && v.spacing[2] == 1);
+        CHECK(v.spacing[0] == 1 && v.spacing[1] == 1 && v.spacing[2] == 1 && !v.calibrated);
         geo_volume_free(&want);
         CHECK_OK(geo_volume_read_tiff(ij, &v, &err), &err);
         CHECK(v.dtype == GEO_F32 && v.dims[0] == 5);
         CHECK_NEAR(v.spacing[0], 2.0, 0);
         CHECK_NEAR(v.spacing[1], 0.25, 1e-6);
         CHECK_NEAR(v.spacing[2], 0.5, 1e-6);
+        CHECK(v.calibrated); /* unit 'um' */
         CHECK(v.data && ((float *)v.data)[(4 * 3 + 2) * 4 + 3] == 423.0f);
         /* ImageJ's > 4 GiB form (one directory, images=5), big-endian */
         char *trunc = path_in(dir, "trunc.tif");
@@ -239,6 +241,7 @@ static void bad_files_and_volumes_should_fail_with_clear_errors(void) {
     uf_error_clear(&err);
     fill(&v, GEO_U8, 2, 2, 2);
     v.spacing[1] = 0;
+    v.calibrated = 1;
     CHECK_INT(geo_volume_write_tiff(p, &v, &err), UF_EINVAL);
     geo_volume_free(&v);
     free(p);
