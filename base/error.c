@@ -111,6 +111,7 @@ const char *uf_status_name(uf_status code) {
     case UF_ECANCEL: return "cancelled";
     case UF_ENOSPC: return "no space left on device";
     case UF_EINTERNAL: return "internal error";
+    case UF_EBADINPUT: return "unusable input file";
     }
     return "unknown error";
 }

@@ -22,7 +22,10 @@ typedef enum uf_status {
     UF_ESTAGE = -6,    /* a stage failed (crash, signal, timeout, error exit) */
     UF_ECANCEL = -7,   /* cancelled by the user */
     UF_ENOSPC = -8,    /* no space left on the device */
-    UF_EINTERNAL = -9  /* a broken invariant: a bug in unwrapflow */
+    UF_EINTERNAL = -9, /* a broken invariant: a bug in unwrapflow */
+    UF_EBADINPUT = -10 /* a stage found an input file unusable as given (not a stack, no
+                          foreground, ...): the user changes the file or a parameter; a run
+                          whose only failures are these exits 2, as a workflow error */
 } uf_status;
 
 /* A position in a user's file; 1-based; line 0 = unknown (then col is ignored). */

@@ -57,6 +57,7 @@ typedef struct uf_stage_result {
     char **published;         /* n_outputs: path relative to the results folder, or NULL */
     char *reason;             /* why it ran or would run (UF_REASON_MAX bytes, in a block of its own) */
     char *failure;            /* why it failed or was skipped (UF_FAILURE_MAX bytes, likewise) */
+    int bad_input;            /* failed with UF_EBADINPUT: an input file to change (exit 2) */
     struct cJSON *metrics;    /* object, owned; NULL on a hit restored from the plan state, */
     struct cJSON *warnings;   /* array, owned;  which leaves them as text instead: */
     const char *metrics_json, *warnings_json; /* compact JSON (not NUL-terminated), borrowed from

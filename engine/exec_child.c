@@ -215,6 +215,7 @@ static void judge_exit(const uf_wf_stage *st, uf_stage_result *r, const uf_child
             snprintf(r->failure, UF_FAILURE_MAX, "killed by signal %d (%s)%s", s,
                      uf_signal_name(s, sig, sizeof sig), s == SIGKILL ? "; out of memory?" : "");
     } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+        r->bad_input = have_result && !ok && se->code == UF_EBADINPUT;
         if (have_result && !ok) uf_error_one_line(se, r->failure, UF_FAILURE_MAX);
         else if (ch->why[0]) snprintf(r->failure, UF_FAILURE_MAX, "%s", ch->why);
         else snprintf(r->failure, UF_FAILURE_MAX, "exited with status %d", WEXITSTATUS(status));

@@ -68,16 +68,20 @@ static void before_fork(void *ctx) {
 }
 
 static int summarise(const uf_workflow *wf, const uf_stage_result *res, uf_error *err) {
-    size_t nfail = 0;
+    size_t nfail = 0, nbad = 0;
     char names[256] = "";
     size_t k = 0;
     for (size_t i = 0; i < wf->n_stages; i++) {
         if (res[i].outcome != UF_OUT_FAILED) continue;
+        nbad += res[i].bad_input != 0;
         if (k < sizeof names)
             k += (size_t)snprintf(names + k, sizeof names - k, "%s'%s'", nfail ? ", " : "", wf->stages[i].id);
         nfail++;
     }
     if (!nfail) return 0;
+    if (nbad == nfail) /* only unusable input files: a usage error, exit 2 */
+        return UF_ERR(err, UF_EBADINPUT, NULL, "%zu stage%s could not use %s input: %s", nfail,
+                      nfail == 1 ? "" : "s", nfail == 1 ? "its" : "their", names);
     return UF_ERR(err, UF_ESTAGE, NULL, "%zu stage%s failed: %s", nfail, nfail == 1 ? "" : "s", names);
 }
 

@@ -53,6 +53,7 @@ static int valid_name(const char *s) {
 }
 
 static int resolve(uf_vars *vs, size_t i, uf_arena *arena, uf_error *err);
+static cJSON *var_json(const uf_ynode *n);
 
 static int unknown_var(const uf_vars *vs, const uf_ynode *n, size_t at, const char *name, uf_error *err) {
     uf_ynode_fail_at(err, n, at, "unknown var '%s'", name);
@@ -101,17 +102,51 @@ static int expand(const uf_vars *vs, uf_vars *vs_mut, uf_ynode *n, uf_arena *are
         }
         memcpy(name, s + i + 2, nlen);
         name[nlen] = '\0';
-        char *mod = strchr(name, ':'); /* ${name:stem} / ${name:basename} */
+        char *mod = strchr(name, ':'); /* ${name:stem} / ${name:basename} / ${name:min} / ${name:max} */
         if (mod) *mod++ = '\0';
-        if (mod && strcmp(mod, "stem") != 0 && strcmp(mod, "basename") != 0) {
+        const int extreme = mod && (!strcmp(mod, "min") || !strcmp(mod, "max"));
+        if (mod && strcmp(mod, "stem") != 0 && strcmp(mod, "basename") != 0 && !extreme) {
             rc = uf_ynode_fail_at(err, n, i, "unknown var modifier ':%s' in '%s'", mod, s);
-            uf_error_hint(err, "the modifiers are ':stem' (file name without folder and extension) and ':basename'");
+            uf_error_hint(err, "the modifiers are ':stem' (file name without folder and extension), ':basename', "
+                          "':min' and ':max' (the smallest or largest number of a list)");
             break;
         }
         size_t k;
         if (!uf_strmap_get(&vs->index, name, &k)) { rc = unknown_var(vs, n, i, name, err); break; }
         if (vs_mut && (rc = resolve(vs_mut, k, arena, err)) != 0) break;
         const uf_ynode *val = vs->v[k].value;
+        const int whole = i == 0 && nlen + 3 == n->len;
+        if (extreme) { /* the smallest (largest) number of a list, or the scalar itself */
+            const uf_ynode *pick = val;
+            for (unsigned q = 0; val->kind == UF_YSEQ && q < val->n; q++) {
+                const uf_ynode *e = val->items[q];
+                uf_scalar_type t = uf_ynode_type(e);
+                if (t != UF_SINT && t != UF_SFLOAT) {
+                    rc = uf_ynode_fail_at(err, n, i, "':%s' of var '%s' needs a list of numbers", mod, name);
+                    break;
+                }
+                double x = uf_scalar_number(e->text), y = q ? uf_scalar_number(pick->text) : 0;
+                if (q == 0 || (!strcmp(mod, "min") ? x < y : x > y)) pick = e;
+            }
+            if (rc) break;
+            if (val->kind == UF_YSEQ && val->n == 0) {
+                rc = uf_ynode_fail_at(err, n, i, "':%s' of var '%s': the list is empty", mod, name);
+                break;
+            }
+            val = pick;
+            mod = NULL; /* from here on, as ${name} of that number */
+        }
+        if (val->kind == UF_YSEQ) {
+            if (mod || !whole) {
+                rc = uf_ynode_fail_at(err, n, i, "var '%s' is a list: use it as a whole value (\"${%s}\") or "
+                                      "as ${%s:min} or ${%s:max}", name, name, name, name);
+                break;
+            }
+            n->kind = UF_YSEQ, n->items = val->items, n->n = val->n; /* the list itself */
+            n->text = val->text, n->len = val->len, n->exact_cols = 0;
+            free(out.p);
+            return 0;
+        }
         if (mod) { /* a string derived from the value's last path component */
             const char *t = val->text, *e = val->text + val->len, *base = t;
             for (const char *q = t; q < e; q++)
@@ -125,7 +160,7 @@ static int expand(const uf_vars *vs, uf_vars *vs_mut, uf_ynode *n, uf_arena *are
             if (i == nlen + 3 && i == n->len) n->plain = 0; /* the whole scalar: a string */
             continue;
         }
-        if (i == 0 && nlen + 3 == n->len) { /* the whole scalar: take value and type */
+        if (whole) { /* the whole scalar: take value and type */
             n->text = val->text, n->len = val->len, n->plain = val->plain;
             n->tagged = val->tagged, n->tag_type = val->tag_type, n->exact_cols = 0;
             free(out.p);
@@ -160,15 +195,26 @@ static int resolve(uf_vars *vs, size_t i, uf_arena *arena, uf_error *err) {
     }
     v->state = 1;
     vs->path[vs->depth++] = i;
-    int rc = expand(vs, vs, v->value, arena, err);
+    int rc = 0;
+    if (v->value->kind == UF_YSEQ)
+        for (unsigned q = 0; !rc && q < v->value->n; q++) {
+            rc = expand(vs, vs, v->value->items[q], arena, err);
+            if (!rc && v->value->items[q]->kind != UF_YSCALAR)
+                rc = uf_ynode_fail(err, v->value->items[q], "var '%s' is a list: its items cannot be lists", v->name);
+        }
+    else
+        rc = expand(vs, vs, v->value, arena, err);
     vs->depth--;
     v->state = 2;
     return rc;
 }
 
 static int add_var(uf_vars *vs, const char *name, const uf_ynode *key, uf_ynode *value, uf_error *err) {
-    if (value->kind != UF_YSCALAR)
-        return uf_ynode_fail(err, value, "expected a scalar for var '%s', got %s", name, uf_ynode_describe(value));
+    int flat = value->kind == UF_YSEQ;
+    for (unsigned q = 0; flat && q < value->n; q++) flat = value->items[q]->kind == UF_YSCALAR;
+    if (value->kind != UF_YSCALAR && !flat)
+        return uf_ynode_fail(err, value, "expected a scalar or a list of scalars for var '%s', got %s", name,
+                             uf_ynode_describe(value));
     size_t old;
     int put_rc = uf_strmap_put(&vs->index, name, vs->n, &old);
     if (put_rc < 0) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
@@ -256,19 +302,7 @@ int uf_vars_substitute(const uf_vars *v, uf_ynode *node, uf_arena *arena, uf_err
 cJSON *uf_vars_json(const uf_vars *v) {
     cJSON *o = cJSON_CreateObject();
     for (size_t i = 0; o && i < v->n; i++) {
-        const uf_ynode *n = v->v[i].value;
-        cJSON *x = NULL;
-        switch (uf_ynode_type(n)) {
-        case UF_SNULL: x = cJSON_CreateNull(); break;
-        case UF_SBOOL: x = cJSON_CreateBool(n->text[0] == 't' || n->text[0] == 'T'); break;
-        case UF_SINT:
-        case UF_SFLOAT: {
-            double d = uf_scalar_number(n->text);
-            x = isfinite(d) ? cJSON_CreateNumber(d) : cJSON_CreateString(n->text);
-            break;
-        }
-        case UF_SSTR: x = cJSON_CreateString(n->text); break;
-        }
+        cJSON *x = var_json(v->v[i].value);
         if (!x || !cJSON_AddItemToObject(o, v->v[i].name, x)) {
             cJSON_Delete(x);
             cJSON_Delete(o);
@@ -276,4 +310,35 @@ cJSON *uf_vars_json(const uf_vars *v) {
         }
     }
     return o;
+}
+
+static cJSON *scalar_json(const uf_ynode *n) {
+    cJSON *x = NULL;
+    switch (uf_ynode_type(n)) {
+    case UF_SNULL: x = cJSON_CreateNull(); break;
+    case UF_SBOOL: x = cJSON_CreateBool(n->text[0] == 't' || n->text[0] == 'T'); break;
+    case UF_SINT:
+    case UF_SFLOAT: {
+        double d = uf_scalar_number(n->text);
+        x = isfinite(d) ? cJSON_CreateNumber(d) : cJSON_CreateString(n->text);
+        break;
+    }
+    case UF_SSTR: x = cJSON_CreateString(n->text); break;
+    }
+    return x;
+}
+
+/* A var's value as JSON: a scalar typed, a list as an array of them. */
+static cJSON *var_json(const uf_ynode *n) {
+    if (n->kind != UF_YSEQ) return scalar_json(n);
+    cJSON *a = cJSON_CreateArray();
+    for (unsigned q = 0; a && q < n->n; q++) {
+        cJSON *x = scalar_json(n->items[q]);
+        if (!x || !cJSON_AddItemToArray(a, x)) {
+            cJSON_Delete(x);
+            cJSON_Delete(a);
+            return NULL;
+        }
+    }
+    return a;
 }

@@ -1,8 +1,10 @@
 /* engine/vars.h: a workflow's `vars:` and their `${name}` substitution.
  *
  * Vars come from the merged `vars:` mapping and the --var NAME=VALUE overrides (which win).
- * A var's value is a scalar and may itself use other vars; a cycle is an error naming its
- * vars.  In any other scalar, `${name}` is replaced by the var's text and `$${` stands for
+ * A var's value is a scalar or a flat list of scalars (voxel_size: [z, y, x]) and may itself
+ * use other vars; a cycle is an error naming its vars.  A list passes only whole ("${v}"
+ * takes the list) or as ${v:min} / ${v:max}, its smallest / largest number (of a number
+ * var: the number itself), typed as that number when the scalar is exactly the reference.  In any other scalar, `${name}` is replaced by the var's text and `$${` stands for
  * a literal `${`.  A scalar that is exactly one `${name}` takes the var's value *and type*
  * (`pad: "${pad}"` with `pad: 25` is the integer 25); a scalar mixing text and references
  * is typed after substitution as it was written (plain: by the core schema; quoted: a

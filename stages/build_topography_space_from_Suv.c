@@ -153,6 +153,14 @@ int build_topography_space_from_Suv_run(uf_stage_ctx *sc, uf_error *err) {
     const size_t tdims[3] = {(size_t)r.D, (size_t)r.M, (size_t)r.N};
     if (!rc) rc = uf_write_topo_space_output(sc, "space", r.T, tdims, uv.data, r.N_in, r.N_out, r.alpha_step, err);
     if (!rc) metrics(sc, &r);
+    double sp[3]; /* the step and the depths in µm, when S_ref's binary says its voxel size */
+    if (!rc && uf_input_spacing(sc, "Sref_binary", sp) &&
+        fmax(sp[0], fmax(sp[1], sp[2])) <= fmin(sp[0], fmin(sp[1], sp[2])) * (1 + 1e-9)) {
+        uf_metric_number(sc, "voxel_size_um", sp[0]);
+        uf_metric_number(sc, "alpha_step_um", r.alpha_step * sp[0]);
+        uf_metric_number(sc, "depth_in_um", r.N_in * r.alpha_step * sp[0]);
+        uf_metric_number(sc, "depth_out_um", r.N_out * r.alpha_step * sp[0]);
+    }
 out:
     geo_topo_space_result_free(&r);
     geo_volume_free(&uv);

@@ -12,6 +12,7 @@
  * Outputs: `mesh` (the input mesh with vertex scalar "H"), `surf_H` (record: surf_H, 1×n),
  * and with return_H_img the volumes the reference returns: `H_img`, `normals`, `sdf`.
  */
+#include <math.h>
 #include <stdlib.h>
 
 #include "stages/glue/artifact.h"
@@ -32,6 +33,9 @@ int compute_mean_curvature_from_binary_run(uf_stage_ctx *sc, uf_error *err) {
     size_t dims[3];
     int rc = uf_read_mesh_input(sc, "mesh", &m, err);
     if (!rc) rc = uf_read_mask_input(sc, "binary", &mask, dims, err);
+    double sp[3], w = 0; /* the binary's calibration; w: µm per voxel when isotropic */
+    const int cal = !rc && uf_input_spacing(sc, "binary", sp);
+    if (cal && fmax(sp[0], fmax(sp[1], sp[2])) <= fmin(sp[0], fmin(sp[1], sp[2])) * (1 + 1e-9)) w = sp[0];
     if (rc) goto done0;
 
     /* ---- allocate ---- */
@@ -61,13 +65,17 @@ int compute_mean_curvature_from_binary_run(uf_stage_ctx *sc, uf_error *err) {
         rc = uf_write_record_output(sc, "surf_H", r, err);
     geo_record_free(r);
     if (!rc && !(rc = geo_mesh_set_scalar(&m, "H", h, err))) rc = uf_write_mesh_output(sc, "mesh", &m, err);
-    if (!rc && want_img && !(rc = uf_write_f64_volume_output(sc, "H_img", H, dims, err)) &&
+    if (!rc && want_img && !(rc = uf_write_f64_volume_output(sc, "H_img", H, dims, cal ? sp : NULL, err)) &&
         !(rc = uf_write_normals_output(sc, "normals", normals, dims, err)))
-        rc = uf_write_f64_volume_output(sc, "sdf", sdf, dims, err);
+        rc = uf_write_f64_volume_output(sc, "sdf", sdf, dims, cal ? sp : NULL, err);
     if (!rc) {
         double sum = 0;
         for (int i = 0; i < m.nv; i++) sum += h[i];
         uf_metric_number(sc, "mean_H", m.nv ? sum / m.nv : 0);
+        if (w > 0) { /* the same in µm⁻¹: H per voxel / (µm per voxel) */
+            uf_metric_number(sc, "mean_H_um", m.nv ? sum / m.nv / w : 0);
+            uf_metric_number(sc, "voxel_size_um", w);
+        }
     }
 done:
     free(H);

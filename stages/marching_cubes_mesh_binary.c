@@ -27,7 +27,14 @@
  * Deliberate difference (docs/COMPATIBILITY.md): with close_at_border (default true) a
  * volume whose smoothed values exceed the level on the array border gets one more zero
  * layer, so the surface is closed there too (the reference leaves it open and unoriented).
- * Output `mesh` (voxel index coordinates, outward faces for closed bodies).  Metrics:
+ * Anisotropic voxels (not in the reference): a calibrated volume whose spacing is not w µm on
+ * every axis (w = working_voxel_size, else its finest axis) is first brought to the
+ * isotropic working grid of w µm by shape-based interpolation (resample_iso.h: the signed
+ * distance interpolated, not the 0/1 values, which would leave terraces between slices);
+ * presmooth and every later stage's voxel parameters are then in working voxels, and the
+ * mesh is in working voxel coordinates (voxel 0 at the same place).  An isotropic volume at
+ * w, or an uncalibrated one, is meshed as it is.
+ * Output `mesh` (working voxel coordinates, outward faces for closed bodies).  Metrics:
  * n_vertices, n_faces, euler_number, watertight, upsample_rounds, mc_vertices, split_vertices.
  */
 #include <math.h>
@@ -36,6 +43,7 @@
 
 #include "stages/glue/artifact.h"
 #include "stages/core/volume/gaussian.h"
+#include "stages/core/volume/resample_iso.h"
 #include "stages/core/isosurface/marching_cubes.h"
 #include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_repair.h"
@@ -57,9 +65,10 @@ static int to_double(const geo_volume *v, double **out, uf_error *err) {
     return 0;
 }
 
-static int presmooth(double **f, const size_t d[3], double sigma, uf_error *err) {
+/* sigma per axis (voxels of the volume's own grid). */
+static int presmooth(double **f, const size_t d[3], const double s3[3], uf_error *err) {
     size_t n = d[0] * d[1] * d[2];
-    double *g = malloc(n * sizeof *g), s3[3] = {sigma, sigma, sigma}, mx = -INFINITY;
+    double *g = malloc(n * sizeof *g), mx = -INFINITY;
     if (!g) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the smoothed volume");
     int rc = geo_gaussian_filter(*f, d, s3, GEO_BOUNDARY_NEAREST, 0, 4.0, g, err);
     if (rc) { free(g); return rc; }
@@ -149,6 +158,44 @@ static int remesh(uf_stage_ctx *sc, geo_mesh *m, uf_error *err) {
     return UF_ERR(err, UF_EINVAL, NULL, "unknown remesh_method '%s' (expected 'CGAL' or 'pyacvd')", method ? method : "null");
 }
 
+/* The isotropic working grid: scale[k] = spacing[k] / w turns the volume's voxel index k
+ * into working voxels of w µm, w = working_voxel_size or the finest axis.  1 on every axis
+ * for an uncalibrated or isotropic volume at its own spacing (nothing is scaled then). */
+static int working_grid(uf_stage_ctx *sc, const geo_volume *v, double scale[3], uf_error *err) {
+    scale[0] = scale[1] = scale[2] = 1.0;
+    const int given = !uf_param_is_null(sc, "working_voxel_size");
+    if (!v->calibrated) {
+        if (given)
+            return UF_ERR(err, UF_EINVAL, NULL, "working_voxel_size needs a volume that carries its voxel size; "
+                          "this one does not (set voxel_size where it is made)");
+        return 0;
+    }
+    const double *s = v->spacing, w = given ? uf_param_number(sc, "working_voxel_size") : fmin(s[0], fmin(s[1], s[2]));
+    for (int k = 0; k < 3; k++) scale[k] = s[k] / w;
+    uf_metric_number(sc, "working_voxel_size", w);
+    uf_metric_number(sc, "voxel_size_x", s[0]);
+    uf_metric_number(sc, "voxel_size_y", s[1]);
+    uf_metric_number(sc, "voxel_size_z", s[2]);
+    return 0;
+}
+
+/* The volume (> 0 inside) on the working grid of w µm by shape-based interpolation
+ * (stages/core/volume/resample_iso.h); d becomes the working grid's dims. */
+static int to_working_grid(const geo_volume *v, double w, size_t d[3], double **f, uf_error *err) {
+    const size_t n = geo_volume_count(v);
+    uint8_t *mask = malloc(n ? n : 1);
+    if (!mask) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu-voxel mask", n);
+    for (size_t i = 0; i < n; i++) switch (v->dtype) {
+        case GEO_U8: mask[i] = ((const uint8_t *)v->data)[i] > 0; break;
+        case GEO_U16: mask[i] = ((const uint16_t *)v->data)[i] > 0; break;
+        case GEO_F32: mask[i] = ((const float *)v->data)[i] > 0; break;
+        case GEO_F64: mask[i] = ((const double *)v->data)[i] > 0; break;
+        }
+    int rc = geo_resample_binary_iso(mask, v->dims, v->spacing, w, d, f, err);
+    free(mask);
+    return rc;
+}
+
 int marching_cubes_mesh_binary_run(uf_stage_ctx *sc, uf_error *err) {
     geo_upsample_method up;
     int rc = geo_upsample_method_parse(uf_param_string(sc, "upsamplemethod"), &up, err);
@@ -161,9 +208,17 @@ int marching_cubes_mesh_binary_run(uf_stage_ctx *sc, uf_error *err) {
     geo_mesh_init(&m);
     if ((rc = uf_read_volume_input(sc, "binary", &v, err))) return rc;
     memcpy(d, v.dims, sizeof d);
-    rc = to_double(&v, &f, err);
+    double scale[3];
+    rc = working_grid(sc, &v, scale, err);
+    if (!rc && (scale[0] != 1.0 || scale[1] != 1.0 || scale[2] != 1.0))
+        rc = to_working_grid(&v, v.spacing[0] / scale[0], d, &f, err);
+    else if (!rc)
+        rc = to_double(&v, &f, err);
     geo_volume_free(&v);
-    if (!rc && !uf_param_is_null(sc, "presmooth")) rc = presmooth(&f, d, uf_param_number(sc, "presmooth"), err);
+    if (!rc && !uf_param_is_null(sc, "presmooth")) {
+        const double sg = uf_param_number(sc, "presmooth");
+        rc = presmooth(&f, d, (const double[3]){sg, sg, sg}, err);
+    }
     if (!rc) rc = extract(sc, &f, d, &m, err);
     free(f);
     if (!rc) rc = components(sc, &m, err);

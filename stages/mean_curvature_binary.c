@@ -22,6 +22,8 @@ int mean_curvature_binary_run(uf_stage_ctx *sc, uf_error *err) {
     size_t dims[3];
     int rc = uf_read_mask_input(sc, "binary", &mask, dims, err);
     if (rc) return rc;
+    double sp[3]; /* the binary's calibration, carried to the outputs on its grid */
+    const int cal = uf_input_spacing(sc, "binary", sp);
 
     /* ---- compute ---- */
     size_t n = dims[0] * dims[1] * dims[2];
@@ -31,9 +33,9 @@ int mean_curvature_binary_run(uf_stage_ctx *sc, uf_error *err) {
     if (!rc) rc = geo_mean_curvature_binary(mask, dims, &o, H, normals, sdf, err);
 
     /* ---- outputs ---- */
-    if (!rc && !(rc = uf_write_f64_volume_output(sc, "H", H, dims, err)) &&
+    if (!rc && !(rc = uf_write_f64_volume_output(sc, "H", H, dims, cal ? sp : NULL, err)) &&
         !(rc = uf_write_normals_output(sc, "normals", normals, dims, err)))
-        rc = uf_write_f64_volume_output(sc, "sdf", sdf, dims, err);
+        rc = uf_write_f64_volume_output(sc, "sdf", sdf, dims, cal ? sp : NULL, err);
     free(H);
     free(normals);
     free(sdf);

@@ -9,8 +9,13 @@
  * mesh as it is (docs/COMPATIBILITY.md).
  *
  * Output `props`: a record with, in this order, convex, volume, watertight, orientability
- * (logical), euler_number (int64) and genus (double); the same six as metrics.
+ * (logical), euler_number (int64) and genus (double); the same six as metrics, and the
+ * measured mesh's area (Σ ½|e1 × e2|, voxel²) and enclosed volume (|Σ v0·(v1 × v2)|/6,
+ * voxel³); with voxel_size w (µm per working voxel) also area_um2 = w²·area and volume_um3 =
+ * w³·volume (not in the record, which keeps the reference's six fields).
  */
+#include <math.h>
+
 #include "stages/glue/artifact.h"
 #include "stages/core/mesh/mesh_clean.h"
 #include "stages/core/mesh/mesh_repair.h"
@@ -60,6 +65,22 @@ int measure_props_trimesh_run(uf_stage_ctx *sc, uf_error *err) {
         uf_metric_bool(sc, "orientability", p.orientability);
         uf_metric_number(sc, "euler_number", (double)p.euler_number);
         uf_metric_number(sc, "genus", p.genus);
+        const geo_mesh *q = main_component ? &main : &m;
+        double area = 0;
+        for (int f = 0; f < q->nf; f++) {
+            const double *a = q->V + 3 * q->F[3 * f], *b = q->V + 3 * q->F[3 * f + 1], *c = q->V + 3 * q->F[3 * f + 2];
+            double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+            double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
+            area += 0.5 * sqrt(x * x + y * y + z * z);
+        }
+        double vol = fabs(geo_signed_volume(q->V, q->F, q->nf));
+        uf_metric_number(sc, "area", area);
+        uf_metric_number(sc, "enclosed_volume", vol);
+        if (!uf_param_is_null(sc, "voxel_size")) {
+            double w = uf_param_number(sc, "voxel_size");
+            uf_metric_number(sc, "area_um2", area * w * w);
+            uf_metric_number(sc, "volume_um3", vol * w * w * w);
+        }
     }
     geo_record_free(r);
     geo_mesh_free(&m);

@@ -28,6 +28,9 @@
  * joined, and the staircase of a curved wall (around a tunnel, say) would grow spurious
  * handles; joining the background instead keeps the cell 6-connected and the Euler number
  * of the voxel shape (skimage.measure.marching_cubes(1 - b, 0.5) gives the same surface).
+ * With stack_voxel_size [z, y, x] µm, `stack` is the same cell sampled on that (anisotropic)
+ * grid as a segmented microscope stack: uint8 0/255, pages along z (mesh axis 2), rows y,
+ * columns x, calibrated (the input of workflows/segmentation_cell.yaml).
  * The same params give the same bytes.
  * Metrics: n_vertices, n_faces, euler_number, n_voxels_inside.
  */
@@ -226,6 +229,35 @@ static int write_mesh(uf_stage_ctx *sc, const geo_volume *v, uf_error *err) {
     return rc;
 }
 
+/* The cell as a microscope's segmented stack: sampled at stack_voxel_size [z, y, x] µm
+ * (voxel (k, j, i) at (i·sx, j·sy, k·sz) µm, the same origin as the binary's voxel 0), uint8
+ * 0/255, pages along z = mesh axis 2, rows y, columns x, calibrated. */
+static int write_stack(uf_stage_ctx *sc, const cell *C, uf_error *err) {
+    const double vs = uf_param_number(sc, "voxel_size");
+    double s[3]; /* µm per stack voxel along mesh axes x, y, z */
+    for (int a = 0; a < 3; a++) s[a] = uf_param_array_number(sc, "stack_voxel_size", (size_t)(2 - a));
+    size_t n[3];
+    for (int a = 0; a < 3; a++) n[a] = (size_t)floor((double)(C->dims[a] - 1) * vs / s[a]) + 1;
+    geo_volume st;
+    geo_volume_init(&st);
+    int rc = geo_volume_alloc(&st, n[2], n[1], n[0], GEO_U8, err);
+    for (size_t k = 0; !rc && k < n[2]; k++) {
+        uint8_t *page = (uint8_t *)st.data + k * n[1] * n[0];
+        for (size_t j = 0; j < n[1]; j++)
+            for (size_t i = 0; i < n[0]; i++) {
+                double p[3] = {(double)i * s[0] / vs, (double)j * s[1] / vs, (double)k * s[2] / vs};
+                page[j * n[0] + i] = field(C, p) < 0 ? 255 : 0;
+            }
+        if (uf_cancelled(sc)) rc = UF_ERR(err, UF_ECANCEL, NULL, "cancelled");
+    }
+    if (!rc) {
+        geo_volume_set_spacing(&st, (const double[3]){s[2], s[1], s[0]});
+        rc = uf_write_volume_output(sc, "stack", &st, err);
+    }
+    geo_volume_free(&st);
+    return rc;
+}
+
 int synthetic_cell_run(uf_stage_ctx *sc, uf_error *err) {
     cell C;
     memset(&C, 0, sizeof C);
@@ -248,10 +280,11 @@ int synthetic_cell_run(uf_stage_ctx *sc, uf_error *err) {
     }
     if (!rc) {
         double vs = uf_param_number(sc, "voxel_size");
-        v.spacing[0] = v.spacing[1] = v.spacing[2] = vs;
+        geo_volume_set_spacing(&v, (const double[3]){vs, vs, vs});
         rc = uf_write_volume_output(sc, "binary", &v, err);
     }
     if (!rc) rc = write_mesh(sc, &v, err);
+    if (!rc && uf_param_array_len(sc, "stack_voxel_size") == 3) rc = write_stack(sc, &C, err);
     if (!rc) uf_metric_number(sc, "n_voxels_inside", (double)inside);
     geo_volume_free(&v);
     free(C.bleb);

@@ -113,10 +113,35 @@ static int write_uv_map(uf_stage_ctx *sc, const uv_pass *p, uf_error *err) {
     int rc = geo_volume_alloc(&v, (size_t)p->M, (size_t)p->W, 3, GEO_F64, err);
     if (!rc) {
         memcpy(v.data, p->S, sizeof *p->S * 3 * (size_t)p->M * (size_t)p->W);
+        v.channels_last = 1; /* three pages x, y, z of M×W: ImageJ's channels */
         rc = uf_write_volume_output(sc, "uv_map", &v, err);
     }
     geo_volume_free(&v);
     return rc;
+}
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The median length on the surface of one uv pixel step along columns (dc = 1) or rows
+ * (dc = 0), in the surface's units; NaN for a grid without such steps. */
+static double median_step(const uv_pass *p, int dc) {
+    const int M = p->M, W = p->W, nr = dc ? M : M - 1, nc = dc ? W - 1 : W;
+    if (nr < 1 || nc < 1) return NAN;
+    double *d = malloc(sizeof *d * (size_t)nr * (size_t)nc);
+    if (!d) return NAN;
+    size_t n = 0;
+    for (int r = 0; r < nr; r++)
+        for (int c = 0; c < nc; c++) {
+            const double *a = p->S + 3 * ((size_t)r * W + c), *b = p->S + 3 * ((size_t)(r + !dc) * W + c + dc);
+            d[n++] = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+        }
+    qsort(d, n, sizeof *d, cmp_double);
+    double m = n % 2 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
+    free(d);
+    return m;
 }
 
 int uv_map_sphere_surface_parameterization_run(uf_stage_ctx *sc, uf_error *err) {
@@ -142,6 +167,11 @@ int uv_map_sphere_surface_parameterization_run(uf_stage_ctx *sc, uf_error *err) 
         if (!isnan(h)) uf_metric_number(sc, "h_opt", h);
         uf_metric_number(sc, "uv_rows", M);
         uf_metric_number(sc, "uv_columns", W);
+        if (!uf_param_is_null(sc, "voxel_size")) { /* a uv pixel's size on the surface, µm */
+            const double w = uf_param_number(sc, "voxel_size");
+            uf_metric_number(sc, "uv_pixel_width_um", median_step(&p, 1) * w);
+            uf_metric_number(sc, "uv_pixel_height_um", median_step(&p, 0) * w);
+        }
     }
     pass_free(&p);
     geo_tri_bvh_free(&b);

@@ -7,7 +7,8 @@
  *
  * Outputs: `binary`, uint8 0/1 in mesh axis order (what the kernel and every later stage
  * use), and `binary_image`, the seed's published form: transpose (2,1,0), uint8 0/255
- * (Step0_input_surface_S/mesh_S_binary.tif).
+ * (Step0_input_surface_S/mesh_S_binary.tif).  Both carry voxel_size (µm, else like's when
+ * calibrated) as their TIFF calibration, or none when neither is known.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -16,7 +17,8 @@
 #include "stages/core/isosurface/voxelize.h"
 #include "stages/stages.h"
 
-static int read_shape(uf_stage_ctx *sc, size_t shape[3], int *have, uf_error *err) {
+/* The output's shape (and like's voxel size in µm, when calibrated, into *like_vs). */
+static int read_shape(uf_stage_ctx *sc, size_t shape[3], int *have, double *like_vs, uf_error *err) {
     *have = 0;
     size_t n = uf_param_array_len(sc, "vol_shape");
     if (n) {
@@ -36,6 +38,7 @@ static int read_shape(uf_stage_ctx *sc, size_t shape[3], int *have, uf_error *er
         int rc = uf_read_volume_input(sc, "like", &like, err);
         if (rc) return rc;
         memcpy(shape, like.dims, sizeof like.dims);
+        if (like.calibrated) *like_vs = like.spacing[0];
         geo_volume_free(&like);
         *have = 1;
     }
@@ -53,7 +56,10 @@ int voxelize_image_mesh_pts_run(uf_stage_ctx *sc, uf_error *err) {
     o.tol_pad = (int)uf_param_int(sc, "tol_pad");
     size_t shape[3];
     int have_shape;
-    int rc = read_shape(sc, shape, &have_shape, err);
+    double vs = uf_param_is_null(sc, "voxel_size") ? 0 : uf_param_number(sc, "voxel_size"), like_vs = 0;
+    int rc = read_shape(sc, shape, &have_shape, &like_vs, err);
+    if (rc) return rc;
+    if (!(vs > 0)) vs = like_vs;
     if (rc) return rc;
     o.vol_shape = have_shape ? shape : NULL;
     geo_mesh m;
@@ -72,6 +78,7 @@ int voxelize_image_mesh_pts_run(uf_stage_ctx *sc, uf_error *err) {
     if (rc) return rc;
     b.dtype = GEO_U8;
     b.data = data;
+    if (vs > 0) geo_volume_set_spacing(&b, (const double[3]){vs, vs, vs});
 
     /* ---- outputs ---- */
     static const int kPerm[3] = {2, 1, 0};
@@ -85,6 +92,7 @@ int voxelize_image_mesh_pts_run(uf_stage_ctx *sc, uf_error *err) {
         uf_metric_number(sc, "shape_0", (double)b.dims[0]);
         uf_metric_number(sc, "shape_1", (double)b.dims[1]);
         uf_metric_number(sc, "shape_2", (double)b.dims[2]);
+        if (vs > 0) uf_metric_number(sc, "voxel_size_um", vs);
     }
     geo_volume_free(&b);
     geo_volume_free(&t);

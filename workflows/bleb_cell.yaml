@@ -9,7 +9,8 @@ description: "u-Unwrap3D Example 1: cell with blebs"
 vars:
   meshfile: ../data/bleb_cell.obj
   basefname: "${meshfile:stem}"
-  voxel_size: 0.160                  # µm per voxel
+  voxel_size: 0.160                  # µm per voxel of the mesh: one number, or [z, y, x]
+                                     # (the stages below take its finest axis, ${voxel_size:min})
 results: example_results/${basefname}
 
 stages:
@@ -21,7 +22,7 @@ stages:
   binary:                            # "we don't have the binary, therefore we voxelize the mesh"
     run: voxelize_image_mesh_pts
     inputs: {mesh: surface.mesh}
-    params: {pad: 25, dilate_ksize: 2, erode_ksize: 2, vol_shape: null}
+    params: {pad: 25, dilate_ksize: 2, erode_ksize: 2, vol_shape: null, voxel_size: "${voxel_size:min}"}
     publish: {binary_image: Step0_input_surface_S/mesh_S_binary.tif}
 
   curvature:                         # measure the surface curvature from the binary
@@ -32,13 +33,13 @@ stages:
   curvature_colors:
     run: get_colors
     inputs: {mesh: curvature.mesh}
-    params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${voxel_size}"}
+    params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${voxel_size:min}"}
     publish: {mesh: Step0_input_surface_S/input_mesh_S.obj}
 
   curvature_stats:
     run: savemat
     inputs: {a: curvature.surf_H, b: curvature_colors.colors}
-    params: {names: [voxel_size], values: ["${voxel_size}"], rename: ["colors=surf_H_colors"]}
+    params: {names: [voxel_size], values: ["${voxel_size:min}"], rename: ["colors=surf_H_colors"]}
     publish: {record: Step0_input_surface_S/curvature_stats.mat}
 
   # ---- 1. run cMCF to get reference shape ----------------------------------------------
@@ -114,7 +115,7 @@ stages:
   sref_props:                        # the seed prints these: genus 0 is required from here on
     run: measure_props_trimesh
     inputs: {mesh: sref.mesh}
-    params: {main_component: true, clean: true}
+    params: {main_component: true, clean: true, voxel_size: "${voxel_size:min}"}
 
   sref_curvature:                    # transfer surf_H from cMCF_mesh_S onto S_ref
     run: transfer_mesh_measurements
@@ -124,7 +125,7 @@ stages:
   sref_colors:
     run: get_colors
     inputs: {mesh: sref_curvature.mesh}
-    params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${voxel_size}"}
+    params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${voxel_size:min}"}
     publish: {mesh: Step1_cMCF_reference/unwrap_cMCF_Sref_mesh.obj}
 
   sref_stats:
@@ -174,7 +175,8 @@ stages:
     run: uv_map_sphere_surface_parameterization
     inputs: {sphere_mesh: rotated.mesh, surface_mesh: sref_colors.mesh}
     params: {uv_grid_size: 256, optimize_aspect_ratio: true, aspect_ratio_method: length_ratio,
-             length_ratio_avg_fn: nanmedian, h_opt: null, surface_measurements_scalars: [rgb]}
+             length_ratio_avg_fn: nanmedian, h_opt: null, surface_measurements_scalars: [rgb],
+             voxel_size: "${voxel_size:min}"}
     publish: {image: [Step4_uv_map/uv_H_color.tif, Step4_uv_map/uv_H_color.png]}
 
   uv_params:
@@ -227,7 +229,7 @@ stages:
   topo_colors:                       # coloured on [-1, 1] 1/um
     run: get_colors
     inputs: {mesh: topo_H.mesh}
-    params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${voxel_size}"}
+    params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${voxel_size:min}"}
     publish: {mesh: "Step6_topography_mesh/curvature_topographic_mesh_${basefname}.obj"}
 
   # ---- 7. Topographic cMCF to flatten (the tutorial's Step 7) ------------------------------

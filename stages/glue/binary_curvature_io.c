@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "stages/glue/artifact.h"
+#include "stages/core/io/tiff_io.h"
 
 int uf_read_mask_input(uf_stage_ctx *sc, const char *port, uint8_t **mask, size_t dims[3], uf_error *err) {
     geo_volume v;
@@ -29,12 +30,23 @@ int uf_read_mask_input(uf_stage_ctx *sc, const char *port, uint8_t **mask, size_
     return 0;
 }
 
+int uf_input_spacing(uf_stage_ctx *sc, const char *port, double spacing[3]) {
+    const char *p = uf_input_path(sc, port);
+    geo_tiff_info in;
+    uf_error e;
+    uf_error_clear(&e);
+    if (!p || geo_tiff_read_info(p, &in, &e) || !(in.known[0] && in.known[1] && in.known[2])) return 0;
+    memcpy(spacing, in.spacing, sizeof in.spacing);
+    return 1;
+}
+
 int uf_write_f64_volume_output(uf_stage_ctx *sc, const char *port, const double *data, const size_t dims[3],
-                               uf_error *err) {
+                               const double *spacing, uf_error *err) {
     geo_volume v;
     geo_volume_init(&v);
     memcpy(v.dims, dims, sizeof v.dims);
     v.dtype = GEO_F64;
+    if (spacing) geo_volume_set_spacing(&v, spacing);
     v.data = (void *)(uintptr_t)data; /* borrowed for the write only; not freed */
     return uf_write_volume_output(sc, port, &v, err);
 }

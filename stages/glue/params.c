@@ -20,3 +20,14 @@ void uf_param_unused(uf_stage_ctx *sc, const char *name, const char *default_jso
     }
     cJSON_Delete(d);
 }
+
+int uf_param_voxel_size(const uf_stage_ctx *sc, const char *name, double zyx[3]) {
+    if (uf_param_is_null(sc, name)) return 0;
+    const cJSON *j = uf_param_json(sc, name);
+    if (cJSON_IsArray(j)) {
+        for (int k = 0; k < 3; k++) zyx[k] = uf_param_array_number(sc, name, (size_t)k);
+        return 1;
+    }
+    zyx[0] = zyx[1] = zyx[2] = uf_param_number(sc, name);
+    return 1;
+}

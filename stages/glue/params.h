@@ -19,4 +19,9 @@ int uf_param_count(const uf_stage_ctx *sc, const char *name, int max);
  * schema's default. */
 void uf_param_unused(uf_stage_ctx *sc, const char *name, const char *default_json);
 
+/* A voxel size parameter: one number (isotropic) or [z, y, x] µm, or null.  Returns 1 and
+ * fills zyx when given (a number repeated three times), 0 when null.  The schema checked
+ * the values positive. */
+int uf_param_voxel_size(const uf_stage_ctx *sc, const char *name, double zyx[3]);
+
 #endif

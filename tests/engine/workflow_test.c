@@ -151,6 +151,52 @@ static void var_modifiers_should_give_the_file_name_and_stem(void) {
     free(path);
 }
 
+/* voxel_size: [z, y, x]: a list var passes whole ("${v}"), and ${v:min} / ${v:max} are its
+ * extreme numbers (a number var is its own min); anything else of a list is an error. */
+static void list_vars_should_pass_whole_or_as_their_min_and_max(void) {
+    uf_error err;
+    char *path;
+    uf_workflow *wf = wf_load_text("vars:\n"
+                                   "  vs: [3, 1, 2]\n"
+                                   "  w: \"${vs:min}\"\n"
+                                   "  one: 0.25\n"
+                                   "stages:\n"
+                                   "  a:\n"
+                                   "    run: read_mesh\n"
+                                   "    params: {meshfile: wf.yaml}\n"
+                                   "  b:\n"
+                                   "    run: conformalized_mean_curvature_flow\n"
+                                   "    inputs: {mesh: a.mesh}\n"
+                                   "    params: {shape: \"${vs}\", sigma: \"${w}\", delta: \"${one:min}\", max_iter: \"${vs:max}\"}\n",
+                                   NULL, &err, &path);
+    CHECK_OK(wf ? 0 : -1, &err);
+    if (wf) {
+        const cJSON *s = param(wf, "b", "shape"), *w = param(wf, "b", "sigma");
+        CHECK(cJSON_IsArray(s) && cJSON_GetArraySize(s) == 3 && cJSON_GetArrayItem(s, 1)->valuedouble == 1);
+        CHECK(cJSON_IsNumber(w) && w->valuedouble == 1);
+        CHECK(param(wf, "b", "max_iter")->valuedouble == 3);
+        CHECK(param(wf, "b", "delta")->valuedouble == 0.25); /* a number is its own min */
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(wf->vars, "vs");
+        CHECK(cJSON_IsArray(v) && cJSON_GetArraySize(v) == 3); /* recorded as a list */
+        uf_workflow_free(wf);
+    }
+    free(path);
+    WF_EXPECT_ERROR("vars:\n"
+                    "  vs: [0.5, 0.16]\n"
+                    "results: out/${vs}\n"
+                    "stages: {}\n", NULL,
+                    "{F}:3:14: var 'vs' is a list: use it as a whole value (\"${vs}\") or as ${vs:min} or ${vs:max}\n"
+                    "  results: out/${vs}\n"
+                    "               ^\n");
+    WF_EXPECT_ERROR("vars:\n"
+                    "  vs: [a, b]\n"
+                    "results: \"${vs:min}\"\n"
+                    "stages: {}\n", NULL,
+                    "{F}:3:11: ':min' of var 'vs' needs a list of numbers\n"
+                    "  results: \"${vs:min}\"\n"
+                    "            ^\n");
+}
+
 static void publish_should_take_a_list_of_paths(void) {
     uf_error err;
     char *path;
@@ -283,10 +329,10 @@ static void vars_errors_should_point_into_the_string(void) {
                     "  results: out/${a\n"
                     "               ^\n");
     WF_EXPECT_ERROR("vars:\n"
-                    "  a: [1, 2]\n"
+                    "  a: [[1], 2]\n"
                     "stages: {}\n", NULL,
-                    "{F}:2:6: expected a scalar for var 'a', got a sequence\n"
-                    "    a: [1, 2]\n"
+                    "{F}:2:6: expected a scalar or a list of scalars for var 'a', got a sequence\n"
+                    "    a: [[1], 2]\n"
                     "       ^\n");
 }
 
@@ -705,6 +751,7 @@ int main(void) {
     UF_RUN(load_should_fill_defaults_in_schema_order_and_resolve_files);
     UF_RUN(vars_should_nest_keep_types_and_reach_paths);
     UF_RUN(var_modifiers_should_give_the_file_name_and_stem);
+    UF_RUN(list_vars_should_pass_whole_or_as_their_min_and_max);
     UF_RUN(publish_should_take_a_list_of_paths);
     UF_RUN(overrides_should_replace_params_and_vars_and_be_recorded);
     UF_RUN(override_errors_should_name_the_override);

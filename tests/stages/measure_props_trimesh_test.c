@@ -93,7 +93,7 @@ static props run(const geo_mesh *m, int main_component, int clean) {
         CHECK(cJSON_IsBool(mv) && cJSON_IsTrue(mv) == p.volume);
         CHECK(cJSON_IsNumber(me) && me->valuedouble == (double)p.euler);
         CHECK(cJSON_IsNumber(mg) && mg->valuedouble == p.genus);
-        CHECK(cJSON_GetArraySize(metrics) == 6);
+        CHECK(cJSON_GetArraySize(metrics) == 8); /* and area, enclosed_volume (in voxels: no voxel_size) */
     } else
         uf_test_fail_(__FILE__, __LINE__, "cannot read the props record: %s", h.err.msg);
     geo_record_free(r);

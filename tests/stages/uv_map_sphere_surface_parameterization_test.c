@@ -132,7 +132,10 @@ static void widths_should_follow_h_opt_and_the_switch(void) {
     geo_volume_init(&s), geo_volume_init(&l);
     if (!h.rc && !uf_harness_read_volume(&h, "uv_scalars", &s) &&
         !uf_harness_read_volume(&h, "uv_labels", &l)) {
-        const double *x = s.data, *y = l.data;
+        CHECK(l.dtype == GEO_F32 && l.channels_last && s.dtype == GEO_F64 && s.channels_last); /* labels < 2^24 */
+        CHECK(s.dims[0] == 64 && s.dims[1] == 128 && s.dims[2] == 1);
+        const double *x = s.data;
+        const float *y = l.data;
         double m = 0;
         int bad = 0;
         for (size_t k = 0; k < 64 * 128; k++) {
