@@ -16,3 +16,6 @@ add_dependencies(bad_inputs_test unwrapflow)
 # (tests/e2e/report_browser_test.c; its screenshots stay in the build folder)
 uf_add_test(report_browser_test SOURCES tests/e2e/report_browser_test.c LIBS uf_engine)
 add_dependencies(report_browser_test unwrapflow)
+# voxel_size as a number or [z, y, x]: the seed's params, Step 0's files; Example 2 = the seed after Step 0
+uf_add_test(voxel_size_forms_test SOURCES tests/e2e/voxel_size_forms_test.c LIBS uf_stage_harness uf_engine)
+add_dependencies(voxel_size_forms_test unwrapflow)

@@ -3,10 +3,17 @@
  * Page i0 holds the n1×n2 slice v[i0,:,:] (ImageLength n1 rows, ImageWidth n2 columns),
  * minisblack, one sample, uncompressed, little-endian, one strip per page, the pages'
  * pixels one contiguous block after all directories (as ImageJ writes stacks).  The first
- * page carries ImageJ's metadata so Fiji shows the stack with its voxel size:
- *     ImageDescription "ImageJ=1.11a\nimages=N\nslices=N\nunit=micron\nspacing=s0\n
- *                       loop=false\nuf_spacing=s0 s1 s2\n"   (images/slices only when N > 1)
- *     XResolution = 1/s2, YResolution = 1/s1 (pixels per unit), ResolutionUnit none
+ * page carries ImageJ's metadata:
+ *     ImageDescription "ImageJ=1.11a\nimages=N\nslices=N\n" (when N > 1)
+ *         calibrated:   "unit=micron\nspacing=s0\nloop=false\nuf_spacing=s0 s1 s2\n",
+ *                       XResolution = 1/s2, YResolution = 1/s1 (pixels per µm), ResolutionUnit
+ *                       none: Fiji shows the stack with its voxel size;
+ *         uncalibrated: "loop=false\n" and no resolution tags: Fiji shows pixels.
+ *     channels_last (rows, columns, C): the C pages are the channels, and the description
+ *         says "images=C\nchannels=C\nslices=1\nframes=1\nhyperstack=true\nmode=grayscale\n
+ *         uf_layout=channels_last\n" (then the calibration as above), so ImageJ, napari and
+ *         tifffile show C channels; the reader turns such a file (only ours, by uf_layout: a
+ *         tifffile imagej=True 3-D array also says channels=N) back into (rows, columns, C).
  * (uf_spacing repeats the three spacings exactly, since TIFF rationals round them; Fiji and
  * tifffile ignore keys they do not know).  No DateTime, Software or host tags, so the same
  * volume gives the same bytes.  BigTIFF ("w8") once the pixel data passes 4 GiB − 16 MiB
