@@ -235,7 +235,7 @@ static int publish(const char *results_dir, const char *rel, const char *src, co
     if (rc) return rc;
     const char *ext = ext_of(d.base);
     int convert = 0;
-    if (src && fmt && strcmp(ext, fmt->canonical_ext) != 0) {
+    if (src && fmt && (strcmp(ext, fmt->canonical_ext) != 0 || (fmt->convert_canonical && fmt->convert))) {
         int known = 0;
         for (const char *const *e = fmt->publish_exts; e && *e; e++) known |= strcmp(*e, ext) == 0;
         if (!known || !fmt->convert) {

@@ -21,8 +21,12 @@ typedef struct uf_format {
     const char *canonical_ext;     /* "ply": the extension of the stored object's bytes */
     const char *const *publish_exts; /* NULL-terminated: extensions publish can write */
     /* Converts the canonical file `src` into `dst` in the format of extension `ext`
-     * (without dot).  Called only for ext != canonical_ext; NULL when none are needed. */
+     * (without dot).  Called only for ext != canonical_ext, unless convert_canonical; NULL
+     * when none are needed. */
     int (*convert)(const char *src, const char *dst, const char *ext, uf_error *err);
+    /* 1: convert also publishes the canonical extension (a volume: float64, which ImageJ
+     * cannot open, is published as float32; other volumes are copied by convert) */
+    int convert_canonical;
 } uf_format;
 
 typedef struct uf_registry {

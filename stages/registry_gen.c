@@ -83,8 +83,8 @@ int main(int argc, char **argv) {
         c_literal(f, m->canonical_ext);
         if (m->publish_exts) fprintf(f, ", exts_%zu, ", i);
         else fputs(", NULL, ", f);
-        if (m->convert) fprintf(f, "convert_%zu},\n", i);
-        else fputs("NULL},\n", f);
+        if (m->convert) fprintf(f, "convert_%zu, %d},\n", i, m->convert_canonical);
+        else fputs("NULL, 0},\n", f);
     }
     fputs("};\n", f);
     fprintf(f, "const size_t uf_lazy_n_formats = %zu;\n\n", t.reg.n_formats);

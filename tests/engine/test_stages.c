@@ -181,7 +181,7 @@ static int upper(const char *src, const char *dst, const char *ext, uf_error *er
 }
 
 static const char *const kTextExts[] = {"txt", "up", NULL};
-static const uf_format kFormats[] = {{"text", "txt", kTextExts, upper}};
+static const uf_format kFormats[] = {{"text", "txt", kTextExts, upper, 0}};
 
 void uf_test_registry(uf_registry *out, int version) {
     out->stages = version == 2 ? kStagesV2 : kStagesV1;
