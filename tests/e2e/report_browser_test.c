@@ -88,7 +88,7 @@ static void export_should_pack_a_crate_that_meets_the_profiles(void) {
     CHECK_INT(check_profiles(out, 1), 0);
     snprintf(cmd, sizeof cmd, "%s/unpacked/README.md", g_tmp);
     char *readme = slurp(cmd);
-    CHECK(readme && strstr(readme, "# small_cell") && strstr(readme, "`synthetic_cell` version 1") &&
+    CHECK(readme && strstr(readme, "# small_cell") && strstr(readme, "`synthetic_cell` version 2") &&
           strstr(readme, "2023.04.12.536640"));
     free(readme);
     snprintf(cmd, sizeof cmd, "%s/unpacked/workflow/small_cell.yaml", g_tmp);
@@ -102,7 +102,7 @@ static void cite_should_name_the_stages(void) {
     CHECK_INT(unwrapflow(args, "cite.txt"), 0);
     snprintf(path, sizeof path, "%s/cite.txt", g_tmp);
     char *t = slurp(path);
-    CHECK(t && strstr(t, "(1) surface, synthetic_cell version 1: body_radii = [14,16,15]") &&
+    CHECK(t && strstr(t, "(1) surface, synthetic_cell version 2: body_radii = [14,16,15]") &&
           strstr(t, "equiareal, area_distortion_flow_relax_sphere version 1: max_iter = 60") && strstr(t, "stage broken failed"));
     free(t);
 }
