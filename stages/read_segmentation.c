@@ -47,7 +47,8 @@ static int spacing(uf_stage_ctx *sc, const char *path, const geo_tiff_info *in, 
         for (int k = 0; k < 3; k++)
             if (!in->known[k]) strcat(missing, missing[0] ? "," : ""), strcat(missing, ax[k]);
         return BAD("'%s' does not say its voxel size along %s (no ImageJ unit/spacing or resolution tags): "
-                   "give voxel_size: [z, y, x] in um", path, missing);
+                   "give voxel_size: [z, y, x] in um",
+                   path, missing);
     }
     memcpy(zyx, in->spacing, 3 * sizeof *zyx);
     uf_metric_string(sc, "spacing_source", "file");
@@ -66,11 +67,11 @@ static int pick(uf_stage_ctx *sc, const char *path, const geo_volume *v, uint8_t
         maxv = x > maxv ? x : maxv;
         fg += (mask[i] = has_label ? x == (unsigned long long)label : x != 0);
     }
-    if (maxv == 0)
-        return BAD("'%s' has no foreground (every voxel is 0): give the segmentation of the cell", path);
+    if (maxv == 0) return BAD("'%s' has no foreground (every voxel is 0): give the segmentation of the cell", path);
     if (!fg)
         return BAD("label %lld is not in '%s' (its largest label is %u): set 'label' to a label the image holds, "
-                   "or null for every non-zero voxel", label, path, maxv);
+                   "or null for every non-zero voxel",
+                   label, path, maxv);
     *n = fg;
     if (!uf_param_bool(sc, "largest_component")) return 0;
     size_t ncomp = 0;
@@ -86,7 +87,8 @@ int read_segmentation_run(uf_stage_ctx *sc, uf_error *err) {
     if (rc) return rc == UF_EINVAL ? (err->code = UF_EBADINPUT) : rc;
     if ((info.channels > 1 && info.slices > 1) || info.frames > 1)
         return BAD("'%s' is a hyperstack of %zu channels, %zu slices and %zu frames: give one channel of one "
-                   "time point", path, info.channels, info.slices, info.frames);
+                   "time point",
+                   path, info.channels, info.slices, info.frames);
     if (info.channels > 1) /* tifffile.imwrite(imagej=True) of a 3-D array says channels=N */
         uf_warn(sc, "'%s' says %zu channels of one slice; read as %zu z slices", path, info.channels, info.channels);
     if (info.pages < 2)

@@ -10,8 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-int geo_largest_component_u8(uint8_t *mask, const size_t dims[3], int connectivity, size_t *n_components,
-                             size_t *kept, uf_error *err) {
+int geo_largest_component_u8(uint8_t *mask, const size_t dims[3], int connectivity, size_t *n_components, size_t *kept,
+                             uf_error *err) {
     const size_t n0 = dims[0], n1 = dims[1], n2 = dims[2], n = n0 * n1 * n2;
     if (connectivity != 1 && connectivity != 2)
         return UF_ERR(err, UF_EINVAL, NULL, "connectivity must be 1 or 2, got %d", connectivity);

@@ -18,7 +18,7 @@
 
 #include "base/error.h"
 
-int geo_largest_component_u8(uint8_t *mask, const size_t dims[3], int connectivity, size_t *n_components,
-                             size_t *kept, uf_error *err);
+int geo_largest_component_u8(uint8_t *mask, const size_t dims[3], int connectivity, size_t *n_components, size_t *kept,
+                             uf_error *err);
 
 #endif

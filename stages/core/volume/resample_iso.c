@@ -20,16 +20,19 @@ int geo_resample_binary_iso(const uint8_t *mask, const size_t dims[3], const dou
         if (!(spacing[k] > 0) || !isfinite(spacing[k]) || dims[k] == 0)
             return UF_ERR(err, UF_EINVAL, NULL, "spacing %d '%g' must be a positive number", k, spacing[k]);
         double nk = floor((double)(dims[k] - 1) * spacing[k] / w) + 1;
-        if (!(nk < 1e9)) return UF_ERR(err, UF_ENOMEM, NULL, "a working grid of %g voxels along axis %d is too large", nk, k);
+        if (!(nk < 1e9))
+            return UF_ERR(err, UF_ENOMEM, NULL, "a working grid of %g voxels along axis %d is too large", nk, k);
         out_dims[k] = (size_t)nk;
-        if (m > SIZE_MAX / sizeof(double) / out_dims[k]) return UF_ERR(err, UF_ENOMEM, NULL, "the working grid is too large");
+        if (m > SIZE_MAX / sizeof(double) / out_dims[k])
+            return UF_ERR(err, UF_ENOMEM, NULL, "the working grid is too large");
         m *= out_dims[k];
     }
     const size_t n = dims[0] * dims[1] * dims[2], slice = out_dims[1] * out_dims[2];
     double *f = malloc(n * sizeof *f), *o = malloc(m * sizeof *o), *pts = malloc(3 * slice * sizeof *pts);
     if (!f || !o || !pts) {
         free(f), free(o), free(pts);
-        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu working grid", out_dims[0], out_dims[1], out_dims[2]);
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu working grid", out_dims[0], out_dims[1],
+                      out_dims[2]);
     }
     int rc = geo_edt_two_sided(mask, dims, spacing, 0, f, err);
     for (size_t i = 0; !rc && i < n; i++)
