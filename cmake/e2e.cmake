@@ -31,3 +31,6 @@ add_test(NAME slurm_test COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/slurm_test
 set_tests_properties(batch_local_test slurm_test PROPERTIES LABELS "e2e;slow" TIMEOUT 300
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
 set_tests_properties(slurm_test PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# voxel_size as a number or [z, y, x]: the seed's params, Step 0's files; Example 2 = the seed after Step 0
+uf_add_test(voxel_size_forms_test SOURCES tests/e2e/voxel_size_forms_test.c LIBS uf_stage_harness uf_engine)
+add_dependencies(voxel_size_forms_test unwrapflow)
