@@ -6,8 +6,15 @@
  * features right by α/360 of the width.
  *
  * Inputs: the sphere and the `rotation` record of optimize_sphere_rotation_from_weights
- * (rot_matrix, extra_rotate_bool).  Output: the rotated sphere (faces, colours and scalars
- * kept).  extra_rotate_bool may be overridden by the parameter of that name.
+ * (rot_matrix, extra_rotate_bool).  Output: the rotated sphere (colours and scalars kept).
+ * extra_rotate_bool may be overridden by the parameter of that name.
+ *
+ * Orientation (not in the reference, docs/COMPATIBILITY.md): R is a rotation composed with a
+ * mirror (det R = −1, kept so that the uv image has the reference's handedness), and a mirror
+ * turns an outward sphere inside out.  The vertices are the reference's; when det R < 0 every
+ * face is written reversed, (v0, v1, v2) → (v2, v1, v0) (the seed's faces[:, ::-1]), so the
+ * rotated sphere stays outward.  uv_map_sphere_surface_parameterization matches in the
+ * surface's corner order, so the uv map does not change.  Metrics: det_R, faces_reversed.
  */
 #include <stdlib.h>
 
@@ -42,7 +49,17 @@ int apply_optimized_sphere_rotation_from_weights_run(uf_stage_ctx *sc, uf_error 
         rc = UF_ERR(err, UF_EINVAL, NULL, "the rotation record has no 'extra_rotate_bool'; set the parameter");
     if (!rc) {
         geo_sphere_rotation_apply(m.V, m.nv, R, extra, uf_param_number(sc, "additional_rotation_angle_degrees"), m.V);
+        /* Rz is proper: the map is improper exactly when R is */
+        const double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
+                           R[2] * (R[3] * R[7] - R[4] * R[6]);
+        if (det < 0)
+            for (int f = 0; f < m.nf; f++) {
+                const int32_t t = m.F[3 * f];
+                m.F[3 * f] = m.F[3 * f + 2], m.F[3 * f + 2] = t;
+            }
         rc = uf_write_mesh_output(sc, "mesh", &m, err);
+        uf_metric_number(sc, "det_R", det);
+        uf_metric_bool(sc, "faces_reversed", det < 0);
     }
     geo_record_free(r);
     geo_mesh_free(&m);

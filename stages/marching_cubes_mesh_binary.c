@@ -28,7 +28,13 @@
  * volume whose smoothed values exceed the level on the array border gets one more zero
  * layer, so the surface is closed there too (the reference leaves it open and unoriented).
  * Output `mesh` (voxel index coordinates, outward faces for closed bodies).  Metrics:
- * n_vertices, n_faces, euler_number, watertight, upsample_rounds, mc_vertices, split_vertices.
+ * n_vertices, n_faces, euler_number, watertight, upsample_rounds, mc_vertices, split_vertices,
+ * signed_volume (trimesh's mesh.volume, the first-coordinate integral of
+ * stages/core/topography/topo_surface.h).  An open sheet (watertight false) keeps the
+ * reference's orientation, which trimesh does not fix: marching cubes turns its faces towards
+ * the 1 voxels, so the topographic sheet of Step 6 has signed_volume < 0 here, and
+ * orient_topographic_mesh reverses it next, as the seed does (docs/workflow-format.md,
+ * "Orientation").
  */
 #include <math.h>
 #include <stdlib.h>
@@ -41,6 +47,7 @@
 #include "stages/core/mesh/mesh_repair.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/remesh/surface_remesh.h"
+#include "stages/core/topography/topo_surface.h"
 #include "stages/stages.h"
 
 static int to_double(const geo_volume *v, double **out, uf_error *err) {
@@ -182,6 +189,7 @@ int marching_cubes_mesh_binary_run(uf_stage_ctx *sc, uf_error *err) {
         uf_metric_number(sc, "euler_number", (double)chi);
         uf_metric_bool(sc, "watertight", es.watertight);
         uf_metric_number(sc, "upsample_rounds", rounds);
+        uf_metric_number(sc, "signed_volume", geo_topo_first_coordinate_volume(m.V, m.F, m.nf));
     }
     geo_mesh_free(&m);
     return rc;

@@ -16,6 +16,12 @@
  * uint8() does, clamped to [0, 255], when D is 1, 3 or 4: the seed's uv_H_color.tif) and
  * uv_labels (volume M×W×D float64 of integer labels).  Metrics: h_opt (when defined),
  * uv_rows, uv_columns.
+ *
+ * Corner order: the sphere parameterises the surface, so a sphere face that is the surface's
+ * face i with its corners in another order (a mirrored sphere written with reversed faces,
+ * apply_optimized_sphere_rotation_from_weights) is matched with the surface's corner order:
+ * the barycentric weights of `match` refer to the surface's faces, and the map is the same
+ * bytes whatever the sphere's winding.  Other sphere faces are used as they are.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -119,6 +125,18 @@ static int write_uv_map(uf_stage_ctx *sc, const uv_pass *p, uf_error *err) {
     return rc;
 }
 
+/* Sphere face i := surface face i where the two hold the same three vertices (see the top). */
+static void surface_corner_order(geo_mesh *sphere, const geo_mesh *surf) {
+    if (sphere->nf != surf->nf) return;
+    for (int f = 0; f < sphere->nf; f++) {
+        int32_t *a = sphere->F + 3 * (size_t)f;
+        const int32_t *b = surf->F + 3 * (size_t)f;
+        int same = 1;
+        for (int k = 0; k < 3; k++) same &= (a[0] == b[k]) + (a[1] == b[k]) + (a[2] == b[k]) == 1;
+        if (same && a[0] != a[1] && a[1] != a[2] && a[0] != a[2]) memcpy(a, b, 3 * sizeof *a);
+    }
+}
+
 int uv_map_sphere_surface_parameterization_run(uf_stage_ctx *sc, uf_error *err) {
     const int M = (int)uf_param_int(sc, "uv_grid_size");
     geo_mesh sphere, surf;
@@ -130,6 +148,7 @@ int uv_map_sphere_surface_parameterization_run(uf_stage_ctx *sc, uf_error *err) 
     if (!rc && sphere.nv != surf.nv)
         rc = UF_ERR(err, UF_EINVAL, NULL, "the sphere has %d vertices but the surface %d; they must share vertex indexing",
                     sphere.nv, surf.nv);
+    if (!rc) surface_corner_order(&sphere, &surf);
     if (!rc) rc = geo_tri_bvh_build(sphere.V, sphere.nv, sphere.F, sphere.nf, &b, err);
     double h = NAN;
     int W = rc ? rc : choose_width(sc, &b, &sphere, &surf, M, &p, &h, err);

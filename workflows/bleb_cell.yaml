@@ -4,6 +4,12 @@
 # published under the seed's folder and file names.  Run it on another cell with
 #     unwrapflow run workflows/bleb_cell.yaml --var meshfile=path/to/cell.obj
 # (output names follow the mesh's base name, as the seed's `basefname`).
+#
+# Colours are display data and stay out of the geometry path: cMCF, the shrinkwrap, the
+# sphere maps and the topographic flow take uncoloured meshes, and set_vertex_colors stages
+# join their outputs to get_colors' colours where the coloured mesh is published.  So a
+# change of colour scale (--var voxel_size=..., vmin, vmax, colormap) reruns only the colour
+# and export stages (docs/workflow-format.md, "Display data").
 name: bleb_cell
 description: "u-Unwrap3D Example 1: cell with blebs"
 vars:
@@ -44,7 +50,7 @@ stages:
   # ---- 1. run cMCF to get reference shape ----------------------------------------------
   cmcf:                              # a slower flow than the standard workflow, to catch the transition
     run: conformalized_mean_curvature_flow
-    inputs: {mesh: curvature_colors.mesh}
+    inputs: {mesh: curvature.mesh}     # geometry stages take uncoloured meshes (see the note at the top)
     params: {max_iter: 50, rescale_output: true, delta: 1.0e-4, conformalize: true,
              robust_L: false, mollify_factor: 1.0e-5, solver: pardiso}
     publish: {iterations: "Step1_cMCF_reference/MCF_iterations_${basefname}.mat"}
@@ -54,13 +60,17 @@ stages:
     inputs: {measures: cmcf.measures}
     params: {avg_fnc: nanmean, absval: true, winsize: 15, min_peak_height: 1.0e-7, min_peak_distance: 5}
 
-  cmcf_reference:                    # cMCF_mesh_S = Usteps[..., inds[0]] (or 0), with S's colours
+  cmcf_reference:                    # cMCF_mesh_S = Usteps[..., inds[0]] (or 0)
     run: select_cmcf_reference
-    inputs: {mesh: curvature_colors.mesh, iterations: cmcf.iterations, measures: cmcf.measures, inds: cutoff.inds}
+    inputs: {mesh: curvature.mesh, iterations: cmcf.iterations, measures: cmcf.measures, inds: cutoff.inds}
     publish:
-      mesh: Step1_cMCF_reference/cMCF_mesh_S.obj
       measures: "Step1_cMCF_reference/MCF_convergence_measures_${basefname}.mat"
       plot: "Step1_cMCF_reference/MCF_iterations_${basefname}.png"   # the seed's file is a .png (see docs/COMPATIBILITY.md)
+
+  cmcf_reference_colors:             # cMCF_mesh_S = mesh_S.copy(): with S's colours
+    run: set_vertex_colors
+    inputs: {mesh: cmcf_reference.mesh, colors: curvature_colors.colors}
+    publish: {mesh: Step1_cMCF_reference/cMCF_mesh_S.obj}
 
   # ---- 1 (continued). Genus-0 shrinkwrap, when cMCF_mesh_S is not genus 0 ----------------
   shrinkwrap:                        # skipped (only `iterations` written) when the Euler number is 2
@@ -136,23 +146,31 @@ stages:
   # ---- 2. Conformal spherical parameterization ------------------------------------------
   conformal:
     run: iterative_tutte_spherical_map
-    inputs: {mesh: sref_colors.mesh}
+    inputs: {mesh: sref_curvature.mesh}
     params: {deltaL: 5.0e-3, min_iter: 5, max_iter: 25, mollify_factor: 1.0e-5, scale: 1.0}
+
+  conformal_colors:                  # conformal_sphere_mesh = cMCF_Sref_remesh.copy(): S_ref's colours
+    run: set_vertex_colors
+    inputs: {mesh: conformal.mesh, colors: sref_colors.colors}
     publish: {mesh: "Step2_conformal_sphere/conformal_sphere_param_Sref_${basefname}.obj"}
 
   # ---- 3. Equiareal spherical parameterization ------------------------------------------
   equiareal:
     run: area_distortion_flow_relax_sphere
-    inputs: {mesh: conformal.mesh, mesh_orig: sref_colors.mesh}
+    inputs: {mesh: conformal.mesh, mesh_orig: sref_curvature.mesh}
     params: {max_iter: 500, delta: 0.1, stepsize: 1, debugviz: false}
     publish:
-      mesh: "Step3_equiareal_sphere/equiareal_sphere_param_Sref_${basefname}.obj"
       plot: "Step3_equiareal_sphere/area-distortion_relax_iterations_${basefname}.svg"
+
+  equiareal_colors:                  # the equiareal sphere, with S_ref's colours
+    run: set_vertex_colors
+    inputs: {mesh: equiareal.mesh, colors: sref_colors.colors}
+    publish: {mesh: "Step3_equiareal_sphere/equiareal_sphere_param_Sref_${basefname}.obj"}
 
   # ---- 4. UV map ----------------------------------------------------------------------------
   sref_H:                            # H_Sref = compute_mean_curvature(S_ref, radius=5)
     run: compute_mean_curvature
-    inputs: {mesh: sref_colors.mesh}
+    inputs: {mesh: sref_curvature.mesh}
     params: {radius: 5, scalar: H_mean}
 
   weights:                           # 0.5·[H_Sref > c] + 0.5·[H_S > c], c = curvature_cutoff_voxels
@@ -171,7 +189,7 @@ stages:
     params: {additional_rotation_angle_degrees: 0}
 
   uv:                                # uv map, and the curvature colours of S_ref mapped onto it
-    run: uv_map_sphere_surface_parameterization
+    run: uv_map_sphere_surface_parameterization      # (reruns on a colour change: uv_map stays the same bytes)
     inputs: {sphere_mesh: rotated.mesh, surface_mesh: sref_colors.mesh}
     params: {uv_grid_size: 256, optimize_aspect_ratio: true, aspect_ratio_method: length_ratio,
              length_ratio_avg_fn: nanmedian, h_opt: null, surface_measurements_scalars: [rgb]}
@@ -233,14 +251,18 @@ stages:
   # ---- 7. Topographic cMCF to flatten (the tutorial's Step 7) ------------------------------
   topo_flat:
     run: conformalized_mean_curvature_flow_topography
-    inputs: {mesh: topo_colors.mesh}
+    inputs: {mesh: topo_H.mesh}
     params: {max_iter: 10, delta: 1.0e+4, conformalize: true, robust_L: true, mollify_factor: 1.0e-5}
     publish:
       iterations: "Step7_topographic_cMCF/Topo_cMCF_iterations_${basefname}.mat"
       measures: "Step7_topographic_cMCF/Topo_cMCF_convergence_measures_${basefname}.mat"
-      mesh: "Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_${basefname}.obj"
+
+  topo_flat_colors:                  # the flattened mesh, with the topographic mesh's colours
+    run: set_vertex_colors
+    inputs: {mesh: topo_flat.mesh, colors: topo_colors.colors}
+    publish: {mesh: "Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_${basefname}.obj"}
 
   topo_flat_image:                   # the flattened mesh's colours on the (u, v) grid
     run: sample_flattened_topography
-    inputs: {mesh: topo_flat.mesh, space: topography.space}
+    inputs: {mesh: topo_flat_colors.mesh, space: topography.space}
     publish: {image: [Step7_topographic_cMCF/remapped_curvature_color.tif, Step7_topographic_cMCF/remapped_curvature_color.png]}

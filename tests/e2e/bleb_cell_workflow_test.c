@@ -11,22 +11,27 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <cjson/cJSON.h>
+
 #include "stages/core/io/mat_io.h"
+#include "stages/core/io/mesh_io.h"
 #include "tests/e2e/published_list.h"
 #include "tests/test.h"
 
 static char g_tmp[4096], g_results[4200], g_cache[4200], g_mesh[4096];
 
-static int run_cli(const char *extra, char *out, size_t n) {
+static int run_cli_into(const char *results, const char *extra, char *out, size_t n) {
     char cmd[16384];
     snprintf(cmd, sizeof cmd, "'%s/unwrapflow' run '%s/workflows/bleb_cell.yaml' --var meshfile='%s' --results '%s' --cache '%s' %s 2>&1",
-             getenv("UF_BINARY_DIR") ? getenv("UF_BINARY_DIR") : ".", uf_test_source_dir(), g_mesh, g_results, g_cache, extra);
+             getenv("UF_BINARY_DIR") ? getenv("UF_BINARY_DIR") : ".", uf_test_source_dir(), g_mesh, results, g_cache, extra);
     FILE *p = popen(cmd, "r");
     if (!p) return -1;
     size_t k = fread(out, 1, n - 1, p);
     out[k] = '\0';
     return pclose(p);
 }
+
+static int run_cli(const char *extra, char *out, size_t n) { return run_cli_into(g_results, extra, out, n); }
 
 static int exists(const char *rel) {
     char p[8192];
@@ -174,6 +179,145 @@ static void seed_workflow_should_publish_the_listed_bytes_under_the_listed_keys(
     uf_check_published(g_results, "blobby_vox");
 }
 
+/* The stage ids that provenance.json of `results` says were not cache hits, as ",a,b,...,"
+ * in run order (caller frees), or NULL. */
+static char *stages_that_ran(const char *results) {
+    char path[8192];
+    snprintf(path, sizeof path, "%s/provenance.json", results);
+    char *text = uf_test_read_file(path, NULL);
+    cJSON *doc = text ? cJSON_Parse(text) : NULL;
+    free(text);
+    if (!doc) return NULL;
+    size_t cap = 8192, len = 1;
+    char *ids = calloc(cap, 1);
+    if (ids) ids[0] = ',';
+    const cJSON *st;
+    cJSON_ArrayForEach(st, cJSON_GetObjectItemCaseSensitive(doc, "stages")) {
+        const char *id = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(st, "id"));
+        const char *cache = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(st, "cache"));
+        if (!ids || !id || (cache && !strcmp(cache, "hit")) || len + strlen(id) + 2 > cap) continue;
+        len += (size_t)snprintf(ids + len, cap - len, "%s,", id);
+    }
+    cJSON_Delete(doc);
+    return ids;
+}
+
+static int same_file(const char *a, const char *b) {
+    size_t na = 0, nb = 0;
+    char *x = uf_test_read_file(a, &na), *y = uf_test_read_file(b, &nb);
+    int same = x && y && na == nb && !memcmp(x, y, na);
+    free(x), free(y);
+    return same;
+}
+
+/* trimesh's mesh.volume: Σ_f (c_x/6)(x0 + x1 + x2), c = (v1 − v0) × (v2 − v0); the enclosed
+ * volume of a closed mesh, ± the volume under an open (d, u, v) sheet (written here again,
+ * independently of the stages' own). */
+static double trimesh_volume(const geo_mesh *m) {
+    double s = 0;
+    for (int f = 0; f < m->nf; f++) {
+        const double *a = m->V + 3 * (size_t)m->F[3 * f], *b = m->V + 3 * (size_t)m->F[3 * f + 1],
+                     *c = m->V + 3 * (size_t)m->F[3 * f + 2];
+        s += ((b[1] - a[1]) * (c[2] - a[2]) - (b[2] - a[2]) * (c[1] - a[1])) / 6.0 * (a[0] + b[0] + c[0]);
+    }
+    return s;
+}
+
+static int is_mesh_file(const char *path) {
+    const char *e = strrchr(path, '.');
+    return e && (!strcmp(e, ".obj") || !strcmp(e, ".ply") || !strcmp(e, ".off"));
+}
+
+/* Issue 15: every mesh the seed workflow publishes faces outward (trimesh's volume > 0) — over
+ * every published file provenance.json lists.  The one documented exception (marching_cubes_
+ * mesh_binary's header, docs/workflow-format.md): the raw marching-cubes sheet of an open
+ * binary keeps the reference's orientation, which its metrics say (watertight false,
+ * signed_volume < 0), and orient_topographic_mesh turns next. */
+static void every_published_mesh_should_face_outward(void) {
+    char path[8192];
+    snprintf(path, sizeof path, "%s/provenance.json", g_results);
+    char *text = uf_test_read_file(path, NULL);
+    cJSON *doc = text ? cJSON_Parse(text) : NULL;
+    free(text);
+    CHECK(doc != NULL);
+    int meshes = 0, sheets = 0;
+    const cJSON *st, *out, *pub;
+    cJSON_ArrayForEach(st, cJSON_GetObjectItemCaseSensitive(doc, "stages")) {
+        const char *fn = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(st, "stage"));
+        const cJSON *metrics = cJSON_GetObjectItemCaseSensitive(st, "metrics");
+        cJSON_ArrayForEach(out, cJSON_GetObjectItemCaseSensitive(st, "outputs"))
+            cJSON_ArrayForEach(pub, cJSON_GetObjectItemCaseSensitive(out, "published")) {
+                const char *file = cJSON_GetStringValue(pub);
+                if (!file || !is_mesh_file(file)) continue;
+                geo_mesh m;
+                uf_error err = {0};
+                geo_mesh_init(&m);
+                if (geo_mesh_read(file, &m, &err)) {
+                    uf_test_fail_(__FILE__, __LINE__, "%s: %s", file, err.msg);
+                    continue;
+                }
+                const double vol = trimesh_volume(&m);
+                meshes++;
+                const int open_mc = fn && !strcmp(fn, "marching_cubes_mesh_binary") &&
+                                    cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(metrics, "watertight"));
+                const cJSON *sv = cJSON_GetObjectItemCaseSensitive(metrics, "signed_volume");
+                if (open_mc && cJSON_IsNumber(sv) && sv->valuedouble < 0 && fabs(sv->valuedouble - vol) <= 1e-9 * fabs(vol))
+                    sheets++;
+                else if (!(vol > 0))
+                    uf_test_fail_(__FILE__, __LINE__, "%s faces inward (volume %g)", file, vol);
+                geo_mesh_free(&m);
+            }
+    }
+    cJSON_Delete(doc);
+    fprintf(stderr, "  %d published meshes checked (%d open marching-cubes sheets as the reference's)\n", meshes, sheets);
+    CHECK(meshes >= 12);
+    CHECK(sheets <= 1);
+}
+
+/* Issue 15: the voxel size only divides H before it is coloured (get_colors' scale), so a
+ * rerun with another voxel size on the same cache runs exactly the colour stages and what
+ * exports colours (set_vertex_colors, the uv map's colour channels, the flattened image, the
+ * curvature_stats record that stores the voxel size); cMCF, the sphere maps, the topography
+ * space and the topographic flow are cache hits, and the files they publish are unchanged. */
+static void a_display_only_change_should_rerun_only_the_colour_and_export_stages(void) {
+    char out[65536], other[4300];
+    snprintf(other, sizeof other, "%s/results_0.104", g_tmp);
+    int rc = run_cli_into(other, "--var voxel_size=0.104", out, sizeof out);
+    if (rc != 0) fprintf(stderr, "%s\n", out);
+    CHECK_INT(rc, 0);
+    char *ran = stages_that_ran(other);
+    static const char kWant[] = ",curvature_colors,curvature_stats,cmcf_reference_colors,sref_colors,"
+                                "conformal_colors,equiareal_colors,uv,topo_colors,topo_flat_colors,topo_flat_image,";
+    /* the set, whatever the order the scheduler chose */
+    int same = ran != NULL;
+    for (const char *p = kWant + 1; same && *p; p = strchr(p, ',') + 1) {
+        char id[64], pat[70];
+        snprintf(id, sizeof id, "%.*s", (int)(strchr(p, ',') - p), p);
+        snprintf(pat, sizeof pat, ",%s,", id);
+        same = strstr(ran, pat) != NULL;
+    }
+    if (same) same = strlen(ran) == strlen(kWant);
+    if (!same) fprintf(stderr, "ran: %s\nwanted: %s\n", ran ? ran : "(no provenance)", kWant);
+    CHECK(same);
+    free(ran);
+    /* geometry published beside the colours: the same bytes; the colours: changed */
+    static const char *const kSame[] = {"Step1_cMCF_reference/MCF_iterations_blobby_vox.mat",
+                                        "Step4_uv_map/uv_mapping_params.mat",
+                                        "Step5_topography_space/topographic_volume_space.mat",
+                                        "Step7_topographic_cMCF/Topo_cMCF_iterations_blobby_vox.mat"};
+    static const char *const kChanged[] = {"Step0_input_surface_S/input_mesh_S.obj",
+                                           "Step1_cMCF_reference/cMCF_mesh_S.obj",
+                                           "Step3_equiareal_sphere/equiareal_sphere_param_Sref_blobby_vox.obj",
+                                           "Step7_topographic_cMCF/remapped_curvature_color.png"};
+    for (int i = 0; i < 4; i++) {
+        char a[8400], b[8400];
+        snprintf(a, sizeof a, "%s/%s", g_results, kSame[i]), snprintf(b, sizeof b, "%s/%s", other, kSame[i]);
+        if (!same_file(a, b)) uf_test_fail_(__FILE__, __LINE__, "%s changed with the voxel size", kSame[i]);
+        snprintf(a, sizeof a, "%s/%s", g_results, kChanged[i]), snprintf(b, sizeof b, "%s/%s", other, kChanged[i]);
+        if (same_file(a, b)) uf_test_fail_(__FILE__, __LINE__, "%s kept its colours for another voxel size", kChanged[i]);
+    }
+}
+
 int main(void) {
     char *t = uf_test_tmpdir();
     snprintf(g_tmp, sizeof g_tmp, "%s", t);
@@ -189,6 +333,8 @@ int main(void) {
     UF_RUN(seed_workflow_should_publish_steps_0_and_1_as_the_reference);
     UF_RUN(seed_workflow_should_publish_steps_5_to_7);
     UF_RUN(seed_workflow_should_publish_the_listed_bytes_under_the_listed_keys);
+    UF_RUN(every_published_mesh_should_face_outward);
+    UF_RUN(a_display_only_change_should_rerun_only_the_colour_and_export_stages);
     char cmd[8300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", g_tmp);

@@ -170,9 +170,37 @@ static void bad_inputs_should_be_errors(void) {
     remove(path);
 }
 
+/* Issue 15: the rotated sphere is written with reversed faces (outward after the mirror);
+ * matched in the surface's corner order, its uv map and match are the same bytes as the
+ * inside-out sphere's, the seed's. */
+static void a_reversed_sphere_should_give_the_same_bytes(void) {
+    uv_oracle o;
+    if (!uv_oracle_load(&o)) { uf_test_skip("the blobby_vox oracle is absent"); return; }
+    int32_t *R = malloc(sizeof *R * 3 * (size_t)o.nf);
+    for (int f = 0; R && f < o.nf; f++)
+        R[3 * f] = o.F[3 * f + 2], R[3 * f + 1] = o.F[3 * f + 1], R[3 * f + 2] = o.F[3 * f];
+    char rev[4300];
+    snprintf(rev, sizeof rev, "%s/sphere_rot_reversed.ply", o.dir);
+    CHECK_INT(R ? uv_write_mesh(rev, o.sphere_rot, o.nv, R, o.nf, NULL, NULL, NULL) : -1, 0);
+    uf_harness a, b;
+    uf_harness_run(&a, "uv_map_sphere_surface_parameterization", kSeed,
+                   (const char *const[]){"sphere_mesh", o.sphere_rot_ply, "surface_mesh", o.sref_ply, NULL});
+    uf_harness_run(&b, "uv_map_sphere_surface_parameterization", kSeed,
+                   (const char *const[]){"sphere_mesh", rev, "surface_mesh", o.sref_ply, NULL});
+    CHECK_OK(a.rc, &a.err);
+    CHECK_OK(b.rc, &b.err);
+    CHECK(uf_harness_same_bytes(&a, &b, "uv_map"));
+    CHECK(uf_harness_same_bytes(&a, &b, "match"));
+    CHECK(uf_harness_same_bytes(&a, &b, "image"));
+    uf_harness_free(&a), uf_harness_free(&b);
+    free(R);
+    uv_oracle_free(&o);
+}
+
 int main(void) {
     UF_RUN(the_seed_call_should_reproduce_the_oracle);
     UF_RUN(widths_should_follow_h_opt_and_the_switch);
     UF_RUN(bad_inputs_should_be_errors);
+    UF_RUN(a_reversed_sphere_should_give_the_same_bytes);
     return uf_test_done();
 }
