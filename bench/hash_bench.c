@@ -1,9 +1,11 @@
 /* bench/hash_bench.c: hashing throughput, memo hit cost and cache write cost (figures, not pass/fail).
  *
+ * 0. What libcrypto's EVP interface (engine/hash.c) costs once per process — the first hash,
+ *    which loads the default provider — and per hash of a 100-byte message (CPU time).
  * 1. SHA-256 of a 1 GiB file created in $TMPDIR (or /tmp) and removed afterwards: warm (the
  *    file in the page cache, as right after a stage wrote it) and cold (pages dropped with
  *    fdatasync + POSIX_FADV_DONTNEED first; best effort), next to libcrypto's in-memory
- *    speed as the ceiling.
+ *    speed as the ceiling (wall and per CPU second).
  * 2. uf_cache_hash_input_file on 2000 small unchanged files in a second run (memo hits:
  *    one stat and a table lookup each), and the memo's load + flush.
  * 3. What one stage's outputs cost the cache: put_file of a 64 KiB object plus put_action,
@@ -65,13 +67,14 @@ static int bench_file(const char *dir, size_t mib) {
 
     /* best of 3 rounds: the machine is shared, the best round is the closest to the truth */
     uf_hash h;
-    double mem = 0;
+    double mem = 0, mem_cpu = 0;
     for (int round = 0; round < 3; round++) {
         int reps = 128;
-        double t0 = now();
+        double t0 = now(), c0 = cpu();
         for (int i = 0; i < reps; i++) uf_hash_bytes(buf, block, &h);
-        double r = reps * (double)block / 1e9 / (now() - t0);
+        double r = reps * (double)block / 1e9 / (now() - t0), rc = reps * (double)block / 1e9 / (cpu() - c0);
         if (r > mem) mem = r;
+        if (rc > mem_cpu) mem_cpu = rc;
     }
     double t0;
 
@@ -89,7 +92,7 @@ static int bench_file(const char *dir, size_t mib) {
     double cold = gb / (now() - t0), cold_cpu = gb / (cpu() - c0);
     unlink(path);
     free(buf);
-    printf("sha256 in memory (libcrypto EVP, 1 MiB buffers)  %.2f GB/s\n", mem);
+    printf("sha256 in memory (libcrypto EVP, 1 MiB buffers)  %.2f GB/s wall, %.2f GB/s per CPU second\n", mem, mem_cpu);
     printf("uf_hash_file, %zu MiB file, in page cache        %.2f GB/s wall, %.2f GB/s per CPU second\n", mib,
            warm, warm_cpu);
     printf("uf_hash_file, %zu MiB file, pages dropped%s      %.2f GB/s wall, %.2f GB/s per CPU second\n", mib,
@@ -207,7 +210,24 @@ static int bench_memo(const char *dir) {
     return 0;
 }
 
+/* The first hash of the process (EVP's provider load) and a small hash, in CPU time. */
+static void bench_first_use(void) {
+    uf_hash h;
+    double c0 = cpu();
+    uf_hash_bytes("a", 1, &h);
+    double first = cpu() - c0;
+    char msg[100];
+    memset(msg, 'x', sizeof msg);
+    enum { N = 200000 };
+    c0 = cpu();
+    for (int i = 0; i < N; i++) msg[i % 100] ^= 1, uf_hash_bytes(msg, sizeof msg, &h);
+    double small = (cpu() - c0) / N;
+    printf("sha256 first use in a process (EVP provider load) %.2f ms CPU; a 100-byte message %.3f us CPU\n",
+           first * 1e3, small * 1e6);
+}
+
 int main(int argc, char **argv) {
+    bench_first_use(); /* first: before anything else hashes */
     size_t mib = argc > 1 ? (size_t)strtoul(argv[1], NULL, 10) : 1024;
     const char *dir = getenv("TMPDIR");
     if (!dir || !*dir) dir = "/tmp";

@@ -15,6 +15,7 @@ uf_add_library(uf_engine
     engine/crate.c
     engine/crate_actions.c
     engine/crate_graph.c
+    engine/crate_memo.c
     engine/exec.c
     engine/exec_child.c
     engine/exec_results.c

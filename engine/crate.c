@@ -425,6 +425,8 @@ int uf_crate_build(const cJSON *prov, const uf_crate_opts *o, uf_crate *out, uf_
 void uf_crate_free(uf_crate *c) {
     if (!c) return;
     free(c->json);
+    for (size_t i = 0; i < c->n_hashed; i++) free(c->hashed[i]);
+    free(c->hashed), free(c->hashed_h);
     for (size_t i = 0; i < c->n_members; i++) free(c->members[i].rel), free(c->members[i].src);
     free(c->members);
     memset(c, 0, sizeof *c);
@@ -455,16 +457,4 @@ cJSON *uf_crate_read_provenance(const char *results_dir, uf_error *err) {
         return NULL;
     }
     return doc;
-}
-
-int uf_crate_write(const char *results_dir, const uf_registry *reg, uf_crate_hash_fn hash, void *hash_ctx, uf_error *err) {
-    cJSON *prov = uf_crate_read_provenance(results_dir, err);
-    if (!prov) return err->code;
-    uf_crate_opts o = {.results_dir = results_dir, .reg = reg, .hash = hash, .hash_ctx = hash_ctx};
-    uf_crate cr;
-    int rc = uf_crate_build(prov, &o, &cr, err);
-    if (!rc) rc = uf_publish_bytes(results_dir, "ro-crate-metadata.json", cr.json, strlen(cr.json), err);
-    uf_crate_free(&cr);
-    cJSON_Delete(prov);
-    return rc;
 }

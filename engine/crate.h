@@ -46,6 +46,10 @@ typedef struct uf_crate_opts {
     const char *readme;        /* packed: the text of README.md, or NULL for none */
     uf_crate_hash_fn hash;     /* NULL: uf_hash_file */
     void *hash_ctx;
+    int run_sentinels;         /* the run's own values (start, end, run id, provenance.json's
+                                  sha256 and size) as the markers of engine/crate_memo.c, so
+                                  that a later run with the same provenance otherwise can
+                                  splice its own in (engine/crate_memo.c); not for users */
 } uf_crate_opts;
 
 /* A file of the crate: its path in the crate and where its bytes are (src), or the bytes
@@ -63,6 +67,10 @@ typedef struct uf_crate {
     size_t n_members;
     int has_license;           /* the workflow's metadata gave a licence (Workflow RO-Crate
                                   requires one; export-crate says when it is missing) */
+    char **hashed;             /* every file the build hashed (but provenance.json and
+                                  report.html), in order, with its hash */
+    uf_hash *hashed_h;
+    size_t n_hashed, hashed_cap;
 } uf_crate;
 
 /* Builds the crate of the provenance document `prov` (provenance.json, parsed).  A file
@@ -74,9 +82,14 @@ void uf_crate_free(uf_crate *c);
 /* Reads <results_dir>/provenance.json (NULL with err set when missing or not JSON). */
 struct cJSON *uf_crate_read_provenance(const char *results_dir, uf_error *err);
 
+struct uf_cache;
+
 /* After a run: builds the in-place crate from <results_dir>/provenance.json and writes
- * <results_dir>/ro-crate-metadata.json (through publish's checks, atomically). */
+ * <results_dir>/ro-crate-metadata.json (through publish's checks, atomically).  With a cache
+ * (may be NULL), a memo under its state/crate/ lets a run whose provenance differs from the
+ * previous one's only in the run's own start and end (a no-op rerun) splice the new values
+ * into the crate written last instead of building it again (engine/crate_memo.c). */
 int uf_crate_write(const char *results_dir, const uf_registry *reg, uf_crate_hash_fn hash, void *hash_ctx,
-                   uf_error *err);
+                   struct uf_cache *memo, uf_error *err);
 
 #endif

@@ -235,21 +235,27 @@ static void stage(acts *A, const cJSON *s) {
     }
 }
 
+void cg_run_hex(const char *started, const char *wf_sha, const char *host, char out[17]) {
+    char seed[600];
+    snprintf(seed, sizeof seed, "%s|%s|%s", started ? started : "", wf_sha ? wf_sha : "", host ? host : "");
+    uf_hash h;
+    char hex[65];
+    uf_hash_bytes(seed, strlen(seed), &h);
+    uf_hash_hex(&h, hex);
+    memcpy(out, hex, 16);
+    out[16] = '\0';
+}
+
 /* "#run-<16 hex>" and "#engine-run-<16 hex>": the same provenance gives the same ids, and two
  * runs (other start, workflow or host) others. */
 static void run_ids(acts *A) {
     const cJSON *wf = cJSON_GetObjectItemCaseSensitive(A->c->prov, "workflow");
     const cJSON *f0 = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(wf, "files"), 0);
-    char seed[600];
-    snprintf(seed, sizeof seed, "%s|%s|%s", cg_s(A->c->prov, "started") ? cg_s(A->c->prov, "started") : "",
-             cg_s(f0, "sha256") ? cg_s(f0, "sha256") : "",
-             cg_s(cJSON_GetObjectItemCaseSensitive(A->c->prov, "host"), "hostname") ? cg_s(cJSON_GetObjectItemCaseSensitive(A->c->prov, "host"), "hostname") : "");
-    uf_hash h;
-    char hex[65];
-    uf_hash_bytes(seed, strlen(seed), &h);
-    uf_hash_hex(&h, hex);
-    snprintf(A->run_id, sizeof A->run_id, "#run-%.16s", hex);
-    snprintf(A->org_id, sizeof A->org_id, "#engine-run-%.16s", hex);
+    char hex[17];
+    cg_run_hex(cg_s(A->c->prov, "started"), cg_s(f0, "sha256"),
+               cg_s(cJSON_GetObjectItemCaseSensitive(A->c->prov, "host"), "hostname"), hex);
+    snprintf(A->run_id, sizeof A->run_id, "#run-%s", hex);
+    snprintf(A->org_id, sizeof A->org_id, "#engine-run-%s", hex);
 }
 
 static void run_and_engine(acts *A) {
@@ -318,6 +324,10 @@ static void traces(acts *A) {
     cg_ref(c, p, "about", A->org_id);
     char path[PATH_MAX], want[160];
     snprintf(want, sizeof want, "<meta name=\"unwrapflow-provenance-sha256\" content=\"%s\">", cg_s(p, "sha256"));
+    if (c->o->run_sentinels) { /* this run's own: spliced in by engine/crate_memo.c */
+        cg_str(c, p, "sha256", UF_CRATE_MARK_PROV_SHA);
+        cg_str(c, p, "contentSize", UF_CRATE_MARK_PROV_SIZE);
+    }
     if (uf_fs_join_buf(path, sizeof path, c->o->results_dir, "report.html") != 0) return;
     FILE *f = fopen(path, "rb");
     char head[8192];

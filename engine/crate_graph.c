@@ -156,10 +156,13 @@ int cg_time_plus(const char *start, double seconds, char out[40]) {
 
 static int add_member(crate_ctx *c, const char *rel, const char *src, const char *data, size_t n) {
     uf_crate *o = c->out;
-    uf_crate_member *m = realloc(o->members, (o->n_members + 1) * sizeof *m);
-    if (!m) return cg_oom(c);
-    o->members = m;
-    m += o->n_members;
+    if (o->n_members == c->members_cap) { /* geometric: one realloc per member was O(n^2) */
+        size_t cap = c->members_cap ? 2 * c->members_cap : 64;
+        uf_crate_member *nm = realloc(o->members, cap * sizeof *nm);
+        if (!nm) return cg_oom(c);
+        o->members = nm, c->members_cap = cap;
+    }
+    uf_crate_member *m = o->members + o->n_members;
     memset(m, 0, sizeof *m);
     m->rel = strdup(rel);
     m->src = src ? strdup(src) : NULL;
@@ -169,11 +172,34 @@ static int add_member(crate_ctx *c, const char *rel, const char *src, const char
     return 0;
 }
 
+/* Notes a hashed file in out->hashed (what the crate memo checks on a no-op rerun). */
+static void note_hashed(crate_ctx *c, const char *path, const uf_hash *h) {
+    uf_crate *o = c->out;
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    if (!strcmp(base, "provenance.json") || !strcmp(base, "report.html")) {
+        char dir[PATH_MAX];
+        if (uf_fs_join_buf(dir, sizeof dir, c->o->results_dir, base) == 0 && !strcmp(dir, path)) return;
+    }
+    if (o->n_hashed == o->hashed_cap) {
+        size_t cap = o->hashed_cap ? 2 * o->hashed_cap : 64;
+        char **np = realloc(o->hashed, cap * sizeof *np);
+        if (np) o->hashed = np;
+        uf_hash *nh = np ? realloc(o->hashed_h, cap * sizeof *nh) : NULL;
+        if (nh) o->hashed_h = nh;
+        if (!np || !nh) { cg_oom(c); return; }
+        o->hashed_cap = cap;
+    }
+    if (!(o->hashed[o->n_hashed] = strdup(path))) { cg_oom(c); return; }
+    o->hashed_h[o->n_hashed++] = *h;
+}
+
 static int hash_of(crate_ctx *c, const char *path, uf_hash *h) {
     uf_error e;
     uf_error_clear(&e);
     int rc = c->o->hash ? c->o->hash(c->o->hash_ctx, path, h, &e) : uf_hash_file(path, h, &e);
     if (rc && !c->rc) { *c->err = e; c->rc = rc; }
+    if (!rc) note_hashed(c, path, h);
     return rc;
 }
 

@@ -20,6 +20,7 @@ typedef struct crate_ctx {
     const uf_crate_opts *o;
     const char *prov_results;  /* provenance's workflow.results: the prefix of published paths */
     uf_crate *out;
+    size_t members_cap;        /* out->members' allocated length (grown geometrically) */
     uf_error *err;
     int rc;                    /* the first error (err holds it) */
     struct cJSON *root;        /* "./" */
@@ -56,6 +57,16 @@ const char *cg_s(const struct cJSON *o, const char *key);
 /* The id of the Person entity of a metadata person {name, orcid, affiliation, email} (made
  * on first use, with an Organization for the affiliation); caller frees; NULL: no memory. */
 char *cg_person(crate_ctx *c, const struct cJSON *p);
+
+/* The markers of a run's own values in a crate built with run_sentinels (engine/crate_memo.c
+ * replaces them; cJSON writes the control characters as \u0001). */
+#define UF_CRATE_MARK_STARTED "\001uf:started\001"
+#define UF_CRATE_MARK_FINISHED "\001uf:finished\001"
+#define UF_CRATE_MARK_PROV_SHA "\001uf:prov-sha256\001"
+#define UF_CRATE_MARK_PROV_SIZE "\001uf:prov-size\001"
+
+/* "#run-<16 hex>"'s hex: the first 16 hex of SHA-256(started|workflow file sha256|host). */
+void cg_run_hex(const char *started, const char *wf_sha, const char *host, char out[17]);
 
 /* The actions (engine/crate_actions.c): every stage's CreateAction and ControlAction, the
  * workflow run, the engine's OrganizeAction, the engine's traces. */

@@ -1,12 +1,13 @@
 /* engine/hash.c: SHA-256 through libcrypto, and canonical JSON for cache keys.
  *
- * SHA-256 is libcrypto's SHA256_Init/Update/Final: the same assembly (SHA-NI, AVX2) the EVP
- * default provider calls, without EVP's first-use cost.  The first EVP_Digest of a process
- * loads openssl.cnf, the default provider and its name tables: about 6 million
- * instructions (2-3 ms here), more than the rest of a 20-stage no-op rerun.  The low-level
- * calls are deprecated in OpenSSL 3 but kept and exported; a libcrypto built without them
- * (OPENSSL_NO_DEPRECATED_3_0) gets the EVP path, with the same digests.
- * Files are hashed with 1 MiB reads into one context; with posix_fadvise(SEQUENTIAL)
+ * SHA-256 is libcrypto's EVP interface (the low-level SHA256_Init/Update/Final are deprecated
+ * in OpenSSL 3), with the digest fetched once per process (pthread_once; an immutable pointer
+ * afterwards) and a context per hash: the same assembly (SHA-NI, AVX2) as the low-level calls,
+ * 1.53 GB/s of CPU time against their 1.52 (bench/hash_bench.c, "EVP" lines).  What EVP costs
+ * more: its first use loads openssl.cnf, the default provider and its name tables, about 2 ms
+ * of CPU once per process (0.2 ms for the low-level calls), and an init per hash (0.15 us for a
+ * 100-byte message against 0.08; EVP_sha256()'s implicit fetch at every init would be 0.34).
+  * Files are hashed with 1 MiB reads into one context; with posix_fadvise(SEQUENTIAL)
  * the kernel reads ahead, so throughput is libcrypto's (SHA-NI: about 1.6 GB/s here).
  * Canonical JSON is written by a small recursive writer into a growing buffer: objects are
  * written with their members sorted by key (a pointer array, qsort, ties kept in original
@@ -21,10 +22,8 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
-#define OPENSSL_SUPPRESS_DEPRECATED /* SHA256_Init & co: see above */
-#include <openssl/opensslconf.h>
 #include <openssl/evp.h>
-#include <openssl/sha.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -76,23 +75,23 @@ int uf_hash_equal(const uf_hash *a, const uf_hash *b) { return memcmp(a->b, b->b
 
 /* ---------------------------------------------------------------- SHA-256 ---- */
 
-/* One SHA-256 computation: the low-level context, or EVP where libcrypto lacks it. */
-#ifndef OPENSSL_NO_DEPRECATED_3_0
-typedef SHA256_CTX sha_ctx;
-static int sha_init(sha_ctx *c) { return SHA256_Init(c); }
-static int sha_update(sha_ctx *c, const void *p, size_t n) { return SHA256_Update(c, p, n); }
-static int sha_final(sha_ctx *c, unsigned char out[32]) { return SHA256_Final(out, c); }
-static void sha_free(sha_ctx *c) { (void)c; }
-#else
+/* One SHA-256 computation through EVP, with the digest fetched once (see the top). */
+static EVP_MD *g_sha256; /* written once under g_sha256_once, then only read */
+static pthread_once_t g_sha256_once = PTHREAD_ONCE_INIT;
+static void fetch_sha256(void) { g_sha256 = EVP_MD_fetch(NULL, "SHA256", NULL); }
+
 typedef struct sha_ctx { EVP_MD_CTX *md; } sha_ctx;
-static int sha_init(sha_ctx *c) { return (c->md = EVP_MD_CTX_new()) && EVP_DigestInit_ex(c->md, EVP_sha256(), NULL); }
+static int sha_init(sha_ctx *c) {
+    c->md = NULL;
+    if (pthread_once(&g_sha256_once, fetch_sha256) != 0 || !g_sha256) return 0;
+    return (c->md = EVP_MD_CTX_new()) && EVP_DigestInit_ex2(c->md, g_sha256, NULL);
+}
 static int sha_update(sha_ctx *c, const void *p, size_t n) { return EVP_DigestUpdate(c->md, p, n); }
 static int sha_final(sha_ctx *c, unsigned char out[32]) {
     unsigned int len = 0;
     return EVP_DigestFinal_ex(c->md, out, &len) && len == 32;
 }
 static void sha_free(sha_ctx *c) { EVP_MD_CTX_free(c->md); }
-#endif
 
 void uf_hash_bytes(const void *data, size_t n, uf_hash *out) {
     sha_ctx c;

@@ -252,7 +252,7 @@ static int write_provenance(const run_ctx *R, const char *started, const char *s
                              .hash_ctx = R->c};
         rc = uf_report_write(&ro, ve);
     }
-    if (!rc) rc = uf_crate_write(R->wf->results_dir, R->reg, memo_hash, R->c, ve);
+    if (!rc) rc = uf_crate_write(R->wf->results_dir, R->reg, memo_hash, R->c, R->c, ve);
     uf_error we;
     uf_error_clear(&we);
     uf_cache_flush_memo(R->c, &we); /* the hashes of the files new since record_run's flush */

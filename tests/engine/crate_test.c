@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 
 #include <cjson/cJSON.h>
@@ -247,9 +248,78 @@ static void a_changed_input_should_stop_a_packed_crate_but_not_the_run(void) {
     th_remove_dir(dir);
 }
 
+/* The crate of the run in `res` built afresh from its provenance, or NULL. */
+static char *full_build_of(const char *res) {
+    uf_error err;
+    uf_error_clear(&err);
+    cJSON *prov = uf_crate_read_provenance(res, &err);
+    uf_registry reg;
+    uf_test_registry(&reg, 1);
+    uf_crate_opts o = {.results_dir = res, .reg = &reg};
+    uf_crate c;
+    char *json = NULL;
+    if (prov && !uf_crate_build(prov, &o, &c, &err)) json = strdup(c.json), uf_crate_free(&c);
+    cJSON_Delete(prov);
+    return json;
+}
+
+/* Issue 18: a no-op rerun splices its start, end, run id and provenance.json's hash into the
+ * crate written last (engine/crate_memo.c) instead of building it again: the same bytes as a
+ * full build; and anything else (here a changed parameter) builds in full. */
+static void a_no_op_rerun_should_splice_the_bytes_of_a_full_build(void) {
+    char *dir = uf_test_tmpdir(), path[4200], text[2048], res[4200];
+    th_fill(text, sizeof text,
+            "name: splice_demo\nvars: {v: 1}\nresults: res\nstages:\n"
+            "  a: {run: t_count, params: {counter: %1$s/count, value: \"${v}\"}}\n"
+            "  b: {run: t_count, inputs: {in: a.out}, params: {counter: %1$s/count}, publish: {out: b/b.txt}}\n", dir);
+    th_path(path, sizeof path, dir, "wf.yaml");
+    th_write(path, text);
+    th_path(res, sizeof res, dir, "res");
+    th_path(path, sizeof path, res, "ro-crate-metadata.json");
+    th_run r;
+    char *last = NULL;
+    for (int i = 0; i < 3; i++) { /* all misses; all hits (in full: the hits are new); hits again (spliced) */
+        run(dir, NULL, 0, 0, &r);
+        CHECK_INT(r.rc, 0);
+        th_run_free(&r);
+        char *now = th_read(path), *full = full_build_of(res);
+        CHECK(now && full && !strcmp(now, full));
+        if (i == 2) CHECK(last && now && strcmp(last, now) != 0); /* its own start and end */
+        free(last), free(full);
+        last = now;
+    }
+    /* the splice is what ran: a same-size edit of the crate, its mtime put back, carries over */
+    struct stat st;
+    CHECK(stat(path, &st) == 0);
+    char *at = last ? strstr(last, "splice_demo") : NULL;
+    CHECK(at != NULL);
+    if (at) memcpy(at, "SPLICE_demo", 11);
+    FILE *f = fopen(path, "r+b");
+    CHECK(f && last && fwrite(last, 1, strlen(last), f) == strlen(last));
+    if (f) fclose(f);
+    const struct timespec times[2] = {st.st_atim, st.st_mtim};
+    CHECK(utimensat(AT_FDCWD, path, times, 0) == 0);
+    run(dir, NULL, 0, 0, &r);
+    th_run_free(&r);
+    char *now = th_read(path);
+    CHECK(now && strstr(now, "SPLICE_demo"));
+    free(now);
+    /* a change of parameter: built in full again (the edit is gone) */
+    const char *set[] = {"a.value=2"};
+    run(dir, set, 1, 0, &r);
+    CHECK_INT(r.rc, 0);
+    th_run_free(&r);
+    now = th_read(path);
+    char *full = full_build_of(res);
+    CHECK(now && full && !strcmp(now, full) && !strstr(now, "SPLICE_demo"));
+    free(now), free(full), free(last);
+    th_remove_dir(dir);
+}
+
 int main(void) {
     UF_RUN(a_run_with_hits_misses_and_a_failure_should_meet_the_profiles);
     UF_RUN(nothing_should_be_invented_without_metadata);
     UF_RUN(a_changed_input_should_stop_a_packed_crate_but_not_the_run);
+    UF_RUN(a_no_op_rerun_should_splice_the_bytes_of_a_full_build);
     return uf_test_done();
 }
