@@ -9,13 +9,28 @@
  * coordinates are copied in perm order (one contiguous block per leaf, better cache use).
  *
  * Query q: descend into the half containing q first, then visit the other half only when
- * (q_d − s)² ≤ best, best the smallest squared distance so far.  The squared distances are
- * formed the same way for every pair ((x−x')² + (y−y')² + (z−z')², left to right), and
- * floating-point rounding is monotone, so (q_d − s)² never exceeds the true squared distance
- * of a point across the plane: the pruning is exact and the result is the true nearest point,
+ * its lower bound (g_x² + g_y²) + g_z² ≤ best, best the smallest squared distance so far and
+ * g the per-axis gaps from q to the half's box (at the root, to the points' bounding box; below,
+ * the parent's gaps with g_d = |q_d − s| on the split axis: nanoflann's bound, kept per axis
+ * rather than updated by subtraction).  The
+ * squared distances are formed the same way for every pair ((x−x')² + (y−y')² + (z−z')², left
+ * to right), and floating-point rounding is monotone, so the bound never exceeds the true
+ * squared distance of a point in the box: the pruning is exact and the result is the true nearest point,
  * the lowest index among equals (a point with equal distance replaces the best only when its
  * index is lower; "≤" above keeps such points reachable).  The answer is therefore a function
  * of (P, q) alone: independent of the traversal and of the thread count.
+ *
+ * Why not nanoflann (libnanoflann-dev) or CGAL's spatial searching: measured against
+ * nanoflann 1.4.3 (KDTreeSingleIndexAdaptor, leaf size 10, with a result set that keeps the
+ * lowest index among equal distances: the same answers for every query), one thread, CPU time,
+ * 200k points on a spherical shell of radius 50-55 (load average 12-13): build 106-124 ms here
+ * against 69-93; queries near the shell, as this project's are (the chamfer distance of a
+ * shrinkwrap iterate to its reference, nearest vertices between neighbouring meshes), 145-159
+ * ms here against 221-243 (20k points: 6.7 ms against 7.0); queries in the empty inside of the
+ * shell 1710-1772 ms here against 815-831.  So it is no faster where it matters, would bring
+ * C++ (and libstdc++) into the spatial area, which the C-only areas link, and needs the tie
+ * rule added by hand; CGAL is kept to stages/cgal/.  Adopted from nanoflann instead: the
+ * per-axis box bound, which halved the inside-the-shell query time (3832 ms before).
  */
 #include "stages/core/spatial/kdtree.h"
 
@@ -39,6 +54,7 @@ struct geo_kdtree {
     double *X;     /* the points in tree order, n×3 */
     kd_node *nodes;
     int nnodes;
+    double lo[3], hi[3]; /* the points' bounding box */
 };
 
 void geo_kdtree_free(geo_kdtree *t) {
@@ -123,28 +139,42 @@ geo_kdtree *geo_kdtree_new(const double *P, size_t n, uf_error *err) {
     int next = 0;
     build(t, P, 0, (int)n, &next);
     t->nnodes = next;
+    for (int d = 0; d < 3; d++) t->lo[d] = INFINITY, t->hi[d] = -INFINITY;
     for (size_t k = 0; k < n; k++)
-        for (int d = 0; d < 3; d++) t->X[3 * k + d] = P[3 * t->perm[k] + d];
+        for (int d = 0; d < 3; d++) {
+            double v = t->X[3 * k + d] = P[3 * t->perm[k] + d];
+            t->lo[d] = fmin(t->lo[d], v), t->hi[d] = fmax(t->hi[d], v);
+        }
     return t;
 }
+
+/* (g0² + g1²) + g2², in the order the squared distances are formed */
+static double bound(const double g[3]) { return g[0] * g[0] + g[1] * g[1] + g[2] * g[2]; }
 
 /* The nearest point to q: its tree position *bk (−1 before any) and squared distance *bd. */
 static void nearest_one(const geo_kdtree *t, const double *q, int *bk, double *bd) {
     int stack[kMaxDepth * 2];
-    double gap[kMaxDepth * 2];
+    double gaps[kMaxDepth * 2][3];
     int top = 0;
-    stack[top] = 0, gap[top++] = 0.0;
+    stack[top] = 0;
+    for (int d = 0; d < 3; d++) /* the gaps to the root's box */
+        gaps[top][d] = q[d] < t->lo[d] ? t->lo[d] - q[d] : q[d] > t->hi[d] ? q[d] - t->hi[d] : 0.0;
+    top++;
     double best = INFINITY;
     int bestk = -1;
     size_t besti = SIZE_MAX;
     while (top > 0) {
         top--;
-        if (gap[top] > best) continue;
+        double g[3] = {gaps[top][0], gaps[top][1], gaps[top][2]};
+        if (bound(g) > best) continue;
         const kd_node *nd = &t->nodes[stack[top]];
         while (nd->dim >= 0) {
             double diff = q[nd->dim] - nd->split;
             int near = diff < 0 ? nd->left : nd->right, far = diff < 0 ? nd->right : nd->left;
-            stack[top] = far, gap[top++] = diff * diff;
+            stack[top] = far;
+            gaps[top][0] = g[0], gaps[top][1] = g[1], gaps[top][2] = g[2];
+            gaps[top][nd->dim] = fabs(diff);
+            if (bound(gaps[top]) <= best) top++; /* else the far side cannot hold a nearer point */
             nd = &t->nodes[near];
         }
         for (int k = nd->lo; k < nd->hi; k++) {
