@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include <cjson/cJSON.h>
 
@@ -22,6 +23,23 @@ const char *cg_s(const cJSON *o, const char *key) {
 /* ---- descriptor, root, profiles ---- */
 
 static const struct { const char *id, *name, *version; } kSpec = {"https://w3id.org/ro/crate/1.1", "RO-Crate", "1.1"};
+static const struct { const char *id, *name, *version; } kBioschemas = {
+    "https://bioschemas.org/profiles/ComputationalWorkflow/1.0-RELEASE", "Bioschemas ComputationalWorkflow profile",
+    "1.0-RELEASE"};
+/* The home pages of the libraries the provenance names (a name not here gets none). */
+static const struct { const char *name, *url; } kLibraryUrls[] = {
+    {"BLAS", "https://www.netlib.org/blas/"},          {"CGAL", "https://www.cgal.org/"},
+    {"CHOLMOD", "https://github.com/DrTimothyAldenDavis/SuiteSparse"},
+    {"GMP", "https://gmplib.org/"},                    {"LAPACK", "https://www.netlib.org/lapack/"},
+    {"METIS", "https://github.com/KarypisLab/METIS"},  {"MPFR", "https://www.mpfr.org/"},
+    {"OpenBLAS", "https://www.openblas.net/"},         {"OpenMP", "https://www.openmp.org/"},
+    {"OpenSSL", "https://www.openssl.org/"},           {"SuiteSparse", "https://github.com/DrTimothyAldenDavis/SuiteSparse"},
+    {"cJSON", "https://github.com/DaveGamble/cJSON"},  {"cairo", "https://www.cairographics.org/"},
+    {"gcc", "https://gcc.gnu.org/"},                   {"libpng", "http://www.libpng.org/pub/png/libpng.html"},
+    {"libtiff", "https://libtiff.gitlab.io/libtiff/"}, {"libyaml", "https://pyyaml.org/wiki/LibYAML"},
+    {"libzip", "https://libzip.org/"},                 {"matio", "https://github.com/tbeu/matio"},
+    {"zlib", "https://zlib.net/"},
+};
 static const struct { const char *id, *name, *version; } kProfiles[] = {
     {"https://w3id.org/ro/wfrun/process/0.5", "Process Run Crate", "0.5"},
     {"https://w3id.org/ro/wfrun/workflow/0.5", "Workflow Run Crate", "0.5"},
@@ -113,6 +131,20 @@ static void metadata(crate_ctx *c, const cJSON *md, cJSON *wfe) {
     }
     if (cg_s(md, "url")) cg_str(c, wfe, "url", cg_s(md, "url"));
     if (cg_s(md, "version")) cg_str(c, wfe, "version", cg_s(md, "version"));
+    if (cg_s(md, "date_created")) cg_str(c, wfe, "dateCreated", cg_s(md, "date_created"));
+    const cJSON *pub = cJSON_GetObjectItemCaseSensitive(md, "publisher");
+    char *pid = pub ? cg_person(c, pub) : NULL;
+    if (pid) cg_ref(c, wfe, "sdPublisher", pid);
+    /* Bioschemas ComputationalWorkflow 1.0-RELEASE: its minimum properties, all known (the
+     * workflow always has name, input, output and programmingLanguage) */
+    if (lic && cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(md, "authors")) > 0 && cg_s(md, "url") &&
+        cg_s(md, "version") && cg_s(md, "date_created") && pid) {
+        cg_refs(c, wfe, "conformsTo", kBioschemas.id, 1);
+        cJSON *prof = cg_entity(c, kBioschemas.id, "CreativeWork", NULL);
+        cg_str(c, prof, "name", kBioschemas.name);
+        cg_str(c, prof, "version", kBioschemas.version);
+    }
+    free(pid);
 }
 
 /* ---- the workflow file ---- */
@@ -321,6 +353,8 @@ static void engine(crate_ctx *c) {
         cJSON *le = cg_entity(c, id, "SoftwareApplication", NULL);
         cg_str(c, le, "name", l->string);
         if (cJSON_IsString(l)) cg_str(c, le, "softwareVersion", l->valuestring);
+        for (size_t i = 0; i < sizeof kLibraryUrls / sizeof kLibraryUrls[0]; i++)
+            if (!strcasecmp(l->string, kLibraryUrls[i].name)) cg_str(c, le, "url", kLibraryUrls[i].url);
         cg_refs(c, u, "softwareRequirements", id, 0);
     }
 }

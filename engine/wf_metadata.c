@@ -8,7 +8,7 @@
 
 #include "engine/wf_stage.h"
 
-static const char *const kKeys[] = {"license", "version", "url", "keywords", "authors", "agent"};
+static const char *const kKeys[] = {"license", "version", "url", "keywords", "authors", "agent", "date_created", "publisher"};
 static const char *const kPersonKeys[] = {"name", "orcid", "affiliation", "email"};
 enum { N_KEYS = sizeof kKeys / sizeof kKeys[0], N_PERSON_KEYS = sizeof kPersonKeys / sizeof kPersonKeys[0] };
 
@@ -94,6 +94,18 @@ static int spdx_ok(const char *s) {
     return 1;
 }
 
+/* An ISO 8601 calendar date YYYY-MM-DD with a month 01-12 and a day the month has. */
+static int date_ok(const char *s) {
+    if (strlen(s) != 10 || s[4] != '-' || s[7] != '-') return 0;
+    for (int i = 0; i < 10; i++)
+        if (i != 4 && i != 7 && !isdigit((unsigned char)s[i])) return 0;
+    int y = (s[0] - '0') * 1000 + (s[1] - '0') * 100 + (s[2] - '0') * 10 + (s[3] - '0');
+    int m = (s[5] - '0') * 10 + (s[6] - '0'), d = (s[8] - '0') * 10 + (s[9] - '0');
+    static const int kDays[12] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    if (m < 1 || m > 12 || d < 1 || d > kDays[m - 1]) return 0;
+    return !(m == 2 && d == 29 && !((y % 4 == 0 && y % 100 != 0) || y % 400 == 0));
+}
+
 static int one_key(const uf_ynode *v, size_t k, cJSON *md, uf_error *err) {
     const char *t;
     int rc;
@@ -132,10 +144,14 @@ static int one_key(const uf_ynode *v, size_t k, cJSON *md, uf_error *err) {
         }
         return 0;
     }
-    default: { /* agent */
+    case 6: /* date_created: YYYY-MM-DD */
+        if ((rc = text_of(v, "date_created", &t, err))) return rc;
+        if (!date_ok(t)) return uf_ynode_fail(err, v, "expected a date like '2026-12-22' for 'date_created', got '%s'", t);
+        return cJSON_AddStringToObject(md, "date_created", t) ? 0 : oom(err);
+    default: { /* agent, publisher: a person */
         cJSON *p = NULL;
-        if ((rc = person(v, "agent", &p, err))) return rc;
-        if (!cJSON_AddItemToObject(md, "agent", p)) { cJSON_Delete(p); return oom(err); }
+        if ((rc = person(v, kKeys[k], &p, err))) return rc;
+        if (!cJSON_AddItemToObject(md, kKeys[k], p)) { cJSON_Delete(p); return oom(err); }
         return 0;
     }
     }

@@ -10,6 +10,8 @@
  *       keywords: [cell surface, blebs]
  *       authors: [{name: ..., orcid: 0000-0002-1825-0097, affiliation: ..., email: ...}]
  *       agent: {name: ..., orcid: ...}      # the person who runs it
+ *       date_created: 2026-12-22            # when the workflow was written (ISO 8601 date)
+ *       publisher: {name: ..., orcid: ...}  # who publishes its description (Bioschemas' sdPublisher)
  * The result is a cJSON object with the keys that were given, in the order above (not the
  * file's), so the provenance is the same whatever order the file uses; an ORCID iD is
  * stored as its 16 characters (a https://orcid.org/ prefix is removed) after its check

@@ -31,6 +31,8 @@ static const char kWorkflow[] =
     "  keywords: [test]\n"
     "  authors: [{name: Ada Lovelace, orcid: 0000-0002-1825-0097, affiliation: Analytical Engines}]\n"
     "  agent: {name: Grace Hopper, email: grace@example.org}\n"
+    "  date_created: 2026-12-01\n"
+    "  publisher: {name: Hedy Lamarr, orcid: 0000-0002-1825-0097}\n"
     "vars: {v: 2, tag: hello}\n"
     "results: res\n"
     "stages:\n"
@@ -203,9 +205,19 @@ static void nothing_should_be_invented_without_metadata(void) {
     th_path(path, sizeof path, dir, "res/ro-crate-metadata.json");
     char *json = th_read(path);
     CHECK(json != NULL);
-    static const char *const kUnknown[] = {"\"license\"", "\"author\"", "\"creator\"", "\"agent\"", "\"keywords\"", "\"url\""};
+    static const char *const kUnknown[] = {"\"license\"", "\"author\"", "\"creator\"", "\"agent\"", "\"keywords\"",
+                                           "\"dateCreated\"", "\"sdPublisher\"", "bioschemas.org/profiles"};
     for (size_t i = 0; json && i < sizeof kUnknown / sizeof kUnknown[0]; i++)
         if (strstr(json, kUnknown[i])) uf_test_fail_(__FILE__, __LINE__, "crate has %s without metadata", kUnknown[i]);
+    /* a url only for the libraries (their home pages, which the engine knows) */
+    cJSON *doc = json ? cJSON_Parse(json) : NULL;
+    const cJSON *e;
+    cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(doc, "@graph")) {
+        const char *id = str(e, "@id");
+        if (!cJSON_GetObjectItemCaseSensitive(e, "url")) continue;
+        if (!id || strncmp(id, "#library/", 9)) uf_test_fail_(__FILE__, __LINE__, "crate gives %s a url without metadata", id ? id : "?");
+    }
+    cJSON_Delete(doc);
     free(json);
     th_remove_dir(dir);
 }

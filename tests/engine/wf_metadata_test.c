@@ -111,6 +111,14 @@ static void metadata_errors_should_be_located_with_a_hint(void) {
                     "{F}:2:12: expected a string or a number for 'version', got a boolean\n"
                     "    version: true\n"
                     "             ^\n");
+    WF_EXPECT_ERROR("metadata:\n  date_created: 2026-02-29\n" STAGES, NULL,
+                    "{F}:2:17: expected a date like '2026-12-22' for 'date_created', got '2026-02-29'\n"
+                    "    date_created: 2026-02-29\n"
+                    "                  ^\n");
+    WF_EXPECT_ERROR("metadata:\n  publisher: WorkflowHub\n" STAGES, NULL,
+                    "{F}:2:14: expected a mapping for 'publisher', got a string\n"
+                    "    publisher: WorkflowHub\n"
+                    "               ^\n");
 }
 
 int main(void) {

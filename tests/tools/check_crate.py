@@ -35,9 +35,7 @@ DATATYPES = {"Boolean", "Date", "DateTime", "Number", "Float", "Integer", "Text"
 # SHOULDs unwrapflow does not meet, and why (each must really be unmet: a gap that closes is
 # reported, so this list stays true).
 KNOWN_GAPS = {
-    "P2-url": "unwrapflow, its stages and its libraries have no home page the project records",
-    "W8-bioschemas": "Bioschemas ComputationalWorkflow 1.0 needs dateCreated and sdPublisher, which the "
-                     "project does not know; conformance is not claimed",
+    "P2-url": "unwrapflow and its stages have no home page the project records (its libraries have theirs)",
     "P3-agent-reused": "who ran the earlier run whose outputs a cached stage reuses is not recorded",
 }
 
@@ -177,6 +175,11 @@ def main():
         lang and "ComputerLanguage" in types(by_id.get(lang[0], {})) and by_id[lang[0]].get("name"))
     req("W8-bioschemas", "SHOULD", "the main workflow indicates Bioschemas ComputationalWorkflow conformance",
         any("bioschemas" in c for c in refs(wf, "conformsTo")))
+    if any("bioschemas" in c for c in refs(wf, "conformsTo")):  # the profile's minimum properties
+        missing = [k for k in ("creator", "dateCreated", "input", "license", "name", "output", "programmingLanguage",
+                               "sdPublisher", "url", "version") if not wf.get(k)]
+        req("W8-bioschemas-minimum", "MUST", "a workflow claiming Bioschemas ComputationalWorkflow 1.0 has its minimum "
+            "properties", not missing, ", ".join(missing))
     fps = refs(wf, "input") + refs(wf, "output")
     req("WR3-params", "MUST", "the workflow's input and output are FormalParameter entities",
         fps and all("FormalParameter" in types(by_id.get(p, {})) for p in fps))
@@ -219,6 +222,9 @@ def main():
     req("P2-version", "SHOULD", "every SoftwareApplication has version or softwareVersion, not both",
         all(bool(s.get("version")) != bool(s.get("softwareVersion")) for s in soft))
     req("P2-url", "SHOULD", "every SoftwareApplication has a url", all(s.get("url") for s in soft))
+    libs = [e for e in soft if e["@id"].startswith("#library/")]
+    req("P2-url-libraries", "SHOULD", "every library the engine names has its home page as url",
+        all(s.get("url") for s in libs), ", ".join(s["@id"] for s in libs if not s.get("url")))
 
     # the workflow run's objects and results realise its parameters
     wf_in = set(refs(wf, "input"))
