@@ -9,7 +9,9 @@
  *   quality  the Euler number every stage that reports one reported; per conformal sphere
  *            (iterative_tutte_spherical_map) its inverted faces per iteration; per
  *            measure_parameterization_distortion the per-face area distortion and
- *            conformal error, as histograms, with the stage's means
+ *            conformal error, as histograms, with the stage's means; per
+ *            transfer_mesh_measurements the distance of each target vertex to the source
+ *            surface (the seed workflow's input_to_sref: the input surface S to S_ref)
  * Nothing is computed that the run did not record: the curves and histograms are the
  * stages' own numbers from their published .mat files; a figure whose file is missing or
  * unreadable becomes a note saying so. */
@@ -332,6 +334,46 @@ static void distortion_histograms(figs *F, const cJSON *s) {
     geo_record_free(r);
 }
 
+/* What input `port` of stage s reads: the producing stage's id (before the dot), or "?". */
+static void source_of(const cJSON *s, const char *port, char *out, size_t n) {
+    const char *from = S(J(J(s, "inputs"), port), "from"), *dot = from ? strchr(from, '.') : NULL;
+    if (from) snprintf(out, n, "%.*s", dot ? (int)(dot - from) : (int)strlen(from), from);
+    else snprintf(out, n, "?");
+}
+
+/* Per transfer_mesh_measurements: how far each target vertex lies from the source surface
+ * (match_params.distance), as a histogram with the stage's mean and max.  In the seed
+ * workflow: the input surface S to S_ref (input_to_sref), and S_ref to cMCF_mesh_S. */
+static void match_distances(figs *F, const cJSON *s) {
+    char id[300], src[200], tgt[200], path[PATH_MAX];
+    source_of(s, "source", src, sizeof src), source_of(s, "target", tgt, sizeof tgt);
+    snprintf(id, sizeof id, "match-distance:%s", S(s, "id"));
+    char *title = dupf("distance from the vertices of '%s' to the surface of '%s' (%s)", tgt, src, S(s, "id"));
+    uf_error e;
+    uf_error_clear(&e);
+    geo_record *r = NULL;
+    if (published(F, s, "match_params", ".mat", path, sizeof path))
+        UF_ERR(&e, UF_EINVAL, NULL, "stage '%s' published its 'match_params' output as no .mat file", S(s, "id"));
+    else r = read_mat(path, &e);
+    size_t n = 0;
+    double *v = r ? doubles(r, "distance", path, &n, &e) : NULL;
+    const cJSON *mean = J(J(s, "metrics"), "mean_distance"), *max = J(J(s, "metrics"), "max_distance");
+    ch_svg svg;
+    int rc = e.code;
+    if (!rc) {
+        ch_hist c = {v, n, 40, "distance (voxels)", cJSON_IsNumber(mean) ? mean->valuedouble : NAN, "mean_distance", 560, 280};
+        rc = ch_hist_svg(&c, &svg, &e);
+    }
+    if (!rc)
+        add_svg(F, id, "quality", title,
+                dupf("distance of %s (%zu vertices of '%s', each to its closest point on '%s'); mean %g, max %g", strrchr(path, '/') + 1,
+                     n, tgt, src, cJSON_IsNumber(mean) ? mean->valuedouble : NAN, cJSON_IsNumber(max) ? max->valuedouble : NAN),
+                &svg);
+    else note(F, id, "quality", title, &e);
+    free(v);
+    geo_record_free(r);
+}
+
 /* ---- the graph ---- */
 
 static void stage_graph(figs *F) {
@@ -413,6 +455,7 @@ int uf_report_figures(const cJSON *prov, const char *results_dir, uf_figures *ou
         if (!fn || !has_outputs(s)) continue;
         if (!strcmp(fn, "iterative_tutte_spherical_map")) inverted_faces(&F, s);
         else if (!strcmp(fn, "measure_parameterization_distortion")) distortion_histograms(&F, s);
+        else if (!strcmp(fn, "transfer_mesh_measurements")) match_distances(&F, s);
     }
     if (F.rc) uf_figures_free(out);
     return F.rc;

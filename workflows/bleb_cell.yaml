@@ -126,6 +126,11 @@ stages:
     inputs: {mesh: sref.mesh}
     params: {main_component: true, clean: true}
 
+  input_to_sref:                     # how far the input surface S lies from S_ref (the report's panel)
+    run: transfer_mesh_measurements
+    inputs: {source: sref.mesh, target: surface.mesh}
+    params: {scalars: []}
+
   sref_curvature:                    # transfer surf_H from cMCF_mesh_S onto S_ref
     run: transfer_mesh_measurements
     inputs: {source: cmcf_reference.mesh, target: sref.mesh}

@@ -200,8 +200,11 @@ static void report_should_load_in_a_browser_with_every_figure_drawn(void) {
     snprintf(page, sizeof page, "%s/report.html", g_res);
     screenshot(page, "report_browser_test.png", "profile-shot", "shot.log");
     int n = figures_measured(page);
-    CHECK(n >= 8); /* the graph, the cMCF curve, the relaxation, the uv map, the Euler numbers,
-                      the inverted faces, the two histograms */
+    CHECK(n >= 9); /* the graph, the cMCF curve, the relaxation, the uv map, the Euler numbers,
+                      the inverted faces, the two histograms, the input-to-reference distance */
+    char *html = uf_test_read_file(page, NULL);
+    CHECK(html && strstr(html, "distance from the vertices of 'surface' to the surface of 'reference'"));
+    free(html);
     snprintf(compare, sizeof compare, "%s/compare.html", g_tmp);
     snprintf(args, sizeof args, "report '%s' '%s' -o '%s'", g_res2, g_res, compare);
     CHECK_INT(unwrapflow(args, "compare.log"), 0);

@@ -11,6 +11,8 @@ metadata:
   keywords: [test, u-Unwrap3D]
   authors: [{name: Ada Lovelace, orcid: 0000-0002-1825-0097, affiliation: Analytical Engines}]
   agent: {name: Grace Hopper, email: grace@example.org}
+  date_created: 2026-12-01
+  publisher: {name: Hedy Lamarr}
 vars:
   relax_iters: 40
 results: results/small_cell
@@ -40,6 +42,10 @@ stages:
   props:
     run: measure_props_trimesh
     inputs: {mesh: reference.mesh}
+  to_reference:                        # the input surface's distance to the reference
+    run: transfer_mesh_measurements
+    inputs: {source: reference.mesh, target: surface.mesh}
+    params: {scalars: []}
   conformal:
     run: iterative_tutte_spherical_map
     inputs: {mesh: colors.mesh}
