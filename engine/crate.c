@@ -23,21 +23,33 @@ const char *cg_s(const cJSON *o, const char *key) {
 /* ---- descriptor, root, profiles ---- */
 
 static const struct { const char *id, *name, *version; } kSpec = {"https://w3id.org/ro/crate/1.1", "RO-Crate", "1.1"};
-static const struct { const char *id, *name, *version; } kBioschemas = {
-    "https://bioschemas.org/profiles/ComputationalWorkflow/1.0-RELEASE", "Bioschemas ComputationalWorkflow profile",
-    "1.0-RELEASE"};
+static const struct {
+    const char *id, *name, *version;
+} kBioschemas = {"https://bioschemas.org/profiles/ComputationalWorkflow/1.0-RELEASE",
+                 "Bioschemas ComputationalWorkflow profile", "1.0-RELEASE"};
 /* The home pages of the libraries the provenance names (a name not here gets none). */
-static const struct { const char *name, *url; } kLibraryUrls[] = {
-    {"BLAS", "https://www.netlib.org/blas/"},          {"CGAL", "https://www.cgal.org/"},
+static const struct {
+    const char *name, *url;
+} kLibraryUrls[] = {
+    {"BLAS", "https://www.netlib.org/blas/"},
+    {"CGAL", "https://www.cgal.org/"},
     {"CHOLMOD", "https://github.com/DrTimothyAldenDavis/SuiteSparse"},
-    {"GMP", "https://gmplib.org/"},                    {"LAPACK", "https://www.netlib.org/lapack/"},
-    {"METIS", "https://github.com/KarypisLab/METIS"},  {"MPFR", "https://www.mpfr.org/"},
-    {"OpenBLAS", "https://www.openblas.net/"},         {"OpenMP", "https://www.openmp.org/"},
-    {"OpenSSL", "https://www.openssl.org/"},           {"SuiteSparse", "https://github.com/DrTimothyAldenDavis/SuiteSparse"},
-    {"cJSON", "https://github.com/DaveGamble/cJSON"},  {"cairo", "https://www.cairographics.org/"},
-    {"gcc", "https://gcc.gnu.org/"},                   {"libpng", "http://www.libpng.org/pub/png/libpng.html"},
-    {"libtiff", "https://libtiff.gitlab.io/libtiff/"}, {"libyaml", "https://pyyaml.org/wiki/LibYAML"},
-    {"libzip", "https://libzip.org/"},                 {"matio", "https://github.com/tbeu/matio"},
+    {"GMP", "https://gmplib.org/"},
+    {"LAPACK", "https://www.netlib.org/lapack/"},
+    {"METIS", "https://github.com/KarypisLab/METIS"},
+    {"MPFR", "https://www.mpfr.org/"},
+    {"OpenBLAS", "https://www.openblas.net/"},
+    {"OpenMP", "https://www.openmp.org/"},
+    {"OpenSSL", "https://www.openssl.org/"},
+    {"SuiteSparse", "https://github.com/DrTimothyAldenDavis/SuiteSparse"},
+    {"cJSON", "https://github.com/DaveGamble/cJSON"},
+    {"cairo", "https://www.cairographics.org/"},
+    {"gcc", "https://gcc.gnu.org/"},
+    {"libpng", "http://www.libpng.org/pub/png/libpng.html"},
+    {"libtiff", "https://libtiff.gitlab.io/libtiff/"},
+    {"libyaml", "https://pyyaml.org/wiki/LibYAML"},
+    {"libzip", "https://libzip.org/"},
+    {"matio", "https://github.com/tbeu/matio"},
     {"zlib", "https://zlib.net/"},
 };
 static const struct { const char *id, *name, *version; } kProfiles[] = {

@@ -46,7 +46,7 @@ typedef struct uf_crate_opts {
     const char *readme;        /* packed: the text of README.md, or NULL for none */
     uf_crate_hash_fn hash;     /* NULL: uf_hash_file */
     void *hash_ctx;
-    int run_sentinels;         /* the run's own values (start, end, run id, provenance.json's
+    int run_sentinels; /* the run's own values (start, end, run id, provenance.json's
                                   sha256 and size) as the markers of engine/crate_memo.c, so
                                   that a later run with the same provenance otherwise can
                                   splice its own in (engine/crate_memo.c); not for users */

@@ -187,10 +187,16 @@ static void note_hashed(crate_ctx *c, const char *path, const uf_hash *h) {
         if (np) o->hashed = np;
         uf_hash *nh = np ? realloc(o->hashed_h, cap * sizeof *nh) : NULL;
         if (nh) o->hashed_h = nh;
-        if (!np || !nh) { cg_oom(c); return; }
+        if (!np || !nh) {
+            cg_oom(c);
+            return;
+        }
         o->hashed_cap = cap;
     }
-    if (!(o->hashed[o->n_hashed] = strdup(path))) { cg_oom(c); return; }
+    if (!(o->hashed[o->n_hashed] = strdup(path))) {
+        cg_oom(c);
+        return;
+    }
     o->hashed_h[o->n_hashed++] = *h;
 }
 

@@ -20,7 +20,7 @@ typedef struct crate_ctx {
     const uf_crate_opts *o;
     const char *prov_results;  /* provenance's workflow.results: the prefix of published paths */
     uf_crate *out;
-    size_t members_cap;        /* out->members' allocated length (grown geometrically) */
+    size_t members_cap; /* out->members' allocated length (grown geometrically) */
     uf_error *err;
     int rc;                    /* the first error (err holds it) */
     struct cJSON *root;        /* "./" */
@@ -60,9 +60,9 @@ char *cg_person(crate_ctx *c, const struct cJSON *p);
 
 /* The markers of a run's own values in a crate built with run_sentinels (engine/crate_memo.c
  * replaces them; cJSON writes the control characters as \u0001). */
-#define UF_CRATE_MARK_STARTED "\001uf:started\001"
-#define UF_CRATE_MARK_FINISHED "\001uf:finished\001"
-#define UF_CRATE_MARK_PROV_SHA "\001uf:prov-sha256\001"
+#define UF_CRATE_MARK_STARTED   "\001uf:started\001"
+#define UF_CRATE_MARK_FINISHED  "\001uf:finished\001"
+#define UF_CRATE_MARK_PROV_SHA  "\001uf:prov-sha256\001"
 #define UF_CRATE_MARK_PROV_SIZE "\001uf:prov-size\001"
 
 /* "#run-<16 hex>"'s hex: the first 16 hex of SHA-256(started|workflow file sha256|host). */

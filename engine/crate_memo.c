@@ -44,7 +44,10 @@ typedef struct run_vals {
     char v[MK_N][72]; /* the values by kind, as they stand in the text */
 } run_vals;
 
-typedef struct spot { size_t off; int kind; } spot;
+typedef struct spot {
+    size_t off;
+    int kind;
+} spot;
 
 /* ---- the provenance's key ---- */
 
@@ -92,7 +95,10 @@ static spot *find_marks(const char *tmpl, const char *const pats[MK_N], size_t *
         for (const char *p = strstr(tmpl, pats[k]); p; p = strstr(p + strlen(pats[k]), pats[k])) {
             if (n == cap) {
                 spot *ns = realloc(s, 2 * cap * sizeof *ns);
-                if (!ns) { free(s); return NULL; }
+                if (!ns) {
+                    free(s);
+                    return NULL;
+                }
                 s = ns, cap *= 2;
             }
             s[n++] = (spot){(size_t)(p - tmpl), k};
@@ -105,7 +111,7 @@ static spot *find_marks(const char *tmpl, const char *const pats[MK_N], size_t *
 /* text with the spans at s[i].off of length len_old[kind] replaced by new values; the spots
  * are moved to where the values stand in the result.  NULL when out of memory. */
 static char *splice_text(const char *text, size_t n, spot *s, size_t ns, const size_t len_old[MK_N], const run_vals *v,
-                    size_t *n_out) {
+                         size_t *n_out) {
     size_t len_new[MK_N], grow = 0;
     for (int k = 0; k < MK_N; k++) len_new[k] = strlen(v->v[k]);
     for (size_t i = 0; i < ns; i++) grow += len_new[s[i].kind];
@@ -140,7 +146,10 @@ static void files_digest(char *const *paths, const uf_hash *hs, size_t n, uf_has
     size_t len = 1;
     for (size_t i = 0; i < n; i++) len += strlen(paths[i]) + 66;
     char *buf = malloc(len), *q = buf;
-    if (!buf) { memset(out, 0, sizeof *out); return; }
+    if (!buf) {
+        memset(out, 0, sizeof *out);
+        return;
+    }
     for (size_t i = 0; i < n; i++) {
         size_t l = strlen(paths[i]);
         memcpy(q, paths[i], l), q += l, *q++ = '\0';
@@ -153,8 +162,9 @@ static void files_digest(char *const *paths, const uf_hash *hs, size_t n, uf_has
 static void file_sig(const char *path, char out[80]) {
     struct stat st;
     if (stat(path, &st) != 0) snprintf(out, 80, "-");
-    else snprintf(out, 80, "%lld %lld.%09ld %llu", (long long)st.st_size, (long long)st.st_mtim.tv_sec,
-                  st.st_mtim.tv_nsec, (unsigned long long)st.st_ino);
+    else
+        snprintf(out, 80, "%lld %lld.%09ld %llu", (long long)st.st_size, (long long)st.st_mtim.tv_sec,
+                 st.st_mtim.tv_nsec, (unsigned long long)st.st_ino);
 }
 
 /* Does the report.html of results_dir name this provenance (then the crate lists it)? */
@@ -174,15 +184,15 @@ typedef struct memo_in {
     const char *results_dir, *prov_text;
     size_t prov_n;
     uf_hash key;
-    run_vals v;       /* this run's values */
+    run_vals v; /* this run's values */
     char wf_sha[65], host[256];
 } memo_in;
 
 /* What a splice writes: the old crate's bytes between the spots, the new values at them. */
 typedef struct splice_job {
-    int fd;                  /* the old crate */
-    size_t n;                /* its size */
-    spot *s;                 /* ns spots, moved to where the values land in the new text */
+    int fd;   /* the old crate */
+    size_t n; /* its size */
+    spot *s;  /* ns spots, moved to where the values land in the new text */
     size_t ns;
     size_t len_old[MK_N];
     const run_vals *v;
@@ -193,7 +203,10 @@ typedef struct splice_job {
 static int copy_range(int in, off_t off, int out, size_t n, const char *path, uf_error *err) {
     while (n > 0) {
         ssize_t k = copy_file_range(in, &off, out, NULL, n, 0);
-        if (k > 0) { n -= (size_t)k; continue; }
+        if (k > 0) {
+            n -= (size_t)k;
+            continue;
+        }
         if (k == 0) break;
         char buf[1 << 16];
         while (n > 0) { /* EXDEV, ENOSYS, EINVAL: the plain way */
@@ -226,8 +239,8 @@ static int splice_fill(void *ctx, int fd, const char *path, uf_error *err) {
 
 /* The splice, when the memo allows it: 1 when it wrote the crate (the spots in *spots), 0
  * when the memo does not fit (then nothing was written), -1 with err set when writing failed. */
-static int try_splice(uf_cache *cache, memo_in *m, uf_crate_hash_fn hash, void *hash_ctx, spot **spots,
-                      size_t *n_spots, uf_error *err) {
+static int try_splice(uf_cache *cache, memo_in *m, uf_crate_hash_fn hash, void *hash_ctx, spot **spots, size_t *n_spots,
+                      uf_error *err) {
     char name[64], fname[64], path[PATH_MAX], sig[80], hex[65];
     memo_names(m->results_dir, name, fname);
     uf_error e;
@@ -237,14 +250,18 @@ static int try_splice(uf_cache *cache, memo_in *m, uf_crate_hash_fn hash, void *
     spot *s = NULL;
     size_t ns = 0;
     uf_hash_hex(&m->key, hex);
-    const char *mk = cg_s(memo, "key"), *msig = cg_s(memo, "crate"), *mwf = cg_s(memo, "wf_sha"), *mh = cg_s(memo, "host");
-    if (!mk || strcmp(mk, hex) || !msig || !mwf || !mh || cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(memo, "report")))
+    const char *mk = cg_s(memo, "key"), *msig = cg_s(memo, "crate"), *mwf = cg_s(memo, "wf_sha"),
+               *mh = cg_s(memo, "host");
+    if (!mk || strcmp(mk, hex) || !msig || !mwf || !mh ||
+        cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(memo, "report")))
         goto done;
     if (uf_fs_join_buf(path, sizeof path, m->results_dir, "ro-crate-metadata.json") != 0) goto done;
     file_sig(path, sig);
     if (strcmp(sig, msig) || report_of(m->results_dir, m->v.v[MK_PROV_SHA])) goto done;
     /* the files the crate describes: as they were */
-    if (!(files = uf_cache_read_state(cache, fname, &e)) || !cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(files, "files"))) goto done;
+    if (!(files = uf_cache_read_state(cache, fname, &e)) ||
+        !cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(files, "files")))
+        goto done;
     const cJSON *list = cJSON_GetObjectItemCaseSensitive(files, "files");
     size_t nf = (size_t)cJSON_GetArraySize(list), i = 0;
     char **paths = calloc(nf + 1, sizeof *paths);
@@ -252,11 +269,17 @@ static int try_splice(uf_cache *cache, memo_in *m, uf_crate_hash_fn hash, void *
     const cJSON *f;
     int bad = !paths || !hs;
     cJSON_ArrayForEach(f, list) {
-        if (bad || !cJSON_IsString(f)) { bad = 1; break; }
+        if (bad || !cJSON_IsString(f)) {
+            bad = 1;
+            break;
+        }
         paths[i] = f->valuestring;
         uf_error fe;
         uf_error_clear(&fe);
-        if ((hash ? hash(hash_ctx, paths[i], &hs[i], &fe) : uf_hash_file(paths[i], &hs[i], &fe)) != 0) { bad = 1; break; }
+        if ((hash ? hash(hash_ctx, paths[i], &hs[i], &fe) : uf_hash_file(paths[i], &hs[i], &fe)) != 0) {
+            bad = 1;
+            break;
+        }
         i++;
     }
     uf_hash d;
@@ -269,7 +292,8 @@ static int try_splice(uf_cache *cache, memo_in *m, uf_crate_hash_fn hash, void *
     if ((fd = open(path, O_RDONLY | O_CLOEXEC)) < 0 || fstat(fd, &st) != 0) goto done;
     run_vals ov;
     splice_job j = {.fd = fd, .n = (size_t)st.st_size};
-    const cJSON *vals = cJSON_GetObjectItemCaseSensitive(memo, "values"), *sp = cJSON_GetObjectItemCaseSensitive(memo, "spots"), *x;
+    const cJSON *vals = cJSON_GetObjectItemCaseSensitive(memo, "values"),
+                *sp = cJSON_GetObjectItemCaseSensitive(memo, "spots"), *x;
     if (cJSON_GetArraySize(vals) != MK_N || !cJSON_IsArray(sp)) goto done;
     for (int k = 0; k < MK_N; k++) {
         const char *val = cJSON_GetStringValue(cJSON_GetArrayItem(vals, k));
@@ -313,8 +337,8 @@ done:
 }
 
 /* The full build with markers, rendered with this run's values; 0 or an error. */
-static int full_build(const cJSON *prov_in, const uf_crate_opts *base, const memo_in *m, uf_crate *cr,
-                      char **text, size_t *n_text, spot **spots, size_t *n_spots, uf_error *err) {
+static int full_build(const cJSON *prov_in, const uf_crate_opts *base, const memo_in *m, uf_crate *cr, char **text,
+                      size_t *n_text, spot **spots, size_t *n_spots, uf_error *err) {
     cJSON *prov = cJSON_Duplicate(prov_in, 1);
     if (!prov) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory building the crate");
     cJSON_ReplaceItemInObjectCaseSensitive(prov, "started", cJSON_CreateString(UF_CRATE_MARK_STARTED));
@@ -337,7 +361,10 @@ static int full_build(const cJSON *prov_in, const uf_crate_opts *base, const mem
     size_t ns = 0;
     spot *s = find_marks(cr->json, pats, &ns);
     *text = s ? splice_text(cr->json, strlen(cr->json), s, ns, len_old, &v, n_text) : NULL;
-    if (!*text) { free(s); return UF_ERR(err, UF_ENOMEM, NULL, "out of memory building the crate"); }
+    if (!*text) {
+        free(s);
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory building the crate");
+    }
     *spots = s, *n_spots = ns;
     return 0;
 }
@@ -351,11 +378,18 @@ static void save_memo(uf_cache *cache, const memo_in *m, const uf_crate *cr, con
     if (cr) { /* a full build: the files' list too */
         cJSON *files = cJSON_CreateObject(), *list = files ? cJSON_AddArrayToObject(files, "files") : NULL;
         for (size_t i = 0; list && i < cr->n_hashed; i++) cJSON_AddItemToArray(list, cJSON_CreateString(cr->hashed[i]));
-        if (!list || uf_cache_write_state(cache, fname, files, &e)) { cJSON_Delete(files); uf_cache_remove_state(cache, name, &e); return; }
+        if (!list || uf_cache_write_state(cache, fname, files, &e)) {
+            cJSON_Delete(files);
+            uf_cache_remove_state(cache, name, &e);
+            return;
+        }
         cJSON_Delete(files);
     }
     cJSON *memo = cJSON_CreateObject(), *vals = cJSON_CreateArray(), *sp = cJSON_CreateArray();
-    if (!memo || !vals || !sp) { cJSON_Delete(memo), cJSON_Delete(vals), cJSON_Delete(sp); return; }
+    if (!memo || !vals || !sp) {
+        cJSON_Delete(memo), cJSON_Delete(vals), cJSON_Delete(sp);
+        return;
+    }
     cJSON_AddItemToObject(memo, "values", vals);
     cJSON_AddItemToObject(memo, "spots", sp);
     uf_hash_hex(&m->key, hex);
@@ -410,7 +444,8 @@ int uf_crate_write(const char *results_dir, const uf_registry *reg, uf_crate_has
     uf_hash_bytes(ptext, m.prov_n, &ph);
     uf_hash_hex(&ph, m.v.v[MK_PROV_SHA]);
     snprintf(m.v.v[MK_PROV_SIZE], sizeof m.v.v[0], "%zu", m.prov_n);
-    int memo_ok = cache && prov_key(ptext, m.prov_n, &m.key, &m.v) == 0 && m.v.v[MK_STARTED][0] && m.v.v[MK_FINISHED][0];
+    int memo_ok =
+        cache && prov_key(ptext, m.prov_n, &m.key, &m.v) == 0 && m.v.v[MK_STARTED][0] && m.v.v[MK_FINISHED][0];
     uf_crate_opts o = {.results_dir = results_dir, .reg = reg, .hash = hash, .hash_ctx = hash_ctx};
     char *text = NULL;
     size_t n = 0, ns = 0;
@@ -421,9 +456,13 @@ int uf_crate_write(const char *results_dir, const uf_registry *reg, uf_crate_has
     if (memo_ok) spliced = try_splice(cache, &m, hash, hash_ctx, &s, &ns, err);
     if (spliced < 0) rc = err->code;
     else if (!spliced) {
-        if (!(prov = uf_crate_read_provenance(results_dir, err))) { free(ptext); return err->code; }
+        if (!(prov = uf_crate_read_provenance(results_dir, err))) {
+            free(ptext);
+            return err->code;
+        }
         /* the workflow file's sha256 and the host name, which the run id hashes */
-        const cJSON *wf = cJSON_GetObjectItemCaseSensitive(prov, "workflow"), *host = cJSON_GetObjectItemCaseSensitive(prov, "host");
+        const cJSON *wf = cJSON_GetObjectItemCaseSensitive(prov, "workflow"),
+                    *host = cJSON_GetObjectItemCaseSensitive(prov, "host");
         const cJSON *f0 = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(wf, "files"), 0);
         snprintf(m.wf_sha, sizeof m.wf_sha, "%s", cg_s(f0, "sha256") ? cg_s(f0, "sha256") : "");
         snprintf(m.host, sizeof m.host, "%s", cg_s(host, "hostname") ? cg_s(host, "hostname") : "");

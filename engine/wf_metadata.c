@@ -8,7 +8,8 @@
 
 #include "engine/wf_stage.h"
 
-static const char *const kKeys[] = {"license", "version", "url", "keywords", "authors", "agent", "date_created", "publisher"};
+static const char *const kKeys[] = {"license", "version", "url",          "keywords",
+                                    "authors", "agent",   "date_created", "publisher"};
 static const char *const kPersonKeys[] = {"name", "orcid", "affiliation", "email"};
 enum { N_KEYS = sizeof kKeys / sizeof kKeys[0], N_PERSON_KEYS = sizeof kPersonKeys / sizeof kPersonKeys[0] };
 
@@ -146,12 +147,16 @@ static int one_key(const uf_ynode *v, size_t k, cJSON *md, uf_error *err) {
     }
     case 6: /* date_created: YYYY-MM-DD */
         if ((rc = text_of(v, "date_created", &t, err))) return rc;
-        if (!date_ok(t)) return uf_ynode_fail(err, v, "expected a date like '2026-12-22' for 'date_created', got '%s'", t);
+        if (!date_ok(t))
+            return uf_ynode_fail(err, v, "expected a date like '2026-12-22' for 'date_created', got '%s'", t);
         return cJSON_AddStringToObject(md, "date_created", t) ? 0 : oom(err);
     default: { /* agent, publisher: a person */
         cJSON *p = NULL;
         if ((rc = person(v, kKeys[k], &p, err))) return rc;
-        if (!cJSON_AddItemToObject(md, kKeys[k], p)) { cJSON_Delete(p); return oom(err); }
+        if (!cJSON_AddItemToObject(md, kKeys[k], p)) {
+            cJSON_Delete(p);
+            return oom(err);
+        }
         return 0;
     }
     }

@@ -361,13 +361,15 @@ static void match_distances(figs *F, const cJSON *s) {
     ch_svg svg;
     int rc = e.code;
     if (!rc) {
-        ch_hist c = {v, n, 40, "distance (voxels)", cJSON_IsNumber(mean) ? mean->valuedouble : NAN, "mean_distance", 560, 280};
+        ch_hist c = {v,   n,  40, "distance (voxels)", cJSON_IsNumber(mean) ? mean->valuedouble : NAN, "mean_distance",
+                     560, 280};
         rc = ch_hist_svg(&c, &svg, &e);
     }
     if (!rc)
         add_svg(F, id, "quality", title,
-                dupf("distance of %s (%zu vertices of '%s', each to its closest point on '%s'); mean %g, max %g", strrchr(path, '/') + 1,
-                     n, tgt, src, cJSON_IsNumber(mean) ? mean->valuedouble : NAN, cJSON_IsNumber(max) ? max->valuedouble : NAN),
+                dupf("distance of %s (%zu vertices of '%s', each to its closest point on '%s'); mean %g, max %g",
+                     strrchr(path, '/') + 1, n, tgt, src, cJSON_IsNumber(mean) ? mean->valuedouble : NAN,
+                     cJSON_IsNumber(max) ? max->valuedouble : NAN),
                 &svg);
     else note(F, id, "quality", title, &e);
     free(v);

@@ -44,7 +44,8 @@ static uint8_t *colors_u8(const geo_field *f, const char *name, int nv, uf_error
             const double x = c[ch * n + i];
             if (!(x >= 0.0 && x <= 1.0)) {
                 free(u8);
-                UF_ERR(err, UF_EINVAL, NULL, "colour %zu of vertex %zu in '%.64s' is %g, outside [0, 1]", ch, i, name, x);
+                UF_ERR(err, UF_EINVAL, NULL, "colour %zu of vertex %zu in '%.64s' is %g, outside [0, 1]", ch, i, name,
+                       x);
                 return NULL;
             }
             u8[4 * i + ch] = (uint8_t)(255.0 * x);

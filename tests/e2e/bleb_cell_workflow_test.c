@@ -22,8 +22,10 @@ static char g_tmp[4096], g_results[4200], g_cache[4200], g_mesh[4096];
 
 static int run_cli_into(const char *results, const char *extra, char *out, size_t n) {
     char cmd[16384];
-    snprintf(cmd, sizeof cmd, "'%s/unwrapflow' run '%s/workflows/bleb_cell.yaml' --var meshfile='%s' --results '%s' --cache '%s' %s 2>&1",
-             getenv("UF_BINARY_DIR") ? getenv("UF_BINARY_DIR") : ".", uf_test_source_dir(), g_mesh, results, g_cache, extra);
+    snprintf(
+        cmd, sizeof cmd,
+        "'%s/unwrapflow' run '%s/workflows/bleb_cell.yaml' --var meshfile='%s' --results '%s' --cache '%s' %s 2>&1",
+        getenv("UF_BINARY_DIR") ? getenv("UF_BINARY_DIR") : ".", uf_test_source_dir(), g_mesh, results, g_cache, extra);
     FILE *p = popen(cmd, "r");
     if (!p) return -1;
     size_t k = fread(out, 1, n - 1, p);
@@ -247,29 +249,29 @@ static void every_published_mesh_should_face_outward(void) {
         const cJSON *metrics = cJSON_GetObjectItemCaseSensitive(st, "metrics");
         cJSON_ArrayForEach(out, cJSON_GetObjectItemCaseSensitive(st, "outputs"))
             cJSON_ArrayForEach(pub, cJSON_GetObjectItemCaseSensitive(out, "published")) {
-                const char *file = cJSON_GetStringValue(pub);
-                if (!file || !is_mesh_file(file)) continue;
-                geo_mesh m;
-                uf_error err = {0};
-                geo_mesh_init(&m);
-                if (geo_mesh_read(file, &m, &err)) {
-                    uf_test_fail_(__FILE__, __LINE__, "%s: %s", file, err.msg);
-                    continue;
-                }
-                const double vol = trimesh_volume(&m);
-                meshes++;
-                const int open_mc = fn && !strcmp(fn, "marching_cubes_mesh_binary") &&
-                                    cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(metrics, "watertight"));
-                const cJSON *sv = cJSON_GetObjectItemCaseSensitive(metrics, "signed_volume");
-                if (open_mc && cJSON_IsNumber(sv) && sv->valuedouble < 0 && fabs(sv->valuedouble - vol) <= 1e-9 * fabs(vol))
-                    sheets++;
-                else if (!(vol > 0))
-                    uf_test_fail_(__FILE__, __LINE__, "%s faces inward (volume %g)", file, vol);
-                geo_mesh_free(&m);
+            const char *file = cJSON_GetStringValue(pub);
+            if (!file || !is_mesh_file(file)) continue;
+            geo_mesh m;
+            uf_error err = {0};
+            geo_mesh_init(&m);
+            if (geo_mesh_read(file, &m, &err)) {
+                uf_test_fail_(__FILE__, __LINE__, "%s: %s", file, err.msg);
+                continue;
             }
+            const double vol = trimesh_volume(&m);
+            meshes++;
+            const int open_mc = fn && !strcmp(fn, "marching_cubes_mesh_binary") &&
+                                cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(metrics, "watertight"));
+            const cJSON *sv = cJSON_GetObjectItemCaseSensitive(metrics, "signed_volume");
+            if (open_mc && cJSON_IsNumber(sv) && sv->valuedouble < 0 && fabs(sv->valuedouble - vol) <= 1e-9 * fabs(vol))
+                sheets++;
+            else if (!(vol > 0)) uf_test_fail_(__FILE__, __LINE__, "%s faces inward (volume %g)", file, vol);
+            geo_mesh_free(&m);
+        }
     }
     cJSON_Delete(doc);
-    fprintf(stderr, "  %d published meshes checked (%d open marching-cubes sheets as the reference's)\n", meshes, sheets);
+    fprintf(stderr, "  %d published meshes checked (%d open marching-cubes sheets as the reference's)\n", meshes,
+            sheets);
     CHECK(meshes >= 12);
     CHECK(sheets <= 1);
 }
@@ -314,7 +316,8 @@ static void a_display_only_change_should_rerun_only_the_colour_and_export_stages
         snprintf(a, sizeof a, "%s/%s", g_results, kSame[i]), snprintf(b, sizeof b, "%s/%s", other, kSame[i]);
         if (!same_file(a, b)) uf_test_fail_(__FILE__, __LINE__, "%s changed with the voxel size", kSame[i]);
         snprintf(a, sizeof a, "%s/%s", g_results, kChanged[i]), snprintf(b, sizeof b, "%s/%s", other, kChanged[i]);
-        if (same_file(a, b)) uf_test_fail_(__FILE__, __LINE__, "%s kept its colours for another voxel size", kChanged[i]);
+        if (same_file(a, b))
+            uf_test_fail_(__FILE__, __LINE__, "%s kept its colours for another voxel size", kChanged[i]);
     }
 }
 

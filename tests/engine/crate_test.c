@@ -205,8 +205,9 @@ static void nothing_should_be_invented_without_metadata(void) {
     th_path(path, sizeof path, dir, "res/ro-crate-metadata.json");
     char *json = th_read(path);
     CHECK(json != NULL);
-    static const char *const kUnknown[] = {"\"license\"", "\"author\"", "\"creator\"", "\"agent\"", "\"keywords\"",
-                                           "\"dateCreated\"", "\"sdPublisher\"", "bioschemas.org/profiles"};
+    static const char *const kUnknown[] = {
+        "\"license\"",  "\"author\"",      "\"creator\"",     "\"agent\"",
+        "\"keywords\"", "\"dateCreated\"", "\"sdPublisher\"", "bioschemas.org/profiles"};
     for (size_t i = 0; json && i < sizeof kUnknown / sizeof kUnknown[0]; i++)
         if (strstr(json, kUnknown[i])) uf_test_fail_(__FILE__, __LINE__, "crate has %s without metadata", kUnknown[i]);
     /* a url only for the libraries (their home pages, which the engine knows) */
@@ -215,7 +216,8 @@ static void nothing_should_be_invented_without_metadata(void) {
     cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(doc, "@graph")) {
         const char *id = str(e, "@id");
         if (!cJSON_GetObjectItemCaseSensitive(e, "url")) continue;
-        if (!id || strncmp(id, "#library/", 9)) uf_test_fail_(__FILE__, __LINE__, "crate gives %s a url without metadata", id ? id : "?");
+        if (!id || strncmp(id, "#library/", 9))
+            uf_test_fail_(__FILE__, __LINE__, "crate gives %s a url without metadata", id ? id : "?");
     }
     cJSON_Delete(doc);
     free(json);
@@ -283,7 +285,8 @@ static void a_no_op_rerun_should_splice_the_bytes_of_a_full_build(void) {
     th_fill(text, sizeof text,
             "name: splice_demo\nvars: {v: 1}\nresults: res\nstages:\n"
             "  a: {run: t_count, params: {counter: %1$s/count, value: \"${v}\"}}\n"
-            "  b: {run: t_count, inputs: {in: a.out}, params: {counter: %1$s/count}, publish: {out: b/b.txt}}\n", dir);
+            "  b: {run: t_count, inputs: {in: a.out}, params: {counter: %1$s/count}, publish: {out: b/b.txt}}\n",
+            dir);
     th_path(path, sizeof path, dir, "wf.yaml");
     th_write(path, text);
     th_path(res, sizeof res, dir, "res");

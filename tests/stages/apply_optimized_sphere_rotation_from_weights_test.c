@@ -66,7 +66,10 @@ static void the_oracle_rotated_sphere_should_be_reproduced(void) {
  * rotated sphere is outward.  A proper rotation (det +1) keeps the faces as they are. */
 static void a_mirror_should_reverse_the_faces_and_keep_the_sphere_outward(void) {
     uv_oracle o;
-    if (!uv_oracle_load(&o)) { uf_test_skip("the blobby_vox oracle is absent"); return; }
+    if (!uv_oracle_load(&o)) {
+        uf_test_skip("the blobby_vox oracle is absent");
+        return;
+    }
     CHECK(geo_signed_volume(o.sphere, o.F, o.nf) > 0); /* the input: outward */
     char p4[1024], rot[4300], id[4300];
     sf_oracle_path(p4, sizeof p4, "step4_uv.mat");
@@ -80,7 +83,9 @@ static void a_mirror_should_reverse_the_faces_and_keep_the_sphere_outward(void) 
     for (int k = 0; k < 2; k++) {
         geo_record *r = geo_record_new();
         CHECK_OK(geo_record_add(r, "rot_matrix", GEO_CLASS_DOUBLE, 2, d4, k ? I4 : Ro, &err) ||
-                 geo_record_add_logical(r, "extra_rotate_bool", 1, &err) || geo_record_write_mat(k ? id : rot, r, &err), &err);
+                     geo_record_add_logical(r, "extra_rotate_bool", 1, &err) ||
+                     geo_record_write_mat(k ? id : rot, r, &err),
+                 &err);
         geo_record_free(r);
     }
     for (int k = 0; k < 2; k++) {
@@ -102,7 +107,10 @@ static void a_mirror_should_reverse_the_faces_and_keep_the_sphere_outward(void) 
             CHECK(k ? kept : reversed);
             if (!k) /* the vertices are still the reference's */
                 for (int i = 0; i < 3 * o.nv; i++)
-                    if (fabs(m.V[i] - o.sphere_rot[i]) > 1e-12) { CHECK(!"vertex moved"); break; }
+                    if (fabs(m.V[i] - o.sphere_rot[i]) > 1e-12) {
+                        CHECK(!"vertex moved");
+                        break;
+                    }
         }
         CHECK(k ? uf_harness_metric(&h, "det_R") > 0 : fabs(uf_harness_metric(&h, "det_R") + 1) < 1e-9);
         CHECK_NEAR(uf_harness_metric(&h, "faces_reversed"), k ? 0 : 1, 0);

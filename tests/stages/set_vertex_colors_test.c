@@ -69,7 +69,8 @@ static void an_rgb_record_should_colour_by_truncation(void) {
     snprintf(p, sizeof p, "%s/rgb.mat", g_dir);
     write_record(p, "rgb", 5, 3, c);
     uf_harness h;
-    uf_harness_run(&h, "set_vertex_colors", "{\"field\": \"rgb\"}", (const char *const[]){"mesh", g_mesh, "colors", p, NULL});
+    uf_harness_run(&h, "set_vertex_colors", "{\"field\": \"rgb\"}",
+                   (const char *const[]){"mesh", g_mesh, "colors", p, NULL});
     CHECK_OK(h.rc, &h.err);
     geo_mesh m, in;
     uf_harness_read_mesh(&h, "mesh", &m);

@@ -175,7 +175,10 @@ static void bad_inputs_should_be_errors(void) {
  * inside-out sphere's, the seed's. */
 static void a_reversed_sphere_should_give_the_same_bytes(void) {
     uv_oracle o;
-    if (!uv_oracle_load(&o)) { uf_test_skip("the blobby_vox oracle is absent"); return; }
+    if (!uv_oracle_load(&o)) {
+        uf_test_skip("the blobby_vox oracle is absent");
+        return;
+    }
     int32_t *R = malloc(sizeof *R * 3 * (size_t)o.nf);
     for (int f = 0; R && f < o.nf; f++)
         R[3 * f] = o.F[3 * f + 2], R[3 * f + 1] = o.F[3 * f + 1], R[3 * f + 2] = o.F[3 * f];
