@@ -51,7 +51,7 @@ stages:
     run: get_colors
     inputs: {mesh: curvature.mesh}
     params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${working_voxel_size}"}
-    publish: {mesh: Step0_input_surface_S/input_mesh_S.obj}
+    publish: {mesh: [Step0_input_surface_S/input_mesh_S.obj, Step0_input_surface_S/input_mesh_S.ply]}
 
   curvature_stats:
     run: savemat
@@ -62,7 +62,7 @@ stages:
   # ---- 1. run cMCF to get reference shape ----------------------------------------------
   cmcf:                              # a slower flow than the standard workflow, to catch the transition
     run: conformalized_mean_curvature_flow
-    inputs: {mesh: curvature_colors.mesh}
+    inputs: {mesh: curvature.mesh}     # geometry stages take uncoloured meshes (see the note at the top)
     params: {max_iter: 50, rescale_output: true, delta: 1.0e-4, conformalize: true,
              robust_L: false, mollify_factor: 1.0e-5, solver: pardiso}
     publish: {iterations: "Step1_cMCF_reference/MCF_iterations_${basefname}.mat"}
@@ -72,13 +72,17 @@ stages:
     inputs: {measures: cmcf.measures}
     params: {avg_fnc: nanmean, absval: true, winsize: 15, min_peak_height: 1.0e-7, min_peak_distance: 5}
 
-  cmcf_reference:                    # cMCF_mesh_S = Usteps[..., inds[0]] (or 0), with S's colours
+  cmcf_reference:                    # cMCF_mesh_S = Usteps[..., inds[0]] (or 0)
     run: select_cmcf_reference
-    inputs: {mesh: curvature_colors.mesh, iterations: cmcf.iterations, measures: cmcf.measures, inds: cutoff.inds}
+    inputs: {mesh: curvature.mesh, iterations: cmcf.iterations, measures: cmcf.measures, inds: cutoff.inds}
     publish:
-      mesh: Step1_cMCF_reference/cMCF_mesh_S.obj
       measures: "Step1_cMCF_reference/MCF_convergence_measures_${basefname}.mat"
       plot: "Step1_cMCF_reference/MCF_iterations_${basefname}.png"   # the seed's file is a .png (see docs/COMPATIBILITY.md)
+
+  cmcf_reference_colors:             # cMCF_mesh_S = mesh_S.copy(): with S's colours
+    run: set_vertex_colors
+    inputs: {mesh: cmcf_reference.mesh, colors: curvature_colors.colors}
+    publish: {mesh: [Step1_cMCF_reference/cMCF_mesh_S.obj, Step1_cMCF_reference/cMCF_mesh_S.ply]}
 
   # ---- 1 (continued). Genus-0 shrinkwrap, when cMCF_mesh_S is not genus 0 ----------------
   shrinkwrap:                        # skipped (only `iterations` written) when the Euler number is 2
@@ -115,7 +119,8 @@ stages:
     run: select_genus0_reference
     inputs: {iterations: shrinkwrap.iterations}
     params: {remesh: true, n_iters: 5}
-    publish: {mesh: "Step1_cMCF_reference/final_shrinkwrap_${basefname}_cMCF_Sref.obj"}
+    publish: {mesh: ["Step1_cMCF_reference/final_shrinkwrap_${basefname}_cMCF_Sref.obj",
+                     "Step1_cMCF_reference/final_shrinkwrap_${basefname}_cMCF_Sref.ply"]}
 
   # ---- The genus-0 reference S_ref, re-extracted as the seed does ---------------------------
   sref_binary:                       # voxelize the reference with mesh_S_binary's shape
@@ -134,6 +139,11 @@ stages:
     inputs: {mesh: sref.mesh}
     params: {main_component: true, clean: true, voxel_size: "${working_voxel_size}"}
 
+  input_to_sref:                     # how far the input surface S lies from S_ref (the report's panel)
+    run: transfer_mesh_measurements
+    inputs: {source: sref.mesh, target: surface.mesh}
+    params: {scalars: []}
+
   sref_curvature:                    # transfer surf_H from cMCF_mesh_S onto S_ref
     run: transfer_mesh_measurements
     inputs: {source: cmcf_reference.mesh, target: sref.mesh}
@@ -143,7 +153,7 @@ stages:
     run: get_colors
     inputs: {mesh: sref_curvature.mesh}
     params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${working_voxel_size}"}
-    publish: {mesh: Step1_cMCF_reference/unwrap_cMCF_Sref_mesh.obj}
+    publish: {mesh: [Step1_cMCF_reference/unwrap_cMCF_Sref_mesh.obj, Step1_cMCF_reference/unwrap_cMCF_Sref_mesh.ply]}
 
   sref_stats:
     run: savemat
@@ -154,23 +164,32 @@ stages:
   # ---- 2. Conformal spherical parameterization ------------------------------------------
   conformal:
     run: iterative_tutte_spherical_map
-    inputs: {mesh: sref_colors.mesh}
+    inputs: {mesh: sref_curvature.mesh}
     params: {deltaL: 5.0e-3, min_iter: 5, max_iter: 25, mollify_factor: 1.0e-5, scale: 1.0}
-    publish: {mesh: "Step2_conformal_sphere/conformal_sphere_param_Sref_${basefname}.obj"}
+
+  conformal_colors:                  # conformal_sphere_mesh = cMCF_Sref_remesh.copy(): S_ref's colours
+    run: set_vertex_colors
+    inputs: {mesh: conformal.mesh, colors: sref_colors.colors}
+    publish: {mesh: ["Step2_conformal_sphere/conformal_sphere_param_Sref_${basefname}.obj", "Step2_conformal_sphere/conformal_sphere_param_Sref_${basefname}.ply"]}
 
   # ---- 3. Equiareal spherical parameterization ------------------------------------------
   equiareal:
     run: area_distortion_flow_relax_sphere
-    inputs: {mesh: conformal.mesh, mesh_orig: sref_colors.mesh}
+    inputs: {mesh: conformal.mesh, mesh_orig: sref_curvature.mesh}
     params: {max_iter: 500, delta: 0.1, stepsize: 1, debugviz: false}
     publish:
-      mesh: "Step3_equiareal_sphere/equiareal_sphere_param_Sref_${basefname}.obj"
-      plot: "Step3_equiareal_sphere/area-distortion_relax_iterations_${basefname}.svg"
+      plot: ["Step3_equiareal_sphere/area-distortion_relax_iterations_${basefname}.png",   # the seed's file is a .png
+             "Step3_equiareal_sphere/area-distortion_relax_iterations_${basefname}.svg"]   # and the same plot as vectors
+
+  equiareal_colors:                  # the equiareal sphere, with S_ref's colours
+    run: set_vertex_colors
+    inputs: {mesh: equiareal.mesh, colors: sref_colors.colors}
+    publish: {mesh: ["Step3_equiareal_sphere/equiareal_sphere_param_Sref_${basefname}.obj", "Step3_equiareal_sphere/equiareal_sphere_param_Sref_${basefname}.ply"]}
 
   # ---- 4. UV map ----------------------------------------------------------------------------
   sref_H:                            # H_Sref = compute_mean_curvature(S_ref, radius=5)
     run: compute_mean_curvature
-    inputs: {mesh: sref_colors.mesh}
+    inputs: {mesh: sref_curvature.mesh}
     params: {radius: 5, scalar: H_mean}
 
   weights:                           # 0.5·[H_Sref > c] + 0.5·[H_S > c], c = curvature_cutoff_voxels
@@ -189,7 +208,7 @@ stages:
     params: {additional_rotation_angle_degrees: 0}
 
   uv:                                # uv map, and the curvature colours of S_ref mapped onto it
-    run: uv_map_sphere_surface_parameterization
+    run: uv_map_sphere_surface_parameterization      # (reruns on a colour change: uv_map stays the same bytes)
     inputs: {sphere_mesh: rotated.mesh, surface_mesh: sref_colors.mesh}
     params: {uv_grid_size: 256, optimize_aspect_ratio: true, aspect_ratio_method: length_ratio,
              length_ratio_avg_fn: nanmedian, h_opt: null, surface_measurements_scalars: [rgb],
@@ -247,19 +266,24 @@ stages:
     run: get_colors
     inputs: {mesh: topo_H.mesh}
     params: {scalar: H, colormap: Spectral_r, vmin: -1, vmax: 1, scale: "${working_voxel_size}"}
-    publish: {mesh: "Step6_topography_mesh/curvature_topographic_mesh_${basefname}.obj"}
+    publish: {mesh: ["Step6_topography_mesh/curvature_topographic_mesh_${basefname}.obj",
+                     "Step6_topography_mesh/curvature_topographic_mesh_${basefname}.ply"]}
 
   # ---- 7. Topographic cMCF to flatten (the tutorial's Step 7) ------------------------------
   topo_flat:
     run: conformalized_mean_curvature_flow_topography
-    inputs: {mesh: topo_colors.mesh}
+    inputs: {mesh: topo_H.mesh}
     params: {max_iter: 10, delta: 1.0e+4, conformalize: true, robust_L: true, mollify_factor: 1.0e-5}
     publish:
       iterations: "Step7_topographic_cMCF/Topo_cMCF_iterations_${basefname}.mat"
       measures: "Step7_topographic_cMCF/Topo_cMCF_convergence_measures_${basefname}.mat"
-      mesh: "Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_${basefname}.obj"
+
+  topo_flat_colors:                  # the flattened mesh, with the topographic mesh's colours
+    run: set_vertex_colors
+    inputs: {mesh: topo_flat.mesh, colors: topo_colors.colors}
+    publish: {mesh: ["Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_${basefname}.obj", "Step7_topographic_cMCF/topo_cMCF_flow/curvature_final_${basefname}.ply"]}
 
   topo_flat_image:                   # the flattened mesh's colours on the (u, v) grid
     run: sample_flattened_topography
-    inputs: {mesh: topo_flat.mesh, space: topography.space}
+    inputs: {mesh: topo_flat_colors.mesh, space: topography.space}
     publish: {image: [Step7_topographic_cMCF/remapped_curvature_color.tif, Step7_topographic_cMCF/remapped_curvature_color.png]}
