@@ -15,6 +15,28 @@ static double nice_step(double span, int target) {
     return (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10) * p;
 }
 
+/* A sample is drawn when it is finite and at most 1e300 in magnitude (so that spans and
+ * pads stay finite); others (NaN, ±inf, overflowing values) are gaps in the curve. */
+static int drawable(double v) { return fabs(v) <= 1e300; }
+
+/* The data range [lo, hi] padded as matplotlib's margins do (5% of the span); a range
+ * that is empty, a single value or narrower than 1e-9 of its magnitude (a constant curve
+ * with round-off) is widened about its centre as matplotlib's nonsingular() does, so
+ * that the tick step is always a positive finite number far above the values' ulp. */
+static int narrow(double lo, double hi) { return !(hi - lo > 1e-9 * fmax(fabs(lo), fabs(hi)) && hi - lo > 1e-290); }
+
+static void padded_range(double *lo, double *hi) {
+    if (!(*lo <= *hi)) { *lo = 0, *hi = 1; }
+    double mag = fmax(fabs(*lo), fabs(*hi));
+    if (!narrow(*lo, *hi)) {
+        double pad = 0.05 * (*hi - *lo);
+        *lo -= pad, *hi += pad;
+        return;
+    }
+    double c = 0.5 * (*lo + *hi), half = mag > 1e-290 ? 0.5 * mag : 0.5;
+    *lo = c - half, *hi = c + half;
+}
+
 static void text_at(cairo_t *cr, double x, double y, const char *s, double ax, double ay) {
     cairo_text_extents_t e;
     cairo_text_extents(cr, s, &e);
@@ -27,11 +49,12 @@ static void draw(cairo_t *cr, const geo_curve_plot *p) {
     double pw = W - L - R, ph = H - T - B;
     double ymin = INFINITY, ymax = -INFINITY;
     for (int k = 0; k < p->n; k++)
-        if (!isnan(p->y[k])) ymin = fmin(ymin, p->y[k]), ymax = fmax(ymax, p->y[k]);
+        if (drawable(p->y[k]) && drawable(p->x[k])) ymin = fmin(ymin, p->y[k]), ymax = fmax(ymax, p->y[k]);
     if (!(ymin <= ymax)) ymin = 0, ymax = 1;
-    double dmin = ymin, dmax = ymax, pad = ymax > ymin ? 0.05 * (ymax - ymin) : 0.5 * (fabs(ymin) + 1e-300);
-    ymin -= pad, ymax += pad;
-    double xmin = p->xmin, xmax = p->xmax > p->xmin ? p->xmax : p->xmin + 1;
+    double dmin = ymin, dmax = ymax;
+    padded_range(&ymin, &ymax);
+    double xmin = drawable(p->xmin) ? p->xmin : 0, xmax = drawable(p->xmax) && p->xmax > xmin ? p->xmax : xmin + 1;
+    if (narrow(xmin, xmax)) padded_range(&xmin, &xmax);
 #define PX(v) (L + ((v) - xmin) / (xmax - xmin) * pw)
 #define PY(v) (T + ph - ((v) - ymin) / (ymax - ymin) * ph)
     cairo_set_source_rgb(cr, 1, 1, 1);
@@ -43,13 +66,17 @@ static void draw(cairo_t *cr, const geo_curve_plot *p) {
     cairo_set_font_size(cr, 0.033 * W);
     char buf[64];
     double sx = nice_step(xmax - xmin, 5), sy = nice_step(ymax - ymin, 5);
-    for (double v = ceil(xmin / sx) * sx; v <= xmax + 1e-9 * sx; v += sx) {
+    /* at most kMaxTicks: the range and step are sane (padded_range), this only bounds it */
+    enum { kMaxTicks = 64 };
+    int nt = 0;
+    for (double v = ceil(xmin / sx) * sx; v <= xmax + 1e-9 * sx && nt < kMaxTicks; v += sx, nt++) {
         cairo_move_to(cr, PX(v), T + ph), cairo_line_to(cr, PX(v), T + ph + 4);
         cairo_stroke(cr);
         snprintf(buf, sizeof buf, "%g", fabs(v) < 1e-12 * sx ? 0.0 : v);
         text_at(cr, PX(v), T + ph + 7, buf, 0.5, 0.0);
     }
-    for (double v = ceil(ymin / sy) * sy; v <= ymax + 1e-9 * sy; v += sy) {
+    nt = 0;
+    for (double v = ceil(ymin / sy) * sy; v <= ymax + 1e-9 * sy && nt < kMaxTicks; v += sy, nt++) {
         cairo_move_to(cr, L, PY(v)), cairo_line_to(cr, L - 4, PY(v));
         cairo_move_to(cr, L + pw, PY(v)), cairo_line_to(cr, L + pw - 4, PY(v));
         cairo_stroke(cr);
@@ -73,7 +100,7 @@ static void draw(cairo_t *cr, const geo_curve_plot *p) {
     cairo_set_line_width(cr, 1.2);
     int pen = 0;
     for (int k = 0; k < p->n; k++) {
-        if (isnan(p->y[k])) {
+        if (!drawable(p->y[k]) || !drawable(p->x[k])) {
             pen = 0;
             continue;
         }
@@ -83,7 +110,7 @@ static void draw(cairo_t *cr, const geo_curve_plot *p) {
     }
     cairo_stroke(cr);
     for (int k = 0; k < p->n; k++)
-        if (!isnan(p->y[k])) {
+        if (drawable(p->y[k]) && drawable(p->x[k])) {
             cairo_arc(cr, PX(p->x[k]), PY(p->y[k]), 1.8, 0, 2 * M_PI);
             cairo_fill(cr);
         }
@@ -92,6 +119,7 @@ static void draw(cairo_t *cr, const geo_curve_plot *p) {
     cairo_set_dash(cr, dash, 2, 0);
     cairo_set_line_width(cr, 3);
     for (int k = 0; k < p->n_marks; k++) {
+        if (!drawable(p->marks[k])) continue;
         cairo_move_to(cr, PX(p->marks[k]), PY(dmin));
         cairo_line_to(cr, PX(p->marks[k]), PY(dmax));
         cairo_stroke(cr);

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "tests/test.h"
@@ -40,7 +41,43 @@ static void svg_is_deterministic_and_png_round_trips(void) {
     free(dir);
 }
 
+/* Degenerate curves (issue 16: a tetrahedron's cMCF curve is constant up to round-off, and the
+ * tick loop never advanced): each gives a plot, at once, with a bounded number of ticks. */
+static void degenerate_ranges_give_a_plot(void) {
+    enum { N = 12 };
+    double x[N], flat[N], zero[N], inf[N], nan_[N], huge[N], tiny[N];
+    for (int k = 0; k < N; k++) {
+        x[k] = k;
+        flat[k] = 1.0 + (k % 3) * 2.220446049250313e-16; /* 1 and its next doubles */
+        zero[k] = 0, inf[k] = k == 4 ? INFINITY : k == 7 ? -INFINITY : 2.0 + k;
+        nan_[k] = NAN, huge[k] = k % 2 ? 1e300 : -1e300, tiny[k] = 4.9e-324 * (k % 2);
+    }
+    const double *ys[] = {flat, zero, inf, nan_, huge, tiny};
+    const double xlim[][2] = {{0, N}, {5, 5}, {1e20, 1e20 + 1}, {0, INFINITY}, {NAN, NAN}};
+    char *dir = uf_test_tmpdir(), path[4096], png[4096];
+    snprintf(path, sizeof path, "%s/d.svg", dir), snprintf(png, sizeof png, "%s/d.png", dir);
+    double mark = 3;
+    for (size_t i = 0; i < sizeof ys / sizeof ys[0]; i++)
+        for (size_t j = 0; j < sizeof xlim / sizeof xlim[0]; j++) {
+            geo_curve_plot p = {x, ys[i], N, &mark, 1, xlim[j][0], xlim[j][1], "x", "y", 360, 360};
+            uf_error err;
+            uf_error_clear(&err);
+            CHECK_OK(geo_curve_plot_svg(path, &p, &err), &err);
+            CHECK_OK(geo_curve_plot_png(png, &p, 1.0, &err), &err);
+            size_t n;
+            char *s = uf_test_read_file(path, &n);
+            int ticks = 0; /* text glyph runs: at most two axes of 64 ticks plus two labels */
+            for (const char *q = s; q && (q = strstr(q, "<g style=\"fill:rgb(0%,0%,0%)")); q++) ticks++;
+            CHECK(s && n > 500 && ticks <= 130);
+            if (ticks > 130) fprintf(stderr, "curve %zu, x limits %zu: %d text runs\n", i, j, ticks);
+            free(s);
+        }
+    remove(path), remove(png), rmdir(dir);
+    free(dir);
+}
+
 int main(void) {
     UF_RUN(svg_is_deterministic_and_png_round_trips);
+    UF_RUN(degenerate_ranges_give_a_plot);
     return uf_test_done();
 }
