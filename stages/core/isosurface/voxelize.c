@@ -112,6 +112,27 @@ static int check_opts(int nv, int nf, const geo_voxelize_opts *o, uf_error *err)
     return 0;
 }
 
+/* The grid is one voxel per unit of the mesh's coordinates, so a coordinate past ±kMaxCoord
+ * (or a non-finite one) can never fit: refused before anything is sized from it (1e300 made
+ * the longest edge infinite and the subdivision count undefined, a crash). */
+enum { kMaxCoord = 1000000000 };
+static int check_coordinates(const double *V, int nv, uf_error *err) {
+    for (int d = 0; d < 3; d++) {
+        double worst = 0;
+        int at = -1;
+        for (int i = 0; i < nv; i++) {
+            double a = fabs(V[3 * (size_t)i + d]);
+            if (!(a <= worst)) worst = a, at = i; /* NaN too */
+        }
+        if (at >= 0 && !(worst <= kMaxCoord))
+            return UF_ERR(err, UF_EINVAL, NULL,
+                          "the mesh has coordinates up to %g on axis %d (vertex %d): the grid is one voxel "
+                          "per unit and at most %d voxels a side; give the mesh in voxel units",
+                          V[3 * (size_t)at + d], d, at, kMaxCoord);
+    }
+    return 0;
+}
+
 /* Subdivision rounds: k = min(rint(log2(ℓ/dilate/2)), cap) when factor ≥ pitch/2, else 0. */
 static int subdivision_rounds(double lmax, const geo_voxelize_opts *o) {
     double factor = lmax / o->dilate_ksize / 2;
@@ -209,6 +230,7 @@ int geo_voxelize_mesh(const double *V, int nv, const int32_t *F, int nf, const g
                       uint8_t **out, size_t dims[3], geo_voxelize_info *info, uf_error *err) {
     *out = NULL;
     int rc = check_opts(nv, nf, o, err);
+    if (!rc) rc = check_coordinates(V, nv, err);
     if (rc) return rc;
     double lmax = max_edge_length(V, F, nf);
     int k = subdivision_rounds(lmax, o);

@@ -12,7 +12,8 @@
  *
  * Unlike the reference, a mesh that would be clipped by the grid (coordinates below −0.5,
  * or beyond a given vol_shape) and a shell that does not close (the solid holds less than
- * half the mesh's enclosed volume) are errors that say what to change (docs/COMPATIBILITY.md).
+ * half the mesh's enclosed volume) are errors that say what to change (docs/COMPATIBILITY.md),
+ * as is a coordinate that is not finite or past ±1e9 (no grid of one voxel per unit fits it).
  */
 #ifndef UF_STAGES_CORE_ISOSURFACE_VOXELIZE_H
 #define UF_STAGES_CORE_ISOSURFACE_VOXELIZE_H
