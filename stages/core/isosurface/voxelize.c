@@ -172,8 +172,10 @@ static int grid_shape(const raster *r, const geo_voxelize_opts *o, size_t shape[
 
 /* Dilate by ball(dilate_ksize), fill holes, erode by ball(erode_ksize) (skimage: erosion
  * reads 1 outside the array), on the padded grid: *a is the input and, on return, the
- * result; *b is scratch (the two may be swapped). */
-static int close_shell(uint8_t **a, uint8_t **b, const size_t padded[3], const geo_voxelize_opts *o, uf_error *err) {
+ * result; *b is scratch (the two may be swapped).  *n_filled = the solid's voxels before
+ * the erosion (to tell which step lost it). */
+static int close_shell(uint8_t **a, uint8_t **b, const size_t padded[3], const geo_voxelize_opts *o,
+                       size_t *n_filled, uf_error *err) {
     int rmax = o->dilate_ksize > o->erode_ksize ? o->dilate_ksize : o->erode_ksize, rc = 0;
     size_t bn = 2 * (size_t)rmax + 1;
     uint8_t *ball = malloc(bn * bn * bn);
@@ -184,6 +186,8 @@ static int close_shell(uint8_t **a, uint8_t **b, const size_t padded[3], const g
         (rc = geo_binary_dilation(*a, padded, ball, sd, 1, 0, *b, err)) ||
         (rc = geo_binary_fill_holes(*b, padded, 6, *a, err)))
         goto done;
+    *n_filled = 0;
+    for (size_t i = 0, n = padded[0] * padded[1] * padded[2]; i < n; i++) *n_filled += (*a)[i];
     if (o->erode_ksize >= 0) {
         sd[0] = sd[1] = sd[2] = 2 * (size_t)o->erode_ksize + 1;
         if ((rc = geo_ball(o->erode_ksize, ball, err)) ||
@@ -212,11 +216,17 @@ static size_t crop(const uint8_t *a, const size_t padded[3], const size_t shape[
 
 /* Did the shell close?  *mvol = the enclosed volume of a watertight mesh (0 otherwise); an
  * error when the solid holds less than half of it. */
-static int check_closed(const double *V, const int32_t *F, int nf, size_t n_fg, double lmax,
+static int check_closed(const double *V, const int32_t *F, int nf, size_t n_fg, size_t n_filled, double lmax,
                         const geo_voxelize_opts *o, double *mvol, uf_error *err) {
     geo_edge_stats es;
     *mvol = 0;
     if (geo_edge_stats_compute(F, nf, &es, err) == 0 && es.watertight) *mvol = fabs(geo_signed_volume(V, F, nf));
+    if (*mvol > 27 && (double)n_fg < 0.5 * *mvol && (double)n_filled >= 0.5 * *mvol && o->erode_ksize > 0)
+        return UF_ERR(err, UF_EINVAL, NULL,
+                      "erode_ksize %d erodes the solid away: %zu voxels were solid before the erosion and %zu "
+                      "after it, of the %.0f the mesh encloses; lower erode_ksize (it should be well under half "
+                      "the shape's thickness), or set it to null for no erosion",
+                      o->erode_ksize, n_filled, n_fg, *mvol);
     if (*mvol > 27 && (double)n_fg < 0.5 * *mvol)
         return UF_ERR(err, UF_EINVAL, NULL,
                       "the voxelized shell did not close: %zu voxels are solid but the mesh encloses %.0f; "
@@ -253,10 +263,11 @@ int geo_voxelize_mesh(const double *V, int nv, const int32_t *F, int nf, const g
     r.count = 0;
     pass(&r, V, F, nf, k);
 
-    if ((rc = close_shell(&a, &b, r.padded, o, err))) goto done;
+    size_t n_filled = 0;
+    if ((rc = close_shell(&a, &b, r.padded, o, &n_filled, err))) goto done;
     size_t n_fg = crop(a, r.padded, shape, (size_t)o->tol_pad, b);
     double mvol;
-    if ((rc = check_closed(V, F, nf, n_fg, lmax, o, &mvol, err))) goto done;
+    if ((rc = check_closed(V, F, nf, n_fg, n_filled, lmax, o, &mvol, err))) goto done;
     if (info) {
         info->upsample_iters = k;
         info->max_edge_length = lmax;
