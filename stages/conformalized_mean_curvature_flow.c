@@ -113,7 +113,8 @@ int conformalized_mean_curvature_flow_run(uf_stage_ctx *sc, uf_error *err) {
             uf_warn(sc, "%d step(s) were not positive definite for CHOLMOD and were solved by UMFPACK LU; "
                     "check the mesh for degenerate faces or set 'robust_L: true'", r.lu_steps);
         if (r.stopped_on_nan)
-            uf_warn(sc, "the flow gave NaN at step %d and stopped there (as the reference does)", r.n_iter + 1);
+            uf_warn(sc, "the flow gave non-finite positions at step %d and stopped there (as the reference does "
+                    "on NaN); the steps before it are the result (a smaller 'delta' may go further)", r.n_iter + 1);
     }
     geo_record_free(it);
     geo_record_free(ms);

@@ -92,6 +92,9 @@ int conformalized_mean_curvature_flow_topography_run(uf_stage_ctx *sc, uf_error 
         uf_metric_number(sc, "flat_level", s);
         uf_metric_number(sc, "flat_d_std", sqrt(fmax(0, s2 / (double)nv - s * s)));
         if (r.n_iter) uf_metric_number(sc, "seconds_per_iteration", r.t_steps / r.n_iter);
+        if (r.stopped_on_nan)
+            uf_warn(sc, "the flow gave non-finite positions at step %d and stopped there; the last finite step "
+                    "is the result (a smaller 'delta' may go further)", r.n_iter + 1);
     }
     geo_topo_cmcf_result_free(&r);
     geo_mesh_free(&m);

@@ -74,6 +74,14 @@ static int record(uf_stage_ctx *sc, const geo_adf_result *r, uf_error *err) {
 
 int uf_distortion_flow_outputs(uf_stage_ctx *sc, const geo_mesh *start, const geo_adf_result *r,
                                const geo_adf_opts *o, uf_error *err) {
+    /* broken at the first update: the "result" would be the input sphere, unchanged (issue 16) */
+    if ((r->stop == GEO_ADF_STOP_NONFINITE || r->stop == GEO_ADF_STOP_SOLVE) && r->n_curve <= 1)
+        return UF_ERR(err, UF_ENUMERIC, NULL,
+                      "the flow broke down at its first update (%s), so it would return the input sphere "
+                      "unchanged: 'stepsize' (%g) is too large or 'delta' (%g) too small; try a smaller "
+                      "'stepsize' or a larger 'delta'",
+                      r->stop == GEO_ADF_STOP_SOLVE ? "a singular system" : "non-finite distortion or positions",
+                      o->stepsize, o->delta);
     geo_mesh m;
     geo_mesh_init(&m);
     int rc = geo_mesh_copy(&m, start, err);

@@ -15,6 +15,7 @@
 
 #include "stages/core/base/clock.h"
 #include "stages/core/base/face_measures.h"
+#include "stages/core/base/finite.h"
 #include "stages/core/curvature/curvature_measures.h"
 #include "stages/core/sparse/robust_laplacian.h"
 
@@ -296,6 +297,16 @@ static int flow_loop(work *w, const int32_t *F, int nf, const geo_cmcf_opts *o, 
         int j = k - 1;
         double c[3], sq;
         normalise_step(w, F, nf, j, out, c, &sq);
+        if (geo_first_nonfinite(w->U, n3) < n3) { /* the reference stores this step (area 0: NaN) */
+            if (k == 1) {
+                rc = UF_ERR(err, UF_ENUMERIC, NULL, "the first flow step collapsed the mesh (area %g, the "
+                            "normalised positions are not finite): 'delta' (%g) is too large; try a smaller one",
+                            out->canonical_area_all[j], o->delta);
+                break;
+            }
+            out->stopped_on_nan = 1;
+            break;
+        }
         if ((rc = launch_measures(w, F, nf, o, j, out, err))) break;
         for (int d = 0; d < 3; d++) c_acc[d] += c[d];
         s_acc *= sq;

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "stages/core/base/face_measures.h"
+#include "stages/core/base/finite.h"
 #include "stages/core/curvature/curvature_measures.h"
 #include "stages/core/curvature/principal_curvature.h"
 #include "stages/core/sparse/laplacian.h"
@@ -318,9 +319,7 @@ int geo_topo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_t
         if (!rc) rc = step(&f, U, o->delta, W, err);
         if (rc == UF_ENUMERIC) uf_error_context(err, "in step %d of the topographic flow", k + 1);
         if (rc) break;
-        int nan = 0;
-        for (int v = 0; v < nv; v++) nan |= isnan(W[3 * (size_t)v]);
-        if (nan) {
+        if (geo_first_nonfinite(W, n3) < n3) { /* the reference: NaN in the first column only */
             out->stopped_on_nan = 1;
             break;
         }
@@ -340,7 +339,8 @@ int geo_topo_cmcf(const double *V, int nv, const int32_t *F, int nf, const geo_t
         if (o->progress) o->progress(o->user, (double)(k + 1) / o->max_iter);
     }
     if (!rc && k == 0 && o->max_iter > 0 && out->stopped_on_nan)
-        rc = UF_ERR(err, UF_ENUMERIC, NULL, "the first step of the topographic flow gave NaN");
+        rc = UF_ERR(err, UF_ENUMERIC, NULL, "the first step of the topographic flow gave non-finite positions: "
+                    "'delta' (%g) is too large for this mesh; try a smaller one", o->delta);
     out->t_steps = geo_wall_seconds() - t0;
     if (!rc) {
         out->nv = nv, out->n_iter = k, out->n_loop = f.nb;
