@@ -27,9 +27,11 @@ void uf_test_run_(const char *name, void (*fn)(void)) {
 
 void uf_test_skip(const char *why) { fprintf(stderr, "skip: %s\n", why); }
 
+/* A failed check outside any UF_RUN (a test whose main checks directly) fails the test too. */
 int uf_test_done(void) {
     printf("%d passed, %d failed\n", g_tests_passed, g_tests_failed);
-    return g_tests_failed ? 1 : 0;
+    if (g_checks_failed && !g_tests_failed) printf("%d check(s) failed outside a test\n", g_checks_failed);
+    return g_tests_failed || g_checks_failed ? 1 : 0;
 }
 
 const char *uf_test_source_dir(void) {

@@ -15,6 +15,7 @@
 #endif
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "stages/core/topography/field.h"
 #include "stages/core/topography/mesh_flow.h"
@@ -342,6 +343,15 @@ static int run(build *b, uf_error *err) {
     if (rc) return rc;
     r->N_in = n_in, r->N_out = n_out, r->D = n_in + n_out + 1, r->M = M, r->N = N;
     const size_t slice = 3 * (size_t)M * N;
+    /* the space and a stack of the longer direction are held at once: refuse what cannot fit
+     * before allocating (alpha_step 1e-9 or n_dists 1e6 asked for terabytes) */
+    long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGE_SIZE);
+    double need = 2.0 * sizeof *r->T * (double)slice * r->D, have = (double)pages * (double)psize;
+    if (pages > 0 && psize > 0 && need > have)
+        return UF_ERR(err, UF_ENOMEM, NULL,
+                      "a topography space of %d x %d x %d (N_in %d + N_out %d + 1 steps) needs about %.3g GB, more "
+                      "than this machine's %.3g GB: lower inner_n_dists or outer_n_dists / outer_pad_dist, or raise "
+                      "alpha_step (now %g)", r->D, M, N, n_in, n_out, need / 1e9, have / 1e9, r->alpha_step);
     r->T = malloc(sizeof *r->T * slice * (size_t)r->D);
     if (!r->T) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %dx%dx%d topography space", r->D, M, N);
     if (b->outer_ac && !o->fix_outer_active_contours) b->harmonic = 0, b->inner_ac = 1; /* the reference's tuples */
