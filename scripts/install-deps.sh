@@ -2,7 +2,7 @@
 # scripts/install-deps.sh: installs the Debian 12 packages unwrapflow needs, only those missing.
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config clang git
-      libyaml-dev libcjson-dev libssl-dev libsuitesparse-dev libcgal-dev libtiff-dev libmatio-dev
+      libyaml-dev libcjson-dev libssl-dev libsuitesparse-dev libcgal-dev libtiff-dev libmatio-dev zlib1g-dev
       libcairo2-dev libpng-dev libzip-dev
       python3-numpy python3-scipy python3-skimage
       python3-rdflib python3-pyld chromium)  # the crate's JSON-LD check and the report's browser test

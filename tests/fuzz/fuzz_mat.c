@@ -6,11 +6,9 @@
  * (the publish path a record takes), which reads every value.  Crashes, leaks, hangs are the
  * findings.
  *
- * Every input is given a v5 header's version and endian marks (bytes 124-127): without them
- * matio falls back to its v4 reader, which allocates and clears what a header field says and
- * so times out or runs out of memory within seconds (tests/fuzz/findings/mat: the fix belongs
- * in stages/core/io/mat_io.c, refusing a file without a v5 header before Mat_Open); until
- * then the smoke fuzzes the v5 reader, what the stages' records go through. */
+ * The input is taken as it is: the reader checks the header and every element's sizes
+ * before matio sees the file (stages/core/io/mat_check.h).  The files matio itself choked on
+ * (its v4 fallback, an 8 GiB Mat_GetDir, a v5 timeout) are seeds in tests/fuzz/corpus/mat. */
 #include <string.h>
 
 #include "stages/core/io/mat_io.h"
@@ -20,11 +18,7 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-    static uint8_t buf[1 << 16];
-    if (size < 128 || size > sizeof buf) return 0;
-    memcpy(buf, data, size);
-    memcpy(buf + 124, "\x00\x01IM", 4); /* version 0x0100, little-endian */
-    const char *path = uf_fuzz_file(buf, size, "fuzz.mat");
+    const char *path = uf_fuzz_file(data, size, "fuzz.mat");
     if (!path) return 0;
     uf_error err;
     uf_error_clear(&err);

@@ -20,6 +20,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "stages/core/io/mat_check.h"
+
 #define MAT_HEADER_TEXT "MATLAB 5.0 MAT-file, written by unwrapflow"
 
 typedef struct class_map {
@@ -261,6 +263,7 @@ geo_record *geo_record_read_mat(const char *path, uf_error *err) {
         UF_ERR(err, UF_EIO, NULL, "cannot open '%s': %s", path, strerror(errno));
         return NULL;
     }
+    if (geo_mat_check(path, err)) return NULL; /* matio trusts the sizes a file declares */
     mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
     if (!mat) {
         UF_ERR(err, UF_EINVAL, NULL, "'%s' is not a MAT file matio can read", path);

@@ -8,7 +8,8 @@
 
 #include "stages/core/io/record.h"
 
-/* Reads every variable of a MAT file (v5, or whatever matio reads) into a new record
+/* Reads every variable of a MAT file (v5, its structure checked first by geo_mat_check, or
+ * v7.3/HDF5; not v4) into a new record
  * (caller frees with geo_record_free): numeric classes, logical, char (returned as UTF-8)
  * and 1×1 structs; complex, sparse, cell and struct-array variables are UF_EINVAL naming
  * the variable; an unreadable file UF_EIO.  NULL on failure. */

@@ -2,8 +2,10 @@
  * what we write, our reading what scipy wrote (the oracle files), and the .json form. */
 #include "stages/core/io/mat_io.h"
 
+#include <matio.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include "stages/core/io/record_json.h"
 #include "stages/glue/artifact.h"
@@ -273,6 +275,113 @@ static void bad_files_should_fail_with_clear_errors(void) {
     free(dir);
 }
 
+/* The files matio choked on (its v4 fallback allocating what a header field says, an 8 GiB
+ * Mat_GetDir, a v5 file it read for minutes; found by fuzz_mat) are refused before matio, at
+ * once, with the file named. */
+static void files_matio_choked_on_should_be_refused_first(void) {
+    static const char *const kFiles[] = {"matio-getdir-oom.mat", "matio-v4-fallback-oom.mat",
+                                         "matio-v4-fallback-timeout.mat", "matio-v5-timeout.mat"};
+    for (size_t i = 0; i < sizeof kFiles / sizeof kFiles[0]; i++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/tests/fuzz/corpus/mat/%s", uf_test_source_dir(), kFiles[i]);
+        uf_error err = {0};
+        geo_record *r = geo_record_read_mat(path, &err);
+        CHECK(r == NULL);
+        CHECK_INT(err.code, UF_EINVAL);
+        CHECK(strstr(err.msg, kFiles[i]) != NULL);
+        geo_record_free(r);
+    }
+}
+
+/* One double scalar x = 2.5 as a v5 file in the given byte order (big: 'MI'), by hand. */
+static void write_scalar_file(const char *path, int big) {
+    uint8_t b[128 + 64];
+    memset(b, ' ', 116);
+    memcpy(b, "MATLAB 5.0 MAT-file", 19);
+    memset(b + 116, 0, 12);
+    uint32_t words[] = {14, 56, 6, 8, 6, 0, 5, 8, 1, 1, (1u << 16) | 1};
+    uint8_t *q = b + 128;
+    for (size_t k = 0; k < sizeof words / sizeof words[0]; k++, q += 4) {
+        uint32_t w = big ? __builtin_bswap32(words[k]) : words[k];
+        memcpy(q, &w, 4);
+    }
+    memcpy(q, "x\0\0\0", 4), q += 4;
+    uint32_t t[2] = {9, 8};
+    for (int k = 0; k < 2; k++, q += 4) {
+        uint32_t w = big ? __builtin_bswap32(t[k]) : t[k];
+        memcpy(q, &w, 4);
+    }
+    double x = 2.5;
+    uint64_t u;
+    memcpy(&u, &x, 8);
+    if (big) u = __builtin_bswap64(u);
+    memcpy(q, &u, 8);
+    uint16_t ver = big ? 0x0001 : 0x0100;
+    memcpy(b + 124, &ver, 2);
+    memcpy(b + 126, big ? "MI" : "IM", 2);
+    FILE *f = fopen(path, "wb");
+    fwrite(b, 1, sizeof b, f);
+    fclose(f);
+}
+
+/* The check accepts what matio reads: both byte orders, compressed variables (matio writes
+ * them as MATLAB's default -v7 does), and every truncation of a valid file is an error or a
+ * record of the variables that remain, never a crash. */
+static void valid_files_should_pass_the_check_and_truncations_fail_cleanly(void) {
+    char *dir = uf_test_tmpdir(), *p = path_in(dir, "s.mat"), *z = path_in(dir, "z.mat"), *t = path_in(dir, "t.mat");
+    for (int big = 0; big <= 1; big++) {
+        write_scalar_file(p, big);
+        uf_error err = {0};
+        geo_record *r = geo_record_read_mat(p, &err);
+        CHECK_OK(r ? 0 : err.code, &err);
+        const geo_field *x = r ? geo_record_get(r, "x") : NULL;
+        CHECK(x && x->cls == GEO_CLASS_DOUBLE && ((const double *)x->data)[0] == 2.5);
+        geo_record_free(r);
+    }
+    mat_t *mat = Mat_CreateVer(z, "MATLAB 5.0 MAT-file", MAT_FT_MAT5);
+    double a[6] = {1, 2, 3, 4, 5, 6};
+    size_t d[2] = {2, 3}, d1[2] = {1, 1};
+    matvar_t *v = Mat_VarCreate("a", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, d, a, 0);
+    const char *fields[] = {"k", NULL};
+    matvar_t *st = Mat_VarCreateStruct2("meta", 2, d1, fields);
+    double k = 7;
+    Mat_VarSetStructFieldByName(st, "k", 0, Mat_VarCreate("k", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, d1, &k, 0));
+    CHECK_INT(Mat_VarWrite(mat, v, MAT_COMPRESSION_ZLIB), 0);
+    CHECK_INT(Mat_VarWrite(mat, st, MAT_COMPRESSION_ZLIB), 0);
+    Mat_VarFree(v), Mat_VarFree(st), Mat_Close(mat);
+    uf_error err = {0};
+    geo_record *r = geo_record_read_mat(z, &err);
+    CHECK_OK(r ? 0 : err.code, &err);
+    const geo_field *fa = r ? geo_record_get(r, "a") : NULL, *fm = r ? geo_record_get(r, "meta") : NULL;
+    CHECK(fa && fa->dims[0] == 2 && fa->dims[1] == 3 && !memcmp(fa->data, a, sizeof a));
+    const geo_field *fk = fm && fm->cls == GEO_CLASS_STRUCT ? geo_record_get(fm->sub, "k") : NULL;
+    CHECK(fk && ((const double *)fk->data)[0] == 7);
+    geo_record_free(r);
+    /* every truncation of the compressed file and of a file of every class we write */
+    geo_record *sample = sample_record();
+    CHECK_OK(geo_record_write_mat(p, sample, &err), &err);
+    geo_record_free(sample);
+    const char *srcs[] = {z, p};
+    for (int s = 0; s < 2; s++) {
+        size_t n = 0;
+        char *bytes = uf_test_read_file(srcs[s], &n);
+        int crashed = 0;
+        for (size_t len = 0; bytes && len < n; len += len < 256 ? 1 : 7) {
+            FILE *f = fopen(t, "wb");
+            fwrite(bytes, 1, len, f);
+            fclose(f);
+            uf_error_clear(&err);
+            geo_record *q = geo_record_read_mat(t, &err);
+            crashed += !q && !(err.code < 0 && err.msg[0]);
+            geo_record_free(q);
+        }
+        CHECK_INT(crashed, 0);
+        free(bytes);
+    }
+    remove(p), remove(z), remove(t);
+    free(p), free(z), free(t), rmdir(dir), free(dir);
+}
+
 static const char kJsonCheck[] =
     "import sys, json, math\n"
     "d = json.load(open(sys.argv[1]))\n"
@@ -354,6 +463,8 @@ int main(void) {
     UF_RUN(oracle_files_written_by_scipy_should_read_with_their_shapes);
     UF_RUN(every_oracle_file_should_read);
     UF_RUN(bad_files_should_fail_with_clear_errors);
+    UF_RUN(files_matio_choked_on_should_be_refused_first);
+    UF_RUN(valid_files_should_pass_the_check_and_truncations_fail_cleanly);
     UF_RUN(json_should_squeeze_nest_row_major_and_keep_field_order);
     UF_RUN(publishing_a_record_as_json_should_match_the_direct_json);
     return uf_test_done();
