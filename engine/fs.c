@@ -27,6 +27,17 @@
 #include <linux/fs.h> /* FICLONE */
 #endif
 
+void uf_fs_hold_signals(uf_fs_held *h) {
+    sigset_t m;
+    sigemptyset(&m);
+    sigaddset(&m, SIGINT), sigaddset(&m, SIGTERM), sigaddset(&m, SIGHUP), sigaddset(&m, SIGPIPE);
+    h->held = sigprocmask(SIG_BLOCK, &m, &h->old) == 0;
+}
+
+void uf_fs_release_signals(const uf_fs_held *h) {
+    if (h->held) sigprocmask(SIG_SETMASK, &h->old, NULL);
+}
+
 int uf_fs_status_of_errno(int e) {
     if (e == ENOSPC
 #ifdef EDQUOT

@@ -10,6 +10,7 @@
 #ifndef UF_ENGINE_FS_H
 #define UF_ENGINE_FS_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <sys/types.h>
 
@@ -65,6 +66,19 @@ int uf_fs_copy_file(const char *src, const char *dst, mode_t mode, uf_error *err
  * dst, so dst is either the old file or the complete copy. */
 int uf_fs_copy_file_atomic(const char *src, const char *dst, mode_t mode, int flags,
                            uf_error *err);
+
+/* The cancelling signals (SIGINT, SIGTERM, SIGHUP, SIGPIPE) held while a run writes its
+ * results folder: one that comes meanwhile waits until every file of the batch, and the
+ * provenance that lists them, are complete and renamed into place, then takes its default
+ * action (the process ends with it).  Without this a Ctrl-C during publishing ended the
+ * process between a temporary file and its rename, and before provenance.json. */
+typedef struct uf_fs_held {
+    sigset_t old;
+    int held;
+} uf_fs_held;
+void uf_fs_hold_signals(uf_fs_held *h);
+/* Restores the mask uf_fs_hold_signals saved; a signal pending since is delivered now. */
+void uf_fs_release_signals(const uf_fs_held *h);
 
 /* Removes `path` and, when it is a folder, everything below it (symlinks are removed, never
  * followed).  A missing path is fine. */

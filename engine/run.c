@@ -274,10 +274,13 @@ static int pick_error(const run_ctx *R, int xrc, const uf_error *xe, int prc, co
  * then the provenance. */
 static int publish_and_record(run_ctx *R, const char *started, int xrc, const uf_error *xe, uf_error *err) {
     uf_error pe, ve;
+    uf_fs_held held; /* a signal from here on waits for the folder to be whole (engine/fs.h) */
+    uf_fs_hold_signals(&held);
     int prc = publish(R, &pe);
     record_run(R);
     const char *status = xrc == UF_ECANCEL ? "cancelled" : xrc || prc ? "failed" : "ok";
     int vrc = write_provenance(R, started, status, &ve);
+    uf_fs_release_signals(&held);
     return pick_error(R, xrc, xe, prc, &pe, vrc, &ve, err);
 }
 

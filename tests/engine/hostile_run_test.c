@@ -354,6 +354,83 @@ static void the_next_run_or_gc_removes_what_a_killed_run_left_in_the_cache(void)
     th_remove_dir(dir);
 }
 
+/* ---- a signal while the results folder is written ---- */
+
+/* Regular files under root whose name holds ".uf-" (a publisher's temporary), or -1. */
+static int temporaries_in(const char *root) {
+    char cmd[4400];
+    snprintf(cmd, sizeof cmd, "find '%s' -name '*.uf-*' 2>/dev/null | wc -l", root);
+    FILE *f = popen(cmd, "r");
+    int n = -1;
+    if (f && fscanf(f, "%d", &n) != 1) n = -1;
+    if (f) pclose(f);
+    return n;
+}
+
+enum { kPubStages = 100, kPubRounds = 12 };
+
+/* SIGTERM or SIGINT at moments spread over a run that only publishes (every stage a cache
+ * hit, a fresh results folder each round): whenever the run ends, every published file is
+ * whole (the same bytes as a complete run's), no temporary is left, and a folder holding
+ * any result holds the provenance that lists them, complete JSON.  Before, a signal while
+ * publishing ended the process there: temporaries left, and no provenance.json. */
+static void a_signal_while_publishing_leaves_every_file_whole_and_the_provenance(void) {
+    char *dir = uf_test_tmpdir(), wf[4200], counter[4300], ref[4300], res[4300];
+    size_t cap = 200 + (size_t)kPubStages * 200;
+    char *text = malloc(cap);
+    size_t n = (size_t)snprintf(text, cap, "name: pubsig\nstages:\n");
+    th_path(counter, sizeof counter, dir, "count");
+    for (int i = 0; i < kPubStages; i++)
+        n += (size_t)snprintf(text + n, cap - n, "  s%03d:\n    run: t_count\n    params: {counter: %s, tag: s%03d, value: %d}\n",
+                              i, counter, i, i);
+    th_path(wf, sizeof wf, dir, "wf.yaml");
+    th_write(wf, text);
+    free(text);
+    th_path(ref, sizeof ref, dir, "ref");
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "--results", ref, NULL}, NULL, NULL), 0);
+    th_path(res, sizeof res, dir, "timed");
+    double t0 = now_s();
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "--results", res, NULL}, NULL, NULL), 0);
+    double span = now_s() - t0;
+    int hit = 0; /* rounds the signal reached while the folder was being written */
+    for (int k = 0; k < kPubRounds; k++) {
+        char name[32];
+        snprintf(name, sizeof name, "r%02d", k);
+        th_path(res, sizeof res, dir, name);
+        int sig = k % 2 ? SIGINT : SIGTERM;
+        proc p;
+        spawn(&p, dir, name, (const char *[]){"run", wf, "--results", res, NULL});
+        sleep_s(span * (0.15 + 0.85 * k / (kPubRounds - 1)));
+        kill(p.pid, sig);
+        int code = finish(&p);
+        int present = 0, whole = 0;
+        for (int i = 0; i < kPubStages; i++) {
+            char a[4500], b[4500];
+            snprintf(a, sizeof a, "%s/s%03d/out.txt", res, i);
+            snprintf(b, sizeof b, "%s/s%03d/out.txt", ref, i);
+            char *ta = th_read(a), *tb = th_read(b);
+            present += ta != NULL;
+            whole += ta && tb && !strcmp(ta, tb);
+            free(ta), free(tb);
+        }
+        char prov[4500];
+        snprintf(prov, sizeof prov, "%s/provenance.json", res);
+        char *pt = th_read(prov);
+        cJSON *j = pt ? cJSON_Parse(pt) : NULL;
+        int listed = cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(j, "stages"));
+        CHECK_INT(whole, present);
+        CHECK_INT(temporaries_in(res), 0);
+        if (present) CHECK(j && listed == kPubStages);
+        if (present && code == 128 + sig) hit++;
+        fprintf(stderr, "  round %d: signal %d, exit %d, %d files, provenance %s\n", k, sig, code, present,
+                j ? "whole" : pt ? "broken" : "absent");
+        cJSON_Delete(j);
+        free(pt);
+    }
+    CHECK(hit >= 1); /* the signal did land while publishing, in some round */
+    th_remove_dir(dir);
+}
+
 /* ---- the cache verifies what it trusts ---- */
 
 static const char kRead[] =
@@ -497,6 +574,7 @@ int main(void) {
     UF_RUN(warnings_print_on_the_console_with_the_stage);
     UF_RUN(a_full_disk_says_no_space_left_and_where);
     UF_RUN(the_next_run_removes_the_temporaries_a_dead_run_left_in_the_results);
+    UF_RUN(a_signal_while_publishing_leaves_every_file_whole_and_the_provenance);
     UF_RUN(the_next_run_or_gc_removes_what_a_killed_run_left_in_the_cache);
     UF_RUN(an_input_edited_in_place_with_its_size_and_mtime_restored_is_hashed_again);
     UF_RUN(a_hand_edited_object_is_never_published_or_computed_on);
