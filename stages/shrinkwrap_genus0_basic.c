@@ -28,8 +28,10 @@ int shrinkwrap_genus0_basic_run(uf_stage_ctx *sc, uf_error *err) {
     geo_mesh_init(&in);
     int rc = uf_read_mesh_input(sc, "mesh", &in, err);
     if (rc) return rc;
+    geo_shrinkwrap_opts o; /* first: its checks and its warnings of unused parameters hold for a skip too */
     long long chi = 0;
-    rc = geo_euler_number(in.F, in.nf, in.nv, &chi, err);
+    rc = uf_shrinkwrap_params(sc, 0, &o, err);
+    if (!rc) rc = geo_euler_number(in.F, in.nf, in.nv, &chi, err);
     geo_record *rec = NULL;
     if (!rc) uf_metric_number(sc, "euler_number_in", (double)chi);
     if (!rc && chi == 2 && uf_param_bool(sc, "skip_if_genus0")) {
@@ -40,10 +42,8 @@ int shrinkwrap_genus0_basic_run(uf_stage_ctx *sc, uf_error *err) {
         geo_mesh_free(&in);
         return rc;
     }
-    geo_shrinkwrap_opts o;
     geo_shrinkwrap_result r;
     geo_shrinkwrap_result_init(&r);
-    if (!rc) rc = uf_shrinkwrap_params(sc, 0, &o, err);
     if (!rc) rc = geo_shrinkwrap_genus0_basic(&in, &o, &r, err);
     if (!rc) rc = uf_sw_record_from_result(&r, 0, NULL, &rec, err);
     if (!rc) rc = uf_write_mesh_output(sc, "mesh", &r.last, err);

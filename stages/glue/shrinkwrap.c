@@ -8,7 +8,8 @@
 
 #include "stages/glue/params.h"
 
-/* the schemas give these counts no maximum: clamped, as always, so that a huge value fits an int */
+/* the schemas bound these counts (pads 1000, radii 64, iterations 1e5); clamped as well, so
+ * that any value fits an int */
 enum { MAX_COUNT = 100000000 };
 
 int uf_shrinkwrap_params(uf_stage_ctx *sc, int attract, geo_shrinkwrap_opts *o, uf_error *err) {
