@@ -5,13 +5,14 @@
  * The binary and the chamfer reference come from `mesh_ref`; `mesh_in` itself is propagated
  * (no alpha wrap, no initial subdivision; from the second epoch on it is remeshed and
  * subdivided to min_size).  The genus0_* parameters and tightest_genus0_initial are accepted
- * and unused, as in the reference (a warning when set); make_manifold is not built yet.
+ * and unused, as in the reference (a warning when set).  make_manifold: a reference that is
+ * not watertight is voxelised from a watertight version of it (stages/core/shrinkwrap/shrinkwrap.h).
  * Inputs: mesh_in, mesh_ref, and optionally `history`, the iterations record of the previous
  * round (or of shrinkwrap_genus0_basic): this round's entries are appended to it (round
  * number = the history's last round + 1), the concatenation the seed's loop intends (its
  * own appends whole lists to flat ones and then raises TypeError; docs/COMPATIBILITY.md,
- * "The punch-out loop works").  Outputs: `mesh` (last iterate), `mesh_ref` (the reference, as
- * given: the reference's second return value), `mesh_initial` (mesh_in), `iterations`.
+ * "The punch-out loop works").  Outputs: `mesh` (last iterate), `mesh_ref` (the reference as given,
+ * or its watertight version under make_manifold: the reference's second return value), `mesh_initial` (mesh_in), `iterations`.
  */
 #include <stdlib.h>
 
@@ -41,7 +42,7 @@ int attract_surface_mesh_run(uf_stage_ctx *sc, uf_error *err) {
     if (!rc) rc = geo_attract_surface_mesh(&in, &ref, &o, &r, err);
     if (!rc) rc = uf_sw_record_from_result(&r, round, hist ? &h : NULL, &rec, err);
     if (!rc) rc = uf_write_mesh_output(sc, "mesh", &r.last, err);
-    if (!rc) rc = uf_write_mesh_output(sc, "mesh_ref", &ref, err);
+    if (!rc) rc = uf_write_mesh_output(sc, "mesh_ref", r.made_watertight ? &r.watertight : &ref, err);
     if (!rc) rc = uf_write_mesh_output(sc, "mesh_initial", &in, err);
     if (!rc) rc = uf_write_record_output(sc, "iterations", rec, err);
     if (!rc) {

@@ -27,12 +27,12 @@ int uf_shrinkwrap_params(uf_stage_ctx *sc, int attract, geo_shrinkwrap_opts *o, 
         o->genus0_alpha_auto = uf_param_bool(sc, "genus0_alpha_auto");
         o->genus0_offset = uf_param_number(sc, "genus0_offset");
         o->genus0_tol = uf_param_number(sc, "genus0_tol");
-        o->make_manifold = uf_param_bool(sc, "make_manifold");
-        o->watertight_fraction = uf_param_number(sc, "watertight_fraction");
     } else { /* attract_surface_mesh makes no alpha wrap: the reference never reads these */
         uf_param_unused(sc, "genus0_alpha_frac", "0.1"), uf_param_unused(sc, "genus0_alpha_auto", "false");
         uf_param_unused(sc, "genus0_offset", "0.1"), uf_param_unused(sc, "genus0_tol", "0.1");
     }
+    o->make_manifold = uf_param_bool(sc, "make_manifold"); /* of the input (basic) / the reference (attract) */
+    o->watertight_fraction = uf_param_number(sc, "watertight_fraction");
     /* never read by the reference; noprogress_prop_mesh only hides its progress bar */
     uf_param_unused(sc, "tightest_genus0_initial", "true"), uf_param_unused(sc, "noprogress_prop_mesh", "true");
     o->total_shrinkwrap_iters = uf_param_count(sc, "total_shrinkwrap_iters", MAX_COUNT);
@@ -218,13 +218,13 @@ void uf_shrinkwrap_metrics(uf_stage_ctx *sc, const geo_shrinkwrap_result *r, int
         uf_metric_number(sc, "alpha_used", r->alpha_used);
         uf_metric_number(sc, "n_wraps", r->n_wraps);
         uf_metric_bool(sc, "genus0_reached", r->genus0_reached);
-        uf_metric_bool(sc, "made_watertight", r->made_watertight);
-        if (r->made_watertight) uf_metric_number(sc, "watertight_leaf_size", r->watertight_leaf);
         if (!r->genus0_reached)
             uf_warn(sc, "the alpha wrap at the upper bound of the search (alpha %g) is not genus 0: the shrinkwrap "
                         "starts from a mesh that is not genus 0 (raise genus0_alpha_frac, or set "
                         "genus0_alpha_auto: false with a larger alpha)", r->alpha_used);
     }
+    uf_metric_bool(sc, "made_watertight", r->made_watertight);
+    if (r->made_watertight) uf_metric_number(sc, "watertight_leaf_size", r->watertight_leaf);
     int best = 0, n_bad = 0;
     for (int k = 0; k < r->n; k++) {
         if (r->chamfer[k] < r->chamfer[best]) best = k;

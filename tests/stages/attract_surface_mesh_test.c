@@ -91,6 +91,57 @@ static void a_larger_sphere_should_be_pulled_onto_the_reference(void) {
     uf_harness_free(&s), uf_harness_free(&h2), uf_harness_free(&h);
 }
 
+/* A reference with a cap cut away (not watertight): with make_manifold its binary comes from a
+ * watertight wrap, returned as mesh_ref (closed, genus 0), and the sphere is pulled onto it,
+ * centred where the reference is (the frame is the reference's: nothing is moved). */
+static void an_open_reference_should_be_made_watertight_with_make_manifold(void) {
+    geo_mesh m;
+    geo_mesh_init(&m);
+    make_icosphere(4, 20, kC, &m.V, &m.nv, &m.F, &m.nf);
+    int kept = 0;
+    for (int f = 0; f < m.nf; f++) {
+        double z = 0;
+        for (int j = 0; j < 3; j++) z += m.V[3 * m.F[3 * f + j] + 2] / 3;
+        if (z < kC[2] + 15) memmove(m.F + 3 * kept++, m.F + 3 * f, 3 * sizeof *m.F);
+    }
+    m.nf = kept;
+    char open_ref[4200];
+    snprintf(open_ref, sizeof open_ref, "%s.open.ply", g_ref);
+    uf_error err = {0};
+    CHECK_OK(geo_mesh_write_ply(open_ref, &m, &err), &err);
+    geo_mesh_free(&m);
+    char p[1024];
+    snprintf(p, sizeof p, "%.*s, \"make_manifold\": true, \"watertight_fraction\": 0.1}", (int)strlen(kParams) - 1,
+             kParams);
+    uf_harness h;
+    CHECK_INT(uf_harness_run(&h, "attract_surface_mesh", p,
+                             (const char *const[]){"mesh_in", g_in, "mesh_ref", open_ref, NULL}), 0);
+    if (h.rc) { printf("  stage error: %s\n", h.err.msg); uf_harness_free(&h); return; }
+    CHECK_NEAR(uf_harness_metric(&h, "made_watertight"), 1, 0);
+    CHECK(uf_harness_metric(&h, "chamfer_best") < uf_harness_metric(&h, "chamfer_first"));
+    geo_mesh w, last;
+    uf_harness_read_mesh(&h, "mesh_ref", &w);
+    check_closed_mesh(&w, 2, 1);
+    uf_harness_read_mesh(&h, "mesh", &last);
+    check_closed_mesh(&last, 2, 1);
+    double c[3] = {0, 0, 0};
+    for (int i = 0; i < last.nv; i++)
+        for (int d = 0; d < 3; d++) c[d] += last.V[3 * i + d] / last.nv;
+    printf("  make_manifold: last iterate mean radius %.3f, centre offset %.3f %.3f %.3f\n", mean_radius(&last),
+           c[0] - kC[0], c[1] - kC[1], c[2] - kC[2]);
+    CHECK(fabs(mean_radius(&last) - 20.6) < 1.5);
+    for (int d = 0; d < 2; d++) CHECK_NEAR(c[d], kC[d], 0.5);
+    CHECK_NEAR(c[2], kC[2], 1.5); /* the wrap's lid over the cut is flatter than the cap */
+    geo_mesh_free(&w), geo_mesh_free(&last);
+    uf_harness_free(&h);
+    /* without it, the same open reference is voxelised as it is: not made watertight */
+    uf_harness h0;
+    CHECK_INT(uf_harness_run(&h0, "attract_surface_mesh", kParams,
+                             (const char *const[]){"mesh_in", g_in, "mesh_ref", open_ref, NULL}), 0);
+    if (!h0.rc) CHECK_NEAR(uf_harness_metric(&h0, "made_watertight"), 0, 0);
+    uf_harness_free(&h0);
+}
+
 static void curvature_weighting_should_still_pull_the_sphere_in(void) {
     char p[1024];
     snprintf(p, sizeof p, "%.*s, \"curvature_weighting\": true}", (int)strlen(kParams) - 1, kParams);
@@ -161,6 +212,7 @@ int main(void) {
     sw_write_sphere(g_in, 3, 23, kC);
     sw_write_knot(g_knot, 80, 50);
     UF_RUN(a_larger_sphere_should_be_pulled_onto_the_reference);
+    UF_RUN(an_open_reference_should_be_made_watertight_with_make_manifold);
     UF_RUN(curvature_weighting_should_still_pull_the_sphere_in);
     UF_RUN(an_unrelated_record_as_history_should_fail_clearly);
     UF_RUN(a_punch_out_round_should_chain_after_the_shrinkwrap);

@@ -43,8 +43,6 @@ static const exception_t kSignatureExceptions[] = {
 /* Issue 21, not built yet: neither checked nor passed from the seed.  Remove each line when
  * the parameter lands. */
 static const exception_t kPending[] = {
-    {"attract_surface_mesh", "make_manifold", "pending"},
-    {"attract_surface_mesh", "watertight_fraction", "pending"},
     {NULL, NULL, NULL},
 };
 

@@ -391,6 +391,25 @@ int geo_shrinkwrap_genus0_basic(const geo_mesh *in, const geo_shrinkwrap_opts *o
     return rc;
 }
 
+/* attract_surface_mesh with the binary made from `bin_src` (ref itself, or its watertight
+ * version under make_manifold) and the chamfer distance to ref. */
+static int attract(const geo_mesh *in, const geo_mesh *ref, const geo_mesh *bin_src, const geo_shrinkwrap_opts *o,
+                   geo_shrinkwrap_result *r, uf_error *err) {
+    double e_p = o->extra_pad, *field = NULL, *R = padded_points(ref, e_p, err);
+    geo_mesh wrap;
+    geo_mesh_init(&wrap);
+    int rc = R ? make_field(bin_src, o, 0, &field, r, err) : UF_ENOMEM;
+    if (!rc) rc = shifted(&wrap, in, e_p, err);
+    if (!rc) rc = shifted(&r->genus0, &wrap, -e_p, err);
+    if (!rc) rc = geo_mesh_copy(&r->watertight, bin_src, err);
+    if (!rc) rc = geo_euler_number(in->F, in->nf, in->nv, &r->genus0_euler, err);
+    r->genus0_reached = r->genus0_euler == 2;
+    if (!rc) rc = epochs(&wrap, R, ref->nv, field, o, r, err);
+    geo_mesh_free(&wrap);
+    free(field), free(R);
+    return rc;
+}
+
 int geo_attract_surface_mesh(const geo_mesh *in, const geo_mesh *ref, const geo_shrinkwrap_opts *o,
                              geo_shrinkwrap_result *r, uf_error *err) {
     geo_shrinkwrap_result_free(r);
@@ -398,18 +417,24 @@ int geo_attract_surface_mesh(const geo_mesh *in, const geo_mesh *ref, const geo_
     if (!rc) rc = check_mesh(in, "input", err);
     if (!rc) rc = check_mesh(ref, "reference", err);
     if (rc) return rc;
-    double e_p = o->extra_pad, *field = NULL, *R = padded_points(ref, e_p, err);
-    geo_mesh wrap;
-    geo_mesh_init(&wrap);
-    rc = R ? make_field(ref, o, 0, &field, r, err) : UF_ENOMEM;
-    if (!rc) rc = shifted(&wrap, in, e_p, err);
-    if (!rc) rc = shifted(&r->genus0, &wrap, -e_p, err);
-    if (!rc) rc = geo_mesh_copy(&r->watertight, ref, err);
-    if (!rc) rc = geo_euler_number(in->F, in->nf, in->nv, &r->genus0_euler, err);
-    r->genus0_reached = r->genus0_euler == 2;
-    if (!rc) rc = epochs(&wrap, R, ref->nv, field, o, r, err);
-    geo_mesh_free(&wrap);
-    free(field), free(R);
+    geo_edge_stats es;
+    if ((rc = geo_edge_stats_compute(ref->F, ref->nf, &es, err)) != 0) return rc;
+    if (!o->make_manifold || es.watertight) {
+        rc = attract(in, ref, ref, o, r, err);
+    } else {
+        /* make_manifold: the binary from a watertight version W of the reference.  W wraps
+         * the reference's own vertices, so it is in their frame and nothing is moved (the
+         * reference translates Manifold's output to a minimum of 20 and re-aligns by area
+         * centroids, which an open surface and its closed version do not share) */
+        geo_mesh W;
+        geo_mesh_init(&W);
+        double t0 = geo_wall_seconds();
+        rc = geo_alphawrap_watertight(ref, o->watertight_fraction, &W, &r->watertight_leaf, err);
+        r->t_alpha += geo_wall_seconds() - t0;
+        if (!rc) rc = attract(in, ref, &W, o, r, err);
+        if (!rc) r->made_watertight = 1;
+        geo_mesh_free(&W);
+    }
     if (rc) geo_shrinkwrap_result_free(r);
     return rc;
 }

@@ -24,7 +24,10 @@
  * the binary comes from a watertight wrap of the input (geo_alphawrap_watertight, our stand-in
  * for point-cloud-utils' Manifold); as the reference, the input is moved by c_w − c_in (the
  * area-weighted centroids) for the wrap and the flow, and every result is moved back; the
- * `watertight` result is that wrap.  Not implemented (UF_EINVAL): upsample ≠ 1.
+ * `watertight` result is that wrap.  make_manifold (attract, a reference that is not
+ * watertight): the binary comes from the reference's wrap, in the reference's own frame, so
+ * nothing is moved (the reference's branch moves only the reference, and back by the wrong
+ * sign); `watertight` is that wrap.  Not implemented (UF_EINVAL): upsample ≠ 1.
  * Ownership: the result owns everything; geo_shrinkwrap_result_free accepts NULL.  r must
  * be initialised (geo_shrinkwrap_result_init); the functions free what it held first and
  * leave it empty on failure.
@@ -57,8 +60,9 @@ typedef struct geo_shrinkwrap_opts {
     double upsample;           /* 1 (only 1 is supported: see docs/COMPATIBILITY.md) */
     double min_lr;             /* 0.24 */
     double deltaL;             /* 5e-4 */
-    int make_manifold;         /* 0; basic only: a non-watertight input gets a watertight version
-                                  (geo_alphawrap_watertight) for the binary, centroids aligned */
+    int make_manifold;         /* 0: a non-watertight input (basic) / reference (attract) gets a
+                                  watertight version (geo_alphawrap_watertight) for the binary,
+                                  centroids aligned */
     double watertight_fraction;/* 0.1: the resolution of that version (alphawrap_genus0.h) */
     double alpha, beta;        /* 0.2, 0.5 */
     int curvature_weighting;   /* 0 */
@@ -76,7 +80,7 @@ geo_shrinkwrap_opts geo_shrinkwrap_opts_default(void);
 
 typedef struct geo_shrinkwrap_result {
     geo_mesh last;        /* mesh_iter[-1] */
-    geo_mesh watertight;  /* the input (basic) / ref (attract), as given */
+    geo_mesh watertight;  /* the input (basic) / ref (attract), as given, or its watertight version */
     geo_mesh genus0;      /* basic: the alpha wrap before subdivision; attract: the input */
     int n;                /* E + 1 entries below */
     double *chamfer;      /* n */
