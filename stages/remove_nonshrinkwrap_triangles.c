@@ -15,7 +15,7 @@
  * Differences (docs/COMPATIBILITY.md): maxsize works as documented (voxel regions over
  * maxsize voxels stay on the surface; the reference iterates booleans as label ids); the
  * hole walk splits at pinched vertices and is capped instead of possibly looping forever;
- * nearest_k is 1 only (the reference's mean over k neighbours is not offered).
+ * nearest_k > 1 averages the distances to the k nearest mesh_ref vertices, as the reference.
  * Output `mesh`.  Metrics: n_flagged, faces_removed, holes_patched, euler_number,
  * watertight, dist_threshold, n_vertices, n_faces.
  */
@@ -40,13 +40,18 @@ static geo_punchout_opts read_params(uf_stage_ctx *sc) {
     return p;
 }
 
-/* d[i] = distance from wrap vertex i to the nearest reference vertex */
-static int nearest_distances(const geo_mesh *w, const geo_mesh *ref, double *d, uf_error *err) {
+/* d[i] = the mean distance from wrap vertex i to its k nearest reference vertices */
+static int nearest_distances(const geo_mesh *w, const geo_mesh *ref, int k, double *d, uf_error *err) {
+    if (k > ref->nv)
+        return UF_ERR(err, UF_EINVAL, NULL, "nearest_k (%d) is larger than mesh_ref's %d vertices; lower nearest_k",
+                      k, ref->nv);
     geo_kdtree *t = geo_kdtree_new(ref->V, (size_t)ref->nv, err);
     if (!t) return err->code ? err->code : UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the kd-tree");
-    geo_kdtree_nearest(t, w->V, (size_t)w->nv, NULL, d);
+    int rc = 0;
+    if (k == 1) geo_kdtree_nearest(t, w->V, (size_t)w->nv, NULL, d);
+    else rc = geo_kdtree_knn_mean(t, w->V, (size_t)w->nv, k, d, err);
     geo_kdtree_free(t);
-    return 0;
+    return rc;
 }
 
 int remove_nonshrinkwrap_triangles_run(uf_stage_ctx *sc, uf_error *err) {
@@ -69,7 +74,7 @@ int remove_nonshrinkwrap_triangles_run(uf_stage_ctx *sc, uf_error *err) {
     geo_punchout_opts p = read_params(sc);
     geo_punchout_stats st;
     geo_repair_stats rs;
-    if ((rc = nearest_distances(&w, &ref, d, err)) || (rc = geo_punchout_detect(&w, d, &p, flag, &st, err)) ||
+    if ((rc = nearest_distances(&w, &ref, (int)uf_param_int(sc, "nearest_k"), d, err)) || (rc = geo_punchout_detect(&w, d, &p, flag, &st, err)) ||
         (rc = geo_punchout_repair(&w, flag, &out, &rs, err)))
         goto done;
     long long chi = 0;

@@ -94,6 +94,52 @@ static void wrap_on_its_reference_should_keep_every_face(void) {
     uf_harness_free(&h);
 }
 
+/* nearest_k = 7: a vertex's distance is the mean over its 7 nearest reference vertices, so on
+ * the wrap's own reference the threshold is max(max_dist_cutoff, mean + 2·std) of those
+ * means (brute force here); more neighbours than the reference has is an error naming it. */
+static void nearest_k_should_average_over_the_k_nearest_reference_vertices(void) {
+    geo_mesh m;
+    geo_mesh_init(&m);
+    uf_error err = {0};
+    CHECK_OK(geo_mesh_read_ply(g_sphere, &m, &err), &err);
+    double *d = malloc(sizeof *d * m.nv), best[7], s = 0, s2 = 0;
+    for (int i = 0; i < m.nv; i++) {
+        for (int k = 0; k < 7; k++) best[k] = INFINITY;
+        for (int j = 0; j < m.nv; j++) {
+            double dx = m.V[3 * i] - m.V[3 * j], dy = m.V[3 * i + 1] - m.V[3 * j + 1], dz = m.V[3 * i + 2] - m.V[3 * j + 2];
+            double q = sqrt(dx * dx + dy * dy + dz * dz);
+            for (int k = 0; k < 7; k++)
+                if (q < best[k]) { for (int l = 6; l > k; l--) best[l] = best[l - 1]; best[k] = q; break; }
+        }
+        d[i] = 0;
+        for (int k = 0; k < 7; k++) d[i] += best[k] / 7;
+        s += d[i];
+    }
+    double mean = s / m.nv;
+    for (int i = 0; i < m.nv; i++) s2 += (d[i] - mean) * (d[i] - mean);
+    double want = fmax(1.25, mean + 2 * sqrt(s2 / m.nv));
+    uf_harness h;
+    const char *in[] = {"mesh_in", g_sphere, "mesh_ref", g_sphere, NULL};
+    uf_harness_run(&h, "remove_nonshrinkwrap_triangles", "{\"nearest_k\": 7}", in);
+    CHECK_OK(h.rc, &h.err);
+    CHECK(want > 1.25); /* the neighbours' spacing, not the cutoff, sets it */
+    CHECK_NEAR(uf_harness_metric(&h, "dist_threshold"), want, 1e-9 * want);
+    uf_harness_free(&h);
+    geo_mesh small; /* an icosahedron: 12 vertices */
+    geo_mesh_init(&small);
+    make_icosphere(0, kR, kC, &small.V, &small.nv, &small.F, &small.nf);
+    char small_path[4200];
+    snprintf(small_path, sizeof small_path, "%s.ico.ply", g_sphere);
+    write(small_path, &small);
+    geo_mesh_free(&small);
+    const char *in2[] = {"mesh_in", g_wrap, "mesh_ref", small_path, NULL};
+    uf_harness_run(&h, "remove_nonshrinkwrap_triangles", "{\"nearest_k\": 13}", in2);
+    CHECK(h.rc == UF_EINVAL && strstr(h.err.msg, "nearest_k (13) is larger than mesh_ref's 12 vertices") != NULL);
+    uf_harness_free(&h);
+    free(d);
+    geo_mesh_free(&m);
+}
+
 static void empty_inputs_should_be_clear_errors(void) {
     geo_mesh out;
     uf_harness h;
@@ -109,6 +155,7 @@ int main(void) {
     setup();
     UF_RUN(membrane_over_a_dent_should_be_punched_out_and_patched);
     UF_RUN(wrap_on_its_reference_should_keep_every_face);
+    UF_RUN(nearest_k_should_average_over_the_k_nearest_reference_vertices);
     UF_RUN(empty_inputs_should_be_clear_errors);
     return uf_test_done();
 }

@@ -177,6 +177,78 @@ void geo_kdtree_nearest(const geo_kdtree *t, const double *Q, size_t nq, size_t 
     }
 }
 
+/* The k nearest points to q as tree positions bk[0..k) and squared distances bd[0..k), in
+ * ascending (distance, index) order; the same pruning as nearest_one against the k-th best
+ * (a subtree whose plane is farther than it cannot hold a closer point, and "≤" keeps equal
+ * ones reachable for the index tie-break). */
+static void knn_one(const geo_kdtree *t, const double *q, int k, int *bk, double *bd, size_t *bi) {
+    int stack[kMaxDepth * 2], have = 0;
+    double gap[kMaxDepth * 2];
+    int top = 0;
+    stack[top] = 0, gap[top++] = 0.0;
+    while (top > 0) {
+        top--;
+        if (have == k && gap[top] > bd[k - 1]) continue;
+        const kd_node *nd = &t->nodes[stack[top]];
+        while (nd->dim >= 0) {
+            double diff = q[nd->dim] - nd->split;
+            int near = diff < 0 ? nd->left : nd->right, far = diff < 0 ? nd->right : nd->left;
+            stack[top] = far, gap[top++] = diff * diff;
+            nd = &t->nodes[near];
+        }
+        for (int j = nd->lo; j < nd->hi; j++) {
+            const double *x = t->X + 3 * (size_t)j;
+            double dx = q[0] - x[0], dy = q[1] - x[1], dz = q[2] - x[2];
+            double d2 = dx * dx + dy * dy + dz * dz;
+            size_t pi = t->perm[j];
+            if (have == k && !(d2 < bd[k - 1] || (d2 == bd[k - 1] && pi < bi[k - 1]))) continue;
+            int at = have < k ? have++ : k - 1; /* insertion into the sorted list */
+            while (at > 0 && (d2 < bd[at - 1] || (d2 == bd[at - 1] && pi < bi[at - 1]))) {
+                bd[at] = bd[at - 1], bk[at] = bk[at - 1], bi[at] = bi[at - 1];
+                at--;
+            }
+            bd[at] = d2, bk[at] = j, bi[at] = pi;
+        }
+    }
+}
+
+int geo_kdtree_knn_mean(const geo_kdtree *t, const double *Q, size_t nq, int k, double *mean, uf_error *err) {
+    if (k < 1 || (size_t)k > t->n)
+        return UF_ERR(err, UF_EINVAL, NULL, "cannot take the %d nearest of %zu points", k, t->n);
+    long n = (long)nq;
+    int failed = 0;
+#ifdef _OPENMP
+#pragma omp parallel if (n > 4096)
+#endif
+    {
+        int *bk = malloc(sizeof *bk * (size_t)k);
+        double *bd = malloc(sizeof *bd * (size_t)k);
+        size_t *bi = malloc(sizeof *bi * (size_t)k);
+        if (!bk || !bd || !bi) {
+#ifdef _OPENMP
+#pragma omp atomic write
+#endif
+            failed = 1;
+        }
+#ifdef _OPENMP
+#pragma omp for schedule(static)
+#endif
+        for (long i = 0; i < n; i++) {
+            const double *q = Q + 3 * i;
+            if (!bk || !bd || !bi || isnan(q[0]) || isnan(q[1]) || isnan(q[2])) {
+                mean[i] = NAN;
+                continue;
+            }
+            knn_one(t, q, k, bk, bd, bi);
+            double s = 0.0;
+            for (int j = 0; j < k; j++) s += sqrt(bd[j]);
+            mean[i] = s / k;
+        }
+        free(bk), free(bd), free(bi);
+    }
+    return failed ? UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d nearest neighbours", k) : 0;
+}
+
 /* mean over the rows of Q of the distance to the nearest point of tree t (summed in order) */
 static int mean_nearest(const geo_kdtree *t, const double *Q, size_t nq, double *out, uf_error *err) {
     double *d = malloc(sizeof *d * nq);

@@ -26,6 +26,13 @@ void geo_kdtree_free(geo_kdtree *t);
  * (may be NULL) its Euclidean distance.  A query with a NaN coordinate gets idx 0, dist NaN. */
 void geo_kdtree_nearest(const geo_kdtree *t, const double *Q, size_t nq, size_t *idx, double *dist);
 
+/* For each query row i of Q (nq×3): mean[i] = the mean of the Euclidean distances to its k
+ * nearest points (1 ≤ k ≤ the tree's size), summed from the nearest out — what
+ * numpy.nanmean(point_cloud_utils.k_nearest_neighbors(Q, P, k)[0], axis=1) gives.  Exact
+ * and deterministic like geo_kdtree_nearest (ties by the lower index); a query with a NaN
+ * coordinate gets NaN.  Returns 0; UF_EINVAL for k out of range; UF_ENOMEM. */
+int geo_kdtree_knn_mean(const geo_kdtree *t, const double *Q, size_t nq, int k, double *mean, uf_error *err);
+
 /* chamfer(A, B) as above, with trees ta over A and tb over B (either may be NULL: built and
  * freed inside).  The sums run in index order, so *out is deterministic.  Returns 0;
  * UF_EINVAL for an empty set, a non-finite point or a tree whose size does not match its

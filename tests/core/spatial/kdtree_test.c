@@ -3,9 +3,11 @@
  * against brute force, a hand case and scipy's cKDTree, and the input checks. */
 #include "stages/core/spatial/kdtree.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "tests/core/pycheck.h"
 #include "tests/test.h"
@@ -96,6 +98,57 @@ static void ties_and_duplicates_go_to_the_lowest_index(void) {
     for (size_t k = 0; k < 3 * n; k++) P[k] = 3.5;
     CHECK(matches_brute_force(P, n, Q, nq));
     free(P), free(Q), free(ord);
+}
+
+/* The mean of the k smallest distances from q to P, by sorting all n (brute force), summed
+ * from the nearest out as geo_kdtree_knn_mean sums. */
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static double knn_mean_brute(const double *P, size_t n, const double *q, int k, double *scratch) {
+    for (size_t j = 0; j < n; j++) {
+        double dx = q[0] - P[3 * j], dy = q[1] - P[3 * j + 1], dz = q[2] - P[3 * j + 2];
+        scratch[j] = dx * dx + dy * dy + dz * dz;
+    }
+    qsort(scratch, n, sizeof *scratch, cmp_double);
+    double s = 0;
+    for (int j = 0; j < k; j++) s += sqrt(scratch[j]);
+    return s / k;
+}
+
+/* remove_nonshrinkwrap_triangles' nearest_k: the mean distance to the k nearest points equals
+ * brute force exactly, on random clouds and on a lattice full of ties; k = 1 is the nearest
+ * distance; k past the cloud's size is refused. */
+static void k_nearest_mean_distances_equal_brute_force(void) {
+    uint64_t s = 3;
+    const int ks[] = {1, 2, 3, 7, 16, 50};
+    for (int trial = 0; trial < 2; trial++) {
+        size_t n = trial ? 729 : 2000, nq = 500;
+        double *P = malloc(sizeof *P * 3 * n), *Q = malloc(sizeof *Q * 3 * nq), *sc = malloc(sizeof *sc * n);
+        double *m = malloc(sizeof *m * nq), *d1 = malloc(sizeof *d1 * nq);
+        for (size_t j = 0; j < n; j++)
+            for (int d = 0; d < 3; d++)
+                P[3 * j + d] = trial ? (double)(j / (d == 0 ? 1 : d == 1 ? 9 : 81) % 9) : 100 * rnd(&s) - 20;
+        for (size_t k = 0; k < 3 * nq; k++) Q[k] = trial ? floor(rnd(&s) * 22) / 2 - 1 : 140 * rnd(&s) - 40;
+        for (size_t c = 0; c < sizeof ks / sizeof ks[0]; c++) {
+            uf_error err = {0};
+            geo_kdtree *t = geo_kdtree_new(P, n, &err);
+            CHECK_OK(geo_kdtree_knn_mean(t, Q, nq, ks[c], m, &err), &err);
+            int bad = 0;
+            for (size_t i = 0; i < nq; i++) bad += m[i] != knn_mean_brute(P, n, Q + 3 * i, ks[c], sc);
+            CHECK_INT(bad, 0);
+            if (ks[c] == 1) {
+                geo_kdtree_nearest(t, Q, nq, NULL, d1);
+                CHECK(!memcmp(d1, m, sizeof *m * nq));
+            }
+            CHECK_INT(geo_kdtree_knn_mean(t, Q, nq, (int)n + 1, m, &err), UF_EINVAL);
+            CHECK_INT(geo_kdtree_knn_mean(t, Q, nq, 0, m, &err), UF_EINVAL);
+            geo_kdtree_free(t);
+        }
+        free(P), free(Q), free(sc), free(m), free(d1);
+    }
 }
 
 static double chamfer_brute(const double *A, size_t na, const double *B, size_t nb) {
@@ -195,6 +248,7 @@ static void bad_inputs_are_reported(void) {
 int main(void) {
     UF_RUN(nearest_neighbours_equal_brute_force_on_random_clouds);
     UF_RUN(ties_and_duplicates_go_to_the_lowest_index);
+    UF_RUN(k_nearest_mean_distances_equal_brute_force);
     UF_RUN(chamfer_is_the_sum_of_the_two_mean_distances);
     UF_RUN(chamfer_and_indices_agree_with_scipy_ckdtree);
     UF_RUN(bad_inputs_are_reported);
