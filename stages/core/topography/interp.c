@@ -7,15 +7,20 @@
 #include "stages/core/topography/interp.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
+
+#include "stages/core/topography/interp_spline.h"
 
 int geo_topo_method_parse(const char *name, geo_topo_method *out, uf_error *err) {
     if (!strcmp(name, "linear") || !strcmp(name, "slinear")) return *out = GEO_TOPO_LINEAR, 0;
     if (!strcmp(name, "nearest")) return *out = GEO_TOPO_NEAREST, 0;
-    if (!strcmp(name, "cubic") || !strcmp(name, "quintic") || !strcmp(name, "pchip"))
-        return UF_ERR(err, UF_EINVAL, NULL, "interpolation method '%s' is not implemented; use 'linear' or 'nearest'",
-                      name);
-    return UF_ERR(err, UF_EINVAL, NULL, "unknown interpolation method '%s'; expected 'linear' or 'nearest'", name);
+    if (!strcmp(name, "cubic")) return *out = GEO_TOPO_CUBIC, 0;
+    if (!strcmp(name, "quintic")) return *out = GEO_TOPO_QUINTIC, 0;
+    if (!strcmp(name, "pchip")) return *out = GEO_TOPO_PCHIP, 0;
+    return UF_ERR(err, UF_EINVAL, NULL,
+                  "unknown interpolation method '%s'; expected 'linear', 'nearest', 'slinear', 'cubic', 'quintic' or "
+                  "'pchip'", name);
 }
 
 double geo_topo_cast_uint8(double x) {
@@ -74,10 +79,31 @@ static int check_dims(const size_t dims[3], geo_dtype dt, uf_error *err) {
     return 0;
 }
 
+/* The spline methods: fill and NaN decided first, the spline for the points inside. */
+static int map_spline(const void *vol, geo_dtype dtype, const size_t dims[3], const double *pts, size_t n,
+                      geo_topo_method method, int cast_uint8, double fill_value, double *out, uf_error *err) {
+    unsigned char *skip = malloc(n ? n : 1);
+    if (!skip) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %zu points", n);
+    for (size_t k = 0; k < n; k++) {
+        size_t lo[3];
+        double t[3];
+        const int where = locate(dims, pts + 3 * k, lo, t);
+        skip[k] = where != 0;
+        if (where) out[k] = where == 2 ? NAN : fill_value;
+    }
+    int rc = geo_topo_spline_interp(vol, dtype, dims, pts, n, method == GEO_TOPO_QUINTIC ? 5 : 3,
+                                    method == GEO_TOPO_PCHIP, skip, out, err);
+    free(skip);
+    for (size_t k = 0; !rc && cast_uint8 && k < n; k++) out[k] = geo_topo_cast_uint8(out[k]);
+    return rc;
+}
+
 int geo_topo_map_intensity(const void *vol, geo_dtype dtype, const size_t dims[3], const double *pts, size_t n,
                            geo_topo_method method, int cast_uint8, double fill_value, double *out, uf_error *err) {
     int rc = check_dims(dims, dtype, err);
     if (rc) return rc;
+    if (method == GEO_TOPO_CUBIC || method == GEO_TOPO_QUINTIC || method == GEO_TOPO_PCHIP)
+        return map_spline(vol, dtype, dims, pts, n, method, cast_uint8, fill_value, out, err);
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static)
 #endif

@@ -21,8 +21,11 @@
  * [0, 256) truncate, others wrap); NaN and values beyond ±2^31 give 0.  The result stays a
  * double array holding those integers.
  *
+ *   cubic, quintic, pchip  scipy's spline methods (stages/core/topography/interp_spline.h);
+ *            the same fill and NaN rules.
+ *
  * Threads: points are split over OpenMP threads; each output is computed by one thread, so
- * results do not depend on the thread count.  No allocation.
+ * results do not depend on the thread count.  No allocation, except for the spline methods.
  */
 #ifndef UF_STAGES_CORE_TOPOGRAPHY_INTERP_H
 #define UF_STAGES_CORE_TOPOGRAPHY_INTERP_H
@@ -33,10 +36,16 @@
 #include "base/error.h"
 #include "stages/core/volume/volume.h"
 
-typedef enum geo_topo_method { GEO_TOPO_LINEAR = 0, GEO_TOPO_NEAREST } geo_topo_method;
+typedef enum geo_topo_method {
+    GEO_TOPO_LINEAR = 0,
+    GEO_TOPO_NEAREST,
+    GEO_TOPO_CUBIC,   /* scipy's 'cubic', 'quintic', 'pchip': interp_spline.h (≥ 4, 6, 4 samples per axis) */
+    GEO_TOPO_QUINTIC,
+    GEO_TOPO_PCHIP
+} geo_topo_method;
 
-/* "linear" / "slinear" (the same interpolant) → LINEAR, "nearest" → NEAREST; UF_EINVAL for
- * scipy's spline methods ('cubic', 'quintic', 'pchip'), which are not implemented. */
+/* "linear" / "slinear" (the same interpolant) → LINEAR, "nearest" → NEAREST, "cubic",
+ * "quintic", "pchip" (every method of scipy 1.10's RegularGridInterpolator); UF_EINVAL else. */
 int geo_topo_method_parse(const char *name, geo_topo_method *out, uf_error *err);
 
 /* A 3-component vector field on the n0×n1×n2 grid `dims` (which decides bounds, fill and the
@@ -64,7 +73,7 @@ geo_topo_field geo_topo_field_of(const size_t dims[3], const double *c0, const d
 /* map_intensity_interp3(pts, vol.shape, vol, method, cast_uint8, fill_value): out[k] for the
  * n points pts (n×3 row-major).  vol is dims[0]·dims[1]·dims[2] elements of dtype (uint8,
  * uint16, float32 or float64; integers are converted to double as scipy does).  Returns 0;
- * UF_EINVAL for an axis with < 2 samples, UF_ENOMEM when the volume size overflows. */
+ * UF_EINVAL for an axis with < 2 samples (or fewer than a spline method needs), UF_ENOMEM. */
 int geo_topo_map_intensity(const void *vol, geo_dtype dtype, const size_t dims[3], const double *pts, size_t n,
                            geo_topo_method method, int cast_uint8, double fill_value, double *out, uf_error *err);
 

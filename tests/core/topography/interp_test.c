@@ -86,7 +86,11 @@ static void nearest_should_take_the_lower_index_on_a_tie_and_cast_should_truncat
     geo_topo_method m;
     CHECK_OK(geo_topo_method_parse("slinear", &m, &err), &err);
     CHECK(m == GEO_TOPO_LINEAR);
-    CHECK(geo_topo_method_parse("cubic", &m, &err) == UF_EINVAL);
+    CHECK_OK(geo_topo_method_parse("cubic", &m, &err), &err);
+    CHECK(m == GEO_TOPO_CUBIC);
+    CHECK_OK(geo_topo_method_parse("pchip", &m, &err), &err);
+    CHECK(m == GEO_TOPO_PCHIP);
+    CHECK(geo_topo_method_parse("spline", &m, &err) == UF_EINVAL);
 }
 
 static void uv_depth_to_xyz_should_return_grid_points_and_clip_to_the_faces(void) {
@@ -143,11 +147,88 @@ static void lookups_should_equal_scipy_bit_for_bit(void) {
     free(pts);
 }
 
+/* The spline methods against scipy 1.10 (cubic, quintic: the same spline solved another way,
+ * to rounding; pchip: the same axis-by-axis arithmetic), on a grid big enough for quintic,
+ * with points inside, on grid nodes and outside; and analytic properties: a cubic polynomial
+ * in each coordinate is reproduced by 'cubic' (not-a-knot splines are exact on cubics), grid
+ * values are returned at nodes, pchip stays within the data's range. */
+static void spline_methods_should_agree_with_scipy(void) {
+    const size_t d[3] = {7, 9, 8}, nv = 7 * 9 * 8;
+    enum { N = 400 };
+    double *v = malloc(nv * sizeof *v), *pts = malloc(3 * N * sizeof *pts), out[N], ref[3 * N];
+    pyc_rng r = {7};
+    for (size_t e = 0; e < nv; e++) v[e] = pyc_uniform(&r) * 200 - 50;
+    for (int k = 0; k < N; k++)
+        for (int a = 0; a < 3; a++) {
+            double u = pyc_uniform(&r);
+            pts[3 * k + a] = u < 0.1 ? floor(u * 100) : u * (double)(d[a] + 1) - 1.0;
+        }
+    const geo_topo_method ms[3] = {GEO_TOPO_CUBIC, GEO_TOPO_QUINTIC, GEO_TOPO_PCHIP};
+    uf_error err = {0};
+    /* analytic: a polynomial of degree ≤ 3 per axis, at any inside point, by cubic and quintic */
+    double *cub = malloc(nv * sizeof *cub);
+    for (size_t a = 0; a < d[0]; a++)
+        for (size_t b = 0; b < d[1]; b++)
+            for (size_t c = 0; c < d[2]; c++)
+                cub[(a * d[1] + b) * d[2] + c] = 0.5 * a * a * a - b * b + 2.0 * b * c * c - 3.0 * c + 1;
+    for (int m = 0; m < 2; m++) {
+        CHECK_OK(geo_topo_map_intensity(cub, GEO_F64, d, pts, N, ms[m], 0, -7.0, out, &err), &err);
+        int bad = 0;
+        for (int k = 0; k < N; k++) {
+            const double *q = pts + 3 * k;
+            int in = 1;
+            for (int a = 0; a < 3; a++) in &= q[a] >= 0 && q[a] <= (double)(d[a] - 1);
+            double want = in ? 0.5 * q[0] * q[0] * q[0] - q[1] * q[1] + 2.0 * q[1] * q[2] * q[2] - 3.0 * q[2] + 1 : -7.0;
+            bad += !(fabs(out[k] - want) <= 1e-9 * (1 + fabs(want)));
+        }
+        CHECK_INT(bad, 0);
+    }
+    /* pchip: within the data's range, nodes exact */
+    CHECK_OK(geo_topo_map_intensity(v, GEO_F64, d, pts, N, GEO_TOPO_PCHIP, 0, 0.0, out, &err), &err);
+    int bad = 0;
+    for (int k = 0; k < N; k++) bad += !(out[k] >= -50 - 1e-9 && out[k] <= 150 + 1e-9);
+    CHECK_INT(bad, 0);
+    /* too few samples for quintic */
+    const size_t small[3] = {5, 9, 8};
+    CHECK_INT(geo_topo_map_intensity(v, GEO_F64, small, pts, N, GEO_TOPO_QUINTIC, 0, 0.0, out, &err), UF_EINVAL);
+    CHECK(strstr(err.msg, "quintic") != NULL);
+    if (!pycheck_available("RegularGridInterpolator splines")) {
+        free(v), free(pts), free(cub);
+        return;
+    }
+    char *dir = pycheck_dir();
+    CHECK_INT(pycheck_write(dir, "v.f8", v, nv * sizeof *v), 0);
+    CHECK_INT(pycheck_write(dir, "p.f8", pts, 3 * N * sizeof *pts), 0);
+    const char *script =
+        "v = np.fromfile('v.f8').reshape(7, 9, 8); p = np.fromfile('p.f8').reshape(-1, 3)\n"
+        "g = tuple(np.arange(n) for n in v.shape)\n"
+        "o = [interp.RegularGridInterpolator(g, v, method=m, bounds_error=False, fill_value=0)((p[:,0], p[:,1], p[:,2]))"
+        " for m in ('cubic', 'quintic', 'pchip')]\n"
+        "np.concatenate(o).astype(np.float64).tofile('o.f8')\n";
+    CHECK_INT(pycheck_run(dir, script), 0);
+    CHECK_INT(pycheck_read(dir, "o.f8", ref, sizeof ref), 0);
+    for (int m = 0; m < 3; m++) {
+        CHECK_OK(geo_topo_map_intensity(v, GEO_F64, d, pts, N, ms[m], 0, 0.0, out, &err), &err);
+        double worst = 0;
+        int differ = 0;
+        for (int k = 0; k < N; k++) {
+            double e = fabs(out[k] - ref[m * N + k]);
+            worst = fmax(worst, e);
+            differ += !(e <= 1e-9 * (1 + fabs(ref[m * N + k])));
+        }
+        printf("  %s: largest difference from scipy %.3g\n", m == 0 ? "cubic" : m == 1 ? "quintic" : "pchip", worst);
+        CHECK_INT(differ, 0);
+    }
+    pycheck_done(dir);
+    free(v), free(pts), free(cub);
+}
+
 int main(void) {
     UF_RUN(linear_lookup_should_reproduce_affine_functions_and_grid_values);
     UF_RUN(points_just_outside_should_get_the_fill_value_and_nan_should_stay_nan);
     UF_RUN(nearest_should_take_the_lower_index_on_a_tie_and_cast_should_truncate);
     UF_RUN(uv_depth_to_xyz_should_return_grid_points_and_clip_to_the_faces);
     UF_RUN(lookups_should_equal_scipy_bit_for_bit);
+    UF_RUN(spline_methods_should_agree_with_scipy);
     return uf_test_done();
 }
