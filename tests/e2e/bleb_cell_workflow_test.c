@@ -367,8 +367,15 @@ static void a_display_only_change_should_rerun_only_the_colour_and_export_stages
     if (rc != 0) fprintf(stderr, "%s\n", out);
     CHECK_INT(rc, 0);
     char *ran = stages_that_ran(other);
-    static const char kWant[] = ",curvature_colors,curvature_stats,cmcf_reference_colors,sref_colors,"
-                                "conformal_colors,equiareal_colors,uv,topo_colors,topo_flat_colors,topo_flat_image,";
+    /* The colour stages and exports, and the stages whose volumes carry the voxel size as their
+     * TIFF calibration (binary, sref_binary, the topographic binary and curvature volume) or
+     * read it (curvature's mean_H_um, the topography's alpha_step_um; sref and sref_props, the
+     * meshes of the recalibrated binary, come out the same bytes).  Not cMCF, the shrinkwrap,
+     * the sphere maps or the topographic flow: nothing heavy. */
+    static const char kWant[] = ",binary,curvature,curvature_colors,curvature_stats,cmcf_reference_colors,"
+                                "sref_binary,sref,sref_props,sref_colors,conformal_colors,equiareal_colors,uv,"
+                                "topography,topo_binary,topo_H_volume,topo_H,topo_colors,topo_flat_colors,"
+                                "topo_flat_image,";
     /* the set, whatever the order the scheduler chose */
     int same = ran != NULL;
     for (const char *p = kWant + 1; same && *p; p = strchr(p, ',') + 1) {
