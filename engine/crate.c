@@ -35,6 +35,7 @@ static const struct {
     {"CGAL", "https://www.cgal.org/"},
     {"CHOLMOD", "https://github.com/DrTimothyAldenDavis/SuiteSparse"},
     {"GMP", "https://gmplib.org/"},
+    {"HDF5", "https://www.hdfgroup.org/solutions/hdf5/"},
     {"LAPACK", "https://www.netlib.org/lapack/"},
     {"METIS", "https://github.com/KarypisLab/METIS"},
     {"MPFR", "https://www.mpfr.org/"},
@@ -367,6 +368,8 @@ static void engine(crate_ctx *c) {
         if (cJSON_IsString(l)) cg_str(c, le, "softwareVersion", l->valuestring);
         for (size_t i = 0; i < sizeof kLibraryUrls / sizeof kLibraryUrls[0]; i++)
             if (!strcasecmp(l->string, kLibraryUrls[i].name)) cg_str(c, le, "url", kLibraryUrls[i].url);
+        if (!strcmp(l->string, "compiler") && cJSON_IsString(l)) /* "GCC 12.2.0" or "Clang 14.0.6 ..." */
+            cg_str(c, le, "url", !strncmp(l->valuestring, "Clang", 5) ? "https://clang.llvm.org/" : "https://gcc.gnu.org/");
         cg_refs(c, u, "softwareRequirements", id, 0);
     }
 }

@@ -1,6 +1,7 @@
 /* engine/planstate.h: what the previous run of a workflow decided, read once per run.
  *
- * One text file per workflow, state/plan/<workflow id>.tsv in the cache, modelled on
+ * One text file per workflow and results folder, state/plan/<workflow id>.tsv in the cache
+ * (the id hashes both: uf_plan_workflow_id), modelled on
  * ninja's .ninja_log: a signature line, then one line per record, tab-separated, read in
  * one pass into an index by stage id, and rewritten whole (atomically, through tmp/) only
  * when something in it changed, so a no-op rerun writes nothing here.

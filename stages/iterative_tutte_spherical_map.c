@@ -10,7 +10,7 @@
  * Outputs: `mesh`, the input (faces, colours, scalars kept) with the sphere's vertices
  * (the seed's conformal_sphere_param_Sref_<name>.obj); `record`: n_inverted_faces (1×K
  * int64, one per iteration), n_flips (1×K, intrinsic Delaunay flips of the mass, tufted
- * cover counts), iteration_seconds (1×K).  Metrics: iterations, n_inverted_faces_last,
+ * cover counts); no wall times, so its bytes are the same on every run.  Metrics: iterations, n_inverted_faces_last,
  * input_inverted, seconds_per_iteration.
  */
 #include <stdlib.h>
@@ -31,7 +31,6 @@ static int write_record(uf_stage_ctx *sc, const geo_tutte_result *r, uf_error *e
     for (size_t k = 0; !rc && k < K; k++) c[k] = r->n_inverted[k], fl[k] = (double)r->n_flips[k];
     if (!rc) rc = geo_record_add(rec, "n_inverted_faces", GEO_CLASS_INT64, 2, dims, c, err);
     if (!rc) rc = geo_record_add_row(rec, "n_flips", fl, K, err);
-    if (!rc) rc = geo_record_add_row(rec, "iteration_seconds", r->iter_seconds, K, err);
     if (!rc) rc = uf_write_record_output(sc, "record", rec, err);
     free(c), free(fl);
     geo_record_free(rec);

@@ -65,7 +65,6 @@ static int record(uf_stage_ctx *sc, const geo_adf_result *r, uf_error *err) {
     int rc = geo_record_add_row(rec, "area_distortion_iter_curve", r->curve, (size_t)r->n_curve, err);
     if (!rc) rc = geo_record_add_int64(rec, "min_area_distort", r->pick, err);
     if (!rc) rc = geo_record_add_row(rec, "area_distortion_at_min", r->d_pick, (size_t)r->nf, err);
-    if (!rc) rc = geo_record_add_row(rec, "iteration_seconds", r->iter_seconds, (size_t)r->n_updates, err);
     if (!rc) rc = geo_record_add_string(rec, "stop_reason", stop_name(r->stop), err);
     if (!rc) rc = geo_record_add_int64(rec, "first_nonfinite_iteration", r->first_nonfinite, err);
     if (!rc) rc = uf_write_record_output(sc, "record", rec, err);

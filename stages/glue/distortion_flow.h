@@ -7,7 +7,8 @@
  *   mesh    the start sphere (faces, colours, scalars kept) with the vertices of the pick
  *   record  area_distortion_iter_curve (1×n), min_area_distort (1×1 int64, −1 when the
  *           curve never rose), area_distortion_at_min (1×m per-face distortion there),
- *           iteration_seconds (1×k), stop_reason (string), first_nonfinite_iteration
+ *           stop_reason (string), first_nonfinite_iteration (no wall times: the record's
+ *           bytes are the same on every run; seconds_per_iteration is a metric)
  *   plot    log(curve) against the iteration with the pick dashed (the seed's figure)
  * Metrics: min_area_distort, distortion_at_min, distortion_first, iterations, found_minimum,
  * stop_reason, lu_solves, seconds_per_iteration.

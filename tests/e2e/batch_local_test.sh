@@ -55,7 +55,7 @@ check "second batch: nothing ran" is "$(csv_field $T cell_2 ran)/$(csv_field $T 
 
 # SIGINT mid-stage: running stages are cancelled, nothing half-written stays, the next batch
 # resumes (on a terminal, with the live line of datasets done / running / failed / left)
-SLOW=(--set equiareal.max_iter=400)
+SLOW=(--set equiareal.max_iter=2000 --set equiareal.run_to_max_iter=true) # seconds per stage even on a quiet machine: the SIGINT below lands mid-stage
 "$UF" batch fast_cell.yaml cells/*.yaml -j 2 "${SLOW[@]}" --cache "$W/cache" >"$W/out5" 2>"$W/err5" &
 ENGINE=$!
 sleep 2.5 # the hits are decided in moments; the equiareal stages take seconds each

@@ -16,7 +16,8 @@ done
 real=$(cd "$share" && pwd -P)
 "$prefix/bin/unwrapflow" --version > "$prefix/version.txt"
 grep -q "example workflows, data and docs: $real" "$prefix/version.txt" || { cat "$prefix/version.txt"; exit 1; }
-"$prefix/bin/unwrapflow" validate "$share/workflows/bleb_cell.yaml" | grep -q ": ok (34 stages)"
+n=$("$build/unwrapflow" validate "$(dirname "$0")/../../workflows/bleb_cell.yaml" | sed -n "s/.*: ok (\([0-9]*\) stages)/\1/p")   # as in the source tree
+"$prefix/bin/unwrapflow" validate "$share/workflows/bleb_cell.yaml" | grep -q ": ok ($n stages)"
 # a name that is not a file: the error says where the examples are and how to run one
 cd "$prefix"
 if "$prefix/bin/unwrapflow" run bleb_cell.yaml 2> err.txt; then echo "ran a missing workflow"; exit 1; fi

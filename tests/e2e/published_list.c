@@ -97,10 +97,7 @@ static void write_list(const char *ext, const entry *e, int n, const char *what)
     FILE *f = fopen(path, "w");
     if (!f) { uf_test_fail_(__FILE__, __LINE__, "cannot write %s", path); return; }
     fprintf(f, "# %s of workflows/bleb_cell.yaml on %s (tests/e2e/published_list.h)\n", what, g_stem);
-    for (int i = 0; i < n; i++) {
-        int timed = strstr(e[i].path, "conformal/record.mat") || strstr(e[i].path, "equiareal/record.mat");
-        fprintf(f, "%s  %s\n", timed ? "-" : e[i].hex, e[i].path);
-    }
+    for (int i = 0; i < n; i++) fprintf(f, "%s  %s\n", e[i].hex, e[i].path);
     fclose(f);
 }
 

@@ -4,8 +4,8 @@
  * A refactor (a moved kernel, a new build flag, a generated table) must not change what a user
  * gets: every published file has the SHA-256 in the list, no file is published that the list
  * does not name, and every stage's cache key is the listed one (so old caches still hit).  A
- * file listed with '-' for its hash is only checked to be there: the conformal and equiareal
- * records hold per-iteration wall times (iteration_seconds).
+ * file listed with '-' for its hash is only checked to be there (none is now: the records no
+ * longer hold wall times).
  *
  * When a change is meant to change outputs (a stage's version bump, a fix), regenerate the
  * lists and say so in the commit:

@@ -103,7 +103,7 @@ static void cite_should_name_the_stages(void) {
     snprintf(path, sizeof path, "%s/cite.txt", g_tmp);
     char *t = slurp(path);
     CHECK(t && strstr(t, "(1) surface, synthetic_cell version 2: body_radii = [14,16,15]") &&
-          strstr(t, "equiareal, area_distortion_flow_relax_sphere version 1: max_iter = 60") && strstr(t, "stage broken failed"));
+          strstr(t, "equiareal, area_distortion_flow_relax_sphere version 2: max_iter = 60") && strstr(t, "stage broken failed"));
     free(t);
 }
 

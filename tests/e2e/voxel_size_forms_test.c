@@ -2,7 +2,7 @@
  *
  * The seed workflow (workflows/bleb_cell.yaml) with voxel_size 0.160 and [0.160, 0.160,
  * 0.160] gives every stage the same parameters, hence the same cache keys and (the stages
- * being deterministic) the same published bytes: checked for all 34 stages by loading both,
+ * being deterministic) the same published bytes: checked for every stage by loading both,
  * and on the bundled cell by running Step 0 both ways through the CLI (the second run
  * computes nothing, and every published file is equal byte for byte; the TIFFs say 0.16 µm,
  * and the float64 curvature volume is published as float32).  The full run takes
@@ -86,7 +86,7 @@ static void example_2_should_be_the_seed_from_the_binary_on(void) {
 static int run_cli(const char *dir, const char *results, const char *var, char *out, size_t n) {
     char cmd[16384];
     snprintf(cmd, sizeof cmd,
-             "'%s/unwrapflow' run '%s/workflows/bleb_cell.yaml' --var '%s' --target curvature_stats --target topo_H_volume "
+             "'%s/unwrapflow' run '%s/workflows/bleb_cell.yaml' --var '%s' --target curvature_stats --target topo_H_volume --publish-all "
              "--results '%s/%s' --cache '%s/cache' 2>&1",
              getenv("UF_BINARY_DIR") ? getenv("UF_BINARY_DIR") : ".", uf_test_source_dir(), var, dir, results, dir);
     FILE *p = popen(cmd, "r");
@@ -117,7 +117,7 @@ static void step_0_should_publish_the_same_bytes_both_ways(void) {
     CHECK(strstr(out, "ran ") == NULL); /* the same keys: nothing computed */
     if (strstr(out, "ran ")) fprintf(stderr, "%s", out);
     static const char *const kFiles[] = {"Step0_input_surface_S/mesh_S_binary.tif", "Step0_input_surface_S/input_mesh_S.obj",
-                                         "Step0_input_surface_S/curvature_stats.mat", "curvature/surf_H.mat", NULL};
+                                         "Step0_input_surface_S/curvature_stats.mat", "debug/curvature/surf_H.mat", NULL};
     for (int i = 0; kFiles[i]; i++) CHECK(same_file(dir, kFiles[i]));
     /* the published TIFFs say 0.16 µm; a float64 volume is published as float32 (ImageJ
      * opens no 64-bit float), calibrated as its binary */
@@ -128,7 +128,7 @@ static void step_0_should_publish_the_same_bytes_both_ways(void) {
     snprintf(p, sizeof p, "%s/a/Step0_input_surface_S/mesh_S_binary.tif", dir);
     CHECK_OK(geo_volume_read_tiff(p, &v, &err), &err);
     CHECK(v.calibrated && v.spacing[0] == 0.16 && v.spacing[1] == 0.16 && v.spacing[2] == 0.16);
-    snprintf(p, sizeof p, "%s/a/topo_H_volume/H.tif", dir);
+    snprintf(p, sizeof p, "%s/a/debug/topo_H_volume/H.tif", dir);
     CHECK_OK(geo_volume_read_tiff(p, &v, &err), &err);
     CHECK(v.dtype == GEO_F32 && v.calibrated && v.spacing[0] == 0.16);
     geo_volume_free(&v);

@@ -381,8 +381,9 @@ static void a_signal_while_publishing_leaves_every_file_whole_and_the_provenance
     size_t n = (size_t)snprintf(text, cap, "name: pubsig\nstages:\n");
     th_path(counter, sizeof counter, dir, "count");
     for (int i = 0; i < kPubStages; i++)
-        n += (size_t)snprintf(text + n, cap - n, "  s%03d:\n    run: t_count\n    params: {counter: %s, tag: s%03d, value: %d}\n",
-                              i, counter, i, i);
+        n += (size_t)snprintf(text + n, cap - n, "  s%03d:\n    run: t_count\n    params: {counter: %s, tag: s%03d, value: %d}\n"
+                              "    publish: {out: s%03d/out.txt}\n",
+                              i, counter, i, i, i);
     th_path(wf, sizeof wf, dir, "wf.yaml");
     th_write(wf, text);
     free(text);

@@ -102,7 +102,7 @@ check "  --slurm-max-jobs 2: never more than 2 of its jobs at once (4 CPUs)" \
 	test "$(max_overlap results/cell_*/provenance.json)" -le 2
 
 # ---- 3. a job killed, a job scancel'ed, both mid-stage
-SLOW=(--set equiareal.max_iter=800)
+SLOW=(--set equiareal.max_iter=800 --set equiareal.run_to_max_iter=true)
 # wait_running NAME TASK: the job id of array task TASK of job NAME once it runs (empty on timeout)
 wait_running() {
 	local id="" end=$(($(date +%s) + 60))
@@ -146,7 +146,7 @@ check "  ... running only the two equiareal stages" grep -q "slurm: 1 submission
 
 # ---- 4. the engine interrupted mid-stage
 BY=$(sbatch --parsable -J bystander -o /dev/null --wrap 'sleep 120')
-SLOW2=(--set equiareal.max_iter=801)
+SLOW2=(--set equiareal.max_iter=801 --set equiareal.run_to_max_iter=true)
 "$UF" batch fast_mesh.yaml --var-from "meshfile=$W/meshes/*.obj" --executor slurm "${POLL[@]}" "${SLOW2[@]}" \
 	--cache "$W/sc" >"$W/o4" 2>"$W/e4" &
 ENGINE=$!
