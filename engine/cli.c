@@ -14,6 +14,7 @@
 #include <cjson/cJSON.h>
 
 #include "engine/cache.h"
+#include "engine/cli_batch.h"
 #include "engine/cli_results.h"
 #include "engine/datadir.h"
 #include "engine/fs.h"
@@ -44,7 +45,8 @@ static const struct { const char *name, *usage, *help; } kCommands[] = {
      "                           RESULTS/debug/STAGE/PORT.EXT (else they stay in the cache: see 'show')\n"
      "  --overwrite              replace published files changed by hand since they were published\n"
      "                           (without it they are kept and the run fails; with it each is first\n"
-     "                           moved to RESULTS/replaced/TIME/PATH)\n"},
+     "                           moved to RESULTS/replaced/TIME/PATH)\n"
+     "  --executor slurm         run each stage as a Slurm job (see 'unwrapflow batch --help')\n"},
     {"status", "status WORKFLOW [--set ...] [--var ...] [--target STAGE] [--cache DIR] [--publish-all]",
      "Prints each stage: up to date, or why it would run; then the published files that are not\n"
      "as published: modified (by hand: run keeps them), missing (run publishes them again), or\n"
@@ -68,6 +70,7 @@ static const struct { const char *name, *usage, *help; } kCommands[] = {
      "objects that are there and intact, every plan state agrees with the actions.  Exit status 1\n"
      "when something is wrong.\n\n"
      "  --repair                 remove what is corrupt, so the next run computes it again\n"},
+    {"batch", UF_CLI_BATCH_USAGE, UF_CLI_BATCH_HELP}, /* engine/cli_batch.c */
     {"cite", UF_CLI_CITE_USAGE, UF_CLI_CITE_HELP},
     {"report", UF_CLI_REPORT_USAGE, UF_CLI_REPORT_HELP},
     {"export-crate", UF_CLI_EXPORT_USAGE, UF_CLI_EXPORT_HELP},
@@ -560,6 +563,10 @@ int uf_main_with_kit(int argc, char **argv, const uf_registry *reg, const uf_lib
         return argc > 2 ? EXIT_USAGE : EXIT_OK;
     }
     if (!strcmp(cmd, "--version") || !strcmp(cmd, "version")) return cmd_version(libs);
+    /* batch, run --executor slurm and the jobs' hidden _job: engine/cli_batch.c */
+    if (!strcmp(cmd, "batch")) return uf_cli_batch(argc, argv, reg, libs, kit);
+    if (!strcmp(cmd, "_job")) return uf_cli_job(argc, argv, reg, libs);
+    if (!strcmp(cmd, "run") && uf_cli_wants_executor(argc, argv)) return uf_cli_run_executor(argc, argv, reg, libs, kit);
     if (!strcmp(cmd, "run")) return cmd_run(argc, argv, reg, libs, kit, 0);
     if (!strcmp(cmd, "status")) return cmd_run(argc, argv, reg, libs, kit, 1);
     if (!strcmp(cmd, "show")) return cmd_show(argc, argv, reg, libs);

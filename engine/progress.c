@@ -94,13 +94,17 @@ static void erase_bar(uf_progress_sink *p) {
 
 
 static void draw_bars(uf_progress_sink *p) {
-    if (!p->tty || p->n_bars == 0) return;
+    if (!p->tty || (p->n_bars == 0 && !p->summary)) return;
     if (p->len) {
         erase_bar(p);
         uf_progress_flush(p);
     }
     fputs("\r", p->f);
-    if (p->planned) {
+    if (p->summary) { /* a batch: its datasets' line (engine/batch.h) */
+        char sum[256] = "";
+        p->summary(p->summary_ctx, sum, sizeof sum);
+        fprintf(p->f, "  %s", sum);
+    } else if (p->planned) {
         char w[96];
         uf_progress_where(p, w, sizeof w, 1);
         fprintf(p->f, "  %s", w);
@@ -218,6 +222,7 @@ void uf_progress_warning(uf_progress_sink *p, const char *id, const char *text) 
 void uf_progress_started(uf_progress_sink *p, const char *id) {
     uf_progress_flush(p); /* a stage that takes a while: show what came before it */
     if (p->planned && p->tty) uf_progress_step(p, id, 0, 0, 0, NULL); /* its bar, from its start */
+    else if (p->summary && p->f) draw_bars(p);
 }
 
 void uf_progress_update(uf_progress_sink *p, const char *id, double fraction) {

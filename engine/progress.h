@@ -46,6 +46,10 @@ typedef struct uf_progress_sink {
     double t0;            /* monotonic seconds at the plan */
     uf_strmap ids;        /* id → index into prev (keys borrowed from the workflow) */
     double *prev;         /* per planned stage: its previous wall time, < 0 unknown, NaN once done */
+    /* optional, set after init (engine/batch.h): on a terminal, the live line starts with
+     * what summary(summary_ctx, ...) writes ("datasets 3 done, 2 running ...; ETA 1m20s") */
+    void (*summary)(void *ctx, char *buf, size_t n);
+    void *summary_ctx;
 } uf_progress_sink;
 
 /* tty: 1 / 0, or -1 to ask isatty() of the stream. */
