@@ -15,6 +15,7 @@ uf_add_library(uf_engine
     engine/datadir.c
     engine/cli.c
     engine/cli_batch.c
+    engine/cli_opts.c
     engine/cli_results.c
     engine/clock.c
     engine/crate.c

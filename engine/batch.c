@@ -294,6 +294,9 @@ static void finish_datasets(uf_batch_run *b, int cancelled) {
         ro.libs = o->libs;
         ro.report = o->report;
         ro.kit = o->kit;
+        ro.publish_all = o->publish_all;
+        ro.overwrite = o->overwrite;
+        ro.notes = o->log, ro.notes_prefix = d->name; /* "kept 'PATH'" and the like, per dataset */
         ro.executor = copy_results;
         ro.executor_ctx = &x;
         uf_error e;

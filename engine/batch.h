@@ -59,6 +59,8 @@ typedef struct uf_batch_opts {
     const uf_lib_versions *libs;
     const struct uf_report_kit *kit;
     int report;
+    int publish_all;            /* as uf_run_opts's, in each dataset's results folder */
+    int overwrite;
     double cancel_grace;
 } uf_batch_opts;
 

@@ -15,6 +15,7 @@
 
 #include "engine/cache.h"
 #include "engine/cli_batch.h"
+#include "engine/cli_opts.h"
 #include "engine/cli_results.h"
 #include "engine/datadir.h"
 #include "engine/fs.h"
@@ -166,7 +167,7 @@ enum { O_WF = 1, O_RUN = 2, O_LOAD = 4, O_CACHE = 8, O_TARGET = 16, O_FORMAT = 3
 /* The long options, each with the commands (O_ flags) that take it; getopt_long sees only
  * those of the command at hand, so another command's option is "unknown" there. */
 enum { OPT_SET = 256, OPT_VAR, OPT_TARGET, OPT_FORCE, OPT_FORCE_ALL, OPT_DRY_RUN, OPT_EXPLAIN, OPT_REPORT, OPT_CACHE,
-       OPT_RESULTS, OPT_FORMAT, OPT_KEEP_DAYS, OPT_REPAIR, OPT_PUBLISH_ALL, OPT_OVERWRITE };
+       OPT_RESULTS, OPT_FORMAT, OPT_KEEP_DAYS, OPT_REPAIR, OPT_PUBLISH_ALL, OPT_OVERWRITE, OPT_EXECUTOR };
 static const struct { struct option opt; unsigned want; } kOptions[] = {
     {{"help", no_argument, NULL, 'h'}, ~0u},
     {{"set", required_argument, NULL, OPT_SET}, O_LOAD},
@@ -182,40 +183,12 @@ static const struct { struct option opt; unsigned want; } kOptions[] = {
     {{"report", no_argument, NULL, OPT_REPORT}, O_RUN},
     {{"publish-all", no_argument, NULL, OPT_PUBLISH_ALL}, O_PUBLISH},
     {{"overwrite", no_argument, NULL, OPT_OVERWRITE}, O_RUN},
+    {{"executor", required_argument, NULL, OPT_EXECUTOR}, O_RUN}, /* engine/cli_batch.c parses run then */
     {{"jobs", required_argument, NULL, 'j'}, O_RUN},
     {{"keep-days", required_argument, NULL, OPT_KEEP_DAYS}, O_GC},
     {{"repair", no_argument, NULL, OPT_REPAIR}, O_FSCK},
 };
 enum { N_OPTIONS = sizeof kOptions / sizeof kOptions[0] };
-
-/* The option getopt_long stopped at, as the user wrote it ("--cache=x" → "--cache"). */
-static const char *option_name(char **argv, int at, char *buf, size_t n) {
-    const char *a = argv[at];
-    const char *eq = strncmp(a, "--", 2) == 0 ? strchr(a, '=') : NULL;
-    snprintf(buf, n, "%.*s", eq ? (int)(eq - a) : (int)strlen(a), a);
-    return buf;
-}
-
-/* "unknown option", or "ambiguous" for a prefix of several, with the closest name. */
-static int unknown_option(const char *given, const struct option *longs, const char *cmd) {
-    const char *names[N_OPTIONS + 1], *match[N_OPTIONS];
-    size_t n = 0, nm = 0, len = strlen(given) > 2 ? strlen(given) - 2 : 0;
-    for (; longs[n].name; n++)
-        if (!strncmp(given, "--", 2) && len && !strncmp(longs[n].name, given + 2, len)) match[nm++] = longs[n].name;
-    for (size_t i = 0; i < n; i++) names[i] = longs[i].name;
-    fprintf(stderr, "unwrapflow: error: ");
-    if (nm > 1) {
-        fprintf(stderr, "option '%s' is ambiguous:", given);
-        for (size_t i = 0; i < nm; i++) fprintf(stderr, "%s --%s", i ? "," : "", match[i]);
-        fprintf(stderr, "\n");
-    } else {
-        fprintf(stderr, "unknown option '%s'\n", given);
-        const char *close = !strncmp(given, "--", 2) && given[2] ? uf_spell_closest(given + 2, names, n) : NULL;
-        if (close) fprintf(stderr, "  note: did you mean '--%s'?\n", close);
-    }
-    fprintf(stderr, "see 'unwrapflow %s --help'\n", cmd);
-    return EXIT_USAGE;
-}
 
 static int parse(int argc, char **argv, int first, const char *cmd, unsigned allowed, opts *o) {
     memset(o, 0, sizeof *o);
@@ -233,7 +206,6 @@ static int parse(int argc, char **argv, int first, const char *cmd, unsigned all
     int ac = argc - first + 1, c;
     optind = 0; /* a full re-initialisation (GNU): the CLI may be called more than once */
     opterr = 0;
-    char name[64];
     while ((c = getopt_long(ac, av, shorts, longs, NULL)) != -1) {
         const char *val = optarg;
         switch (c) {
@@ -271,16 +243,10 @@ static int parse(int argc, char **argv, int first, const char *cmd, unsigned all
             if ((allowed & (O_WF | O_STAGE)) && !o->positional) { o->positional = val; break; }
             if ((allowed & O_SHOW) && o->n_more < 2) { o->more[o->n_more++] = val; break; }
             return usage_error("unexpected argument '%s'", val, cmd);
-        case ':':
-            return usage_error("option '%s' needs a value", option_name(av, optind - 1, name, sizeof name), cmd);
-        default: /* '?': unknown, ambiguous, or a value given to a flag */
-            if (optopt && optopt < 256 && strncmp(av[optind - 1], "--", 2) != 0) {
-                snprintf(name, sizeof name, "-%c", optopt);
-                return usage_error("unknown option '%s'", name, cmd);
-            }
-            if (optopt >= 256 && strchr(av[optind - 1], '='))
-                return usage_error("option '%s' takes no value", option_name(av, optind - 1, name, sizeof name), cmd);
-            return unknown_option(option_name(av, optind - 1, name, sizeof name), longs, cmd);
+        case OPT_EXECUTOR: /* routed to engine/cli_batch.c before parsing (uf_cli_wants_executor) */
+            return usage_error("option '%s' was not expected here", "--executor", cmd);
+        default: /* ':' a missing value; '?' unknown, ambiguous, or a value given to a flag */
+            return uf_cli_option_error(c, av, longs, cmd);
         }
     }
     for (int i = optind; i < ac; i++) { /* operands after "--" */

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "engine/batch.h"
+#include "engine/cli_opts.h"
 #include "engine/resources.h"
 #include "engine/slurm.h"
 
@@ -30,7 +31,7 @@ static int push(list *l, const char *s) {
 typedef struct bopts {
     const char *workflow, *var_from, *cache, *results, *summary, *executor;
     list datasets, sets, vars, targets, forces, sbatch;
-    int force_all, jobs, max_jobs, report, help;
+    int force_all, jobs, max_jobs, report, help, publish_all, overwrite;
     double mem_mb, poll_s;
 } bopts;
 
@@ -45,80 +46,110 @@ static int usage_error(const char *cmd, const char *fmt, const char *a) {
     return EXIT_USAGE;
 }
 
-/* Parses argv[2..]; single: `run` (no DATASET, no batch-only options).  Returns -1 when
- * parsed, else an exit status. */
+/* The long options; batch-only ones are not offered to `run --executor` (unknown there). */
+enum { OPT_SET = 256, OPT_VAR, OPT_TARGET, OPT_FORCE, OPT_FORCE_ALL, OPT_REPORT, OPT_CACHE, OPT_RESULTS, OPT_EXECUTOR,
+       OPT_SLURM_ARG, OPT_SLURM_MAX_JOBS, OPT_SLURM_POLL, OPT_PUBLISH_ALL, OPT_OVERWRITE, OPT_DRY_RUN, OPT_EXPLAIN,
+       OPT_VAR_FROM, OPT_SUMMARY, OPT_MEM_LIMIT };
+static const struct { struct option opt; int batch_only; } kOptions[] = {
+    {{"help", no_argument, NULL, 'h'}, 0},
+    {{"set", required_argument, NULL, OPT_SET}, 0},
+    {{"var", required_argument, NULL, OPT_VAR}, 0},
+    {{"target", required_argument, NULL, OPT_TARGET}, 0},
+    {{"force", required_argument, NULL, OPT_FORCE}, 0},
+    {{"force-all", no_argument, NULL, OPT_FORCE_ALL}, 0},
+    {{"report", no_argument, NULL, OPT_REPORT}, 0},
+    {{"cache", required_argument, NULL, OPT_CACHE}, 0},
+    {{"results", required_argument, NULL, OPT_RESULTS}, 0},
+    {{"jobs", required_argument, NULL, 'j'}, 0},
+    {{"executor", required_argument, NULL, OPT_EXECUTOR}, 0},
+    {{"slurm-arg", required_argument, NULL, OPT_SLURM_ARG}, 0},
+    {{"slurm-max-jobs", required_argument, NULL, OPT_SLURM_MAX_JOBS}, 0},
+    {{"slurm-poll", required_argument, NULL, OPT_SLURM_POLL}, 0},
+    {{"publish-all", no_argument, NULL, OPT_PUBLISH_ALL}, 0},
+    {{"overwrite", no_argument, NULL, OPT_OVERWRITE}, 0},
+    {{"dry-run", no_argument, NULL, OPT_DRY_RUN}, 0}, /* refused with words, not "unknown" */
+    {{"explain", no_argument, NULL, OPT_EXPLAIN}, 0},
+    {{"var-from", required_argument, NULL, OPT_VAR_FROM}, 1},
+    {{"summary", required_argument, NULL, OPT_SUMMARY}, 1},
+    {{"mem-limit", required_argument, NULL, OPT_MEM_LIMIT}, 1},
+};
+enum { N_OPTIONS = sizeof kOptions / sizeof kOptions[0] };
+
+static int operand(bopts *o, int single, const char *cmd, const char *a) {
+    if (!o->workflow) { o->workflow = a; return -1; }
+    if (single) return usage_error(cmd, "unexpected argument '%s'", a);
+    return push(&o->datasets, a) ? EXIT_FAILED : -1;
+}
+
+/* One option's value into o; -1 when taken, else an exit status. */
+static int take(int c, const char *val, int single, const char *cmd, bopts *o) {
+    char *end;
+    switch (c) {
+    case 'h': o->help = 1; return -1;
+    case OPT_SET: return push(&o->sets, val) ? EXIT_FAILED : -1;
+    case OPT_VAR: return push(&o->vars, val) ? EXIT_FAILED : -1;
+    case OPT_TARGET: return push(&o->targets, val) ? EXIT_FAILED : -1;
+    case OPT_FORCE: return push(&o->forces, val) ? EXIT_FAILED : -1;
+    case OPT_SLURM_ARG: return push(&o->sbatch, val) ? EXIT_FAILED : -1;
+    case OPT_FORCE_ALL: o->force_all = 1; return -1;
+    case OPT_REPORT: o->report = 1; return -1;
+    case OPT_PUBLISH_ALL: o->publish_all = 1; return -1;
+    case OPT_OVERWRITE: o->overwrite = 1; return -1;
+    case OPT_CACHE: o->cache = val; return -1;
+    case OPT_RESULTS: o->results = val; return -1;
+    case OPT_VAR_FROM: o->var_from = val; return -1;
+    case OPT_SUMMARY: o->summary = val; return -1;
+    case OPT_DRY_RUN: case OPT_EXPLAIN: /* the plan is each dataset's: no joint one to print */
+        fprintf(stderr, "unwrapflow: error: option '%s' is not supported with %s\n"
+                        "  note: 'unwrapflow run DATASET --dry-run --explain' (without --executor) prints what would run "
+                        "for one dataset, and why\nsee 'unwrapflow %s --help'\n",
+                c == OPT_DRY_RUN ? "--dry-run" : "--explain", single ? "--executor" : "batch", cmd);
+        return EXIT_USAGE;
+    case OPT_EXECUTOR:
+        if (strcmp(val, "local") && strcmp(val, "slurm")) return usage_error(cmd, "--executor is 'local' or 'slurm', not '%s'", val);
+        o->executor = val;
+        return -1;
+    case 'j': case OPT_SLURM_MAX_JOBS: {
+        long j = strtol(val, &end, 10);
+        if (!val[0] || *end || j < 1 || j > 100000) return usage_error(cmd, "expected a number from 1 to 100000, not '%s'", val);
+        *(c == 'j' ? &o->jobs : &o->max_jobs) = (int)j;
+        return -1;
+    }
+    case OPT_SLURM_POLL: {
+        double s = strtod(val, &end);
+        if (!val[0] || *end || !(s >= 0.05 && s <= 600)) return usage_error(cmd, "--slurm-poll needs seconds from 0.05 to 600, not '%s'", val);
+        o->poll_s = s;
+        return -1;
+    }
+    case OPT_MEM_LIMIT:
+        if ((o->mem_mb = uf_resources_parse_mem(val)) <= 0)
+            return usage_error(cmd, "--mem-limit needs a size such as 8G or 512M, not '%s'", val);
+        return -1;
+    default: return usage_error(cmd, "%s", "internal: an option without a meaning");
+    }
+}
+
+/* Parses argv[2..] with getopt_long as engine/cli.c does (engine/cli_opts.h); single: `run`
+ * (no DATASET, no batch-only options).  Returns -1 when parsed, else an exit status. */
 static int parse(int argc, char **argv, int single, bopts *o) {
     const char *cmd = single ? "run" : "batch";
     memset(o, 0, sizeof *o);
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i], *val = NULL;
-        char name[64];
-        const char *eq = strncmp(a, "--", 2) == 0 ? strchr(a, '=') : NULL;
-        if (eq && (size_t)(eq - a) < sizeof name) {
-            memcpy(name, a, (size_t)(eq - a));
-            name[eq - a] = '\0';
-            val = eq + 1;
-        } else {
-            snprintf(name, sizeof name, "%s", a);
-        }
-        if (!strncmp(a, "-j", 2) && a[2] >= '0' && a[2] <= '9') snprintf(name, sizeof name, "-j"), val = a + 2;
-#define IS(s) (!strcmp(name, s))
-#define VALUE()                                                                            \
-    do {                                                                                   \
-        if (!val) {                                                                        \
-            if (i + 1 >= argc) return usage_error(cmd, "option '%s' needs a value", name); \
-            val = argv[++i];                                                               \
-        }                                                                                  \
-    } while (0)
-        if (IS("--help") || IS("-h")) { o->help = 1; continue; }
-        if (IS("--set")) { VALUE(); if (push(&o->sets, val)) return EXIT_FAILED; continue; }
-        if (IS("--var")) { VALUE(); if (push(&o->vars, val)) return EXIT_FAILED; continue; }
-        if (IS("--target")) { VALUE(); if (push(&o->targets, val)) return EXIT_FAILED; continue; }
-        if (IS("--force")) { VALUE(); if (push(&o->forces, val)) return EXIT_FAILED; continue; }
-        if (IS("--force-all")) { o->force_all = 1; continue; }
-        if (IS("--report")) { o->report = 1; continue; }
-        if (IS("--cache")) { VALUE(); o->cache = val; continue; }
-        if (IS("--results")) { VALUE(); o->results = val; continue; }
-        if (IS("--executor")) {
-            VALUE();
-            if (strcmp(val, "local") && strcmp(val, "slurm"))
-                return usage_error(cmd, "--executor is 'local' or 'slurm', not '%s'", val);
-            o->executor = val;
-            continue;
-        }
-        if (IS("--slurm-arg")) { VALUE(); if (push(&o->sbatch, val)) return EXIT_FAILED; continue; }
-        if (IS("--slurm-max-jobs") || IS("-j") || IS("--jobs")) {
-            VALUE();
-            char *end;
-            long j = strtol(val, &end, 10);
-            if (*end || j < 1 || j > 100000) return usage_error(cmd, "expected a number from 1 to 100000, not '%s'", val);
-            if (IS("--slurm-max-jobs")) o->max_jobs = (int)j;
-            else o->jobs = (int)j;
-            continue;
-        }
-        if (IS("--slurm-poll")) {
-            VALUE();
-            char *end;
-            double s = strtod(val, &end);
-            if (*end || !(s >= 0.05 && s <= 600)) return usage_error(cmd, "--slurm-poll needs seconds from 0.05 to 600, not '%s'", val);
-            o->poll_s = s;
-            continue;
-        }
-        if (!single && IS("--var-from")) { VALUE(); o->var_from = val; continue; }
-        if (!single && IS("--summary")) { VALUE(); o->summary = val; continue; }
-        if (!single && IS("--mem-limit")) {
-            VALUE();
-            if ((o->mem_mb = uf_resources_parse_mem(val)) <= 0)
-                return usage_error(cmd, "--mem-limit needs a size such as 8G or 512M, not '%s'", val);
-            continue;
-        }
-        if (a[0] == '-' && a[1]) return usage_error(cmd, "unknown option '%s'", a);
-        if (!o->workflow) { o->workflow = a; continue; }
-        if (single) return usage_error(cmd, "unexpected argument '%s'", a);
-        if (push(&o->datasets, a)) return EXIT_FAILED;
-#undef IS
-#undef VALUE
+    struct option longs[N_OPTIONS + 1];
+    size_t nl = 0;
+    for (size_t i = 0; i < N_OPTIONS; i++)
+        if (!single || !kOptions[i].batch_only) longs[nl++] = kOptions[i].opt;
+    memset(&longs[nl], 0, sizeof longs[nl]);
+    char **av = argv + 1; /* getopt skips av[0]; argv is not permuted (the provenance records it) */
+    int ac = argc - 1, c, rc;
+    optind = 0; /* a full re-initialisation (GNU) */
+    opterr = 0;
+    while ((c = getopt_long(ac, av, "-:hj:", longs, NULL)) != -1) {
+        if (c == ':' || c == '?') return uf_cli_option_error(c, av, longs, cmd);
+        rc = c == 1 ? operand(o, single, cmd, optarg) : take(c, optarg, single, cmd, o);
+        if (rc >= 0) return rc;
     }
+    for (int i = optind; i < ac; i++) /* operands after "--" */
+        if ((rc = operand(o, single, cmd, av[i])) >= 0) return rc;
     if (!o->help && !o->workflow) return usage_error(cmd, "%s", "missing WORKFLOW");
     return -1;
 }
@@ -169,6 +200,7 @@ static int run_batch(int argc, char **argv, const uf_registry *reg, const uf_lib
     bo.argc = argc, bo.argv = argv;
     bo.out = stdout, bo.log = stderr, bo.log_tty = -1;
     bo.libs = libs, bo.kit = kit, bo.report = o.report;
+    bo.publish_all = o.publish_all, bo.overwrite = o.overwrite;
     signal(SIGPIPE, SIG_IGN);
     uf_error err;
     uf_error_clear(&err);
@@ -187,8 +219,12 @@ int uf_cli_batch(int argc, char **argv, const uf_registry *reg, const uf_lib_ver
 }
 
 int uf_cli_wants_executor(int argc, char **argv) {
-    for (int i = 2; i < argc; i++) {
-        if (!strcmp(argv[i], "--executor") || !strncmp(argv[i], "--executor=", 11)) return 1;
+    /* as getopt_long reads run's options: "--executor", "--executor=...", or a prefix of it
+     * that is no other option's ("--exe"; "--ex" is ambiguous with --explain), before "--" */
+    for (int i = 2; i < argc && strcmp(argv[i], "--"); i++) {
+        const char *a = argv[i];
+        size_t n = strncmp(a, "--", 2) ? 0 : strcspn(a + 2, "=");
+        if (n >= 3 && n <= 8 && !strncmp(a + 2, "executor", n)) return 1;
     }
     return 0;
 }

@@ -16,12 +16,14 @@ struct uf_report_kit;
     "  --var-from NAME=GLOB     one dataset per file matching GLOB, given to var NAME\n"                 \
     "  -j N, --jobs N           stages at once (default: the number of cores)\n"                          \
     "  --mem-limit SIZE         memory the running stages' needs may add up to (default: the machine's)\n" \
-    "  --set, --var, --target, --force, --force-all, --cache DIR, --report   as for 'run', every dataset\n" \
+    "  --set, --var, --target, --force, --force-all, --cache DIR, --report, --publish-all, --overwrite\n" \
+    "                           as for 'run', in every dataset (and its results folder)\n"               \
     "  --summary DIR            where batch.csv and batch.json go (default: the results folders' parent)\n" \
     "  --executor local|slurm   run the stages here (default) or as Slurm job arrays\n"                   \
     "  --slurm-max-jobs N       at most N of our Slurm tasks queued or running at once\n"                 \
     "  --slurm-poll SECONDS     how often to ask squeue (default 0.5)\n"                                    \
-    "  --slurm-arg ARG          an extra sbatch argument for every job (repeatable)\n\n"                  \
+    "  --slurm-arg ARG          an extra sbatch argument for every job (repeatable)\n"                    \
+    "(--dry-run and --explain are not supported here: see 'run --dry-run --explain' of one dataset)\n\n" \
     "exit status: 0 every dataset succeeded, 10+N when N datasets failed (110: 100 or more),\n"           \
     "1 cancelled or an engine error, 2 a usage or workflow error\n"
 

@@ -237,7 +237,10 @@ static int publish(run_ctx *R, uf_error *pe) {
     uf_publish_ctl ctl = {R->o->publish_all, R->o->overwrite, stamp, notes};
     int rc = R->memo ? uf_publish_all(R->wf, R->reg, R->c, R->res, R->prev, R->memo, ran ? NULL : R->pf, &R->started, &ctl, pe)
                      : UF_ERR(pe, UF_ENOMEM, NULL, "out of memory");
-    for (const cJSON *n = notes ? notes->child : NULL; R->o->log && n; n = n->next) fprintf(R->o->log, "note: %s\n", n->valuestring);
+    FILE *nf = R->o->log ? R->o->log : R->o->notes;
+    const char *pre = R->o->notes_prefix ? R->o->notes_prefix : "";
+    for (const cJSON *n = notes ? notes->child : NULL; nf && n; n = n->next)
+        fprintf(nf, "note: %s%s%s\n", pre, *pre ? ": " : "", n->valuestring);
     cJSON_Delete(notes);
     return rc;
 }

@@ -56,6 +56,8 @@ typedef struct uf_run_opts {
     const char *show_stage;    /* `show`: where STAGE's cached outputs are (run.h's uf_run decides */
     const char *show_port;     /* as `status` does, then lists them, or copies them to show_dir); */
     const char *show_dir;      /* port and dir may be NULL */
+    FILE *notes;               /* when log is NULL: where publishing's notes go (may be NULL) */
+    const char *notes_prefix;  /* "PREFIX: " before each of them (batch: the dataset); may be NULL */
     uf_run_executor executor;  /* NULL: the local executor (uf_exec_run) */
     void *executor_ctx;
 } uf_run_opts;

@@ -4,7 +4,8 @@
 # genus 0).  The broken one fails with its error in the table, the exit status says one
 # failed, the other three finish and publish the same bytes and hashes as `unwrapflow run`
 # of each; never more than two stages at once, and with every stage needing 1G and a 1.5G
-# budget, one at a time; a second batch is all hits.
+# budget, one at a time; a second batch is all hits.  Then the options as getopt_long reads
+# them, and --publish-all / --overwrite in each dataset's results folder.
 TEST_NAME=batch_local_test
 UF=$1 SRC=$2
 . "$SRC/tests/e2e/batch_lib.sh"
@@ -103,6 +104,52 @@ printf 'extends: ../fast_cell.yaml\nresources: {mem: lots}\n' >mem/bad.yaml
 rc=0; "$UF" batch fast_cell.yaml mem/bad.yaml --cache "$W/cache" 2>"$W/err7" || rc=$?
 check "resources with a bad memory size: usage error" is "$rc" 2
 check "  saying where and what to write" grep -q "bad.yaml:2:.*cannot read memory 'lots'" "$W/err7"
+
+# the options as getopt_long reads them (as for run: engine/cli_opts.h), and --publish-all and
+# --overwrite in each dataset's results folder (two datasets the cache above already holds)
+mkdir -p pub
+for s in 1 2; do printf 'extends: ../fast_cell.yaml\nvars: {seed: %s}\n' $s >pub/p$s.yaml; done
+rc=0; "$UF" batch fast_cell.yaml --slurm 2 --cache "$W/cache" 2>"$W/err8" || rc=$?
+check "an ambiguous prefix: usage error" is "$rc" 2
+check "  naming what it could be" grep -q "option '--slurm' is ambiguous: --slurm-arg, --slurm-max-jobs, --slurm-poll" "$W/err8"
+rc=0; "$UF" batch fast_cell.yaml --sumary x --cache "$W/cache" 2>"$W/err8" || rc=$?
+check "an unknown option: usage error" is "$rc" 2
+check "  with the closest" grep -q "unknown option '--sumary'" "$W/err8"
+check "  ... as 'did you mean'" grep -q "did you mean '--summary'?" "$W/err8"
+rc=0; "$UF" batch fast_cell.yaml pub/p1.yaml --publish-all=yes --cache "$W/cache" 2>"$W/err8" || rc=$?
+check "a value given to a flag: usage error saying so" is "$rc/$(grep -c "option '--publish-all' takes no value" "$W/err8")" 2/1
+rc=0; "$UF" batch fast_cell.yaml pub/p1.yaml --dry-run --cache "$W/cache" 2>"$W/err8" || rc=$?
+check "--dry-run: refused, not ignored" is "$rc/$(grep -c "option '--dry-run' is not supported with batch" "$W/err8")" 2/1
+rc=0; "$UF" run pub/p1.yaml --exe=local --var-from x --cache "$W/cache" 2>"$W/err8" || rc=$?
+check "run --exe=local (a prefix): batch-only options are unknown there" \
+	is "$rc/$(grep -c "unknown option '--var-from'" "$W/err8")" 2/1
+rc=0; "$UF" batch --cache="$W/cache" -j2 --mem 4G --publish-all -- fast_cell.yaml pub/p1.yaml pub/p2.yaml \
+	>"$W/out8" 2>"$W/err8" || rc=$?
+check "--cache=DIR -j2 --mem (a prefix) --publish-all -- operands: ok" is "$rc" 0
+for c in cell_1 cell_2; do
+	check "  $c: the unlisted outputs in its own debug/ (cutoff's inds)" test -s pub/results/$c/debug/cutoff/inds.mat
+	check "  $c: the listed ones where the workflow says" test -s pub/results/$c/Step0/$c.obj
+done
+check "  all hits" is "$(csv_field pub/results/batch.csv p1 ran)$(csv_field pub/results/batch.csv p2 ran)" 00
+ORIG=$(sha256sum <pub/results/cell_1/Step0/cell_1.obj)
+echo "# edited by hand" >>pub/results/cell_1/Step0/cell_1.obj
+EDIT=$(sha256sum <pub/results/cell_1/Step0/cell_1.obj)
+rc=0; "$UF" batch fast_cell.yaml pub/p1.yaml pub/p2.yaml --cache "$W/cache" >"$W/out9" 2>"$W/err9" || rc=$?
+check "a file edited by hand, this run's result for it the same: ok" is "$rc" 0
+check "  the edited file is kept" is "$(sha256sum <pub/results/cell_1/Step0/cell_1.obj)" "$EDIT"
+check "  and said so, with the dataset" grep -q "^note: p1: kept 'Step0/cell_1.obj'" "$W/err9"
+rc=0; "$UF" batch fast_cell.yaml pub/p1.yaml pub/p2.yaml --set cell.smoothness=2.5 --target cell --cache "$W/cache" \
+	>"$W/out9" 2>"$W/err9" || rc=$?
+check "... with new contents for it: that dataset fails (10+1)" is "$rc" 11
+check "  the edited file is kept" is "$(sha256sum <pub/results/cell_1/Step0/cell_1.obj)" "$EDIT"
+check "  the table says why" grep -q "changed by hand.*--overwrite" <<<"$(csv_field pub/results/batch.csv p1 error)"
+check "  the other dataset is ok" is "$(csv_field pub/results/batch.csv p2 status)" ok
+rc=0; "$UF" batch fast_cell.yaml pub/p1.yaml pub/p2.yaml --overwrite --cache "$W/cache" >"$W/out9" 2>"$W/err9" || rc=$?
+check "--overwrite: ok" is "$rc" 0
+check "  the file is published again" is "$(sha256sum <pub/results/cell_1/Step0/cell_1.obj)" "$ORIG"
+BK=$(find pub/results/cell_1/replaced -path '*/Step0/cell_1.obj' 2>/dev/null | head -1)
+check "  the edited one moved to the dataset's replaced/TIME/" is "$([ -n "$BK" ] && sha256sum <"$BK")" "$EDIT"
+check "  the cache is consistent" fsck_clean "$W/cache"
 
 [ "$FAILS" = 0 ] || { say "$FAILS check(s) failed"; tail -40 "$W/err" >&2; exit 1; }
 say "all checks passed"
