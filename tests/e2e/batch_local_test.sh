@@ -123,6 +123,9 @@ check "--dry-run: refused, not ignored" is "$rc/$(grep -c "option '--dry-run' is
 rc=0; "$UF" run pub/p1.yaml --exe=local --var-from x --cache "$W/cache" 2>"$W/err8" || rc=$?
 check "run --exe=local (a prefix): batch-only options are unknown there" \
 	is "$rc/$(grep -c "unknown option '--var-from'" "$W/err8")" 2/1
+rc=0; "$UF" run pub/p1.yaml --ex slurm --cache "$W/cache" 2>"$W/err8" || rc=$?
+check "run --ex: ambiguous between --explain and --executor" \
+	is "$rc/$(grep -c "option '--ex' is ambiguous: --explain, --executor" "$W/err8")" 2/1
 rc=0; "$UF" batch --cache="$W/cache" -j2 --mem 4G --publish-all -- fast_cell.yaml pub/p1.yaml pub/p2.yaml \
 	>"$W/out8" 2>"$W/err8" || rc=$?
 check "--cache=DIR -j2 --mem (a prefix) --publish-all -- operands: ok" is "$rc" 0
