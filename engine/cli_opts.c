@@ -36,7 +36,8 @@ static int unknown_option(const char *given, const struct option *longs, const c
         fprintf(stderr, "\n");
     } else {
         fprintf(stderr, "unknown option '%s'\n", given);
-        const char *close = names && !strncmp(given, "--", 2) && given[2] ? uf_spell_closest(given + 2, names, n) : NULL;
+        const char *close =
+            names && !strncmp(given, "--", 2) && given[2] ? uf_spell_closest(given + 2, names, n) : NULL;
         if (close) fprintf(stderr, "  note: did you mean '--%s'?\n", close);
     }
     free(names);
@@ -48,7 +49,8 @@ int uf_cli_option_error(int c, char *const *av, const struct option *longs, cons
     char name[64];
     const char *at = av[optind - 1];
     if (c == ':') {
-        fprintf(stderr, "unwrapflow: error: option '%s' needs a value\n", uf_cli_option_name(av, optind - 1, name, sizeof name));
+        fprintf(stderr, "unwrapflow: error: option '%s' needs a value\n",
+                uf_cli_option_name(av, optind - 1, name, sizeof name));
         return fail(cmd);
     }
     if (optopt && optopt < 256 && strncmp(at, "--", 2) != 0) {
@@ -56,7 +58,8 @@ int uf_cli_option_error(int c, char *const *av, const struct option *longs, cons
         return fail(cmd);
     }
     if (optopt && !strncmp(at, "--", 2) && strchr(at, '=')) {
-        fprintf(stderr, "unwrapflow: error: option '%s' takes no value\n", uf_cli_option_name(av, optind - 1, name, sizeof name));
+        fprintf(stderr, "unwrapflow: error: option '%s' takes no value\n",
+                uf_cli_option_name(av, optind - 1, name, sizeof name));
         return fail(cmd);
     }
     return unknown_option(uf_cli_option_name(av, optind - 1, name, sizeof name), longs, cmd);
