@@ -289,7 +289,7 @@ static void finish_datasets(uf_batch_run *b, int cancelled) {
         ro.force_all = o->force_all;
         ro.jobs = 1;
         ro.cache_dir = b->cache_dir;
-        ro.results_dir = d->results;
+        ro.results_dir = d->results ? d->results : d->wf->results_dir; /* its own plan state (uf_pstate_name) */
         ro.argc = o->argc, ro.argv = o->argv;
         ro.libs = o->libs;
         ro.report = o->report;

@@ -109,7 +109,7 @@ int uf_batch_schedule(uf_batch_run *b, uf_error *err) {
     uf_error_clear(&ignored);
     cJSON *times = uf_cache_read_state(b->c, name, &ignored);
     char pname[200];
-    uf_pstate_name(b->ds[0].wf->path, pname, sizeof pname);
+    uf_pstate_name(b->ds[0].wf->path, NULL, pname, sizeof pname); /* times only: any of its states will do */
     uf_pstate *ps = uf_pstate_load(b->cache_dir, pname, &ignored);
     double *schema_mem = calloc(b->reg->n_stages + 1, sizeof *schema_mem);
     signed char *schema_done = calloc(b->reg->n_stages + 1, 1);

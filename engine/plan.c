@@ -290,15 +290,9 @@ cJSON *uf_plan_state_entry(const uf_wf_stage *st, const uf_hash *key, const uf_h
 }
 
 void uf_plan_workflow_id(const uf_workflow *wf, char *out, size_t n) {
-    /* the workflow file and its results folder: datasets of one workflow (batch --var-from,
-     * or --results elsewhere) each keep their own record of what they published */
     uf_hash h;
     char hex[65], name[64];
-    const char *res = wf->results_dir ? wf->results_dir : "";
-    uf_hash two[2];
-    uf_hash_bytes(wf->path, strlen(wf->path), &two[0]);
-    uf_hash_bytes(res, strlen(res), &two[1]);
-    uf_hash_bytes(two, sizeof two, &h);
+    uf_hash_bytes(wf->path, strlen(wf->path), &h);
     uf_hash_hex(&h, hex);
     size_t k = 0;
     for (const char *s = wf->name && wf->name[0] ? wf->name : "workflow"; *s && k + 1 < sizeof name; s++)

@@ -73,10 +73,16 @@ struct uf_pstate {
     uf_strmap ids, rels;
 };
 
-void uf_pstate_name(const char *workflow_path, char *out, size_t n) {
+void uf_pstate_name(const char *workflow_path, const char *results_abs, char *out, size_t n) {
     uf_hash h;
     char hex[65], base[64];
     uf_hash_bytes(workflow_path, strlen(workflow_path), &h);
+    if (results_abs) { /* the path's hash and the folder's, hashed together */
+        uf_hash two[2];
+        two[0] = h;
+        uf_hash_bytes(results_abs, strlen(results_abs), &two[1]);
+        uf_hash_bytes(two, sizeof two, &h);
+    }
     uf_hash_hex(&h, hex);
     const char *b = strrchr(workflow_path, '/');
     b = b ? b + 1 : workflow_path;

@@ -57,10 +57,12 @@ typedef struct uf_pstate_entry {
 typedef struct uf_pstate uf_pstate;
 
 /* The file's name under state/ for the workflow file at workflow_path (absolute, as the
- * loader makes it): "plan/<file name>-<12 hex of the path's hash>.tsv".  It depends on the
- * path alone, so the state can be read while the workflow is still being parsed
- * (prefetch.h). */
-void uf_pstate_name(const char *workflow_path, char *out, size_t n);
+ * loader makes it) run into the results folder results_abs given on the command line
+ * (absolute; NULL: the workflow's own `results:`): "plan/<file name>-<12 hex of a hash of
+ * both>.tsv".  So each results folder of one workflow (batch datasets, --results elsewhere)
+ * has its own record of what was published there; and the name needs no parse, so the
+ * state can be read while the workflow is still being parsed (prefetch.h). */
+void uf_pstate_name(const char *workflow_path, const char *results_abs, char *out, size_t n);
 /* Reads cache_dir/state/<name> (caller frees with uf_pstate_free).  An absent, unreadable
  * or foreign file is an empty state (loaded() then says 0), so this fails only when out of
  * memory.  Reading needs no lock: the file is only ever replaced by rename. */

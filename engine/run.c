@@ -94,6 +94,7 @@ typedef struct run_ctx {
     char *cache_dir;
     uf_prefetch *pf;
     char pf_name[160];    /* the plan state the prefetch thread reads ("" when none) */
+    char *results_abs;    /* --results made absolute (NULL: none given; uf_pstate_name) */
     char state_name[160]; /* the plan state of the loaded workflow */
     uf_workflow *wf;
     uf_cache *c;
@@ -122,13 +123,14 @@ static uf_workflow *load(run_ctx *R, uf_error *err) {
     const uf_run_opts *o = R->o;
     /* the workflow's absolute path, once, as the loader makes wf->path */
     char *cwd = uf_path_cwd(), *abs = cwd ? uf_path_absolute(cwd, o->workflow) : NULL;
+    R->results_abs = o->results_dir && cwd ? uf_path_absolute(cwd, o->results_dir) : NULL;
     free(cwd);
     char *memo_dir = NULL;
     R->cache_dir = resolve_cache(o, abs);
     if (R->cache_dir) {
         memo_dir = uf_fs_join(R->cache_dir, "state/yaml");
         if (abs) {
-            uf_pstate_name(abs, R->pf_name, sizeof R->pf_name);
+            uf_pstate_name(abs, R->results_abs, R->pf_name, sizeof R->pf_name);
             if (uf_prefetch_worth(R->cache_dir, R->pf_name)) R->pf = uf_prefetch_start(R->cache_dir, R->pf_name);
         }
     }
@@ -149,7 +151,7 @@ static int open_cache(run_ctx *R, uf_error *err) {
 
 /* The previous run's plan state: the prefetch thread's, or read here. */
 static int load_prev_state(run_ctx *R, uf_error *err) {
-    uf_pstate_name(R->wf->path, R->state_name, sizeof R->state_name);
+    uf_pstate_name(R->wf->path, R->results_abs, R->state_name, sizeof R->state_name);
     if (strcmp(R->state_name, R->pf_name) != 0) { /* not the file the thread read (never, as wf->path is made) */
         uf_prefetch_stop(R->pf);
         R->pf = NULL;
@@ -345,6 +347,7 @@ static void run_free(run_ctx *R) {
     uf_exec_results_free(R->res, R->wf->n_stages);
     uf_cache_close(R->c);
     free(R->cache_dir);
+    free(R->results_abs);
     uf_workflow_free(R->wf);
 }
 

@@ -103,7 +103,7 @@ int uf_slurm_job_main(const char *desc_path, const uf_registry *reg, const uf_li
     char pname[200];
     uf_pstate *ps = NULL;
     if (!rc) { /* the explanation a local run would give, from the same plan state */
-        uf_pstate_name(wf->path, pname, sizeof pname);
+        uf_pstate_name(wf->path, NULL, pname, sizeof pname); /* explanations only */
         ps = uf_pstate_load(cache_dir, pname, &err);
     }
     int exit_status = 1;

@@ -154,5 +154,13 @@ BK=$(find pub/results/cell_1/replaced -path '*/Step0/cell_1.obj' 2>/dev/null | h
 check "  the edited one moved to the dataset's replaced/TIME/" is "$([ -n "$BK" ] && sha256sum <"$BK")" "$EDIT"
 check "  the cache is consistent" fsck_clean "$W/cache"
 
+# one workflow, several datasets (--var-from): each results folder keeps its own record of what
+# was published there, so a second batch finds no "hand edit" in the others' files
+mkdir -p vf && for s in 1 2; do cp cells/results/cell_$s/Step0/cell_$s.obj vf/m$s.obj; done
+rc=0; "$UF" batch fast_mesh.yaml --var-from 'meshfile=vf/*.obj' -j 2 --cache "$W/cache" >"$W/out10" 2>"$W/err10" || rc=$?
+check "--var-from, two datasets: ok" is "$rc" 0
+rc=0; "$UF" batch fast_mesh.yaml --var-from 'meshfile=vf/*.obj' -j 2 --set equiareal.max_iter=21 --cache "$W/cache" >"$W/out10" 2>"$W/err10" || rc=$?
+check "  again with a change: ok, no file taken for a hand edit" is "$rc/$(grep -c 'changed by hand' "$W/out10" "$W/err10" | awk -F: '{s+=$2} END {print s}')" 0/0
+
 [ "$FAILS" = 0 ] || { say "$FAILS check(s) failed"; tail -40 "$W/err" >&2; exit 1; }
 say "all checks passed"

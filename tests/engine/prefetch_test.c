@@ -41,7 +41,7 @@ static void fx_init(fx *f) {
     th_run_wf(f->wf, 1, &o, &r);
     CHECK_INT(r.rc, 0);
     th_run_free(&r);
-    uf_pstate_name(f->wf, f->name, sizeof f->name);
+    uf_pstate_name(f->wf, NULL, f->name, sizeof f->name);
 }
 
 static void fx_free(fx *f) { th_remove_dir(f->dir); }
@@ -200,7 +200,7 @@ static void a_big_rerun_through_the_thread_notices_what_went_missing(void) {
     CHECK_INT(r.rc, 0);
     th_run_free(&r);
     char name[160], state[4400];
-    uf_pstate_name(wf, name, sizeof name);
+    uf_pstate_name(wf, NULL, name, sizeof name);
     snprintf(state, sizeof state, "%s/.unwrapflow/state/%s", dir, name);
     struct stat sb;
     CHECK(stat(state, &sb) == 0 && sb.st_size >= (64 << 10)); /* so the run starts the thread */
