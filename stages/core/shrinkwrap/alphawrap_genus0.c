@@ -2,14 +2,23 @@
  * bisection with each alpha wrapped once, and the largest watertight component.
  *
  * The search keeps every (alpha, pass) it has seen, so that the reference's re-tests of
- * the last good alpha cost nothing; the CGAL test keeps two wraps alive (the latest good
- * one and the latest one), which is all the final pick can ask for (alphawrap_genus0.h).
+ * the last good alpha cost nothing.  The wraps live in GEO_ALPHA_SLOTS slots: the one at
+ * the latest good alpha (the final pick) and the (at most two) being made.
+ *
+ * Speculation (two threads): the loop's next alpha depends only on the current test's
+ * outcome, so while a = hi is tested, b = max((lo + a)/2, alpha_min) — the next test if a
+ * passes — is tested alongside.  If a passes the next round finds b in memory; if a fails,
+ * every later alpha lies above lo = a > b and b is never asked for.  The loop itself runs
+ * unchanged on the remembered outcomes, so it is the serial loop, step for step.
  */
 #include "stages/core/shrinkwrap/alphawrap_genus0.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "stages/cgal/cgal_shim.h"
 #include "stages/core/base/face_measures.h"
@@ -18,17 +27,77 @@
 
 enum { MAX_TESTS = 4096 };
 
+typedef struct memo {
+    double a;
+    int pass, slot, used; /* slot: where its wrap is (−1: handed on); used: the loop asked for it */
+} memo;
+
+static int find(const memo *m, int n, double a) {
+    for (int i = 0; i < n; i++)
+        if (m[i].a == a) return i;
+    return -1;
+}
+
+/* A slot not holding entry `keep`'s result and other than `other`; its old entry loses it. */
+static int take_slot(int owner[GEO_ALPHA_SLOTS], memo *m, int keep, int other) {
+    for (int j = 0; j < GEO_ALPHA_SLOTS; j++) {
+        if (j == other || (keep >= 0 && owner[j] == keep)) continue;
+        if (owner[j] >= 0) m[owner[j]].slot = -1;
+        owner[j] = -1;
+        return j;
+    }
+    return -1; /* unreachable: 3 slots, at most 2 excluded */
+}
+
+/* The tests at a (into *ka) and, when b > 0, at b (kept only when it succeeded). */
+static int run_tests(double a, double b, geo_alpha_test_fn test, void *user, memo *seen, int *nseen,
+                     int owner[GEO_ALPHA_SLOTS], int keep, int *ka, geo_alpha_search *s, uf_error *err) {
+    int spec = b > 0;
+    int sa = take_slot(owner, seen, keep, -1), sb = spec ? take_slot(owner, seen, keep, sa) : -1;
+    int pa = 0, pb = 0, ra = 0, rb = 0;
+    uf_error eb;
+    uf_error_clear(&eb);
+#ifdef _OPENMP
+#pragma omp parallel sections num_threads(2) if (spec)
+#endif
+    {
+#ifdef _OPENMP
+#pragma omp section
+#endif
+        ra = test(user, a, sa, &pa, err);
+#ifdef _OPENMP
+#pragma omp section
+#endif
+        if (spec) rb = test(user, b, sb, &pb, &eb);
+    }
+    if (spec) {
+        if (rb) s->n_speculative++; /* a call that leaves no entry behind */
+        else owner[sb] = *nseen, seen[(*nseen)++] = (memo){b, pb ? 1 : 0, sb, 0};
+    }
+    if (ra) return ra;
+    *ka = *nseen;
+    owner[sa] = *nseen, seen[(*nseen)++] = (memo){a, pa ? 1 : 0, sa, 0};
+    return 0;
+}
+
 /* The loop of the header, verbatim; test() is consulted only for alphas not seen before. */
-int geo_alpha_bisect(double alpha_min, double alpha_max, double tol, geo_alpha_test_fn test, void *user,
-                     geo_alpha_search *s, uf_error *err) {
+int geo_alpha_bisect(double alpha_min, double alpha_max, double tol, int speculate, geo_alpha_test_fn test,
+                     void *user, geo_alpha_search *s, uf_error *err) {
     memset(s, 0, sizeof *s);
+    s->used_slot = -1;
     if (!(tol > 0) || !isfinite(tol))
         return UF_ERR(err, UF_EINVAL, NULL, "the alpha search tolerance must be > 0, got '%g'", tol);
     if (!isfinite(alpha_min) || !isfinite(alpha_max) || !(alpha_min > 0) || !(alpha_max > 0))
         return UF_ERR(err, UF_EINVAL, NULL, "the alpha interval [%g, %g] must be finite and positive", alpha_min,
                       alpha_max);
-    double *seen = malloc(2 * MAX_TESTS * sizeof *seen); /* (alpha, pass) pairs */
+    memo *seen = malloc((2 * MAX_TESTS + 2) * sizeof *seen);
     if (!seen) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the alpha search");
+    int nseen = 0, owner[GEO_ALPHA_SLOTS] = {-1, -1, -1}, two = 0;
+#ifdef _OPENMP
+    two = speculate && omp_get_max_threads() >= 2;
+#else
+    (void)speculate;
+#endif
     double lo = alpha_min, hi = alpha_max, a_last = hi;
     int rc = 0;
     while (fabs(hi - lo) > tol) {
@@ -38,16 +107,16 @@ int geo_alpha_bisect(double alpha_min, double alpha_max, double tol, geo_alpha_t
             break;
         }
         double a = hi;
-        int pass = -1;
-        for (int i = 0; i < s->n_wraps && pass < 0; i++)
-            if (seen[2 * i] == a) pass = (int)seen[2 * i + 1];
-        if (pass < 0) {
-            if ((rc = test(user, a, &pass, err)) != 0) break;
-            seen[2 * s->n_wraps] = a, seen[2 * s->n_wraps + 1] = pass ? 1 : 0;
-            s->n_wraps++;
+        int k = find(seen, nseen, a);
+        if (k < 0) {
+            double b = fmax((lo + a) / 2, alpha_min); /* the next test if a passes */
+            int spec = two && fabs(b - lo) > tol && b != a && find(seen, nseen, b) < 0;
+            rc = run_tests(a, spec ? b : -1.0, test, user, seen, &nseen, owner, find(seen, nseen, a_last), &k, s, err);
+            if (rc) break;
         }
+        if (!seen[k].used) seen[k].used = 1, s->n_wraps++;
         s->n_tests++;
-        if (pass) {
+        if (seen[k].pass) {
             hi = fmax((lo + hi) / 2, alpha_min);
             a_last = a;
         } else {
@@ -56,6 +125,12 @@ int geo_alpha_bisect(double alpha_min, double alpha_max, double tol, geo_alpha_t
             hi = a_last;
         }
     }
+    if (!rc) {
+        int k = find(seen, nseen, a_last);
+        s->used_slot = k >= 0 ? seen[k].slot : -1;
+    }
+    /* calls beyond the serial loop's: the entries it never asked for (and failed ones) */
+    for (int i = 0; i < nseen; i++) s->n_speculative += !seen[i].used;
     free(seen);
     s->lo = lo, s->hi = hi, s->alpha_used = a_last;
     return rc;
@@ -69,9 +144,8 @@ typedef struct wrap_state {
     double offset;
     int (*cancelled)(void *user);
     void *user;
-    geo_mesh good, last;   /* latest wrap with Euler 2, latest wrap */
-    double good_alpha, last_alpha;
-    long long good_euler, last_euler;
+    geo_mesh mesh[GEO_ALPHA_SLOTS]; /* the wrap each slot holds */
+    long long euler[GEO_ALPHA_SLOTS];
 } wrap_state;
 
 static int wrap_at(const double *P, int n, double alpha, double offset, geo_mesh *out, long long *euler,
@@ -84,22 +158,14 @@ static int wrap_at(const double *P, int n, double alpha, double offset, geo_mesh
     return rc;
 }
 
-static int wrap_test(void *user, double alpha, int *pass, uf_error *err) {
+/* Thread-safe for distinct slots: it writes only w->mesh[slot] and w->euler[slot]. */
+static int wrap_test(void *user, double alpha, int slot, int *pass, uf_error *err) {
     wrap_state *w = user;
+    geo_mesh_free(&w->mesh[slot]);
     if (w->cancelled && w->cancelled(w->user)) return UF_ERR(err, UF_ECANCEL, NULL, "cancelled");
-    long long chi = 0;
-    int rc = wrap_at(w->P, w->n, alpha, w->offset, &w->last, &chi, err);
+    int rc = wrap_at(w->P, w->n, alpha, w->offset, &w->mesh[slot], &w->euler[slot], err);
     if (rc) return rc;
-    w->last_alpha = alpha, w->last_euler = chi;
-    *pass = chi == 2;
-    if (*pass) {
-        /* the new good wrap takes over `last`'s arrays */
-        geo_mesh_free(&w->good);
-        w->good = w->last;
-        geo_mesh_init(&w->last);
-        w->good_alpha = alpha, w->good_euler = chi;
-        w->last_alpha = NAN;
-    }
+    *pass = w->euler[slot] == 2;
     return 0;
 }
 
@@ -107,25 +173,23 @@ int geo_alphawrap_genus0(const double *P, int n, double alpha_min, double alpha_
                          int (*cancelled)(void *user), void *user, geo_mesh *out, geo_alphawrap_info *info,
                          uf_error *err) {
     memset(info, 0, sizeof *info);
-    wrap_state w = {P, n, offset, cancelled, user, {0}, {0}, NAN, NAN, 0, 0};
-    geo_mesh_init(&w.good), geo_mesh_init(&w.last);
-    int rc = geo_alpha_bisect(alpha_min, alpha_max, tol, wrap_test, &w, &info->search, err);
+    wrap_state w = {P, n, offset, cancelled, user, {{0}}, {0}};
+    for (int j = 0; j < GEO_ALPHA_SLOTS; j++) geo_mesh_init(&w.mesh[j]);
+    int rc = geo_alpha_bisect(alpha_min, alpha_max, tol, 1, wrap_test, &w, &info->search, err);
     const geo_mesh *pick = NULL;
     if (!rc) {
-        double a = info->search.alpha_used;
-        if (w.good.nf && w.good_alpha == a) {
-            pick = &w.good, info->euler_raw = w.good_euler;
-        } else if (w.last.nf && w.last_alpha == a) {
-            pick = &w.last, info->euler_raw = w.last_euler;
+        int j = info->search.used_slot;
+        if (j >= 0 && w.mesh[j].nf) {
+            pick = &w.mesh[j], info->euler_raw = w.euler[j];
         } else { /* the loop never ran: the reference's final wrap is the only one */
-            rc = wrap_at(P, n, a, offset, &w.last, &info->euler_raw, err);
+            rc = wrap_at(P, n, info->search.alpha_used, offset, &w.mesh[0], &info->euler_raw, err);
             info->search.n_wraps++;
-            pick = &w.last;
+            pick = &w.mesh[0];
         }
     }
     if (!rc) rc = geo_mesh_largest_watertight(pick, out, &info->n_components, &info->n_watertight, err);
     if (!rc) rc = geo_euler_number(out->F, out->nf, out->nv, &info->euler, err);
-    geo_mesh_free(&w.good), geo_mesh_free(&w.last);
+    for (int j = 0; j < GEO_ALPHA_SLOTS; j++) geo_mesh_free(&w.mesh[j]);
     if (rc) geo_mesh_free(out);
     return rc;
 }

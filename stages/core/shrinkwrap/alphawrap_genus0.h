@@ -28,17 +28,28 @@ typedef struct geo_alpha_search {
     double lo, hi;      /* final interval (the reference's printed "interval") */
     double alpha_used;  /* a_last: the alpha of the returned wrap */
     int n_tests;        /* loop iterations (genus tests, re-tests included) */
-    int n_wraps;        /* test() calls = distinct alphas (CGAL wraps for geo_alphawrap_genus0) */
+    int n_wraps;        /* distinct alphas the loop above tests (CGAL wraps of a serial search) */
     int n_failures;     /* tests that failed */
+    int n_speculative;  /* test() calls whose result the loop never asked for (speculate only) */
+    int used_slot;      /* slot holding the test at alpha_used, -1 when it never ran */
 } geo_alpha_search;
 
-/* test(user, alpha, &pass, err): 0 with pass = 0/1, or a negative status (stops the search). */
-typedef int (*geo_alpha_test_fn)(void *user, double alpha, int *pass, uf_error *err);
+/* test(user, alpha, slot, &pass, err): 0 with pass = 0/1, or a negative status (stops the
+ * search).  slot ∈ [0, GEO_ALPHA_SLOTS) says where the test may keep what it made (a wrap):
+ * the search never hands out a slot whose result it may still return (used_slot) until it
+ * no longer needs it.  With speculate, two calls (distinct slots) may run at once. */
+enum { GEO_ALPHA_SLOTS = 3 };
+typedef int (*geo_alpha_test_fn)(void *user, double alpha, int slot, int *pass, uf_error *err);
 
 /* The bisection above with a caller's test.  tol > 0 and finite bounds, else UF_EINVAL;
- * more than 4096 tests (a tol below the doubles' resolution) is UF_EINVAL too. */
-int geo_alpha_bisect(double alpha_min, double alpha_max, double tol, geo_alpha_test_fn test, void *user,
-                     geo_alpha_search *s, uf_error *err);
+ * more than 4096 tests (a tol below the doubles' resolution) is UF_EINVAL too.
+ * speculate (with OpenMP and ≥ 2 threads): while alpha a is tested, the alpha the loop
+ * tests next if a passes is tested on a second thread; its result is used only when the
+ * loop reaches it, so lo, hi, alpha_used, n_tests, n_wraps, n_failures and used_slot's
+ * content are those of the serial loop, whatever the thread count.  A speculative test
+ * that fails with an error is discarded (the loop reruns it if it gets there). */
+int geo_alpha_bisect(double alpha_min, double alpha_max, double tol, int speculate, geo_alpha_test_fn test,
+                     void *user, geo_alpha_search *s, uf_error *err);
 
 /* What the returned wrap is made of. */
 typedef struct geo_alphawrap_info {
@@ -51,8 +62,10 @@ typedef struct geo_alphawrap_info {
 
 /* alphawrap_genus0(points, max_factor, offset, tol) with the interval [alpha_min,
  * alpha_max] given (the reference: 2·avg edge length, max_factor·mean extent): the
- * bisection with CGAL wraps, then the largest watertight component of the wrap at
- * alpha_used.  cancelled (may be NULL) is polled before every wrap (UF_ECANCEL). */
+ * bisection with CGAL wraps (speculative on two threads when OpenMP has ≥ 2: the same
+ * result, see geo_alpha_bisect), then the largest watertight component of the wrap at
+ * alpha_used.  cancelled (may be NULL, must be callable from two threads at once) is
+ * polled before every wrap (UF_ECANCEL). */
 int geo_alphawrap_genus0(const double *P, int n, double alpha_min, double alpha_max, double offset, double tol,
                          int (*cancelled)(void *user), void *user, geo_mesh *out, geo_alphawrap_info *info,
                          uf_error *err);

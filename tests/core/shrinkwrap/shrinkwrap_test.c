@@ -13,6 +13,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "stages/core/shrinkwrap/alphawrap_genus0.h"
 #include "stages/core/spatial/kdtree.h"
@@ -136,8 +139,8 @@ static int oracle_pass(const oracle *q, double a) {
     return 0;
 }
 
-static int oracle_test(void *user, double a, int *pass, uf_error *err) {
-    (void)err;
+static int oracle_test(void *user, double a, int slot, int *pass, uf_error *err) {
+    (void)err, (void)slot;
     oracle *q = user;
     for (int i = 0; i < q->calls; i++)
         if (q->seen[i] == a) q->distinct = 0; /* a repeat */
@@ -175,7 +178,7 @@ static void bisection_should_follow_the_reference_interval_arithmetic_with_one_t
         double amin = 1.4, amax = 240.0, tol = 1e-3, lo, hi, a;
         geo_alpha_search s;
         uf_error err = {0};
-        CHECK_OK(geo_alpha_bisect(amin, amax, tol, oracle_test, &q, &s, &err), &err);
+        CHECK_OK(geo_alpha_bisect(amin, amax, tol, 0, oracle_test, &q, &s, &err), &err);
         int ref_wraps = reference_loop(&q, amin, amax, tol, &lo, &hi, &a);
         CHECK(s.lo == lo && s.hi == hi && s.alpha_used == a);
         CHECK_INT(s.n_tests + 1, ref_wraps);  /* the reference: one wrap per test + the final one */
@@ -195,12 +198,72 @@ static void bisection_should_return_the_upper_bound_when_the_first_test_fails(vo
     oracle q = {2, 0, 0, 1, {0}};
     geo_alpha_search s;
     uf_error err = {0};
-    CHECK_OK(geo_alpha_bisect(1.0, 100.0, 0.1, oracle_test, &q, &s, &err), &err);
+    CHECK_OK(geo_alpha_bisect(1.0, 100.0, 0.1, 0, oracle_test, &q, &s, &err), &err);
     CHECK(s.lo == 100.0 && s.hi == 100.0 && s.alpha_used == 100.0);
     CHECK_INT(s.n_tests, 1);
     CHECK_INT(s.n_wraps, 1);
     CHECK_INT(s.n_failures, 1);
-    CHECK(geo_alpha_bisect(1.0, 100.0, 0.0, oracle_test, &q, &s, &err) == UF_EINVAL);
+    CHECK(geo_alpha_bisect(1.0, 100.0, 0.0, 0, oracle_test, &q, &s, &err) == UF_EINVAL);
+}
+
+/* The speculative search's test: a pure oracle that remembers which alpha each slot holds
+ * (slots are distinct between the two concurrent calls, so no race) and counts its calls. */
+typedef struct spec_oracle {
+    oracle q;
+    double slot_alpha[GEO_ALPHA_SLOTS];
+    int calls;
+} spec_oracle;
+
+static int spec_oracle_test(void *user, double a, int slot, int *pass, uf_error *err) {
+    (void)err;
+    spec_oracle *o = user;
+    o->slot_alpha[slot] = a;
+#ifdef _OPENMP
+#pragma omp atomic
+#endif
+    o->calls++;
+    *pass = oracle_pass(&o->q, a);
+    return 0;
+}
+
+static int set_threads(int n) {
+#ifdef _OPENMP
+    int before = omp_get_max_threads();
+    omp_set_num_threads(n);
+    return before;
+#else
+    (void)n;
+    return 1;
+#endif
+}
+
+static void bisection_with_speculation_should_be_the_serial_loop_step_for_step(void) {
+    const int kinds[] = {0, 0, 1, 1, 0, 2};
+    const double ts[] = {1.7, 55.0, 3.3, 20.0, 0.5, 0};
+    int before = set_threads(2), spec_total = 0;
+    for (int c = 0; c < 6; c++) {
+        oracle q = {kinds[c], ts[c], 0, 1, {0}};
+        spec_oracle o = {{kinds[c], ts[c], 0, 1, {0}}, {0}, 0};
+        double amin = 1.4, amax = 240.0, tol = 1e-3;
+        geo_alpha_search s0, s1;
+        uf_error err = {0};
+        CHECK_OK(geo_alpha_bisect(amin, amax, tol, 0, oracle_test, &q, &s0, &err), &err);
+        CHECK_OK(geo_alpha_bisect(amin, amax, tol, 1, spec_oracle_test, &o, &s1, &err), &err);
+        CHECK(s1.lo == s0.lo && s1.hi == s0.hi && s1.alpha_used == s0.alpha_used);
+        CHECK_INT(s1.n_tests, s0.n_tests);
+        CHECK_INT(s1.n_wraps, s0.n_wraps);
+        CHECK_INT(s1.n_failures, s0.n_failures);
+        CHECK_INT(s0.n_speculative, 0);
+        CHECK_INT(o.calls, s1.n_wraps + s1.n_speculative);
+        /* the slot it names holds the test at alpha_used */
+        CHECK(s1.used_slot >= 0 && s1.used_slot < GEO_ALPHA_SLOTS);
+        if (s1.used_slot >= 0) CHECK(o.slot_alpha[s1.used_slot] == s1.alpha_used);
+        spec_total += s1.n_speculative;
+    }
+#ifdef _OPENMP
+    CHECK(spec_total > 0); /* with two threads some tests ran ahead of the loop */
+#endif
+    set_threads(before);
 }
 
 /* ---- the alpha search on CGAL wraps ---- */
@@ -257,6 +320,33 @@ static void alphawrap_should_retest_the_last_good_alpha_from_memory_after_a_fail
         printf("wide tunnel: [%g, %g] used %g, %d wraps / %d tests / %d failures\n", s->lo, s->hi, s->alpha_used,
                s->n_wraps, s->n_tests, s->n_failures);
     geo_mesh_free(&in), geo_mesh_free(&out);
+}
+
+static void alphawrap_should_give_the_same_wrap_with_one_and_two_threads(void) {
+    geo_mesh in, out[2];
+    make_ball(16, 1, 3.5, &in); /* failures, re-tests and speculation all happen */
+    geo_alphawrap_info info[2];
+    uf_error err = {0};
+    double amin = 2 * geo_avg_edge_length(in.V, in.F, in.nf), tol = 0.05;
+    for (int t = 0; t < 2; t++) {
+        int before = set_threads(t + 1);
+        geo_mesh_init(&out[t]);
+        CHECK_OK(geo_alphawrap_genus0(in.V, in.nv, amin, 0.15 * 32 * 32, 0.1, tol, NULL, NULL, &out[t], &info[t], &err),
+                 &err);
+        set_threads(before);
+    }
+    CHECK(info[0].search.lo == info[1].search.lo && info[0].search.hi == info[1].search.hi);
+    CHECK(info[0].search.alpha_used == info[1].search.alpha_used);
+    CHECK_INT(info[0].search.n_wraps, info[1].search.n_wraps);
+    CHECK_INT(info[0].search.n_speculative, 0);
+    CHECK_INT((int)info[0].euler_raw, (int)info[1].euler_raw);
+    CHECK_INT(out[0].nv, out[1].nv);
+    CHECK_INT(out[0].nf, out[1].nf);
+    if (out[0].nv == out[1].nv && out[0].nf == out[1].nf) {
+        CHECK(!memcmp(out[0].V, out[1].V, sizeof *out[0].V * 3 * (size_t)out[0].nv));
+        CHECK(!memcmp(out[0].F, out[1].F, sizeof *out[0].F * 3 * (size_t)out[0].nf));
+    }
+    geo_mesh_free(&in), geo_mesh_free(&out[0]), geo_mesh_free(&out[1]);
 }
 
 /* ---- whole runs ---- */
@@ -483,9 +573,11 @@ int main(void) {
     UF_RUN(lr_should_stay_constant_with_decay_one);
     UF_RUN(bisection_should_follow_the_reference_interval_arithmetic_with_one_test_per_alpha);
     UF_RUN(bisection_should_return_the_upper_bound_when_the_first_test_fails);
+    UF_RUN(bisection_with_speculation_should_be_the_serial_loop_step_for_step);
     UF_RUN(shrinkwrap_should_reject_unsupported_options);
     UF_RUN(alphawrap_should_close_a_narrow_tunnel_at_about_twice_the_edge_length);
     UF_RUN(alphawrap_should_retest_the_last_good_alpha_from_memory_after_a_failure);
+    UF_RUN(alphawrap_should_give_the_same_wrap_with_one_and_two_threads);
     UF_RUN(shrinkwrap_should_return_genus0_iterates_for_a_ball_with_one_tunnel);
     UF_RUN(shrinkwrap_should_return_genus0_iterates_for_a_ball_with_two_tunnels);
     UF_RUN(shrinkwrap_of_a_sphere_should_run_and_stay_genus0_and_repeat_byte_for_byte);
