@@ -37,6 +37,8 @@ uf_add_bench(shrinkwrap_bench SOURCES bench/shrinkwrap_bench.c LIBS uf_shrinkwra
 uf_add_bench(sphere_bench SOURCES bench/sphere_bench.c LIBS uf_sphere uf_curvature uf_io
              ARGS ${CMAKE_SOURCE_DIR}/../shared --cell ${CMAKE_SOURCE_DIR}/data/bleb_cell.obj)
 uf_add_bench(uv_bench SOURCES bench/uv_bench.c LIBS uf_sphere uf_io PkgConfig::MATIO ARGS ${CMAKE_SOURCE_DIR}/../shared)
+uf_add_bench(vs_reference_bench SOURCES bench/vs_reference_bench.c LIBS uf_sphere uf_curvature uf_io
+             ARGS cmcf ${CMAKE_SOURCE_DIR}/data/bleb_cell_genus0.obj)
 uf_add_bench(volume_bench SOURCES bench/volume_bench.c LIBS uf_volume ARGS 200 256)
 # the engine around the stages (helper "run"): no-op reruns, overhead per executed stage
 if(UF_BENCH)
