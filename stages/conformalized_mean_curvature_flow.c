@@ -7,7 +7,7 @@
  * 'cholmod' runs CHOLMOD (simplicial LDLᵀ, NESDIS ordering), analysed once and
  * refactorised every step; 'cholmod-pcg' solves a step by CG preconditioned with the
  * factor of an earlier step, warm-started at U_{k−1}, to a relative residual of 1e-13
- * (refactorising when CG needs more than 12 iterations); the reference's 'pardiso' and
+ * (refactorising when CG needs more than 6 iterations); the reference's 'pardiso' and
  * 'scipy' take 'cholmod' below 20,000 vertices and 'cholmod-pcg' above (the metric
  * `solver` says which ran).  A step CHOLMOD finds not positive definite is solved by
  * UMFPACK's LU, with a warning.

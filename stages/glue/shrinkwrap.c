@@ -242,6 +242,7 @@ void uf_shrinkwrap_metrics(uf_stage_ctx *sc, const geo_shrinkwrap_result *r, int
     uf_metric_number(sc, "n_vertices_last", r->last.nv);
     uf_metric_number(sc, "seconds_voxelize", r->t_voxelize);
     uf_metric_number(sc, "seconds_alpha_search", r->t_alpha);
+    uf_metric_number(sc, "alpha_wraps_speculative", r->n_speculative); /* two threads: wraps made ahead, unused */
     uf_metric_number(sc, "seconds_field", r->t_field);
     uf_metric_number(sc, "seconds_active_contour", r->t_solve);
     uf_metric_number(sc, "seconds_remesh", r->t_remesh);

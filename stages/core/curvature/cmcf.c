@@ -30,7 +30,7 @@ geo_cmcf_opts geo_cmcf_opts_default(void) {
     o.ordering = GEO_ORDER_NESDIS;
     o.measures = 1;
     o.pcg_tol = 1e-13;
-    o.pcg_refactor = 12;
+    o.pcg_refactor = 6; /* bench: the least factorisation + CG time at 28k and 94k vertices */
     return o;
 }
 

@@ -25,7 +25,7 @@ int geo_sphere_solve(geo_sphere_solver *ss, const double *d, double alpha, const
     int rc = geo_spd_pcg(ss->s, B, 3, X, 1e-13, 80, &e2);
     int its = geo_spd_get_stats(ss->s).pcg_iterations;
     ss->cg_iterations += its;
-    if (its > 25) ss->stale = 1; /* ~ the cost of a factorisation at 100k+ vertices */
+    if (its > 10) ss->stale = 1; /* bench: the least factorisation + CG time at 28k vertices (25 cost 40 % more) */
     for (size_t k = 0; !rc && k < 3 * (size_t)L->n; k++)
         if (!isfinite(X[k])) rc = UF_ENUMERIC;
     return rc ? direct(ss, B, X, err) : 0;

@@ -5,7 +5,7 @@
  * Direct: CHOLMOD refactorises A numerically each call (the symbolic analysis is done once
  * by the caller's geo_spd).  PCG (for large meshes, where the factorisation dominates): CG
  * on the new A preconditioned by the factor of an earlier A, warm-started from the guess in
- * X, to a relative residual of 1e-13 per column; refactorised when CG needed more than 25
+ * X, to a relative residual of 1e-13 per column; refactorised when CG needed more than 10
  * iterations (next call) or failed after 80 (this call).  A matrix CHOLMOD finds not positive
  * definite is solved by UMFPACK LU (counted).  X: n×3 column-major, in: guess (PCG), out:
  * solution.
