@@ -67,9 +67,9 @@ int main(int argc, char **argv) {
     }
     printf("grid %zu x %zu x %zu; mean extent %.3f, mean edge %.4f\n", r.vol_dims[0], r.vol_dims[1], r.vol_dims[2],
            r.mean_extent, r.avg_edge);
-    printf("alpha: start [%.9g, %.9g] -> interval [%.15g, %.15g], used %.15g; %d wraps (+%d ahead, unused) / %d tests / %d failures; "
+    printf("alpha: start [%.9g, %.9g] -> interval [%.15g, %.15g], used %.15g; %d wraps (+%d ahead, unused; %d rounds) / %d tests / %d failures; "
            "genus0 %s (raw wrap), picked component Euler %lld, %d vertices\n",
-           r.alpha_min, r.alpha_max, r.alpha_lo, r.alpha_hi, r.alpha_used, r.n_wraps, r.n_speculative, r.n_tests, r.n_failures,
+           r.alpha_min, r.alpha_max, r.alpha_lo, r.alpha_hi, r.alpha_used, r.n_wraps, r.n_speculative, r.n_rounds, r.n_tests, r.n_failures,
            r.genus0_reached ? "reached" : "NOT reached", r.genus0_euler, r.genus0.nv);
     for (int k = 0; k < r.n; k++)
         printf("  entry %2d: chamfer %.6f  Euler %lld  lr %.8g%s\n", k, r.chamfer[k], r.euler[k], r.lr[k],

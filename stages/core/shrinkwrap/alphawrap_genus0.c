@@ -53,6 +53,7 @@ static int take_slot(int owner[GEO_ALPHA_SLOTS], memo *m, int keep, int other) {
 static int run_tests(double a, double b, geo_alpha_test_fn test, void *user, memo *seen, int *nseen,
                      int owner[GEO_ALPHA_SLOTS], int keep, int *ka, geo_alpha_search *s, uf_error *err) {
     int spec = b > 0;
+    s->n_rounds++;
     int sa = take_slot(owner, seen, keep, -1), sb = spec ? take_slot(owner, seen, keep, sa) : -1;
     int pa = 0, pb = 0, ra = 0, rb = 0;
     uf_error eb;

@@ -31,6 +31,7 @@ typedef struct geo_alpha_search {
     int n_wraps;        /* distinct alphas the loop above tests (CGAL wraps of a serial search) */
     int n_failures;     /* tests that failed */
     int n_speculative;  /* test() calls whose result the loop never asked for (speculate only) */
+    int n_rounds;       /* rounds of test() calls (one or two at once): the search's critical path */
     int used_slot;      /* slot holding the test at alpha_used, -1 when it never ran */
 } geo_alpha_search;
 

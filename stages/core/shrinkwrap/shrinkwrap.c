@@ -323,7 +323,7 @@ static int genus0_start(const geo_mesh *in, const double *P, const geo_shrinkwra
     if (rc) return rc;
     r->alpha_lo = info.search.lo, r->alpha_hi = info.search.hi, r->alpha_used = info.search.alpha_used;
     r->n_wraps = info.search.n_wraps, r->n_tests = info.search.n_tests, r->n_failures = info.search.n_failures;
-    r->n_speculative = info.search.n_speculative;
+    r->n_speculative = info.search.n_speculative, r->n_rounds = info.search.n_rounds;
     r->genus0_reached = info.euler_raw == 2;
     r->genus0_euler = info.euler;
     r->genus0_components = info.n_components;

@@ -91,6 +91,7 @@ typedef struct geo_shrinkwrap_result {
                                              (attract: Euler(in) == 2) */
     int n_failures;       /* alpha tests that failed (Euler ≠ 2) */
     int n_speculative;    /* wraps made ahead on a second thread and never asked for (timing only) */
+    int n_rounds;         /* rounds of one or two wraps at once (timing only) */
     double alpha_min, alpha_max; /* the starting interval [2·avg_edge, frac·mean_extent²] (auto) */
     double mean_extent, avg_edge; /* of the input (trimesh extents; igl avg_edge_length) */
     long long genus0_euler; /* Euler number of `genus0` (the picked component): ≠ 2 = not genus 0 */
