@@ -360,6 +360,31 @@ static void every_published_mesh_should_face_outward(void) {
  * exports colours (set_vertex_colors, the uv map's colour channels, the flattened image, the
  * curvature_stats record that stores the voxel size); cMCF, the sphere maps, the topography
  * space and the topographic flow are cache hits, and the files they publish are unchanged. */
+/* A change of colour scale alone (vmin of the three get_colors stages) reruns the colour
+ * stages and what exports colours, nothing else: no geometry, no volume. */
+static void a_colour_scale_change_should_rerun_only_colour_stages(void) {
+    char out[65536], other[4300];
+    snprintf(other, sizeof other, "%s/results_vmin", g_tmp);
+    int rc = run_cli_into(other, "--set curvature_colors.vmin=-2 --set sref_colors.vmin=-2 --set topo_colors.vmin=-2", out,
+                          sizeof out);
+    if (rc != 0) fprintf(stderr, "%s\n", out);
+    CHECK_INT(rc, 0);
+    char *ran = stages_that_ran(other);
+    static const char kWant[] = ",curvature_colors,curvature_stats,cmcf_reference_colors,sref_colors,conformal_colors,"
+                                "equiareal_colors,uv,topo_colors,topo_flat_colors,topo_flat_image,";
+    int same = ran != NULL;
+    for (const char *p = kWant + 1; same && *p; p = strchr(p, ',') + 1) {
+        char id[64], pat[70];
+        snprintf(id, sizeof id, "%.*s", (int)(strchr(p, ',') - p), p);
+        snprintf(pat, sizeof pat, ",%s,", id);
+        same = strstr(ran, pat) != NULL;
+    }
+    if (same) same = strlen(ran) == strlen(kWant);
+    if (!same) fprintf(stderr, "ran: %s\nwanted: %s\n", ran ? ran : "(no provenance)", kWant);
+    CHECK(same);
+    free(ran);
+}
+
 static void a_display_only_change_should_rerun_only_the_colour_and_export_stages(void) {
     char out[65536], other[4300];
     snprintf(other, sizeof other, "%s/results_0.104", g_tmp);
@@ -426,6 +451,7 @@ int main(void) {
     UF_RUN(seed_workflow_should_publish_the_listed_bytes_under_the_listed_keys);
     UF_RUN(every_published_mesh_should_face_outward);
     UF_RUN(a_display_only_change_should_rerun_only_the_colour_and_export_stages);
+    UF_RUN(a_colour_scale_change_should_rerun_only_colour_stages);
     char cmd[8300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", g_tmp);
