@@ -50,6 +50,13 @@ static void report(uf_stage_ctx *sc, const double *H, int nv) {
         uf_metric_number(sc, "H_mean", s / c);
         uf_metric_number(sc, "H_min", lo);
         uf_metric_number(sc, "H_max", hi);
+        if (!uf_param_is_null(sc, "voxel_size")) { /* H in 1/voxel over w um per voxel: 1/um */
+            const double w = uf_param_number(sc, "voxel_size");
+            uf_metric_number(sc, "H_mean_um", s / c / w);
+            uf_metric_number(sc, "H_min_um", lo / w);
+            uf_metric_number(sc, "H_max_um", hi / w);
+            uf_metric_number(sc, "voxel_size_um", w);
+        }
     }
     uf_metric_number(sc, "nan_vertices", nv - c);
     if (c < nv) uf_warn(sc, "%d vertices have k-rings of fewer than 6 vertices; their H is NaN", nv - c);

@@ -183,7 +183,7 @@ stages:
   sref_H:                            # H_Sref = compute_mean_curvature(S_ref, radius=5)
     run: compute_mean_curvature
     inputs: {mesh: sref_curvature.mesh}
-    params: {radius: 5, scalar: H_mean}
+    params: {radius: 5, scalar: H_mean, voxel_size: "${voxel_size:min}"}
 
   weights:                           # 0.5·[H_Sref > c] + 0.5·[H_S > c], c = curvature_cutoff_voxels
     run: curvature_weights

@@ -190,7 +190,7 @@ stages:
   sref_H:                            # H_Sref = compute_mean_curvature(S_ref, radius=5)
     run: compute_mean_curvature
     inputs: {mesh: sref_curvature.mesh}
-    params: {radius: 5, scalar: H_mean}
+    params: {radius: 5, scalar: H_mean, voxel_size: "${working_voxel_size}"}
 
   weights:                           # 0.5·[H_Sref > c] + 0.5·[H_S > c], c = curvature_cutoff_voxels
     run: curvature_weights

@@ -398,7 +398,7 @@ static void a_display_only_change_should_rerun_only_the_colour_and_export_stages
      * meshes of the recalibrated binary, come out the same bytes).  Not cMCF, the shrinkwrap,
      * the sphere maps or the topographic flow: nothing heavy. */
     static const char kWant[] = ",binary,curvature,curvature_colors,curvature_stats,cmcf_reference_colors,"
-                                "sref_binary,sref,sref_props,sref_colors,conformal_colors,equiareal_colors,uv,"
+                                "sref_binary,sref,sref_props,sref_colors,sref_H,conformal_colors,equiareal_colors,uv,"
                                 "topography,topo_binary,topo_H_volume,topo_H,topo_colors,topo_flat_colors,"
                                 "topo_flat_image,";
     /* the set, whatever the order the scheduler chose */

@@ -56,7 +56,7 @@ static void a_number_and_its_list_should_give_the_same_params(void) {
             const cJSON *sc = cJSON_GetObjectItemCaseSensitive(a->stages[i].params, "scale");
             uses += (cJSON_IsNumber(vs) && vs->valuedouble == 0.16) + (cJSON_IsNumber(sc) && sc->valuedouble == 0.16);
         }
-        CHECK_INT(uses, 6); /* voxelize, props, uv and the three colour scales see 0.16 */
+        CHECK_INT(uses, 7); /* voxelize, props, sref_H, uv and the three colour scales see 0.16 */
         const cJSON *v = cJSON_GetObjectItemCaseSensitive(b->vars, "voxel_size");
         CHECK(cJSON_IsArray(v)); /* the provenance records the list as given */
     }

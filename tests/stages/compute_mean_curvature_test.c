@@ -68,6 +68,34 @@ static void the_radius_should_change_the_fit_and_the_name_the_scalar(void) {
     free(H1), free(H5);
 }
 
+/* A sphere of radius 2 voxels at 0.16 um per voxel is a sphere of radius 0.32 um: with
+ * voxel_size its H in 1/um is 1/0.32 (within the fit's bias), and H_mean / w exactly. */
+static void voxel_size_should_give_H_in_inverse_microns(void) {
+    const double o[3] = {1, 2, 3}, w = 0.16;
+    double *V;
+    int32_t *F;
+    int nv, nf;
+    make_icosphere(4, 2.0, o, &V, &nv, &F, &nf);
+    char *dir = uf_test_tmpdir(), path[4200];
+    snprintf(path, sizeof path, "%s/s.ply", dir);
+    CHECK_INT(uv_write_mesh(path, V, nv, F, nf, NULL, NULL, NULL), 0);
+    const char *in[] = {"mesh", path, NULL};
+    uf_harness h;
+    uf_harness_run(&h, "compute_mean_curvature", "{\"voxel_size\": 0.16}", in);
+    CHECK_OK(h.rc, &h.err);
+    double hv = uf_harness_metric(&h, "H_mean"), hu = uf_harness_metric(&h, "H_mean_um");
+    printf("  R = 0.32 um: H_mean %.5f 1/voxel, %.5f 1/um (1/R = %.5f)\n", hv, hu, 1 / (2.0 * w));
+    CHECK_NEAR(hu, hv / w, 1e-12 * fabs(hu));
+    CHECK(hu > 1 / (2.0 * w) * 1.01 && hu < 1 / (2.0 * w) * 1.04); /* the 5-ring fit's 2-3 % bias */
+    CHECK_NEAR(uf_harness_metric(&h, "voxel_size_um"), w, 0);
+    uf_harness_free(&h);
+    uf_harness_run(&h, "compute_mean_curvature", "{}", in);
+    CHECK(isnan(uf_harness_metric(&h, "H_mean_um"))); /* no voxel size: no µm metric */
+    uf_harness_free(&h);
+    remove(path);
+    free(dir), free(V), free(F);
+}
+
 static void the_oracle_H_Sref_should_be_reproduced(void) {
     uv_oracle o;
     if (!uv_oracle_load(&o)) { uf_test_skip("the blobby_vox oracle is absent"); return; }
@@ -93,6 +121,7 @@ static void the_oracle_H_Sref_should_be_reproduced(void) {
 int main(void) {
     UF_RUN(a_sphere_should_have_curvature_one_over_its_radius_either_way_round);
     UF_RUN(the_radius_should_change_the_fit_and_the_name_the_scalar);
+    UF_RUN(voxel_size_should_give_H_in_inverse_microns);
     UF_RUN(the_oracle_H_Sref_should_be_reproduced);
     return uf_test_done();
 }
