@@ -123,28 +123,23 @@ static void params_table(rb *b, const cJSON *s, const uf_registry *reg) {
     rb_put(b, "</table>\n");
 }
 
+/* One row: name, where it came from, its sha256 (escaped). */
+static void hash_row(rb *b, const char *name, const char *from, const char *sha) {
+    rb_put(b, "<tr><td>");
+    rb_esc(b, name);
+    rb_put(b, "</td><td>");
+    rb_esc(b, from);
+    rb_put(b, "</td><td class=\"hash\">");
+    rb_esc(b, sha);
+    rb_put(b, "</td></tr>\n");
+}
+
 static void inputs_list(rb *b, const cJSON *s) {
     const cJSON *in = J(s, "inputs"), *files = J(s, "input_files"), *x;
     if (!(in && in->child) && !(files && files->child)) return;
     rb_put(b, "<h3>inputs</h3>\n<table>\n<tr><th>port / parameter</th><th>from</th><th>sha256</th></tr>\n");
-    cJSON_ArrayForEach(x, in) {
-        rb_put(b, "<tr><td>");
-        rb_esc(b, x->string);
-        rb_put(b, "</td><td>");
-        rb_esc(b, rp_s(x, "from"));
-        rb_put(b, "</td><td class=\"hash\">");
-        rb_esc(b, rp_s(x, "sha256"));
-        rb_put(b, "</td></tr>\n");
-    }
-    cJSON_ArrayForEach(x, files) {
-        rb_put(b, "<tr><td>");
-        rb_esc(b, x->string);
-        rb_put(b, "</td><td>");
-        rb_esc(b, rp_s(x, "path"));
-        rb_put(b, "</td><td class=\"hash\">");
-        rb_esc(b, rp_s(x, "sha256"));
-        rb_put(b, "</td></tr>\n");
-    }
+    cJSON_ArrayForEach(x, in) hash_row(b, x->string, rp_s(x, "from"), rp_s(x, "sha256"));
+    cJSON_ArrayForEach(x, files) hash_row(b, x->string, rp_s(x, "path"), rp_s(x, "sha256"));
     rb_put(b, "</table>\n");
 }
 

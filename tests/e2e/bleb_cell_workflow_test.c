@@ -283,6 +283,21 @@ static char *stages_that_ran(const char *results) {
     return ids;
 }
 
+/* 1 when `ran` (",a,b,", from stages_that_ran) holds exactly the ids of `want` (",x,y,"),
+ * whatever the order the scheduler chose; else says both. */
+static int same_stage_set(const char *ran, const char *want) {
+    int same = ran != NULL;
+    for (const char *p = want + 1; same && *p; p = strchr(p, ',') + 1) {
+        char id[64], pat[70];
+        snprintf(id, sizeof id, "%.*s", (int)(strchr(p, ',') - p), p);
+        snprintf(pat, sizeof pat, ",%s,", id);
+        same = strstr(ran, pat) != NULL;
+    }
+    if (same) same = strlen(ran) == strlen(want);
+    if (!same) fprintf(stderr, "ran: %s\nwanted: %s\n", ran ? ran : "(no provenance)", want);
+    return same;
+}
+
 static int same_file(const char *a, const char *b) {
     size_t na = 0, nb = 0;
     char *x = uf_test_read_file(a, &na), *y = uf_test_read_file(b, &nb);
@@ -372,16 +387,7 @@ static void a_colour_scale_change_should_rerun_only_colour_stages(void) {
     char *ran = stages_that_ran(other);
     static const char kWant[] = ",curvature_colors,curvature_stats,cmcf_reference_colors,sref_colors,conformal_colors,"
                                 "equiareal_colors,uv,topo_colors,topo_flat_colors,topo_flat_image,";
-    int same = ran != NULL;
-    for (const char *p = kWant + 1; same && *p; p = strchr(p, ',') + 1) {
-        char id[64], pat[70];
-        snprintf(id, sizeof id, "%.*s", (int)(strchr(p, ',') - p), p);
-        snprintf(pat, sizeof pat, ",%s,", id);
-        same = strstr(ran, pat) != NULL;
-    }
-    if (same) same = strlen(ran) == strlen(kWant);
-    if (!same) fprintf(stderr, "ran: %s\nwanted: %s\n", ran ? ran : "(no provenance)", kWant);
-    CHECK(same);
+    CHECK(same_stage_set(ran, kWant));
     free(ran);
 }
 
@@ -401,17 +407,7 @@ static void a_display_only_change_should_rerun_only_the_colour_and_export_stages
                                 "sref_binary,sref,sref_props,sref_colors,sref_H,conformal_colors,equiareal_colors,uv,"
                                 "topography,topo_binary,topo_H_volume,topo_H,topo_colors,topo_flat_colors,"
                                 "topo_flat_image,";
-    /* the set, whatever the order the scheduler chose */
-    int same = ran != NULL;
-    for (const char *p = kWant + 1; same && *p; p = strchr(p, ',') + 1) {
-        char id[64], pat[70];
-        snprintf(id, sizeof id, "%.*s", (int)(strchr(p, ',') - p), p);
-        snprintf(pat, sizeof pat, ",%s,", id);
-        same = strstr(ran, pat) != NULL;
-    }
-    if (same) same = strlen(ran) == strlen(kWant);
-    if (!same) fprintf(stderr, "ran: %s\nwanted: %s\n", ran ? ran : "(no provenance)", kWant);
-    CHECK(same);
+    CHECK(same_stage_set(ran, kWant));
     free(ran);
     /* geometry published beside the colours: the same bytes; the colours: changed */
     static const char *const kSame[] = {"Step1_cMCF_reference/MCF_iterations_blobby_vox.mat",
