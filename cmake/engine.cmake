@@ -69,7 +69,14 @@ execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short=12 HEAD
 if(NOT UF_GIT_COMMIT)
   set(UF_GIT_COMMIT unknown)
 endif()
-set_source_files_properties(engine/versions.c PROPERTIES COMPILE_DEFINITIONS "UF_GIT_COMMIT=\"${UF_GIT_COMMIT}\"")
+# the project's home page, when whoever builds it has one to name (a fork's, a lab's mirror):
+# the crate's url for unwrapflow and its stages; empty (the default) gives none, as nothing is invented
+set(UF_HOME_PAGE "" CACHE STRING "home page of this unwrapflow (an http(s) URL) for provenance and the RO-Crate; empty: none")
+if(UF_HOME_PAGE AND NOT UF_HOME_PAGE MATCHES "^https?://[^ \"\\]+$")
+  message(FATAL_ERROR "UF_HOME_PAGE must be an http(s) URL without spaces or quotes, got '${UF_HOME_PAGE}'")
+endif()
+set_source_files_properties(engine/versions.c PROPERTIES COMPILE_DEFINITIONS
+                            "UF_GIT_COMMIT=\"${UF_GIT_COMMIT}\";UF_HOME_PAGE=\"${UF_HOME_PAGE}\"")
 # a build tree finds the examples in its source tree (an installed one in ../share/unwrapflow)
 set_source_files_properties(engine/datadir.c PROPERTIES COMPILE_DEFINITIONS "UF_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
 uf_add_test(hash_test SOURCES tests/engine/hash_test.c LIBS uf_engine)

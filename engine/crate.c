@@ -330,6 +330,8 @@ static void tool(crate_ctx *c, const cJSON *s, cJSON *wfe) {
     snprintf(v, sizeof v, "%d", cJSON_IsNumber(ver) ? (int)ver->valuedouble : 0);
     cg_str(c, t, "softwareVersion", v);
     cg_ref(c, t, "isPartOf", "#unwrapflow");
+    const char *home = cg_s(cJSON_GetObjectItemCaseSensitive(c->prov, "engine"), "url");
+    if (home) cg_str(c, t, "url", home); /* a stage is documented where unwrapflow is */
     const uf_stage *def = c->o->reg && fn ? uf_registry_stage(c->o->reg, fn) : NULL;
     char text[600];
     snprintf(text, sizeof text, "%s%sa stage of unwrapflow (version %s of the stage)", def && def->summary ? def->summary : "",
@@ -359,6 +361,7 @@ static void engine(crate_ctx *c) {
     char text[400];
     snprintf(text, sizeof text, "the workflow engine that ran the u-Unwrap3D pipeline (git commit %s)", commit ? commit : "unknown");
     cg_str(c, u, "description", text);
+    if (cg_s(e, "url")) cg_str(c, u, "url", cg_s(e, "url")); /* the build's home page, if it names one */
     const cJSON *l;
     cJSON_ArrayForEach(l, libs) {
         char id[300];

@@ -237,7 +237,13 @@ static void stage(acts *A, const cJSON *s) {
         params(A, s, a, aid, tid);
         if (ok) outputs(A, s, a, aid, tid);
         status(c, a, ok, cg_s(s, "failure"));
-        if (A->agent && !hit) cg_ref(c, a, "agent", A->agent); /* who ran an earlier run is not known */
+        if (A->agent && !hit) cg_ref(c, a, "agent", A->agent);
+        const cJSON *was = hit ? cJSON_GetObjectItemCaseSensitive(s, "agent") : NULL;
+        if (cJSON_IsObject(was)) { /* who ran the earlier run, as its action records */
+            char *pid = cg_person(c, was);
+            if (pid) cg_ref(c, a, "agent", pid);
+            free(pid);
+        }
         cg_refs(c, c->root, "mentions", aid, 1);
     } else if (ok) { /* a second step with the same key: its files are the same action's results */
         outputs(A, s, a, aid, tid);

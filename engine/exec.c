@@ -100,6 +100,9 @@ static void restore_from(const uf_wf_stage *st, uf_stage_result *r, cJSON *src) 
     r->wall_s = cJSON_IsNumber(w) ? w->valuedouble : 0;
     r->cpu_s = cJSON_IsNumber(u) ? u->valuedouble : 0;
     r->peak_rss_kb = cJSON_IsNumber(m) ? (long)m->valuedouble : 0;
+    const cJSON *ag = cJSON_GetObjectItemCaseSensitive(action, "agent");
+    free(r->agent);
+    r->agent = cJSON_IsObject(ag) ? cJSON_PrintUnformatted(ag) : NULL;
 }
 
 static void restore_hit(const uf_wf_stage *st, uf_stage_result *r, cJSON *action) {
@@ -140,6 +143,12 @@ static void restore_from_state(const uf_wf_stage *st, uf_stage_result *r, const 
     r->wall_s = pe->wall_s;
     r->cpu_s = pe->cpu_s;
     r->peak_rss_kb = pe->peak_rss_kb;
+    free(r->agent);
+    r->agent = NULL;
+    if (pe->agent.n && (r->agent = malloc(pe->agent.n + 1))) {
+        memcpy(r->agent, pe->agent.p, pe->agent.n);
+        r->agent[pe->agent.n] = '\0';
+    }
 }
 
 void uf_exec_say_warnings(const uf_exec_opts *o, const char *id, const uf_stage_result *r) {

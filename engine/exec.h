@@ -67,6 +67,9 @@ typedef struct uf_stage_result {
     char start[32];           /* UTC ISO 8601 of the computation (from the action on hits) */
     double wall_s, cpu_s;     /* of the computation */
     long peak_rss_kb;         /* ru_maxrss of the child */
+    char *agent;              /* the person who ran the computation, as compact JSON (the `metadata:`
+                                 block's agent of the run that computed it; from the action or the
+                                 plan state on hits); owned, NULL when not known */
     struct cJSON *executor;   /* where it ran when not here (a Slurm job: {"job_id", "node", ...});
                                  owned, NULL for the local executor */
 } uf_stage_result;

@@ -277,6 +277,10 @@ static cJSON *action_of(const uf_wf_stage *st, const uf_stage_result *r, const c
     cJSON_AddNumberToObject(a, "wall_s", r->wall_s);
     cJSON_AddNumberToObject(a, "cpu_s", r->cpu_s);
     cJSON_AddNumberToObject(a, "peak_rss_kb", (double)r->peak_rss_kb);
+    if (r->agent) { /* who ran it, so a later run that reuses it can say so (crate_actions.c) */
+        cJSON *ag = cJSON_Parse(r->agent);
+        if (ag) cJSON_AddItemToObject(a, "agent", ag);
+    }
     return a;
 }
 
@@ -336,6 +340,10 @@ int uf_child_finish(uf_cache *c, const uf_workflow *wf, uf_stage_result *res, uf
     int have_result = uf_stage_result_read(ch->result_path, &ok, &se, &metrics, &warnings, &re) == 0;
     judge_exit(st, r, ch, status, cancelling, have_result, ok, &se);
     if (!r->failure[0]) rc = store_outputs(c, st, r, ch, err);
+    free(r->agent);
+    r->agent = NULL;
+    const cJSON *agent = cJSON_GetObjectItemCaseSensitive(wf->metadata, "agent");
+    if (!r->failure[0] && agent) r->agent = cJSON_PrintUnformatted(agent); /* NULL when out of memory: not recorded */
     if (!r->failure[0]) rc = record_action(c, st, r, metrics, warnings, err); /* rc is 0 here */
     keep_metrics(r, metrics, warnings);
     if (ch->lock_fd >= 0) uf_cache_unlock(c, ch->lock_fd); /* only after the action is written */

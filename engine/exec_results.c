@@ -67,6 +67,7 @@ void uf_exec_results_free(uf_stage_result *res, size_t n) {
         cJSON_Delete(r->metrics);
         cJSON_Delete(r->warnings);
         cJSON_Delete(r->executor);
+        free(r->agent);
     }
     free(res[0].in_hashes);
     free(res[0].out_present);

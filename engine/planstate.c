@@ -155,15 +155,17 @@ static int parse(uf_pstate *s) {
         if (!nl) break; /* an unterminated last line is incomplete */
         uf_span f[13];
         const char *start = p;
-        size_t k = split(p, nl, f, 12);
+        size_t k = split(p, nl, f, 13);
         p = nl + 1;
         double d, r;
         if (k == 3 && is(f[0], "D") && !number(f[1], &d) && !number(f[2], &r)) {
             s->day = (long)d;
             s->recorded = (long)r;
-        } else if (k == 12 && is(f[0], "S") && check_ok(start, f[11])) {
+        } else if ((k == 12 || k == 13) && is(f[0], "S") && check_ok(start, f[k - 1])) {
+            /* 13 fields: the agent before the check (12: written before agents were kept) */
             if (grow((void **)&s->e, &s->cap, s->n + 1, sizeof *s->e)) return UF_ENOMEM;
             int rc = parse_entry(s, f, &s->e[s->n]);
+            if (!rc) s->e[s->n].agent = k == 13 && !is(f[11], "-") ? f[11] : (uf_span){"", 0};
             if (rc == UF_ENOMEM) return rc;
             if (rc) continue;
             int put = uf_strmap_put(&s->ids, s->e[s->n].id, s->n, NULL);
@@ -368,7 +370,7 @@ static void out_entry(obuf *b, const uf_pstate_entry *e) {
     uf_json_number(e->cpu_s, num, sizeof num), out(b, num), out(b, "\t");
     snprintf(num, sizeof num, "%ld", e->peak_rss_kb), out(b, num), out(b, "\t");
     out_span(b, e->metrics, "{}"), out(b, "\t"), out_span(b, e->warnings, "[]"), out(b, "\t");
-    out_span(b, e->explain, "{}"), out_check(b, start);
+    out_span(b, e->explain, "{}"), out(b, "\t"), out_span(b, e->agent, "-"), out_check(b, start);
 }
 
 /* Appends the entry of stage i from this run's result. */
@@ -387,8 +389,10 @@ static void out_result(obuf *b, const uf_wf_stage *st, const uf_stage_result *r)
     else {
         uf_span m = metrics ? (uf_span){metrics, strlen(metrics)} : (uf_span){r->metrics_json, r->metrics_json ? r->metrics_len : 0};
         uf_span w = warnings ? (uf_span){warnings, strlen(warnings)} : (uf_span){r->warnings_json, r->warnings_json ? r->warnings_len : 0};
-        uf_pstate_entry e = {st->id, {outs, k}, {r->start, strlen(r->start)}, m, w,
-                             {explain, strlen(explain)}, r->key, r->wall_s, r->cpu_s, r->peak_rss_kb};
+        uf_pstate_entry e = {.id = st->id, .outputs = {outs, k}, .start = {r->start, strlen(r->start)}, .metrics = m,
+                             .warnings = w, .explain = {explain, strlen(explain)},
+                             .agent = {r->agent ? r->agent : "", r->agent ? strlen(r->agent) : 0}, .key = r->key,
+                             .wall_s = r->wall_s, .cpu_s = r->cpu_s, .peak_rss_kb = r->peak_rss_kb};
         out_entry(b, &e);
     }
     free(metrics);

@@ -9,7 +9,8 @@
  *     D  <day of the last touch (days since 1970)>  <keys in the last run record>
  *     S  <id> <key> <port=hex,...|-> <start|-> <wall_s> <cpu_s> <peak_rss_kb>
  *        <metrics JSON> <warnings JSON> <explain JSON: {"files","inputs","key","params","run","version"}>
- *        <check>
+ *        <agent JSON|->  <check>
+ *        (a line of 12 fields, without the agent, as written before agents were kept, still reads)
  *     P  <stamp "hex dev:ino:size:mtime_ns"> <published path, relative to the results> <check>
  * (<check>: 16 hex digits of a hash of the line before it, so a line edited by hand reads
  * as damaged and is dropped: the file is never trusted over the action records)
@@ -49,6 +50,7 @@ typedef struct uf_span {
 typedef struct uf_pstate_entry {
     const char *id;
     uf_span outputs, start, metrics, warnings, explain;
+    uf_span agent;             /* compact JSON of who ran the computation; empty when not known */
     uf_hash key;
     double wall_s, cpu_s;
     long peak_rss_kb;

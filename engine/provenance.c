@@ -421,6 +421,11 @@ static void stage_json(jw *w, const uf_workflow *wf, const uf_wf_stage *st, cons
     num(w, "wall_s", computed ? r->wall_s : 0);
     num(w, "cpu_s", computed ? r->cpu_s : 0);
     num(w, "peak_rss_kb", computed ? (double)r->peak_rss_kb : 0);
+    if (computed && r->agent) { /* who ran the computation (metadata.agent of that run) */
+        cJSON *ag = cJSON_Parse(r->agent);
+        if (ag) value(w, "agent", ag);
+        cJSON_Delete(ag);
+    }
     json_field(w, "metrics", r->metrics, r->metrics_json, r->metrics_len, 0);
     json_field(w, "warnings", r->warnings, r->warnings_json, r->warnings_len, 1);
     if (r->executor) value(w, "executor", r->executor); /* hook: a Slurm job's id and node (engine/slurm.h) */
@@ -498,6 +503,7 @@ static void emit(jw *w, const uf_workflow *wf, const uf_stage_result *res, const
     str(w, "name", "unwrapflow");
     str(w, "version", uf_engine_version());
     str(w, "commit", uf_engine_commit());
+    if (uf_engine_home_page()) str(w, "url", uf_engine_home_page());
     const uf_reference_version *ref = uf_reference();
     begin(w, "follows", '{'); /* the u-Unwrap3D the stages follow */
     str(w, "name", ref->name);

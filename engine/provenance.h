@@ -14,7 +14,7 @@
  *                "inputs": {port: {"from", "sha256"}},
  *                "outputs": {port: {"sha256" (the artifact's), "published" (absolute paths),
  *                                   "published_files": [{"path", "sha256" (the file's bytes)}]}},
- *                "start", "wall_s", "cpu_s", "peak_rss_kb", "metrics", "warnings"}]}
+ *                "start", "wall_s", "cpu_s", "peak_rss_kb", ["agent"], "metrics", "warnings"}]}
  * Stages appear in the workflow's topological order; stages outside --target are left out.
  * On a hit, start, wall, cpu and memory are those of the run that computed the outputs.
  * From 1000 listed stages on, a second thread (all signals blocked, joined before the call returns)

@@ -19,6 +19,11 @@
 const char *uf_engine_version(void) { return UF_VERSION; }
 const char *uf_engine_commit(void) { return UF_GIT_COMMIT[0] ? UF_GIT_COMMIT : "unknown"; }
 
+#ifndef UF_HOME_PAGE
+#define UF_HOME_PAGE ""
+#endif
+const char *uf_engine_home_page(void) { return UF_HOME_PAGE[0] ? UF_HOME_PAGE : NULL; }
+
 /* pyproject.toml's version at that commit; the reference docs (shared/reference) and the
  * oracle were made from it */
 static const uf_reference_version kReference = {"u-Unwrap3D", "1.0.1", "496a468dcd47e76ea4d0873a3de12caa6d4b6f9c",

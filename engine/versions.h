@@ -30,6 +30,9 @@ typedef struct uf_lib_versions {
 /* The engine's version ("0.1.0") and git commit ("abc1234…" or "unknown"). */
 const char *uf_engine_version(void);
 const char *uf_engine_commit(void);
+/* The home page the build was configured with (-DUF_HOME_PAGE=https://...), or NULL: the
+ * project records none of its own, so by default there is none. */
+const char *uf_engine_home_page(void);
 
 /* The u-Unwrap3D the stages follow (their names, arguments and results): its name, release,
  * the git commit of DanuserLab/u-unwrap3D the stages were written and checked against, and

@@ -340,9 +340,96 @@ static void a_no_op_rerun_should_splice_the_bytes_of_a_full_build(void) {
     th_remove_dir(dir);
 }
 
+/* The agent of the workflow file's metadata as a Person's name, through an action's agent. */
+static const char *agent_name(const cJSON *doc, const cJSON *action) {
+    const char *pid = ref(action, "agent");
+    return pid ? str(entity(doc, pid), "name") : NULL;
+}
+
+static cJSON *crate_of(const char *res) {
+    char path[4200];
+    th_path(path, sizeof path, res, "ro-crate-metadata.json");
+    char *json = th_read(path);
+    cJSON *doc = json ? cJSON_Parse(json) : NULL;
+    free(json);
+    return doc;
+}
+
+/* Stage a reused from the cache: its CreateAction (the earlier run's) names who ran that
+ * run, whatever the metadata says now; the ControlAction and the run name this run's agent.
+ * Through the plan state (second run) and through the action file (third, state removed). */
+static void a_reused_action_should_name_who_ran_it(void) {
+    char *dir = uf_test_tmpdir(), path[4200], text[2048], res[4200], cmd[8400];
+    static const char kAgentWf[] = "metadata:\n  agent: {name: %s}\nresults: res\nstages:\n"
+                                   "  a: {run: t_count, params: {counter: %s/count}}\n";
+    th_path(path, sizeof path, dir, "wf.yaml");
+    th_path(res, sizeof res, dir, "res");
+    const char *who[] = {"Grace Hopper", "Ada Lovelace", "Ada Lovelace"};
+    for (int k = 0; k < 3; k++) {
+        snprintf(text, sizeof text, kAgentWf, who[k], dir);
+        th_write(path, text);
+        if (k == 2) { /* hits from the action files alone */
+            snprintf(cmd, sizeof cmd, "rm -rf '%s/.unwrapflow/state/plan'", dir);
+            CHECK_INT(system(cmd), 0);
+        }
+        th_run r;
+        run(dir, NULL, 0, 0, &r);
+        CHECK_INT(r.rc, 0);
+        th_run_free(&r);
+        cJSON *doc = crate_of(res);
+        const cJSON *ctl = entity(doc, "#control/a");
+        const cJSON *act = ctl ? entity(doc, ref(ctl, "object")) : NULL;
+        CHECK(act != NULL);
+        const char *made_by = act ? agent_name(doc, act) : NULL, *now = ctl ? agent_name(doc, ctl) : NULL;
+        if (!made_by || strcmp(made_by, "Grace Hopper"))
+            uf_test_fail_(__FILE__, __LINE__, "run %d: the action's agent is %s, not Grace Hopper", k + 1, made_by ? made_by : "(none)");
+        if (!now || strcmp(now, who[k]))
+            uf_test_fail_(__FILE__, __LINE__, "run %d: the control action's agent is %s, not %s", k + 1, now ? now : "(none)", who[k]);
+        cJSON_Delete(doc);
+    }
+    th_remove_dir(dir); /* the profiles' "a reused action has an agent": the first test's checker */
+}
+
+/* A build configured with -DUF_HOME_PAGE records the url in provenance.json's engine; the
+ * crate then gives it to unwrapflow and to every stage's tool, and without it to neither
+ * (nothing_should_be_invented_without_metadata).  The provenance is edited here as such a
+ * build would write it. */
+static void a_home_page_in_the_provenance_should_be_the_tools_url(void) {
+    char *dir = uf_test_tmpdir(), path[4200], text[2048], res[4200];
+    th_fill(text, sizeof text, "results: res\nstages:\n  a: {run: t_count, params: {counter: %1$s/count}}\n", dir);
+    th_path(path, sizeof path, dir, "wf.yaml");
+    th_write(path, text);
+    th_path(res, sizeof res, dir, "res");
+    th_run r;
+    run(dir, NULL, 0, 0, &r);
+    CHECK_INT(r.rc, 0);
+    th_run_free(&r);
+    uf_error err;
+    uf_error_clear(&err);
+    cJSON *prov = uf_crate_read_provenance(res, &err);
+    cJSON *engine = cJSON_GetObjectItemCaseSensitive(prov, "engine");
+    CHECK(engine != NULL && !cJSON_GetObjectItemCaseSensitive(engine, "url"));
+    if (engine) cJSON_AddStringToObject(engine, "url", "https://example.org/unwrapflow");
+    char *t = prov ? cJSON_Print(prov) : NULL;
+    th_path(path, sizeof path, res, "provenance.json");
+    if (t) CHECK_OK(uf_fs_write_atomic(path, NULL, t, strlen(t), 0644, 0, &err), &err);
+    free(t);
+    cJSON_Delete(prov);
+    char *json = full_build_of(res);
+    cJSON *doc = json ? cJSON_Parse(json) : NULL;
+    const char *u = str(entity(doc, "#unwrapflow"), "url"), *tu = str(entity(doc, "#tool/t_count"), "url");
+    CHECK(u && !strcmp(u, "https://example.org/unwrapflow"));
+    CHECK(tu && !strcmp(tu, "https://example.org/unwrapflow"));
+    cJSON_Delete(doc);
+    free(json);
+    th_remove_dir(dir);
+}
+
 int main(void) {
     UF_RUN(a_run_with_hits_misses_and_a_failure_should_meet_the_profiles);
     UF_RUN(nothing_should_be_invented_without_metadata);
+    UF_RUN(a_reused_action_should_name_who_ran_it);
+    UF_RUN(a_home_page_in_the_provenance_should_be_the_tools_url);
     UF_RUN(a_changed_input_should_stop_a_packed_crate_but_not_the_run);
     UF_RUN(a_no_op_rerun_should_splice_the_bytes_of_a_full_build);
     return uf_test_done();

@@ -35,8 +35,8 @@ DATATYPES = {"Boolean", "Date", "DateTime", "Number", "Float", "Integer", "Text"
 # SHOULDs unwrapflow does not meet, and why (each must really be unmet: a gap that closes is
 # reported, so this list stays true).
 KNOWN_GAPS = {
-    "P2-url": "unwrapflow and its stages have no home page the project records (its libraries have theirs)",
-    "P3-agent-reused": "who ran the earlier run whose outputs a cached stage reuses is not recorded",
+    "P2-url": "unwrapflow and its stages have no home page unless the build names one (-DUF_HOME_PAGE=...; "
+              "its libraries have theirs)",
 }
 
 results = []
@@ -221,6 +221,8 @@ def main():
     req("P2-name", "SHOULD", "every SoftwareApplication has a name", all(s.get("name") for s in soft))
     req("P2-version", "SHOULD", "every SoftwareApplication has version or softwareVersion, not both",
         all(bool(s.get("version")) != bool(s.get("softwareVersion")) for s in soft))
+    if by_id.get("#unwrapflow", {}).get("url"):  # a build that names its home page closes the gap
+        KNOWN_GAPS.pop("P2-url", None)
     req("P2-url", "SHOULD", "every SoftwareApplication has a url", all(s.get("url") for s in soft))
     libs = [e for e in soft if e["@id"].startswith("#library/")]
     req("P2-url-libraries", "SHOULD", "every library the engine names has its home page as url",
