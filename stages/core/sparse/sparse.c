@@ -19,6 +19,8 @@ struct geo_spd {
     int *map;           /* lower entry → position in the full CSC */
     int n, factored;
     cholmod_dense *X, *Y, *E; /* cholmod_solve2 workspaces */
+    double *cg;               /* geo_spd_pcg's four n×nrhs blocks, kept between calls */
+    size_t cg_len;            /* doubles in cg */
     geo_spd_stats st;
 };
 
@@ -38,6 +40,7 @@ void geo_spd_free(geo_spd *s) {
     cholmod_free_dense(&s->E, &s->c);
     cholmod_finish(&s->c);
     free(s->map);
+    free(s->cg);
     free(s);
 }
 
@@ -146,15 +149,16 @@ int geo_spd_pcg(geo_spd *s, const double *B, int nrhs, double *X, double tol, in
                 uf_error *err) {
     if (!s->factored) return UF_ERR(err, UF_EINTERNAL, NULL, "pcg before a successful factorisation");
     size_t n = (size_t)s->n, nn = n * (size_t)nrhs;
-    double *R = malloc(sizeof *R * nn * 4);
-    if (!R) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for cg");
-    double *Z = R + nn, *P = Z + nn, *Q = P + nn;
+    if (nrhs > 16) return UF_ERR(err, UF_EINTERNAL, NULL, "pcg supports up to 16 right-hand sides");
+    if (s->cg_len < 4 * nn) { /* one allocation for the solver's life (a fresh one per call costs page faults) */
+        free(s->cg);
+        s->cg_len = 0;
+        if (!(s->cg = malloc(sizeof *s->cg * 4 * nn))) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for cg");
+        s->cg_len = 4 * nn;
+    }
+    double *R = s->cg, *Z = R + nn, *P = Z + nn, *Q = P + nn;
     double rz[16], bn[16];
     int done[16], rc = 0, it = 0;
-    if (nrhs > 16) {
-        free(R);
-        return UF_ERR(err, UF_EINTERNAL, NULL, "pcg supports up to 16 right-hand sides");
-    }
     amul(s, X, nrhs, Q);
     for (size_t k = 0; k < nn; k++) R[k] = B[k] - Q[k];
     double worst = 0.0;
@@ -208,7 +212,6 @@ int geo_spd_pcg(geo_spd *s, const double *B, int nrhs, double *X, double tol, in
 out:
     s->st.pcg_iterations = it;
     s->st.pcg_residual = worst;
-    free(R);
     return rc;
 }
 
