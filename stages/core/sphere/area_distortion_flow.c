@@ -7,26 +7,12 @@
  * vertex adjacency plus the diagonal, so CHOLMOD analyses it once and refactorises it
  * numerically each iteration (or, on large meshes, solves by CG preconditioned with an
  * earlier factor: stages/core/sparse/mass_laplacian_solve.h); with conformalize it is factorised once.
- *
- * Threads (OpenMP, static schedules, from 4096 faces or vertices): the per-face and per-vertex passes
- * run in parallel, each element written by one thread.  Sums onto vertices are gathers over
- * each vertex's faces in ascending face order (vf_ptr/vf_idx), the order the sequential
- * scatter adds in, and every sum over all faces runs in face order on one thread, so the
- * result has the same bytes for any number of threads.
  */
 #include "stages/core/sphere/area_distortion_flow.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* `#pragma omp parallel for` for a loop over N faces or vertices, from 4096 on */
-#ifdef _OPENMP
-#define UF_PRAGMA(x) _Pragma(#x)
-#define PAR_FOR(N) UF_PRAGMA(omp parallel for schedule(static) if ((N) >= 4096))
-#else
-#define PAR_FOR(N)
-#endif
 
 #include "stages/core/base/clock.h"
 #include "stages/core/base/face_measures.h"
@@ -66,15 +52,12 @@ typedef struct work {
     double *g, *gmag;       /* nf×3 face gradients, nf magnitudes */
     double *a, *nu, *na;    /* nv×3 advection, uniform and area-weighted vertex normals */
     int *valence;           /* nv faces at each vertex */
-    int *vf_ptr, *vf_idx;   /* nv+1, 3·nf: the faces at vertex i, ascending, vf_idx[vf_ptr[i] ..] */
     double *m, *B;          /* nv mass, nv×3 column-major right-hand side / solution */
-    double *fs;             /* 4·nf per-face scratch (edge lengths; cotangent weights and mass) */
 } work;
 
 static void work_free(work *w) {
     free(w->dblA), free(w->fn), free(w->d), free(w->dv), free(w->dtmp), free(w->g), free(w->gmag);
     free(w->a), free(w->nu), free(w->na), free(w->valence), free(w->m), free(w->B);
-    free(w->vf_ptr), free(w->vf_idx), free(w->fs);
 }
 
 static int work_alloc(work *w, int nv, const int32_t *F, int nf) {
@@ -86,25 +69,15 @@ static int work_alloc(work *w, int nv, const int32_t *F, int nf) {
     w->g = malloc(3 * m * sizeof(double)), w->gmag = malloc(m * sizeof(double));
     w->a = malloc(3 * n * sizeof(double)), w->nu = malloc(3 * n * sizeof(double)), w->na = malloc(3 * n * sizeof(double));
     w->valence = calloc(n, sizeof(int)), w->m = malloc(n * sizeof(double)), w->B = malloc(3 * n * sizeof(double));
-    w->vf_ptr = malloc((n + 1) * sizeof(int)), w->vf_idx = malloc(3 * m * sizeof(int));
-    w->fs = malloc(4 * m * sizeof(double));
     if (!w->dblA || !w->fn || !w->d || !w->dv || !w->dtmp || !w->g || !w->gmag || !w->a || !w->nu || !w->na ||
-        !w->valence || !w->m || !w->B || !w->vf_ptr || !w->vf_idx || !w->fs)
+        !w->valence || !w->m || !w->B)
         return -1;
     for (size_t k = 0; k < 3 * m; k++) w->valence[F[k]]++;
-    w->vf_ptr[0] = 0;
-    for (size_t i = 0; i < n; i++) w->vf_ptr[i + 1] = w->vf_ptr[i] + w->valence[i];
-    int *fill = malloc(n * sizeof(int));
-    if (!fill) return -1;
-    memcpy(fill, w->vf_ptr, n * sizeof(int));
-    for (size_t k = 0; k < 3 * m; k++) w->vf_idx[fill[F[k]]++] = (int)(k / 3); /* ascending f */
-    free(fill);
     return 0;
 }
 
 /* dblA_f = |(p1−p0)×(p2−p0)| and the unit normal, for every face. */
 static void face_geometry(work *w, const double *V) {
-    PAR_FOR(w->nf)
     for (int f = 0; f < w->nf; f++) {
         const double *p0 = V + 3 * (size_t)w->F[3 * f], *p1 = V + 3 * (size_t)w->F[3 * f + 1], *p2 = V + 3 * (size_t)w->F[3 * f + 2];
         double a[3], b[3], x[3];
@@ -121,22 +94,18 @@ static double face_distortion(work *w, const double *ref_frac) {
     double A = 0, mean = 0;
     for (int f = 0; f < w->nf; f++) if (!isnan(w->dblA[f])) A += w->dblA[f];
     A *= 0.5;
-    PAR_FOR(w->nf)
-    for (int f = 0; f < w->nf; f++) w->d[f] = ref_frac[f] / (w->dblA[f] / A);
-    for (int f = 0; f < w->nf; f++) mean += w->d[f];
+    for (int f = 0; f < w->nf; f++) w->d[f] = ref_frac[f] / (w->dblA[f] / A), mean += w->d[f];
     return mean / w->nf;
 }
 
-/* s_i = (1/|F(i)|) Σ_{f∋i} s_f for ncol (1 or 3) columns (row-major nf×ncol → nv×ncol), the
- * sum from 0 in ascending f. */
+/* s_i = (1/|F(i)|) Σ_{f∋i} s_f for ncol columns (row-major nf×ncol → nv×ncol). */
 static void average_onto_vertices(const work *w, const double *sf, int ncol, double *sv) {
-    PAR_FOR(w->nv)
-    for (int i = 0; i < w->nv; i++) {
-        double acc[3] = {0, 0, 0};
-        for (int q = w->vf_ptr[i]; q < w->vf_ptr[i + 1]; q++)
-            for (int c = 0; c < ncol; c++) acc[c] += sf[(size_t)w->vf_idx[q] * ncol + c];
-        for (int c = 0; c < ncol; c++) sv[(size_t)i * ncol + c] = acc[c] / w->valence[i];
-    }
+    memset(sv, 0, sizeof *sv * (size_t)w->nv * ncol);
+    for (int f = 0; f < w->nf; f++)
+        for (int k = 0; k < 3; k++)
+            for (int c = 0; c < ncol; c++) sv[(size_t)w->F[3 * f + k] * ncol + c] += sf[(size_t)f * ncol + c];
+    for (int i = 0; i < w->nv; i++)
+        for (int c = 0; c < ncol; c++) sv[(size_t)i * ncol + c] /= w->valence[i];
 }
 
 /* libigl per_vertex_attribute_smoothing: s_i ← mean over the face corners at i of the
@@ -204,36 +173,30 @@ static double nanmedian(double *x, int n) {
 
 /* libigl per_vertex_normals: Σ w_f n̂_f normalised (a zero sum stays 0); w = 1 (uniform)
  * into nu, w = dblA (area) into na. */
-static void normalise3(double *n) {
-    double s = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (s > 0) n[0] /= s, n[1] /= s, n[2] /= s;
-}
-
 static void vertex_normals(work *w) {
-    PAR_FOR(w->nv)
-    for (int i = 0; i < w->nv; i++) {
-        double *nu = w->nu + 3 * (size_t)i, *na = w->na + 3 * (size_t)i;
-        nu[0] = nu[1] = nu[2] = na[0] = na[1] = na[2] = 0;
-        for (int q = w->vf_ptr[i]; q < w->vf_ptr[i + 1]; q++) {
-            int f = w->vf_idx[q];
-            for (int d = 0; d < 3; d++) nu[d] += w->fn[3 * f + d], na[d] += w->dblA[f] * w->fn[3 * f + d];
-        }
-        normalise3(nu), normalise3(na);
+    memset(w->nu, 0, sizeof *w->nu * 3 * (size_t)w->nv);
+    memset(w->na, 0, sizeof *w->na * 3 * (size_t)w->nv);
+    for (int f = 0; f < w->nf; f++)
+        for (int k = 0; k < 3; k++)
+            for (int d = 0; d < 3; d++) {
+                size_t i = 3 * (size_t)w->F[3 * f + k] + d;
+                w->nu[i] += w->fn[3 * f + d], w->na[i] += w->dblA[f] * w->fn[3 * f + d];
+            }
+    for (size_t i = 0; i < 2 * (size_t)w->nv; i++) {
+        double *n = i < (size_t)w->nv ? w->nu + 3 * i : w->na + 3 * (i - (size_t)w->nv);
+        double s = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (s > 0) n[0] /= s, n[1] /= s, n[2] /= s;
     }
 }
 
-/* The mean edge length over the face edges (libigl avg_edge_length); len: 3·nf scratch
- * (the lengths in parallel, their sum in face order). */
-static double avg_edge_length(const double *V, const int32_t *F, int nf, double *len) {
-    PAR_FOR(nf)
+/* The mean edge length over the face edges (libigl avg_edge_length). */
+static double avg_edge_length(const double *V, const int32_t *F, int nf) {
+    double s = 0;
     for (int f = 0; f < nf; f++)
         for (int k = 0; k < 3; k++) {
             const double *p = V + 3 * (size_t)F[3 * f + k], *q = V + 3 * (size_t)F[3 * f + (k + 1) % 3];
-            len[3 * f + k] =
-                sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+            s += sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
         }
-    double s = 0;
-    for (size_t k = 0; k < 3 * (size_t)nf; k++) s += len[k];
     return s / (3.0 * nf);
 }
 
@@ -243,21 +206,16 @@ static int advection(work *w, const double *V, int smooth_iters) {
     double *sv = w->dtmp;
     average_onto_vertices(w, w->d, 1, w->dv);
     for (int s = 0; s < smooth_iters; s++) attribute_smoothing(w);
-    PAR_FOR(w->nv)
     for (int i = 0; i < w->nv; i++) sv[i] = -log(w->dv[i]);
-    PAR_FOR(w->nf)
     for (int f = 0; f < w->nf; f++) face_gradient(V, w->F + 3 * f, sv, w->g + 3 * f, w->gmag + f);
-    double h = avg_edge_length(V, w->F, w->nf, w->fs), med = nanmedian(w->gmag, w->nf), sigma = h / med;
+    double h = avg_edge_length(V, w->F, w->nf), med = nanmedian(w->gmag, w->nf), sigma = h / med;
     /* uniform already (log d varies by < 1e-10 across a typical edge, i.e. rounding): no
      * advection — the reference divides by a zero or round-off median (inf·0 = NaN, or
      * rounding noise blown up to a full edge-length step) */
     if (med * h < 1e-10) sigma = 0;
     if (!isfinite(sigma)) return 1;
-    PAR_FOR(w->nf)
-    for (int f = 0; f < w->nf; f++)
-        for (int d = 0; d < 3; d++) w->g[3 * (size_t)f + d] *= sigma;
+    for (size_t k = 0; k < 3 * (size_t)w->nf; k++) w->g[k] *= sigma;
     average_onto_vertices(w, w->g, 3, w->a);
-    PAR_FOR(w->nv)
     for (int i = 0; i < w->nv; i++) {
         double *a = w->a + 3 * (size_t)i, *n = w->nu + 3 * (size_t)i, an = 0;
         for (int d = 0; d < 3; d++) if (!isnan(a[d] * n[d])) an += a[d] * n[d];
@@ -291,11 +249,10 @@ static int *cot_slots(const geo_csc *L, const int32_t *F, int nf) {
 
 /* libigl cotmatrix values and barycentric mass in one pass, with the arithmetic (and order)
  * of geo_cotmatrix_values and geo_massmatrix_barycentric: C = (l_a² + l_b² − l_e²)/(4·A2),
- * A2 Kahan's Heron on the three lengths; m_i = Σ A2/6.  The per-face values go to cm (4·nf:
- * C of the three edges, A2/6) in parallel, then are added in face order. */
-static void cot_and_mass(const double *V, const int32_t *F, int nf, const int *slot, geo_csc *L, double *m, int nv,
-                         double *cm) {
-    PAR_FOR(nf)
+ * A2 Kahan's Heron on the three lengths; m_i = Σ A2/6. */
+static void cot_and_mass(const double *V, const int32_t *F, int nf, const int *slot, geo_csc *L, double *m, int nv) {
+    memset(L->x, 0, sizeof *L->x * (size_t)L->p[L->n]);
+    memset(m, 0, sizeof *m * (size_t)nv);
     for (int f = 0; f < nf; f++) {
         const int32_t *t = F + 3 * f;
         double l2[3];
@@ -305,17 +262,12 @@ static void cot_and_mass(const double *V, const int32_t *F, int nf, const int *s
             l2[e] = d0 * d0 + d1 * d1 + d2 * d2;
         }
         double A2 = geo_doublearea_heron(sqrt(l2[0]), sqrt(l2[1]), sqrt(l2[2]));
-        for (int e = 0; e < 3; e++) cm[4 * (size_t)f + e] = (l2[(e + 1) % 3] + l2[(e + 2) % 3] - l2[e]) / (4.0 * A2);
-        cm[4 * (size_t)f + 3] = A2 / 6.0;
-    }
-    memset(L->x, 0, sizeof *L->x * (size_t)L->p[L->n]);
-    memset(m, 0, sizeof *m * (size_t)nv);
-    for (int f = 0; f < nf; f++) {
         const int *q = slot + 12 * (size_t)f;
-        const double *c = cm + 4 * (size_t)f;
-        for (int e = 0; e < 3; e++)
-            L->x[q[4 * e]] += c[e], L->x[q[4 * e + 1]] += c[e], L->x[q[4 * e + 2]] -= c[e], L->x[q[4 * e + 3]] -= c[e];
-        for (int k = 0; k < 3; k++) m[F[3 * f + k]] += c[3];
+        for (int e = 0; e < 3; e++) {
+            double C = (l2[(e + 1) % 3] + l2[(e + 2) % 3] - l2[e]) / (4.0 * A2);
+            L->x[q[4 * e]] += C, L->x[q[4 * e + 1]] += C, L->x[q[4 * e + 2]] -= C, L->x[q[4 * e + 3]] -= C;
+        }
+        for (int c = 0; c < 3; c++) m[t[c]] += A2 / 6.0;
     }
 }
 
@@ -338,7 +290,7 @@ static int assemble(solver *sv, work *w, const double *V, const geo_adf_opts *o,
         if (first) rc = geo_laplacian_pattern(w->nv, w->F, w->nf, &sv->L, err);
         if (!rc && first && !(sv->slot = cot_slots(&sv->L, w->F, w->nf)))
             rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d faces", w->nf);
-        if (!rc) cot_and_mass(V, w->F, w->nf, sv->slot, &sv->L, w->m, w->nv, w->fs);
+        if (!rc) cot_and_mass(V, w->F, w->nf, sv->slot, &sv->L, w->m, w->nv);
     }
     if (rc) return rc;
     if (!geo_csc_finite(&sv->L)) return 1;
@@ -362,7 +314,6 @@ static int update(solver *sv, work *w, double *V, const geo_adf_opts *o, int ite
     int rc = keep_factor ? 0 : assemble(sv, w, V, o, first, err);
     double t1 = geo_wall_seconds();
     if (rc) return rc;
-    PAR_FOR(w->nv)
     for (int i = 0; i < w->nv; i++)
         for (int d = 0; d < 3; d++) {
             size_t k = 3 * (size_t)i + d;
@@ -375,7 +326,6 @@ static int update(solver *sv, work *w, double *V, const geo_adf_opts *o, int ite
                           : geo_sphere_solve(&sv->ss, w->m, -o->delta, &sv->L, w->B, sv->X, &e2);
     double t2 = geo_wall_seconds();
     if (src) return 2;
-    PAR_FOR(w->nv)
     for (int i = 0; i < w->nv; i++)
         for (int d = 0; d < 3; d++) V[3 * (size_t)i + d] = sv->X[(size_t)d * w->nv + i];
     geo_sphere_project(V, w->nv, w->F, w->nf, o->scale, 0.0, 1);

@@ -2,18 +2,14 @@
  * (stages/core/sphere/area_distortion_flow.h, uniform_distortion_flow.h): the first-rise rule
  * against a brute-force scan, curve[0] against an independent distortion formula, the
  * ellipsoid's monotone descent to ~1 with no inverted faces, online stop = full run, the
- * NaN guard, the same bytes with one thread and with two, and agreement with u-Unwrap3D's
- * own Step 3 on blobby_vox (curve, pick, vertices). */
+ * NaN guard, and agreement with u-Unwrap3D's own Step 3 on blobby_vox (curve, pick,
+ * vertices). */
 #include "stages/core/sphere/area_distortion_flow.h"
 
 #include "stages/core/io/mesh_io.h"
 #include "stages/core/sphere/tutte_sphere.h"
 #include "stages/core/sphere/uniform_distortion_flow.h"
 #include "tests/core/sphere_fixtures.h"
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 static double face_area(const double *V, const int32_t *t) {
     const double *a = V + 3 * t[0], *b = V + 3 * t[1], *c = V + 3 * t[2];
@@ -247,44 +243,6 @@ static void shared_genus0_meshes_map_and_relax_without_inversions(void) {
     }
 }
 
-/* The face and vertex passes run in parallel from 4096 faces or vertices (10,242 vertices
- * here, so both): the area and the uniform flow give the same bytes with 1 and 2 threads. */
-static void one_and_two_threads_give_the_same_bytes(void) {
-#ifndef _OPENMP
-    uf_test_skip("built without OpenMP");
-#else
-    double *V, *S;
-    int32_t *F;
-    int nv, nf;
-    sf_ellipsoid(5, 3, 2, 1, &V, &nv, &F, &nf);
-    CHECK(nv >= 4096 && nf >= 4096);
-    start_sphere(V, nv, F, nf, &S);
-    geo_adf_opts o = geo_adf_opts_default();
-    o.max_iter = 6, o.stepsize = 1, o.run_to_max_iter = 1;
-    int saved = omp_get_max_threads();
-    for (int uniform = 0; uniform < 2; uniform++) {
-        geo_adf_result r[2];
-        uf_error err = {0};
-        for (int t = 0; t < 2; t++) {
-            omp_set_num_threads(t + 1);
-            CHECK_OK(uniform ? geo_uniform_distortion_flow(S, nv, F, nf, &o, &r[t], &err)
-                             : geo_area_distortion_flow(S, V, nv, F, nf, &o, &r[t], &err),
-                     &err);
-        }
-        CHECK_INT(r[0].n_updates, 6);
-        CHECK_INT(r[1].n_updates, 6);
-        CHECK_INT(r[0].n_curve, r[1].n_curve);
-        CHECK(!memcmp(r[0].curve, r[1].curve, sizeof(double) * (size_t)r[0].n_curve));
-        CHECK(!memcmp(r[0].V_last, r[1].V_last, sizeof(double) * 3 * (size_t)nv));
-        CHECK(r[0].curve[5] < r[0].curve[0]); /* it moved */
-        if (!uniform) CHECK_NEAR(r[0].curve[0], mean_distortion(V, S, F, nf), 1e-12);
-        geo_adf_result_free(&r[0]), geo_adf_result_free(&r[1]);
-    }
-    omp_set_num_threads(saved);
-    free(S), free(V), free(F);
-#endif
-}
-
 int main(void) {
     UF_RUN(first_rise_is_the_first_strict_increase);
     UF_RUN(ellipsoid_relaxes_monotonically_to_an_equiareal_minimum);
@@ -293,7 +251,6 @@ int main(void) {
     UF_RUN(uniform_flow_equalises_sphere_face_areas);
     UF_RUN(every_option_runs_and_relaxes);
     UF_RUN(shared_genus0_meshes_map_and_relax_without_inversions);
-    UF_RUN(one_and_two_threads_give_the_same_bytes);
     UF_RUN(agrees_with_the_reference_on_blobby_vox);
     return uf_test_done();
 }
