@@ -44,6 +44,14 @@ static double peak_mib(void) {
     return ru.ru_maxrss / 1024.0;
 }
 
+/* FNV-1a of the space's bytes: the same figure before and after a change means the same bytes. */
+static unsigned long long digest(const double *T, size_t n) {
+    unsigned long long h = 1469598103934665603ull;
+    const unsigned char *p = (const unsigned char *)T;
+    for (size_t k = 0; k < n * sizeof *T; k++) h = (h ^ p[k]) * 1099511628211ull;
+    return h;
+}
+
 static void seed_options(geo_topo_space_opts *o) {
     *o = geo_topo_space_opts_default();
     o->pad_size = 50, o->outer_pad_dist = 10, o->outer_smooth_win_factor = 16, o->inner_n_dists = 25;
@@ -63,10 +71,10 @@ static void build(const char *what, const geo_topo_space_inputs *in, int repeat)
         }
         printf("%s: %d x %d x %d, N_in %d, N_out %d, alpha %.6f: %.2f s wall, %.2f s CPU; outer field %.2f, outer %.2f, "
                "Poisson %.3f (%ld unknowns), inner field %.2f, inner L %.2f + factor %.2f (beside), inner steps %.2f; "
-               "peak %.0f MiB\n",
+               "peak %.0f MiB; digest %016llx\n",
                what, r.D, r.M, r.N, r.N_in, r.N_out, r.alpha_step, now() - w0, cpu() - c0, r.t_outer_field, r.t_outer,
                r.t_poisson, r.poisson.unknowns, r.t_inner_field, r.t_inner_laplacian, r.t_inner_factor, r.t_inner_steps,
-               peak_mib());
+               peak_mib(), digest(r.T, 3 * (size_t)r.D * r.M * r.N));
         geo_topo_space_result_free(&r);
     }
 }

@@ -1,6 +1,7 @@
 /* stages/core/topography/field.c: gradient, float32-rounded normalisation, Gaussian smoothing and
  * renormalisation of a scalar volume into a unit vector field (see field.h). */
 #include "stages/core/topography/field.h"
+#include "stages/core/base/big_alloc.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -47,8 +48,8 @@ int geo_topo_unit_field(const double *f, const size_t dims[3], double sigma, int
         n *= dims[d];
     }
     double *spare = NULL;
-    for (int k = 0; k < 3; k++) out->c[k] = malloc(sizeof(double) * n);
-    if (sigma > 0) spare = malloc(sizeof(double) * n);
+    for (int k = 0; k < 3; k++) out->c[k] = geo_big_malloc(sizeof(double) * n);
+    if (sigma > 0) spare = geo_big_malloc(sizeof(double) * n);
     int rc = 0;
     if (!out->c[0] || !out->c[1] || !out->c[2] || (sigma > 0 && !spare)) {
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the vector field of a %zux%zux%zu volume (%.1f GB)",

@@ -178,7 +178,7 @@ int geo_topo_flow_run(geo_topo_flow *fl, const double *V0, const geo_topo_field 
     const int nv = fl->n;
     const size_t n3 = 3 * (size_t)nv;
     cholmod_common *c = &fl->c;
-    cholmod_dense *B = cholmod_allocate_dense((size_t)nv, 3, (size_t)nv, CHOLMOD_REAL, c), *X = NULL;
+    cholmod_dense *B = cholmod_allocate_dense((size_t)nv, 3, (size_t)nv, CHOLMOD_REAL, c), *X = NULL, *Y = NULL, *E = NULL;
     double *g = malloc(sizeof *g * n3);
     if (!B || !g) {
         cholmod_free_dense(&B, c), free(g);
@@ -201,8 +201,7 @@ int geo_topo_flow_run(geo_topo_flow *fl, const double *V0, const geo_topo_field 
             const double *gi = g + 3 * (size_t)i, s = sqrt((gi[0] * gi[0] + gi[1] * gi[1]) + gi[2] * gi[2]) + o->eps;
             for (int d = 0; d < 3; d++) b[(size_t)d * nv + i] = U[3 * (size_t)i + d] + (gi[d] / s) * o->step_size;
         }
-        X = cholmod_solve(CHOLMOD_A, fl->L, B, c);
-        if (!X) {
+        if (!cholmod_solve2(CHOLMOD_A, fl->L, B, NULL, &X, NULL, &Y, &E, c)) { /* X, Y, E reused */
             rc = UF_ERR(err, UF_ENOMEM, NULL, "the active-contour solve failed (CHOLMOD status %d)", c->status);
             break;
         }
@@ -210,11 +209,10 @@ int geo_topo_flow_run(geo_topo_flow *fl, const double *V0, const geo_topo_field 
         double *next = Usteps + (size_t)(k + 1) * n3;
         for (int i = 0; i < nv; i++)
             for (int d = 0; d < 3; d++) next[3 * (size_t)i + d] = x[(size_t)d * nv + i];
-        cholmod_free_dense(&X, c);
         if (o->progress) o->progress(o->user, (double)(k + 1) / o->niters);
     }
     if (st) st->t_steps += geo_wall_seconds() - t0;
-    cholmod_free_dense(&B, c);
+    cholmod_free_dense(&B, c), cholmod_free_dense(&X, c), cholmod_free_dense(&Y, c), cholmod_free_dense(&E, c);
     free(g);
     return rc;
 }

@@ -1,6 +1,7 @@
 /* stages/core/topography/space_fields.c: the Step 5 fields on the reachable box (see
  * space_fields.h). */
 #include "stages/core/topography/space_fields.h"
+#include "stages/core/base/big_alloc.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -80,8 +81,8 @@ int geo_topo_sdf_field(const uint8_t *B, const size_t P[3], geo_topo_box reach, 
     if (r < 0) return UF_ERR(err, UF_EINVAL, NULL, "the field's smoothing sigma '%g' is not usable", sigma);
     const geo_topo_box E = join(grow(reach, (size_t)r + 1, P), foreground(B, P));
     const size_t n = count(E);
-    uint8_t *sub = malloc(n ? n : 1);
-    double *sdf = malloc(sizeof *sdf * (n ? n : 1));
+    uint8_t *sub = geo_big_malloc(n);
+    double *sdf = geo_big_malloc(sizeof *sdf * n);
     int rc = 0;
     if (!sub || !sdf) {
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the distance field of a %zux%zux%zu box", E.n[0], E.n[1], E.n[2]);
@@ -105,7 +106,7 @@ int geo_topo_resized_field(const double *u, const size_t Q[3], const size_t P[3]
     const int r = geo_gaussian_radius(sigma, 4.0);
     if (r < 0) return UF_ERR(err, UF_EINVAL, NULL, "the field's smoothing sigma '%g' is not usable", sigma);
     const geo_topo_box E = grow(reach, (size_t)r + 1, P);
-    double *up = malloc(sizeof *up * (count(E) ? count(E) : 1));
+    double *up = geo_big_malloc(sizeof *up * count(E));
     if (!up)
         return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the harmonic field of a %zux%zux%zu box", E.n[0], E.n[1], E.n[2]);
     int rc = geo_topo_resize_linear_box(u, Q, P, E.lo, E.n, up, err);

@@ -4,6 +4,7 @@
  * of T; the fields are built one after the other, the outward one freed before the inward
  * one when it is no longer needed. */
 #include "stages/core/base/clock.h"
+#include "stages/core/base/big_alloc.h"
 #include "stages/core/base/vec3.h"
 #include "stages/core/topography/topography_space.h"
 
@@ -149,7 +150,7 @@ static int prepare(build *b, uf_error *err) {
         b->B = (uint8_t *)in->Sref_binary, b->G_out = *in->external;
         return 0;
     }
-    b->B = calloc(b->nP, 1);
+    b->B = geo_big_calloc(b->nP, 1);
     if (!b->B) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the padded %zux%zux%zu volume", b->P[0], b->P[1], b->P[2]);
     for (size_t i = 0; i < in->dims[0]; i++)
         for (size_t j = 0; j < in->dims[1]; j++)
@@ -194,7 +195,7 @@ static int harmonic_distance(build *b, uf_error *err) {
     if (!rc && b->in->source_mask) {
         const uint8_t *m = b->in->source_mask;
         if (b->pad) {
-            srcp = calloc(b->nP, 1);
+            srcp = geo_big_calloc(b->nP, 1);
             if (!srcp) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for 'inner_source_mask'");
             for (size_t i = 0; i < b->in->dims[0] && !rc; i++)
                 for (size_t j = 0; j < b->in->dims[1]; j++)
@@ -300,7 +301,7 @@ static void join_if_done(build *b) {
 static int ac_stack(build *b, const geo_topo_field *field, double step, int niters, int first, int dir, phase *ph,
                     uf_error *err) {
     const size_t slice = 3 * (size_t)b->M * b->N;
-    double *U = malloc(sizeof *U * 3 * (size_t)b->nv * ((size_t)niters + 1));
+    double *U = geo_big_malloc(sizeof *U * 3 * (size_t)b->nv * ((size_t)niters + 1));
     if (!U) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d active-contour steps", niters);
     geo_topo_flow_opts fo;
     flow_options(b, &fo);
@@ -320,7 +321,7 @@ static int ac_stack(build *b, const geo_topo_field *field, double step, int nite
 static int fe_stack(build *b, const geo_topo_field *field, double step, int n, int w, int first, int dir, phase *ph,
                     uf_error *err) {
     const size_t slice = 3 * (size_t)b->M * b->N;
-    double *stack = dir > 0 ? b->r->T + slice * (size_t)first : malloc(sizeof *stack * slice * ((size_t)n + 1));
+    double *stack = dir > 0 ? b->r->T + slice * (size_t)first : geo_big_malloc(sizeof *stack * slice * ((size_t)n + 1));
     if (!stack) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for %d steps", n);
     geo_topo_prop_opts po = {step, n, w, b->o->antipodal_pole_padding,
                              {(double)b->P[0], (double)b->P[1], (double)b->P[2]}, phase_progress, phase_cancelled, ph};
@@ -352,7 +353,7 @@ static int run(build *b, uf_error *err) {
                       "a topography space of %d x %d x %d (N_in %d + N_out %d + 1 steps) needs about %.3g GB, more "
                       "than this machine's %.3g GB: lower inner_n_dists or outer_n_dists / outer_pad_dist, or raise "
                       "alpha_step (now %g)", r->D, M, N, n_in, n_out, need / 1e9, have / 1e9, r->alpha_step);
-    r->T = malloc(sizeof *r->T * slice * (size_t)r->D);
+    r->T = geo_big_malloc(sizeof *r->T * slice * (size_t)r->D);
     if (!r->T) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %dx%dx%d topography space", r->D, M, N);
     if (b->outer_ac && !o->fix_outer_active_contours) b->harmonic = 0, b->inner_ac = 1; /* the reference's tuples */
     /* the Poisson problem before the system's thread starts: both order by METIS, whose random
