@@ -46,11 +46,16 @@ int geo_gradient_axis(const double *f, const size_t dims[3], int axis, double h,
     for (size_t i0 = 0; i0 < dims[0]; i0++)
         for (size_t i1 = 0; i1 < n1; i1++) {
             const size_t base = (i0 * n1 + i1) * n2, idx[2] = {i0, i1};
-            if (axis == 2) {
-                for (size_t i2 = 0; i2 < n2; i2++) g[base + i2] = deriv(f + base + i2, i2, n2, 1, h);
+            const double *fr = f + base;
+            double *gr = g + base;
+            if (axis == 2) { /* the ends apart, so that the interior loop has no branch */
+                gr[0] = deriv(fr, 0, n2, 1, h), gr[n2 - 1] = deriv(fr + n2 - 1, n2 - 1, n2, 1, h);
+                for (size_t i2 = 1; i2 + 1 < n2; i2++) gr[i2] = (fr[i2 + 1] - fr[i2 - 1]) / (2.0 * h);
             } else {
-                for (size_t i2 = 0; i2 < n2; i2++)
-                    g[base + i2] = deriv(f + base + i2, idx[axis], dims[axis], stride[axis], h);
+                const size_t i = idx[axis], n = dims[axis], s = stride[axis];
+                const double *up = i + 1 < n ? fr + s : fr, *down = i > 0 ? fr - s : fr; /* as deriv() */
+                const double den = (i == 0 || i == n - 1) ? h : 2.0 * h;
+                for (size_t i2 = 0; i2 < n2; i2++) gr[i2] = (up[i2] - down[i2]) / den;
             }
         }
     return 0;
