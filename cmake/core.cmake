@@ -6,7 +6,7 @@
 # the 3x3 eigenproblem by LAPACK, the clocks).
 uf_add_area(base LIBRARY uf_corebase DEPS uf_base ${LAPACK_LIBRARY})
 uf_add_area(mesh DEPS uf_corebase TEST_LIBS uf_io)
-uf_add_area(volume DEPS uf_base TEST_LIBS uf_isosurface uf_io)
+uf_add_area(volume DEPS uf_base uf_corebase TEST_LIBS uf_isosurface uf_io)
 uf_add_area(io DEPS uf_mesh uf_volume PkgConfig::TIFF PkgConfig::MATIO PkgConfig::ZLIB
             TEST_LIBS uf_glue)  # the io tests also check the publish converters (stages/glue)
 uf_add_area(spatial DEPS uf_corebase)

@@ -59,12 +59,18 @@ int uf_write_normals_output(uf_stage_ctx *sc, const char *port, const double *no
     geo_record *r = geo_record_new();
     int rc = 0;
     if (!cm || !r) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the normal field"); goto done; }
-    /* column-major (c, i0, i1, i2): c + 3·(i0 + n0·(i1 + n1·i2)) */
-    for (size_t i0 = 0; i0 < dims[0]; i0++)
-        for (size_t i1 = 0; i1 < dims[1]; i1++)
-            for (size_t i2 = 0; i2 < dims[2]; i2++) {
-                size_t src = (i0 * dims[1] + i1) * dims[2] + i2, dst = 3 * (i0 + dims[0] * (i1 + dims[1] * i2));
-                for (size_t c = 0; c < 3; c++) cm[dst + c] = normals[c * n + src];
+    /* column-major (c, i0, i1, i2): c + 3·(i0 + n0·(i1 + n1·i2)); transposed by 32×32 tiles of
+     * (i0, i2) so that both the reads and the writes stay in cache */
+    enum { TILE = 32 };
+    for (size_t i1 = 0; i1 < dims[1]; i1++)
+        for (size_t a0 = 0; a0 < dims[0]; a0 += TILE)
+            for (size_t a2 = 0; a2 < dims[2]; a2 += TILE) {
+                const size_t e0 = a0 + TILE < dims[0] ? a0 + TILE : dims[0], e2 = a2 + TILE < dims[2] ? a2 + TILE : dims[2];
+                for (size_t i2 = a2; i2 < e2; i2++)
+                    for (size_t i0 = a0; i0 < e0; i0++) {
+                        size_t src = (i0 * dims[1] + i1) * dims[2] + i2, dst = 3 * (i0 + dims[0] * (i1 + dims[1] * i2));
+                        for (size_t c = 0; c < 3; c++) cm[dst + c] = normals[c * n + src];
+                    }
             }
     size_t rdims[4] = {3, dims[0], dims[1], dims[2]};
     if (!(rc = geo_record_add(r, "normals", GEO_CLASS_DOUBLE, 4, rdims, cm, err)))

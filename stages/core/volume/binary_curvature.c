@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stages/core/base/big_alloc.h"
 #include "stages/core/volume/gaussian.h"
 #include "stages/core/volume/gradient.h"
 #include "stages/core/volume/morphology.h"
@@ -17,7 +18,7 @@
 
 static int apply_mask(const uint8_t *binary, const size_t dims[3], int r, double *H, size_t n, uf_error *err) {
     size_t k = 2 * (size_t)r + 1, sd[3] = {k, k, k};
-    uint8_t *ball = malloc(k * k * k), *outer = malloc(n), *inner = malloc(n);
+    uint8_t *ball = malloc(k * k * k), *outer = geo_big_malloc(n), *inner = geo_big_malloc(n);
     int rc = 0;
     if (!ball || !outer || !inner) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the surface mask"); goto done; }
     if ((rc = geo_ball(r, ball, err)) ||
@@ -46,9 +47,9 @@ int geo_mean_curvature_binary(const uint8_t *binary, const size_t dims[3], const
         return UF_ERR(err, UF_ENOMEM, NULL, "a %zux%zux%zu volume does not fit in memory", dims[0], dims[1], dims[2]);
 
     /* ---- allocate: Φ, three gradient components, one scratch ---- */
-    double *phi = sdf ? sdf : malloc(n * sizeof *phi);
-    double *g = normals ? normals : malloc(3 * n * sizeof *g);
-    double *tmp = malloc(n * sizeof *tmp);
+    double *phi = sdf ? sdf : geo_big_malloc(n * sizeof *phi);
+    double *g = normals ? normals : geo_big_malloc(3 * n * sizeof *g);
+    double *tmp = geo_big_malloc(n * sizeof *tmp);
     int rc = 0;
     if (!phi || !g || !tmp) { rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zu-voxel curvature volume", n); goto done; }
 

@@ -20,6 +20,7 @@
  * width or the thread count.
  */
 #include "stages/core/volume/gaussian.h"
+#include "stages/core/base/big_alloc.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -491,7 +492,7 @@ int geo_gaussian_filter(const double *in, const size_t dims[3], const double sig
         ok = kern[d] != NULL;
     }
     if (ok && p.ax[0].active && in == out) {
-        copy = malloc(n * sizeof(double));
+        copy = geo_big_malloc(n * sizeof(double));
         ok = copy != NULL;
     }
     if (!ok) {
