@@ -9,28 +9,49 @@
 
 enum { CHUNK = 65536 };
 
+/* One chunk: its points reversed into q, looked up into v, thresholded.  0 or the lookup's code. */
+static int chunk(const double *T, size_t k0, size_t m, const uint8_t *c255, const size_t cell_dims[3], double *q,
+                 double *v, uint8_t *binary, uf_error *err) {
+    for (size_t k = 0; k < m; k++) {
+        const double *p = T + 3 * (k0 + k);
+        q[3 * k] = p[2], q[3 * k + 1] = p[1], q[3 * k + 2] = p[0];
+    }
+    int rc = geo_topo_map_intensity(c255, GEO_U8, cell_dims, q, m, GEO_TOPO_LINEAR, 0, 0.0, v, err);
+    for (size_t k = 0; k < m && !rc; k++) binary[k0 + k] = v[k] / 255.0 > 0.5;
+    return rc;
+}
+
+/* The chunks are shared among the threads (static schedule), each looked up by its thread
+ * alone (the look-up's own parallel loop is then nested: one thread): the serial reversal of
+ * one chunk no longer leaves the other threads spinning.  Every output byte is computed the
+ * same way whatever the thread count. */
 int geo_topo_binary_from_cell(const double *T, const size_t dims[3], const uint8_t *cell, const size_t cell_dims[3],
                               uint8_t *binary, uf_error *err) {
     const size_t n = dims[0] * dims[1] * dims[2], nc = cell_dims[0] * cell_dims[1] * cell_dims[2];
     uint8_t *c255 = malloc(nc ? nc : 1);
-    double *q = malloc(sizeof *q * 3 * CHUNK), *v = malloc(sizeof *v * CHUNK);
-    int rc = 0;
-    if (!c255 || !q || !v) {
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the topographic binary");
-        goto out;
-    }
+    if (!c255) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the topographic binary");
     for (size_t e = 0; e < nc; e++) c255[e] = cell[e] ? 255 : 0;
-    for (size_t k0 = 0; k0 < n && !rc; k0 += CHUNK) {
-        const size_t m = n - k0 < CHUNK ? n - k0 : CHUNK;
-        for (size_t k = 0; k < m; k++) {
-            const double *p = T + 3 * (k0 + k);
-            q[3 * k] = p[2], q[3 * k + 1] = p[1], q[3 * k + 2] = p[0];
+    double q0[3] = {0, 0, 0}, v0;
+    int rc = geo_topo_map_intensity(c255, GEO_U8, cell_dims, q0, 0, GEO_TOPO_LINEAR, 0, 0.0, &v0, err); /* the dims */
+    const long nchunks = (long)((n + CHUNK - 1) / CHUNK);
+    int failed = 0;
+#ifdef _OPENMP
+#pragma omp parallel if (!rc) reduction(| : failed)
+#endif
+    {
+        double *q = malloc(sizeof *q * 3 * CHUNK), *v = malloc(sizeof *v * CHUNK);
+        failed |= !q || !v;
+#ifdef _OPENMP
+#pragma omp for schedule(static)
+#endif
+        for (long c = 0; c < nchunks; c++) {
+            const size_t k0 = (size_t)c * CHUNK, m = n - k0 < CHUNK ? n - k0 : CHUNK;
+            if (!rc && q && v) failed |= chunk(T, k0, m, c255, cell_dims, q, v, binary, NULL) != 0;
         }
-        rc = geo_topo_map_intensity(c255, GEO_U8, cell_dims, q, m, GEO_TOPO_LINEAR, 0, 0.0, v, err);
-        for (size_t k = 0; k < m && !rc; k++) binary[k0 + k] = v[k] / 255.0 > 0.5;
+        free(q), free(v);
     }
-out:
-    free(c255), free(q), free(v);
+    if (!rc && failed) rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for the topographic binary");
+    free(c255);
     return rc;
 }
 

@@ -2,6 +2,9 @@
  * of the spec (§8: marching cubes of a half-space, its first-coordinate volume before and after
  * the fix), and on blobby_vox the topographic binary, the (d,u,v) → xyz map and the per-vertex
  * mean curvature of the raw sheet against u-Unwrap3D's stored run. */
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <stdlib.h>
 #include <string.h>
 
@@ -31,6 +34,44 @@ static int sheet_of(const uint8_t *b, const size_t d[3], double **V, int *nv, in
     if (!rc) rc = geo_mc_remove_degenerate(*V, nv, *F, nf, &err);
     free(img);
     return rc;
+}
+
+/* The topographic binary over several look-up chunks (and a ragged last one): each voxel as one
+ * map_intensity_interp3 look-up of the reversed point (/255 > 0.5), with 1 and 3 threads. */
+static void the_topographic_binary_should_not_depend_on_the_thread_count(void) {
+    const size_t cd[3] = {23, 19, 17}, dims[3] = {7, 131, 157}, n = dims[0] * dims[1] * dims[2], nc = 23 * 19 * 17;
+    uint8_t *cell = malloc(nc), *c255 = malloc(nc), *a = malloc(n), *b = malloc(n), *want = malloc(n);
+    double *T = malloc(sizeof *T * 3 * n);
+    for (size_t e = 0; e < nc; e++) cell[e] = (e * 2654435761u >> 7) % 3 == 0, c255[e] = cell[e] ? 255 : 0;
+    unsigned long long x = 88172645463325252ull;
+    for (size_t e = 0; e < 3 * n; e++) {
+        x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+        T[e] = -1.0 + 25.0 * (double)(x >> 11) / 9007199254740992.0; /* some outside the cell's grid */
+    }
+    size_t ones = 0;
+    for (size_t k = 0; k < n; k++) {
+        const double q[3] = {T[3 * k + 2], T[3 * k + 1], T[3 * k]};
+        double v;
+        uf_error e1 = {0};
+        CHECK_OK(geo_topo_map_intensity(c255, GEO_U8, cd, q, 1, GEO_TOPO_LINEAR, 0, 0.0, &v, &e1), &e1);
+        want[k] = v / 255.0 > 0.5, ones += want[k];
+    }
+    CHECK(ones > n / 10 && ones < n - n / 10);
+    uf_error err = {0};
+#ifdef _OPENMP
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(1);
+#endif
+    CHECK_OK(geo_topo_binary_from_cell(T, dims, cell, cd, a, &err), &err);
+#ifdef _OPENMP
+    omp_set_num_threads(3);
+#endif
+    CHECK_OK(geo_topo_binary_from_cell(T, dims, cell, cd, b, &err), &err);
+#ifdef _OPENMP
+    omp_set_num_threads(before);
+#endif
+    CHECK(!memcmp(a, want, n) && !memcmp(b, want, n));
+    free(cell), free(c255), free(a), free(b), free(want), free(T);
 }
 
 static void the_plane_should_be_turned_to_point_out_of_the_cell(void) {
@@ -103,6 +144,7 @@ static void blobby_should_give_the_reference_binary_and_curvature(void) {
 }
 
 int main(void) {
+    UF_RUN(the_topographic_binary_should_not_depend_on_the_thread_count);
     UF_RUN(the_plane_should_be_turned_to_point_out_of_the_cell);
     UF_RUN(blobby_should_give_the_reference_binary_and_curvature);
     return uf_test_done();
