@@ -28,7 +28,8 @@ int mean_curvature_binary_run(uf_stage_ctx *sc, uf_error *err) {
 
     /* ---- compute ---- */
     size_t n = dims[0] * dims[1] * dims[2];
-    double *H = geo_big_malloc(n * sizeof *H), *normals = geo_big_malloc(3 * n * sizeof *normals), *sdf = geo_big_malloc(n * sizeof *sdf);
+    double *H = geo_big_malloc(n * sizeof *H), *normals = geo_big_malloc(3 * n * sizeof *normals);
+    double *sdf = geo_big_malloc(n * sizeof *sdf);
     if (!H || !normals || !sdf)
         rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu curvature volume", dims[0], dims[1], dims[2]);
     if (!rc) rc = geo_mean_curvature_binary(mask, dims, &o, H, normals, sdf, err);

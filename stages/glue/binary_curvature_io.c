@@ -65,7 +65,8 @@ int uf_write_normals_output(uf_stage_ctx *sc, const char *port, const double *no
     for (size_t i1 = 0; i1 < dims[1]; i1++)
         for (size_t a0 = 0; a0 < dims[0]; a0 += TILE)
             for (size_t a2 = 0; a2 < dims[2]; a2 += TILE) {
-                const size_t e0 = a0 + TILE < dims[0] ? a0 + TILE : dims[0], e2 = a2 + TILE < dims[2] ? a2 + TILE : dims[2];
+                const size_t e0 = a0 + TILE < dims[0] ? a0 + TILE : dims[0],
+                             e2 = a2 + TILE < dims[2] ? a2 + TILE : dims[2];
                 for (size_t i2 = a2; i2 < e2; i2++)
                     for (size_t i0 = a0; i0 < e0; i0++) {
                         size_t src = (i0 * dims[1] + i1) * dims[2] + i2, dst = 3 * (i0 + dims[0] * (i1 + dims[1] * i2));

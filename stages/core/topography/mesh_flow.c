@@ -178,7 +178,8 @@ int geo_topo_flow_run(geo_topo_flow *fl, const double *V0, const geo_topo_field 
     const int nv = fl->n;
     const size_t n3 = 3 * (size_t)nv;
     cholmod_common *c = &fl->c;
-    cholmod_dense *B = cholmod_allocate_dense((size_t)nv, 3, (size_t)nv, CHOLMOD_REAL, c), *X = NULL, *Y = NULL, *E = NULL;
+    cholmod_dense *B = cholmod_allocate_dense((size_t)nv, 3, (size_t)nv, CHOLMOD_REAL, c), *X = NULL, *Y = NULL,
+                  *E = NULL;
     double *g = malloc(sizeof *g * n3);
     if (!B || !g) {
         cholmod_free_dense(&B, c), free(g);
