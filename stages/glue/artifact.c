@@ -51,9 +51,21 @@ int uf_write_mesh_output(uf_stage_ctx *sc, const char *port, const geo_mesh *m, 
     return geo_mesh_write_ply(uf_output_path(sc, port), m, err);
 }
 
-int uf_read_volume_input(uf_stage_ctx *sc, const char *port, geo_volume *out, uf_error *err) {
+int uf_read_volume_input_any(uf_stage_ctx *sc, const char *port, geo_volume *out, uf_error *err) {
     const char *p = input_or_error(sc, port, err);
     return p ? geo_volume_read_tiff(p, out, err) : UF_EINVAL;
+}
+
+int uf_read_volume_input(uf_stage_ctx *sc, const char *port, geo_volume *out, uf_error *err) {
+    int rc = uf_read_volume_input_any(sc, port, out, err);
+    const size_t C = geo_volume_components(out);
+    if (rc || C == 1) return rc;
+    rc = UF_ERR(err, UF_EINVAL, NULL, "input '%s' is a volume of %zu values per voxel (%zux%zux%zux%zu %s); this stage reads "
+                "one value per voxel", port, C, out->dims[0], out->dims[1], out->dims[2], C, geo_dtype_name(out->dtype));
+    uf_error_hint(err, "connect a one-component volume to '%s' (a topography space feeds topographic_binary, "
+                  "uv_depth_pts3D_to_xyz_pts3D, sample_flattened_topography or savemat)", port);
+    geo_volume_free(out);
+    return rc;
 }
 
 int uf_write_volume_output(uf_stage_ctx *sc, const char *port, const geo_volume *v, uf_error *err) {

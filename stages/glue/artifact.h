@@ -4,7 +4,7 @@
  *
  * Canonical bytes are deterministic: the same value gives the same file, whatever the
  * machine, locale or time.  mesh → PLY binary little-endian; volume → TIFF (pages along
- * the first index); record → MAT v5 with a fixed header text.
+ * the first index; C > 1 components per voxel as ImageJ channels); record → MAT v5 with a fixed header text.
  */
 #ifndef UF_STAGES_GLUE_ARTIFACT_H
 #define UF_STAGES_GLUE_ARTIFACT_H
@@ -16,10 +16,13 @@
 #include "stages/core/volume/volume.h"
 
 /* Stage-side helpers: read input `port` / write output `port` of the running stage.
- * On read, out is filled (caller frees); a missing optional input is UF_EINVAL. */
+ * On read, out is filled (caller frees); a missing optional input is UF_EINVAL.
+ * uf_read_volume_input reads one value per voxel: a volume of C > 1 components (the
+ * topography space) is UF_EINVAL naming the port; uf_read_volume_input_any takes any C. */
 int uf_read_mesh_input(uf_stage_ctx *sc, const char *port, geo_mesh *out, uf_error *err);
 int uf_write_mesh_output(uf_stage_ctx *sc, const char *port, const geo_mesh *m, uf_error *err);
 int uf_read_volume_input(uf_stage_ctx *sc, const char *port, geo_volume *out, uf_error *err);
+int uf_read_volume_input_any(uf_stage_ctx *sc, const char *port, geo_volume *out, uf_error *err);
 int uf_write_volume_output(uf_stage_ctx *sc, const char *port, const geo_volume *v, uf_error *err);
 geo_record *uf_read_record_input(uf_stage_ctx *sc, const char *port, uf_error *err);
 int uf_write_record_output(uf_stage_ctx *sc, const char *port, const geo_record *r, uf_error *err);

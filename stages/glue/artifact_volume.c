@@ -2,7 +2,8 @@
  *
  * The canonical bytes are already the TIFF users open (pages along the first index, ImageJ
  * calibration when known, channels as an ImageJ hyperstack), so publishing under another
- * TIFF extension is a byte copy — except float64, which ImageJ cannot open: published as
+ * TIFF extension is a byte copy (a volume of C components per voxel too: its TIFF is an ImageJ
+ * hyperstack of C channels, which Fiji opens as such) — except float64, which ImageJ cannot open: published as
  * float32 (7 significant digits: coordinates, curvatures, distances and colours lose
  * nothing a viewer or a measurement needs; the stages keep reading the exact float64).  A stage that wants
  * the seed's published layout (mesh_S_binary.tif: transposed, uint8 0/255) produces that
@@ -50,7 +51,7 @@ static int publish_f32(const char *src, const char *dst, uf_error *err) {
     geo_volume v, f;
     geo_volume_init(&v), geo_volume_init(&f);
     int rc = geo_volume_read_tiff(src, &v, err);
-    if (!rc) rc = geo_volume_alloc(&f, v.dims[0], v.dims[1], v.dims[2], GEO_F32, err);
+    if (!rc) rc = geo_volume_alloc_c(&f, v.dims[0], v.dims[1], v.dims[2], geo_volume_components(&v), GEO_F32, err);
     const size_t n = geo_volume_count(&v);
     for (size_t i = 0; !rc && i < n; i++) {
         const double x = ((const double *)v.data)[i];

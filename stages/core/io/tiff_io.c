@@ -14,6 +14,13 @@
  *         uf_layout=channels_last\n" (then the calibration as above), so ImageJ, napari and
  *         tifffile show C channels; the reader turns such a file (only ours, by uf_layout: a
  *         tifffile imagej=True 3-D array also says channels=N) back into (rows, columns, C).
+ *     C > 1 components per voxel (n0, n1, n2, C): n0·C pages in ImageJ's hyperstack order,
+ *         channel fastest (page i0·C + c holds component c of slice i0), and the description
+ *         says "images=n0·C\nchannels=C\nslices=n0\nframes=1\nhyperstack=true\n
+ *         mode=grayscale\nuf_layout=components\n": ImageJ shows n0 slices of C channels
+ *         (it opens no 3-sample float pixels, so the components are not samples of a page),
+ *         tifffile reads (n0, C, n1, n2), axes ZCYX; the reader (by uf_layout again) gives
+ *         back the (n0, n1, n2, C) volume.
  * (uf_spacing repeats the three spacings exactly, since TIFF rationals round them; Fiji and
  * tifffile ignore keys they do not know).  No DateTime, Software or host tags, so the same
  * volume gives the same bytes.  BigTIFF ("w8") once the pixel data passes 4 GiB − 16 MiB
@@ -72,11 +79,15 @@ TIFF *geo_tiff_open(const char *path, const char *mode, geo_tiff_msg *m) {
 
 static void description(const geo_volume *v, size_t channels, char *out, size_t n) {
     size_t k = 0;
+    const size_t C = geo_volume_components(v);
 #define PUT(...) (k += (size_t)snprintf(out + k, k < n ? n - k : 0, __VA_ARGS__))
     PUT("ImageJ=1.11a\n");
     if (channels) /* a hyperstack of `channels` pages, one slice, one frame */
         PUT("images=%zu\nchannels=%zu\nslices=1\nframes=1\nhyperstack=true\nmode=grayscale\n"
             "uf_layout=channels_last\n", channels, channels);
+    else if (C > 1) /* a hyperstack of n0 slices of C channels */
+        PUT("images=%zu\nchannels=%zu\nslices=%zu\nframes=1\nhyperstack=true\nmode=grayscale\n"
+            "uf_layout=components\n", v->dims[0] * C, C, v->dims[0]);
     else if (v->dims[0] > 1)
         PUT("images=%zu\nslices=%zu\n", v->dims[0], v->dims[0]);
     if (v->calibrated) {
@@ -112,35 +123,71 @@ static int write_directory(TIFF *t, const geo_volume *v, size_t i0, const char *
            TIFFWriteDirectory(t);
 }
 
+/* Component c of the n voxels of src (C values each, es bytes a value) into dst. */
+static void gather(void *dst, const void *src, size_t n, size_t C, size_t c, size_t es) {
+#define GATHER(T)                                                                            \
+    for (size_t i = 0; i < n; i++) ((T *)dst)[i] = ((const T *)src)[i * C + c]
+    switch (es) {
+    case 1: GATHER(uint8_t); break;
+    case 2: GATHER(uint16_t); break;
+    case 4: GATHER(uint32_t); break;
+    default: GATHER(uint64_t); break;
+    }
+#undef GATHER
+}
+
+/* The inverse: dst's component c of n voxels from the n values of src. */
+static void scatter(void *dst, const void *src, size_t n, size_t C, size_t c, size_t es) {
+#define SCATTER(T)                                                                           \
+    for (size_t i = 0; i < n; i++) ((T *)dst)[i * C + c] = ((const T *)src)[i]
+    switch (es) {
+    case 1: SCATTER(uint8_t); break;
+    case 2: SCATTER(uint16_t); break;
+    case 4: SCATTER(uint32_t); break;
+    default: SCATTER(uint64_t); break;
+    }
+#undef SCATTER
+}
+
 /* ImageJ (and tifffile for ImageJ files) read a stack as one contiguous block from the first
  * page's offset, so the layout is: header, every directory, then the pages in order.
  * Pass 1 writes the directories with deferred strip offsets; pass 2 walks them once to
- * learn their offsets, then appends each page's strip and patches its directory in place. */
+ * learn their offsets, then appends each page's strip and patches its directory in place.
+ * With C > 1 components, page i0·C + c is gathered into a page-sized buffer first. */
 static int write_pages(TIFF *t, const geo_volume *v, size_t channels, geo_tiff_msg *m, const char *path,
                        uf_error *err) {
-    const size_t n0 = v->dims[0], page = v->dims[1] * v->dims[2] * geo_dtype_size(v->dtype);
+    const size_t C = geo_volume_components(v), es = geo_dtype_size(v->dtype);
+    const size_t np = v->dims[0] * C, plane = v->dims[1] * v->dims[2], page = plane * es;
     char desc[512];
     description(v, channels, desc, sizeof desc);
-    for (size_t i0 = 0; i0 < n0; i0++)
+    for (size_t i0 = 0; i0 < np; i0++)
         if (!write_directory(t, v, i0, desc))
             return UF_ERR(err, UF_EIO, NULL, "cannot write page %zu of '%s': %s", i0, path,
                           m->text[0] ? m->text : "libtiff failed");
-    uint64_t *off = malloc(n0 * sizeof *off);
-    if (!off) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory writing '%s'", path);
+    uint64_t *off = malloc(np * sizeof *off);
+    unsigned char *buf = C > 1 ? malloc(page) : NULL;
+    if (!off || (C > 1 && !buf)) {
+        free(off), free(buf);
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory writing '%s'", path);
+    }
     int ok = TIFFSetDirectory(t, 0);
     off[0] = TIFFCurrentDirOffset(t);
-    for (size_t i0 = 1; ok && i0 < n0; i0++) {
+    for (size_t i0 = 1; ok && i0 < np; i0++) {
         ok = TIFFReadDirectory(t);
         off[i0] = TIFFCurrentDirOffset(t);
     }
     size_t i0 = 0;
-    for (; ok && i0 < n0; i0++) {
+    for (; ok && i0 < np; i0++) {
         const unsigned char *p = (const unsigned char *)v->data + i0 * page;
+        if (C > 1) {
+            gather(buf, (const unsigned char *)v->data + (i0 / C) * page * C, plane, C, i0 % C, es);
+            p = buf;
+        }
         ok = TIFFSetSubDirectory(t, off[i0]) &&
              TIFFWriteEncodedStrip(t, 0, (void *)p, (tmsize_t)page) >= 0 &&
              TIFFForceStrileArrayWriting(t);
     }
-    free(off);
+    free(off), free(buf);
     if (!ok)
         return UF_ERR(err, UF_EIO, NULL, "cannot write the pixels of '%s': %s", path,
                       m->text[0] ? m->text : "libtiff failed");
@@ -150,10 +197,13 @@ static int write_pages(TIFF *t, const geo_volume *v, size_t channels, geo_tiff_m
 int geo_volume_write_tiff_opts(const char *path, const geo_volume *v, const geo_tiff_opts *o,
                                uf_error *err) {
     size_t bytes = 0;
-    int rc = geo_volume_bytes(v->dims[0], v->dims[1], v->dims[2], v->dtype, &bytes, err);
+    const size_t C = geo_volume_components(v);
+    int rc = geo_volume_bytes_c(v->dims[0], v->dims[1], v->dims[2], C, v->dtype, &bytes, err);
     if (rc) return rc;
     if (!v->data) return UF_ERR(err, UF_EINVAL, NULL, "cannot write an empty volume to '%s'", path);
-    if (v->dims[1] > UINT32_MAX || v->dims[2] > UINT32_MAX || v->dims[0] > UINT32_MAX - 1)
+    if (C > 1 && v->channels_last)
+        return UF_ERR(err, UF_EINVAL, NULL, "a channels-last image of %zu components per pixel cannot be written to '%s'", C, path);
+    if (v->dims[1] > UINT32_MAX || v->dims[2] > UINT32_MAX || v->dims[0] > (UINT32_MAX - 1) / C)
         return UF_ERR(err, UF_EINVAL, NULL, "volume '%zux%zux%zu' has more or larger pages than "
                       "TIFF allows", v->dims[0], v->dims[1], v->dims[2]);
     for (int k = 0; k < 3; k++)
@@ -332,43 +382,80 @@ static int read_imagej_block(TIFF *t, const char *path, size_t nimg, geo_volume 
     return 0;
 }
 
+static void imagej_sizes(TIFF *t, size_t *channels, size_t *slices, size_t *frames);
+
+/* Components per voxel of page 0's file: C of our uf_layout=components (checked against the
+ * page count), else 1; UF_EINVAL for a file that says components but is not laid out so. */
+static int file_components(TIFF *t, size_t pages, const char *path, size_t *C, uf_error *err) {
+    const char *d = NULL;
+    char val[40];
+    *C = 1;
+    if (!TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &d) || !d || strncmp(d, "ImageJ=", 7) ||
+        !ij_value(d, "uf_layout", val, sizeof val) || strcmp(val, "components"))
+        return 0;
+    size_t c, z, f;
+    imagej_sizes(t, &c, &z, &f);
+    if (c < 2 || f != 1 || z > SIZE_MAX / c || c * z != pages)
+        return UF_ERR(err, UF_EINVAL, NULL, "'%s' says it holds %zu components per voxel in %zu slices "
+                      "(uf_layout=components), but it has %zu pages", path, c, z, pages);
+    *C = c;
+    return 0;
+}
+
 static int read_pages(TIFF *t, const char *path, geo_volume *out, geo_tiff_msg *m, uf_error *err) {
     uint32_t w = 0, h = 0;
     tdir_t n = TIFFNumberOfDirectories(t);
     int dt = page_dtype(t, &w, &h, path, 0, err);
     if (dt < 0) return dt;
     const size_t nimg = imagej_images(t);
-    int rc = geo_volume_alloc(out, n == 1 && nimg > 1 ? nimg : n, h, w, (geo_dtype)dt, err);
+    size_t C = 1;
+    int rc = file_components(t, n == 1 && nimg > 1 ? nimg : n, path, &C, err);
+    if (rc) return rc;
+    if (C > 1 && n == 1)
+        return UF_ERR(err, UF_EINVAL, NULL, "'%s' holds its %zu components in one directory; "
+                      "only one page per component and slice is read", path, C);
+    rc = geo_volume_alloc_c(out, (n == 1 && nimg > 1 ? nimg : n) / C, h, w, C, (geo_dtype)dt, err);
     if (rc) return rc;
     int known[3] = {0, 0, 0};
     read_spacing(t, out->spacing, known);
     if (known[0] && known[1] && known[2]) out->calibrated = 1;
     else out->spacing[0] = out->spacing[1] = out->spacing[2] = 1.0;
     if (n == 1 && nimg > 1) return read_imagej_block(t, path, nimg, out, err);
-    const size_t row = (size_t)w * geo_dtype_size(out->dtype), page = (size_t)h * row;
-    for (tdir_t p = 0; p < n; p++) {
+    const size_t es = geo_dtype_size(out->dtype), row = (size_t)w * es, page = (size_t)h * row;
+    unsigned char *buf = C > 1 ? malloc(page) : NULL;
+    if (C > 1 && !buf) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory reading '%s'", path);
+    for (tdir_t p = 0; !rc && p < n; p++) {
         uint32_t pw = 0, ph = 0, rps = 0;
-        if (p && !TIFFReadDirectory(t))
-            return UF_ERR(err, UF_EINVAL, NULL, "cannot read page %u of '%s': %s", (unsigned)p,
-                          path, m->text);
+        if (p && !TIFFReadDirectory(t)) {
+            rc = UF_ERR(err, UF_EINVAL, NULL, "cannot read page %u of '%s': %s", (unsigned)p, path, m->text);
+            break;
+        }
         int pdt = page_dtype(t, &pw, &ph, path, p, err);
-        if (pdt < 0) return pdt;
-        if (pw != w || ph != h || pdt != dt)
-            return UF_ERR(err, UF_EINVAL, NULL, "page %u of '%s' is %ux%u %s, page 0 is %ux%u %s",
-                          (unsigned)p, path, ph, pw, geo_dtype_name((geo_dtype)pdt), h, w,
-                          geo_dtype_name((geo_dtype)dt));
+        if (pdt < 0) {
+            rc = pdt;
+            break;
+        }
+        if (pw != w || ph != h || pdt != dt) {
+            rc = UF_ERR(err, UF_EINVAL, NULL, "page %u of '%s' is %ux%u %s, page 0 is %ux%u %s",
+                        (unsigned)p, path, ph, pw, geo_dtype_name((geo_dtype)pdt), h, w,
+                        geo_dtype_name((geo_dtype)dt));
+            break;
+        }
         TIFFGetFieldDefaulted(t, TIFFTAG_ROWSPERSTRIP, &rps);
         if (rps == 0 || rps > h) rps = h;
-        unsigned char *dst = (unsigned char *)out->data + (size_t)p * page;
-        for (uint32_t r = 0, s = 0; r < h; r += rps, s++) {
+        unsigned char *dst = C > 1 ? buf : (unsigned char *)out->data + (size_t)p * page;
+        for (uint32_t r = 0, s = 0; !rc && r < h; r += rps, s++) {
             size_t rows = h - r < rps ? h - r : rps;
             tmsize_t got = TIFFReadEncodedStrip(t, s, dst + (size_t)r * row, (tmsize_t)(rows * row));
             if (got != (tmsize_t)(rows * row))
-                return UF_ERR(err, UF_EINVAL, NULL, "page %u of '%s' is truncated or corrupt%s%s",
-                              (unsigned)p, path, m->text[0] ? ": " : "", m->text);
+                rc = UF_ERR(err, UF_EINVAL, NULL, "page %u of '%s' is truncated or corrupt%s%s",
+                            (unsigned)p, path, m->text[0] ? ": " : "", m->text);
         }
+        if (!rc && C > 1)
+            scatter((unsigned char *)out->data + ((size_t)p / C) * page * C, buf, (size_t)h * w, C, (size_t)p % C, es);
     }
-    return 0;
+    free(buf);
+    return rc;
 }
 
 /* ImageJ's hyperstack sizes from page 0's description (1 where absent). */
@@ -400,8 +487,16 @@ int geo_tiff_read_info(const char *path, geo_tiff_info *out, uf_error *err) {
     out->pages = ndir == 1 && nimg > 1 ? nimg : ndir;
     imagej_sizes(t, &out->channels, &out->slices, &out->frames);
     read_spacing(t, out->spacing, out->known);
+    uint32_t w = 0, h = 0;
+    TIFFGetField(t, TIFFTAG_IMAGEWIDTH, &w);
+    TIFFGetField(t, TIFFTAG_IMAGELENGTH, &h);
+    out->rows = h, out->columns = w;
+    int rc = file_components(t, out->pages, path, &out->components, err);
+    uf_error ignore = {0};
+    const int dt = page_dtype(t, &w, &h, path, 0, &ignore);
+    out->dtype = dt < 0 ? -1 : dt;
     TIFFClose(t);
-    return 0;
+    return rc;
 }
 
 /* A file written with channels_last (uf_layout=channels_last): the pages (C, rows, columns)

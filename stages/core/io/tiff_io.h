@@ -6,7 +6,11 @@
  * form (spacing = s0, XResolution = 1/s2, YResolution = 1/s1, unit micron; exact values in a
  * uf_spacing key); an uncalibrated one carries no unit, spacing or resolution at all (ImageJ
  * then shows pixels).  A channels_last volume (rows, columns, C) is written as C pages, an
- * ImageJ hyperstack with channels=C, and read back as (rows, columns, C).
+ * ImageJ hyperstack with channels=C, and read back as (rows, columns, C).  A volume of C > 1
+ * components per voxel (n0, n1, n2, C) is written as n0·C pages, an ImageJ hyperstack of n0
+ * slices of C channels (channel fastest; Fiji opens no multi-sample float pixels, channels it
+ * does), and read back as (n0, n1, n2, C) — the files this module wrote only (their
+ * uf_layout key says so), other hyperstacks stay n0·C pages.
  * Writing is deterministic (no date or software tags, little-endian on every machine).
  */
 #ifndef UF_STAGES_CORE_IO_TIFF_IO_H
@@ -29,7 +33,8 @@ struct tiff *geo_tiff_open(const char *path, const char *mode, geo_tiff_msg *m);
  * out (freed first; caller frees with geo_volume_free): dims (pages, rows, columns), dtype
  * from the samples; calibrated with the spacing in µm when all three axes are known (ImageJ
  * metadata: unit= micron/um/nm/mm/cm, spacing=, the resolutions), else uncalibrated (1,1,1);
- * an ImageJ hyperstack of C channels, one slice and one frame comes back channels_last.  Pages of
+ * an ImageJ hyperstack of C channels, one slice and one frame comes back channels_last, one of
+ * our components layout as C components per voxel.  Pages of
  * different sizes or types, tiled files and multi-sample pixels are UF_EINVAL.  ImageJ's
  * form for stacks past 4 GiB (one directory, images=N, pages contiguous) is read too. */
 int geo_volume_read_tiff(const char *path, geo_volume *out, uf_error *err);
@@ -40,11 +45,17 @@ int geo_volume_write_tiff(const char *path, const geo_volume *v, uf_error *err);
 /* What a file says of itself, without reading the pixels: pages (ImageJ images= for its
  * single-directory form), ImageJ's channels/slices/frames (1 when absent), and the voxel
  * size in µm per axis (pages, rows, columns) where known[k] (see geo_volume_read_tiff; a
- * plain TIFF's resolution tags with ResolutionUnit cm or inch give axes 1 and 2). */
+ * plain TIFF's resolution tags with ResolutionUnit cm or inch give axes 1 and 2); page 0's
+ * rows and columns, its dtype (a geo_dtype, -1 for one geo_volume_read_tiff does not read)
+ * and the components per voxel (1, or C of our components layout: geo_volume_read_tiff then
+ * gives pages / C × rows × columns × C).  A file whose components layout does not match
+ * its page count is UF_EINVAL. */
 typedef struct geo_tiff_info {
     size_t pages, channels, slices, frames;
     double spacing[3];
     int known[3];
+    size_t rows, columns, components;
+    int dtype;
 } geo_tiff_info;
 int geo_tiff_read_info(const char *path, geo_tiff_info *out, uf_error *err);
 

@@ -7,6 +7,7 @@
  */
 #include "stages/core/volume/volume.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -30,6 +31,7 @@ const char *geo_dtype_name(geo_dtype t) {
 void geo_volume_init(geo_volume *v) {
     memset(v, 0, sizeof *v);
     v->spacing[0] = v->spacing[1] = v->spacing[2] = 1.0;
+    v->components = 1;
 }
 
 void geo_volume_free(geo_volume *v) {
@@ -38,8 +40,12 @@ void geo_volume_free(geo_volume *v) {
     geo_volume_init(v);
 }
 
+size_t geo_volume_components(const geo_volume *v) {
+    return v->components ? v->components : 1;
+}
+
 size_t geo_volume_count(const geo_volume *v) {
-    return v->data ? v->dims[0] * v->dims[1] * v->dims[2] : 0;
+    return v->data ? v->dims[0] * v->dims[1] * v->dims[2] * geo_volume_components(v) : 0;
 }
 
 /* Physical memory in bytes, or 0 when the system does not say. */
@@ -64,6 +70,17 @@ int geo_volume_bytes(size_t n0, size_t n1, size_t n2, geo_dtype t, size_t *bytes
     return 0;
 }
 
+int geo_volume_bytes_c(size_t n0, size_t n1, size_t n2, size_t C, geo_dtype t, size_t *bytes, uf_error *err) {
+    if (!C) return UF_ERR(err, UF_EINVAL, NULL, "a volume needs at least one component per voxel");
+    int rc = geo_volume_bytes(n0, n1, n2, t, bytes, err);
+    if (rc) return rc;
+    if (*bytes > SIZE_MAX / C)
+        return UF_ERR(err, UF_ENOMEM, NULL, "volume shape '%zux%zux%zux%zu' of %s overflows the address space", n0, n1,
+                      n2, C, geo_dtype_name(t));
+    *bytes *= C;
+    return 0;
+}
+
 int geo_volume_dims_count(const size_t dims[3], size_t *n, uf_error *err) {
     size_t c = 1;
     for (int d = 0; d < 3; d++) {
@@ -76,30 +93,43 @@ int geo_volume_dims_count(const size_t dims[3], size_t *n, uf_error *err) {
     return 0;
 }
 
-int geo_volume_alloc(geo_volume *v, size_t n0, size_t n1, size_t n2, geo_dtype t, uf_error *err) {
+/* The shape as text: "n0xn1xn2", with "xC" when C > 1. */
+static void shape_text(size_t n0, size_t n1, size_t n2, size_t C, char *out, size_t n) {
+    if (C > 1) snprintf(out, n, "%zux%zux%zux%zu", n0, n1, n2, C);
+    else snprintf(out, n, "%zux%zux%zu", n0, n1, n2);
+}
+
+int geo_volume_alloc_c(geo_volume *v, size_t n0, size_t n1, size_t n2, size_t C, geo_dtype t, uf_error *err) {
     size_t bytes = 0, mem;
     geo_volume_free(v);
-    int rc = geo_volume_bytes(n0, n1, n2, t, &bytes, err);
+    int rc = geo_volume_bytes_c(n0, n1, n2, C, t, &bytes, err);
     if (rc) return rc;
+    char shape[100];
+    shape_text(n0, n1, n2, C, shape, sizeof shape);
     mem = physical_memory();
     if (mem && bytes > mem)
         return UF_ERR(err, UF_ENOMEM, NULL,
-                      "volume shape '%zux%zux%zu' of %s needs %.3g GiB, more than this "
-                      "machine's %.3g GiB of memory", n0, n1, n2, geo_dtype_name(t),
+                      "volume shape '%s' of %s needs %.3g GiB, more than this "
+                      "machine's %.3g GiB of memory", shape, geo_dtype_name(t),
                       (double)bytes / 1073741824.0, (double)mem / 1073741824.0);
     v->data = calloc(1, bytes);
     if (!v->data)
-        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory allocating a '%zux%zux%zu' %s volume "
-                      "(%.3g GiB)", n0, n1, n2, geo_dtype_name(t), (double)bytes / 1073741824.0);
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory allocating a '%s' %s volume "
+                      "(%.3g GiB)", shape, geo_dtype_name(t), (double)bytes / 1073741824.0);
     v->dims[0] = n0;
     v->dims[1] = n1;
     v->dims[2] = n2;
+    v->components = C;
     v->dtype = t;
     return 0;
 }
 
+int geo_volume_alloc(geo_volume *v, size_t n0, size_t n1, size_t n2, geo_dtype t, uf_error *err) {
+    return geo_volume_alloc_c(v, n0, n1, n2, 1, t, err);
+}
+
 int geo_volume_copy(geo_volume *dst, const geo_volume *src, uf_error *err) {
-    int rc = geo_volume_alloc(dst, src->dims[0], src->dims[1], src->dims[2], src->dtype, err);
+    int rc = geo_volume_alloc_c(dst, src->dims[0], src->dims[1], src->dims[2], geo_volume_components(src), src->dtype, err);
     if (rc) return rc;
     memcpy(dst->data, src->data, geo_volume_count(src) * geo_dtype_size(src->dtype));
     memcpy(dst->spacing, src->spacing, sizeof dst->spacing);
@@ -143,10 +173,21 @@ int geo_volume_transpose(const geo_volume *in, const int perm[3], geo_volume *ou
     const size_t stride_in[3] = {in->dims[1] * in->dims[2], in->dims[2], 1};
     const size_t m[3] = {in->dims[perm[0]], in->dims[perm[1]], in->dims[perm[2]]};
     const size_t s[3] = {stride_in[perm[0]], stride_in[perm[1]], stride_in[perm[2]]};
-    int rc = geo_volume_alloc(out, m[0], m[1], m[2], in->dtype, err);
+    const size_t C = geo_volume_components(in);
+    int rc = geo_volume_alloc_c(out, m[0], m[1], m[2], C, in->dtype, err);
     if (rc) return rc;
     for (int k = 0; k < 3; k++) out->spacing[k] = in->spacing[perm[k]];
     out->calibrated = in->calibrated;
+    if (C > 1) { /* each voxel's C values move together: plain loops, a memcpy per voxel */
+        const size_t vb = C * geo_dtype_size(in->dtype);
+        const unsigned char *src = in->data;
+        unsigned char *dst = out->data;
+        for (size_t j0 = 0; j0 < m[0]; j0++)
+            for (size_t j1 = 0; j1 < m[1]; j1++)
+                for (size_t j2 = 0; j2 < m[2]; j2++)
+                    memcpy(dst + ((j0 * m[1] + j1) * m[2] + j2) * vb, src + (j0 * s[0] + j1 * s[1] + j2 * s[2]) * vb, vb);
+        return 0;
+    }
     enum { TILE = 64 };
     const int q = perm[0] == 2 ? 0 : perm[1] == 2 ? 1 : 2; /* output axis of the input's last */
     const int r = q == 2 ? 0 : 1 - q;                         /* the remaining axis when q < 2 */
@@ -174,7 +215,7 @@ int geo_volume_transpose(const geo_volume *in, const int perm[3], geo_volume *ou
 /* out = 255 where in != 0 (NaN counts as non-zero, as numpy's astype(bool)), else 0. */
 int geo_volume_to_u8_255(const geo_volume *in, geo_volume *out, uf_error *err) {
     if (in == out) return UF_ERR(err, UF_EINVAL, NULL, "to_u8_255 cannot work in place");
-    int rc = geo_volume_alloc(out, in->dims[0], in->dims[1], in->dims[2], GEO_U8, err);
+    int rc = geo_volume_alloc_c(out, in->dims[0], in->dims[1], in->dims[2], geo_volume_components(in), GEO_U8, err);
     if (rc) return rc;
     memcpy(out->spacing, in->spacing, sizeof out->spacing);
     out->calibrated = in->calibrated;
