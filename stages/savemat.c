@@ -2,10 +2,16 @@
  * the seed's `scipy.io.savemat(path, {...})` glue (e.g. Step 0's curvature_stats.mat:
  * voxel_size, surf_H, surf_H_colors).
  *
- * Fields are taken from the connected inputs a, b, c, d in that order, each in its own
- * order, then the numbers of `names` / `values` (1×1 doubles, as savemat stores a Python
- * float).  `rename` entries "old=new" rename fields on the way.  Two fields with one name
- * are an error that names both sources.
+ * Fields are taken from the connected volume inputs va, vb (one field each, named after the
+ * port), then the record inputs a, b, c, d in that order, each in its own order, then the
+ * numbers of `names` / `values` (1×1 doubles, as savemat stores a Python float).  `rename`
+ * entries "old=new" rename fields on the way ("va=topographic_map").  Two fields with one
+ * name are an error that names both sources.
+ *
+ * A volume becomes the array savemat makes of numpy's: shape (n0, n1, n2), or (n0, n1, n2, C)
+ * for C > 1 components per voxel, its class from the dtype (uint8, uint16, single, double),
+ * MATLAB's column-major element order (element [i0, i1, i2, c] at i0 + n0·(i1 + n1·(i2 +
+ * n2·c))).  The voxel size is not saved (savemat of an array has none).
  */
 #include <cjson/cJSON.h>
 #include <stdio.h>
@@ -16,6 +22,50 @@
 #include "stages/stages.h"
 
 static geo_record *copy_record(const geo_record *src, uf_error *err);
+
+enum { TILE = 16 };
+
+/* C order (i0, i1, i2, c) → column-major, in tiles of i0 and i2 so that both sides stay in
+ * cache; T the element type. */
+#define TO_COLUMN_MAJOR(T)                                                                               \
+    do {                                                                                                 \
+        const T *src_ = vdata;                                                                           \
+        T *dst_ = cm;                                                                                    \
+        for (size_t c = 0; c < C; c++)                                                                   \
+            for (size_t i1 = 0; i1 < n1; i1++)                                                           \
+                for (size_t a0 = 0; a0 < n0; a0 += TILE)                                                 \
+                    for (size_t a2 = 0; a2 < n2; a2 += TILE)                                             \
+                        for (size_t i2 = a2; i2 < n2 && i2 < a2 + TILE; i2++)                            \
+                            for (size_t i0 = a0; i0 < n0 && i0 < a0 + TILE; i0++)                        \
+                                dst_[i0 + n0 * (i1 + n1 * (i2 + n2 * c))] = src_[((i0 * n1 + i1) * n2 + i2) * C + c]; \
+    } while (0)
+
+/* Volume input `port` as field `name` of dst (see the header). */
+static int add_volume(uf_stage_ctx *sc, geo_record *dst, const char *port, const char *name, uf_error *err) {
+    geo_volume v;
+    geo_volume_init(&v);
+    int rc = uf_read_volume_input_any(sc, port, &v, err);
+    if (rc) return rc;
+    static const geo_class kClass[] = {GEO_CLASS_UINT8, GEO_CLASS_UINT16, GEO_CLASS_SINGLE, GEO_CLASS_DOUBLE};
+    const size_t n0 = v.dims[0], n1 = v.dims[1], n2 = v.dims[2], C = geo_volume_components(&v);
+    void *cm = malloc(geo_volume_count(&v) * geo_dtype_size(v.dtype));
+    if (!cm) {
+        geo_volume_free(&v);
+        return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for input '%s' as a MAT array", port);
+    }
+    const void *vdata = v.data;
+    switch (v.dtype) {
+    case GEO_U8: TO_COLUMN_MAJOR(uint8_t); break;
+    case GEO_U16: TO_COLUMN_MAJOR(uint16_t); break;
+    case GEO_F32: TO_COLUMN_MAJOR(float); break;
+    case GEO_F64: TO_COLUMN_MAJOR(double); break;
+    }
+    const size_t dims[4] = {n0, n1, n2, C};
+    rc = geo_record_add(dst, name, kClass[v.dtype], C > 1 ? 4 : 3, dims, cm, err);
+    free(cm);
+    geo_volume_free(&v);
+    return rc;
+}
 
 /* Element i of the string-array param `name`, or NULL. */
 static const char *array_string(uf_stage_ctx *sc, const char *name, size_t i) {
@@ -58,7 +108,7 @@ static const char *renamed(uf_stage_ctx *sc, const char *name, char *buf, size_t
 }
 
 int savemat_run(uf_stage_ctx *sc, uf_error *err) {
-    static const char *const kPorts[] = {"a", "b", "c", "d"};
+    static const char *const kPorts[] = {"a", "b", "c", "d"}, *const kVolumes[] = {"va", "vb"};
     /* ---- check the params ---- */
     size_t nn = array_len(sc, "names"), nvals = array_len(sc, "values");
     if (nn != nvals)
@@ -73,6 +123,17 @@ int savemat_run(uf_stage_ctx *sc, uf_error *err) {
     int rc = out ? 0 : UF_ERR(err, UF_ENOMEM, NULL, "out of memory");
 
     /* ---- gather ---- */
+    for (int p = 0; !rc && p < 2; p++) {
+        if (!uf_input_path(sc, kVolumes[p])) continue;
+        char buf[128];
+        const char *name = renamed(sc, kVolumes[p], buf, sizeof buf);
+        if (geo_record_get(out, name)) {
+            rc = UF_ERR(err, UF_EINVAL, NULL, "field '%s' comes from input 'vb' and from input 'va'; rename one", name);
+            break;
+        }
+        if (out->n < 256) from[out->n] = kVolumes[p];
+        rc = add_volume(sc, out, kVolumes[p], name, err);
+    }
     for (int p = 0; !rc && p < 4; p++) {
         if (!uf_input_path(sc, kPorts[p])) continue;
         if (!(src = uf_read_record_input(sc, kPorts[p], err))) { rc = err->code; break; }
