@@ -27,6 +27,9 @@ typedef struct uf_format {
     /* 1: convert also publishes the canonical extension (a volume: float64, which ImageJ
      * cannot open, is published as float32; other volumes are copied by convert) */
     int convert_canonical;
+    /* What the canonical file `path` holds, in a few words for `unwrapflow show` (a volume:
+     * "float32 41x257x513x3"), into out (n bytes); NULL when the type has none. */
+    int (*describe)(const char *path, char *out, size_t n, uf_error *err);
 } uf_format;
 
 typedef struct uf_registry {

@@ -77,10 +77,15 @@ int uf_show(const uf_workflow *wf, const uf_registry *reg, uf_cache *c, const uf
         struct stat sb;
         if (stat(obj, &sb) == 0) size_text((long long)sb.st_size, size, sizeof size);
         published_as(st, p->name, pubs, sizeof pubs);
-        fprintf(out, "  %-14s %-8s %9s  %s  %s%s\n", p->name, p->type, size, obj, pubs[0] ? "published: " : "",
+        const uf_format *fmt = uf_registry_format(reg, p->type);
+        char what[160] = "";
+        uf_error ignore;
+        uf_error_clear(&ignore);
+        if (fmt && fmt->describe && fmt->describe(obj, what + 2, sizeof what - 2, &ignore) == 0) what[0] = ' ', what[1] = ' ';
+        else what[0] = '\0';
+        fprintf(out, "  %-14s %-8s %9s%s  %s  %s%s\n", p->name, p->type, size, what, obj, pubs[0] ? "published: " : "",
                 pubs[0] ? pubs : "(not published; run --publish-all puts it in debug/)");
         if (!dir) continue;
-        const uf_format *fmt = uf_registry_format(reg, p->type);
         char rel[300];
         snprintf(rel, sizeof rel, "%s.%s", p->name, fmt ? fmt->canonical_ext : "bin");
         if (!(rc = uf_cache_verify_object(c, &r->out_hashes[k], err)) && !(rc = uf_publish_file(dir, rel, obj, fmt, err)))

@@ -5,6 +5,8 @@
  *     "cmcf (conformalized_mean_curvature_flow), key 3f2a...:"
  *     "  iterations  record  1.2 MB  /path/.unwrapflow/objects/sha256/ab/cdef...  published: Step1_.../x.mat"
  *     "  measures    record  4.1 kB  /path/...  (not published: see run --publish-all)"
+ *     "  space       volume  1.1 MB  float32 41x65x129x3  /path/...  (not published: ...)"
+ *       (what the type's uf_format.describe says of the file, where it has one)
  * and with dir, copies each to dir/<port>.<canonical ext> (through publish.c's checks).
  * A stage without a cached result for the workflow as it is now is an error that says how to
  * compute it. */

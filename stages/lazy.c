@@ -99,6 +99,14 @@ int uf_lazy_convert(size_t i, const char *src, const char *dst, const char *ext,
     return t.reg.formats[i].convert(src, dst, ext, err);
 }
 
+int uf_lazy_describe(size_t i, const char *path, char *out, size_t n, uf_error *err) {
+    uf_module_tables t;
+    int rc = tables(&t, err);
+    if (rc) return rc;
+    if (!t.reg.formats[i].describe) return UF_ERR(err, UF_EINVAL, NULL, "no description of a %s", t.reg.formats[i].type);
+    return t.reg.formats[i].describe(path, out, n, err);
+}
+
 void uf_lazy_lib_version(size_t i, char *buf, size_t n) {
     uf_module_tables t;
     uf_error e;

@@ -44,6 +44,7 @@ extern const size_t uf_lazy_n_libs;
 /* Stage i's run, format i's convert and library i's version, through the module. */
 int uf_lazy_run(size_t i, uf_stage_ctx *sc, uf_error *err);
 int uf_lazy_convert(size_t i, const char *src, const char *dst, const char *ext, uf_error *err);
+int uf_lazy_describe(size_t i, const char *path, char *out, size_t n, uf_error *err);
 void uf_lazy_lib_version(size_t i, char *buf, size_t n);
 
 /* ---- the module's side (stages/module.c) ---- */

@@ -73,6 +73,9 @@ int main(int argc, char **argv) {
         if (m->convert)
             fprintf(f, "static int convert_%zu(const char *src, const char *dst, const char *ext, uf_error *err) {\n"
                        "    return uf_lazy_convert(%zu, src, dst, ext, err);\n}\n", i, i);
+        if (m->describe)
+            fprintf(f, "static int describe_%zu(const char *path, char *out, size_t n, uf_error *err) {\n"
+                       "    return uf_lazy_describe(%zu, path, out, n, err);\n}\n", i, i);
     }
     fputs("const uf_format uf_lazy_formats[] = {\n", f);
     for (size_t i = 0; i < t.reg.n_formats; i++) {
@@ -83,8 +86,10 @@ int main(int argc, char **argv) {
         c_literal(f, m->canonical_ext);
         if (m->publish_exts) fprintf(f, ", exts_%zu, ", i);
         else fputs(", NULL, ", f);
-        if (m->convert) fprintf(f, "convert_%zu, %d},\n", i, m->convert_canonical);
-        else fputs("NULL, 0},\n", f);
+        if (m->convert) fprintf(f, "convert_%zu, %d, ", i, m->convert_canonical);
+        else fputs("NULL, 0, ", f);
+        if (m->describe) fprintf(f, "describe_%zu},\n", i);
+        else fputs("NULL},\n", f);
     }
     fputs("};\n", f);
     fprintf(f, "const size_t uf_lazy_n_formats = %zu;\n\n", t.reg.n_formats);

@@ -18,11 +18,11 @@ static const char *const kImageExts[] = {"tif", "png", NULL};
 static const char *const kPlotExts[] = {"svg", "png", NULL};
 
 static const uf_format kFormats[] = {
-    {"image", "tif", kImageExts, uf_convert_image, 0},
-    {"mesh", "ply", kMeshExts, uf_convert_mesh, 0},
-    {"plot", "svg", kPlotExts, uf_convert_plot, 0},
-    {"record", "mat", kRecordExts, uf_convert_record, 0},
-    {"volume", "tif", kVolumeExts, uf_convert_volume, 1},
+    {"image", "tif", kImageExts, uf_convert_image, 0, NULL},
+    {"mesh", "ply", kMeshExts, uf_convert_mesh, 0, NULL},
+    {"plot", "svg", kPlotExts, uf_convert_plot, 0, NULL},
+    {"record", "mat", kRecordExts, uf_convert_record, 0, NULL},
+    {"volume", "tif", kVolumeExts, uf_convert_volume, 1, uf_describe_volume},
 };
 
 /* A plot is drawn once; its SVG carries the numbers, so .png is a re-render at 2 px/pt. */

@@ -35,6 +35,10 @@ int uf_convert_volume(const char *src, const char *dst, const char *ext, uf_erro
 int uf_convert_record(const char *src, const char *dst, const char *ext, uf_error *err);
 /* plot → png (a re-render of the SVG's drawing, stages/core/plot/curve_plot.h). */
 int uf_convert_plot(const char *src, const char *dst, const char *ext, uf_error *err);
+/* A volume's dtype and shape from its TIFF's tags, without the pixels, for `unwrapflow show`:
+ * "uint8 30x30x30", "float32 41x257x513x3" (C > 1 values per voxel), "float64 257x513x3
+ * channels" (a channels-last image); ", calibrated" when it knows its voxel size. */
+int uf_describe_volume(const char *path, char *out, size_t n, uf_error *err);
 
 /* image → png (stages/glue/artifact_image.c; .tif/.tiff are copies).  An image is a uint8
  * geo_volume of dims (rows, columns, channels), channels 1, 3 or 4, stored as an 8-bit TIFF

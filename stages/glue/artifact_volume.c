@@ -80,6 +80,23 @@ static int first_dtype(const char *path) {
     return fmt == SAMPLEFORMAT_IEEEFP && bps == 64 ? GEO_F64 : 0;
 }
 
+int uf_describe_volume(const char *path, char *out, size_t n, uf_error *err) {
+    geo_tiff_info in;
+    int rc = geo_tiff_read_info(path, &in, err);
+    if (rc) return rc;
+    const size_t C = in.components ? in.components : 1;
+    const char *dt = in.dtype < 0 ? "unknown" : geo_dtype_name((geo_dtype)in.dtype);
+    const int cal = in.known[0] && in.known[1] && in.known[2];
+    size_t k = 0;
+    k += (size_t)snprintf(out + k, k < n ? n - k : 0, "%s ", dt);
+    if (C > 1) k += (size_t)snprintf(out + k, k < n ? n - k : 0, "%zux%zux%zux%zu", in.pages / C, in.rows, in.columns, C);
+    else if (in.channels > 1 && in.slices == 1 && in.frames == 1 && in.channels == in.pages)
+        k += (size_t)snprintf(out + k, k < n ? n - k : 0, "%zux%zux%zu channels", in.rows, in.columns, in.channels);
+    else k += (size_t)snprintf(out + k, k < n ? n - k : 0, "%zux%zux%zu", in.pages, in.rows, in.columns);
+    if (cal) snprintf(out + k, k < n ? n - k : 0, ", calibrated");
+    return 0;
+}
+
 int uf_convert_volume(const char *src, const char *dst, const char *ext, uf_error *err) {
     /* ImageJ opens no 64-bit float TIFF: a float64 volume (the cache keeps it, exact, for the
      * stages) is published as float32; every other volume as its canonical bytes */

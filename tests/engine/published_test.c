@@ -90,6 +90,7 @@ static void only_the_listed_outputs_are_published_and_the_rest_is_reachable(void
     th_run_wf(f.wf, 1, &o, &r);
     CHECK_INT(r.rc, 0);
     CHECK(has(r.out, "a (t_count), key "));
+    CHECK(has(r.out, "  27 B  text of 27 characters  /")); /* what the format's describe says of it (27: the text below) */
     CHECK(has(r.out, "/objects/sha256/"));
     CHECK(has(r.out, "(not published; run --publish-all puts it in debug/)"));
     th_run_free(&r);

@@ -180,8 +180,19 @@ static int upper(const char *src, const char *dst, const char *ext, uf_error *er
     return 0;
 }
 
+/* What `show` prints beside a text artifact: its size in bytes, counted here. */
+static int describe(const char *path, char *out, size_t n, uf_error *err) {
+    FILE *in = fopen(path, "rb");
+    if (!in) return UF_ERR(err, UF_EIO, NULL, "cannot open '%s'", path);
+    long k = 0;
+    while (fgetc(in) != EOF) k++;
+    fclose(in);
+    snprintf(out, n, "text of %ld characters", k);
+    return 0;
+}
+
 static const char *const kTextExts[] = {"txt", "up", NULL};
-static const uf_format kFormats[] = {{"text", "txt", kTextExts, upper, 0}};
+static const uf_format kFormats[] = {{"text", "txt", kTextExts, upper, 0, describe}};
 
 void uf_test_registry(uf_registry *out, int version) {
     out->stages = version == 2 ? kStagesV2 : kStagesV1;

@@ -61,9 +61,9 @@ static const char *const kMeshExts[] = {"ply", "obj", "off", NULL};
 static const char *const kVolExts[] = {"tif", NULL};
 static const char *const kRecExts[] = {"mat", "json", NULL};
 static const uf_format kFormats[] = {
-    {"mesh", "ply", kMeshExts, NULL, 0},
-    {"volume", "tif", kVolExts, NULL, 0},
-    {"record", "mat", kRecExts, NULL, 0},
+    {"mesh", "ply", kMeshExts, NULL, 0, NULL},
+    {"volume", "tif", kVolExts, NULL, 0, NULL},
+    {"record", "mat", kRecExts, NULL, 0, NULL},
 };
 
 void wf_test_registry(uf_registry *out) {

@@ -45,6 +45,7 @@ static void lazy_tables_equal_the_linked_registry(void) {
         CHECK_STR(a->type, b->type);
         CHECK_STR(a->canonical_ext, b->canonical_ext);
         CHECK((a->convert == NULL) == (b->convert == NULL));
+        CHECK((a->describe == NULL) == (b->describe == NULL));
         size_t k = 0;
         for (; b->publish_exts && b->publish_exts[k]; k++) CHECK(a->publish_exts && same_str(a->publish_exts[k], b->publish_exts[k]));
         CHECK(!b->publish_exts || !a->publish_exts[k]);
