@@ -10,8 +10,9 @@
  * folder; it reads and writes artifacts through stages/glue/artifact.h.
  *
  * Artifact types (the `type` of a port) and their canonical bytes:
- *     "mesh"   PLY binary little-endian     "volume" TIFF, one page per first index
- *     "record" MAT v5, fixed header         "image"  TIFF        "plot"  SVG
+ *     "mesh"   PLY binary little-endian     "volume" TIFF, one page per first index (and
+ *     "record" MAT v5, fixed header                per component: ImageJ channels)
+ *     "image"  TIFF                         "plot"   SVG
  */
 #ifndef UF_ENGINE_STAGE_H
 #define UF_ENGINE_STAGE_H

@@ -7,13 +7,17 @@
  * is stages/core/topography/topography_space.h, every step and convention described there.
  * Five switches fix the reference's bugs, off by default (docs/COMPATIBILITY.md).
  *
- * Output `space`: the seed's topographic_volume_space.mat record (stages/glue/topography_space_io.h).
- * Metrics: N_in, N_out, alpha_step, D, M, N, hausdorff (when computed), harmonic (whether the
+ * Outputs: `space`, the (D, M, N, 3) float32 volume of (x, y, z) triples (a volume of 3
+ * components per voxel, D = N_in + N_out + 1), and `record`: N_inside, N_outside, alpha_step
+ * under the seed's names (stages/glue/topography_space_io.h); the seed's
+ * topographic_volume_space.mat is a savemat of both with S_uv (workflows/bleb_cell.yaml).
+ * Metrics: N_in, N_out, alpha_step, D, M, N, shape ("DxMxNx3"), hausdorff (when computed), harmonic (whether the
  * inward field was the Poisson one), poisson_unknowns, poisson_u_max, inner_flips and the
  * phases' wall seconds (t_outer_field, t_outer, t_poisson, t_inner_field, t_inner_laplacian,
  * t_inner_factor, t_inner_steps; the Laplacian and factor run beside the fields).
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -93,6 +97,9 @@ static void metrics(uf_stage_ctx *sc, const geo_topo_space_result *r) {
     uf_metric_number(sc, "D", r->D);
     uf_metric_number(sc, "M", r->M);
     uf_metric_number(sc, "N", r->N);
+    char shape[96];
+    snprintf(shape, sizeof shape, "%dx%dx%dx3", r->D, r->M, r->N);
+    uf_metric_string(sc, "shape", shape);
     if (isfinite(r->hausdorff)) uf_metric_number(sc, "hausdorff", r->hausdorff);
     uf_metric_bool(sc, "harmonic", r->harmonic_used);
     if (r->harmonic_used) {
@@ -151,7 +158,8 @@ int build_topography_space_from_Suv_run(uf_stage_ctx *sc, uf_error *err) {
 
     /* ---- outputs ---- */
     const size_t tdims[3] = {(size_t)r.D, (size_t)r.M, (size_t)r.N};
-    if (!rc) rc = uf_write_topo_space_output(sc, "space", r.T, tdims, uv.data, r.N_in, r.N_out, r.alpha_step, err);
+    if (!rc) rc = uf_write_topo_space_output(sc, "space", r.T, tdims, err);
+    if (!rc) rc = uf_write_topo_params_output(sc, "record", r.N_in, r.N_out, r.alpha_step, err);
     if (!rc) metrics(sc, &r);
     double sp[3]; /* the step and the depths in µm, when S_ref's binary says its voxel size */
     if (!rc && uf_input_spacing(sc, "Sref_binary", sp) &&

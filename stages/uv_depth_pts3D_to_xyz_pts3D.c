@@ -2,9 +2,10 @@
  *
  * u-Unwrap3D: topo_tools.uv_depth_pts3D_to_xyz_pts3D(uv_pts3D, uv_depth_params): each
  * coordinate clipped to [0, D−1], [0, M−1], [0, N−1], then the three channels of the space
- * interpolated trilinearly (stages/core/topography/interp.h).  The space is the float32
- * topographic_map of the seed's record (the seed's Step 6 uses its float64 array in memory: the
- * points differ by the rounding of the stored coordinates, ≤ 4e-6 voxel on blobby_vox).
+ * interpolated trilinearly (stages/core/topography/interp.h).  The space is the float32 volume
+ * of (x, y, z) triples the seed saves as topographic_map (the seed's Step 6 uses its float64
+ * array in memory: the points differ by the rounding of the stored coordinates, ≤ 4e-6 voxel on
+ * blobby_vox).
  * Outputs: the mesh with vertex scalars x, y, z (so that later stages can sample volumes there
  * and colour the topographic mesh), the mesh moved to (x, y, z), and the points as a record.
  */

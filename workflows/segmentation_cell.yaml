@@ -227,7 +227,12 @@ stages:
     params: {pad_size: 50, alpha_step: null, outer_n_dists: null, outer_pad_dist: 10,
              outer_method: forward_euler, outer_smooth_win_factor: 16, inner_n_dists: 25,
              inner_sdf_method: harmonic, inner_harmonic_ds: 4.0, inner_method: active_contours}
-    publish: {space: Step5_topography_space/topographic_volume_space.mat}
+
+  topography_mat:                    # spio.savemat(topographic_volume_space.mat, {topographic_map, uv_map, N_inside, N_outside, alpha_step})
+    run: savemat
+    inputs: {va: topography.space, vb: uv.uv_map, a: topography.record}
+    params: {rename: ["va=topographic_map", "vb=uv_map"]}
+    publish: {record: Step5_topography_space/topographic_volume_space.mat}
 
   # ---- 6. Extract topographic surface ------------------------------------------------------
   topo_binary:                       # map the cell binary (mesh_S_binary) into topography space

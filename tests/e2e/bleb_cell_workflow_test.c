@@ -15,6 +15,7 @@
 
 #include "stages/core/io/mat_io.h"
 #include "stages/core/io/mesh_io.h"
+#include "stages/core/io/tiff_io.h"
 #include "tests/e2e/published_list.h"
 #include "tests/test.h"
 
@@ -112,6 +113,40 @@ static void seed_workflow_should_publish_steps_0_and_1_as_the_reference(void) {
     CHECK(strstr(out, "cached  cmcf_reference") != NULL);
 }
 
+/* `unwrapflow show` of the topography stage: its space is a volume of float32 triples of the
+ * .mat's shape, with the .mat's topographic_map values (T, column-major (d, u, v, c)). */
+static void space_volume_should_be_the_mats_map(const geo_field *T) {
+    char cmd[16384], out[8192], dir[4300], path[4400];
+    snprintf(dir, sizeof dir, "%s/shown", g_tmp);
+    snprintf(cmd, sizeof cmd, "'%s/unwrapflow' show '%s/workflows/bleb_cell.yaml' topography --var meshfile='%s' --cache '%s' -o '%s' 2>&1",
+             getenv("UF_BINARY_DIR") ? getenv("UF_BINARY_DIR") : ".", uf_test_source_dir(), g_mesh, g_cache, dir);
+    FILE *p = popen(cmd, "r");
+    size_t k = p ? fread(out, 1, sizeof out - 1, p) : 0;
+    out[k] = '\0';
+    CHECK_INT(p ? pclose(p) : -1, 0);
+    const size_t D = T->dims[0], M = T->dims[1], N = T->dims[2];
+    char want[128];
+    snprintf(want, sizeof want, "  float32 %zux%zux%zux3  ", D, M, N);
+    if (!strstr(out, "  space          volume ") || !strstr(out, want) || !strstr(out, "  record         record "))
+        uf_test_fail_(__FILE__, __LINE__, "show said:\n%s(wanted %s)", out, want);
+    snprintf(path, sizeof path, "%s/space.tif", dir);
+    geo_volume v;
+    geo_volume_init(&v);
+    uf_error err = {0};
+    CHECK_OK(geo_volume_read_tiff(path, &v, &err), &err);
+    CHECK(v.dims[0] == D && v.dims[1] == M && v.dims[2] == N && geo_volume_components(&v) == 3 && v.dtype == GEO_F32);
+    if (v.dims[0] == D && v.dims[1] == M && v.dims[2] == N && geo_volume_components(&v) == 3 && v.dtype == GEO_F32) {
+        long differ = 0;
+        for (size_t d = 0; d < D; d++)
+            for (size_t u = 0; u < M; u++)
+                for (size_t w = 0; w < N; w++)
+                    for (size_t c = 0; c < 3; c++)
+                        differ += ((const float *)v.data)[((d * M + u) * N + w) * 3 + c] != ((const float *)T->data)[d + D * (u + M * (w + N * c))];
+        CHECK_INT(differ, 0);
+    }
+    geo_volume_free(&v);
+}
+
 /* The seed's Step 5-7 files after the run above: the space's layout and no folding, the
  * topographic binary, the coloured topographic mesh, the flattened sheet and its image. */
 static void seed_workflow_should_publish_steps_5_to_7(void) {
@@ -161,6 +196,7 @@ static void seed_workflow_should_publish_steps_5_to_7(void) {
         CHECK(worst < 1e-4);
         if (against) fprintf(stderr, "%ld of %ld steps against the outward direction\n", against, steps);
         CHECK_INT(against, 0);
+        space_volume_should_be_the_mats_map(T);
     }
     geo_record_free(sp), geo_record_free(uv);
     geo_record *it = read_result("Step7_topographic_cMCF/Topo_cMCF_iterations_blobby_vox.mat");

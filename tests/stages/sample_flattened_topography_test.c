@@ -70,15 +70,14 @@ static void affine_colours_and_scalars_should_come_back_on_the_grid(void) {
     CHECK_NEAR(uf_harness_metric(&h, "level"), 12.0, 1e-12);
     geo_volume_free(&img), geo_volume_free(&sc);
     uf_harness_free(&h);
-    /* the grid's M x N from a space record */
+    /* the grid's M x N from a space volume (D x M x N of float32 triples), read without its pixels */
     char space[4200];
-    snprintf(space, sizeof space, "%s.space.mat", g_flat);
-    geo_record *rec = geo_record_new();
-    const size_t td[4] = {2, M, N, 3};
-    float *t = calloc(2 * M * N * 3, sizeof *t);
-    CHECK_OK(geo_record_add(rec, "topographic_map", GEO_CLASS_SINGLE, 4, td, t, &err), &err);
-    CHECK_OK(geo_record_write_mat(space, rec, &err), &err);
-    geo_record_free(rec), free(t);
+    snprintf(space, sizeof space, "%s.space.tif", g_flat);
+    geo_volume sp;
+    geo_volume_init(&sp);
+    CHECK_OK(geo_volume_alloc_c(&sp, 2, M, N, 3, GEO_F32, &err), &err);
+    CHECK_OK(geo_volume_write_tiff(space, &sp, &err), &err);
+    geo_volume_free(&sp);
     const char *in2[] = {"mesh", g_flat, "space", space, NULL};
     uf_harness_run(&h, "sample_flattened_topography", "{}", in2);
     CHECK_OK(h.rc, &h.err);

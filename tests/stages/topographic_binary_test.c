@@ -1,7 +1,7 @@
 /* tests/stages/topographic_binary_test.c: the Step 6 glue on an analytic sphere with S = S_ref —
  * the cell fills the deep slices, every (u, v) column crosses the surface once, at depth index
  * N_in (a flat topographic sheet); the 0/255 form and the cross-section figure; a mesh-frame
- * binary gives the same. */
+ * binary gives the same; volumes of the wrong component count are errors. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -20,7 +20,7 @@ static void make_space(void) {
     uf_harness_run(&h, "build_topography_space_from_Suv",
                    "{\"pad_size\": 8, \"outer_n_dists\": 8, \"inner_n_dists\": 6, \"inner_harmonic_ds\": 2}", in);
     CHECK_OK(h.rc, &h.err);
-    snprintf(g_space, sizeof g_space, "%s/space.mat", g_f.dir);
+    snprintf(g_space, sizeof g_space, "%s/space.tif", g_f.dir);
     char cmd[9000];
     snprintf(cmd, sizeof cmd, "cp '%s' '%s'", uf_harness_output(&h, "space"), g_space);
     CHECK_INT(system(cmd), 0);
@@ -67,9 +67,27 @@ static void the_sheet_of_s_ref_itself_should_be_flat_at_depth_n_in(void) {
     uf_harness_free(&h);
 }
 
+/* The space where a one-value-per-voxel volume belongs, and a one-component volume as the
+ * space: errors naming the port. */
+static void volumes_of_the_wrong_component_count_should_be_errors(void) {
+    const char *in[] = {"space", g_space, "binary", g_space, NULL};
+    uf_harness h;
+    uf_harness_run(&h, "topographic_binary", "{}", in);
+    CHECK_INT(h.rc, UF_EINVAL);
+    CHECK(strstr(h.err.msg, "input 'binary' is a volume of 3 values per voxel (15x33x41x3 float32); this stage reads one "
+                            "value per voxel") != NULL);
+    uf_harness_free(&h);
+    const char *in2[] = {"space", g_f.binary, "binary", g_f.image, NULL};
+    uf_harness_run(&h, "topographic_binary", "{}", in2);
+    CHECK_INT(h.rc, UF_EINVAL);
+    CHECK(strstr(h.err.msg, "input 'space' is a 30x30x30 volume of 1 uint8 value per voxel") != NULL);
+    uf_harness_free(&h);
+}
+
 int main(void) {
     if (tf_write(&g_f)) return uf_test_done();
     make_space();
     UF_RUN(the_sheet_of_s_ref_itself_should_be_flat_at_depth_n_in);
+    UF_RUN(volumes_of_the_wrong_component_count_should_be_errors);
     return uf_test_done();
 }

@@ -1,14 +1,16 @@
-/* tests/stages/uv_depth_pts3D_to_xyz_pts3D_test.c: (d, u, v) → (x, y, z) through a space record —
- * grid points exactly (to float32), clipping, the three outputs. */
+/* tests/stages/uv_depth_pts3D_to_xyz_pts3D_test.c: (d, u, v) → (x, y, z) through a space volume
+ * (float32 (x, y, z) triples) — grid points exactly (to float32), clipping, the three outputs;
+ * a one-component volume is an error naming the port. */
 #include <stdlib.h>
 #include <string.h>
 
 #include "stages/core/io/mat_io.h"
 #include "stages/core/io/mesh_io.h"
+#include "stages/core/io/tiff_io.h"
 #include "tests/stages/stage_harness.h"
 #include "tests/test.h"
 
-static char g_space[4096], g_mesh[4096];
+static char g_space[4096], g_mesh[4096], g_flat[4096];
 enum { D = 4, M = 5, N = 6 };
 
 /* An affine map with values exact in float32. */
@@ -16,20 +18,23 @@ static double map(int c, double d, double u, double v) { return c == 0 ? 2 * d +
 
 static void setup(void) {
     char *dir = uf_test_tmpdir();
-    snprintf(g_space, sizeof g_space, "%s/space.mat", dir);
+    snprintf(g_space, sizeof g_space, "%s/space.tif", dir);
+    snprintf(g_flat, sizeof g_flat, "%s/flat.tif", dir);
     snprintf(g_mesh, sizeof g_mesh, "%s/m.ply", dir);
     free(dir);
-    float *t = malloc(sizeof *t * D * M * N * 3);
+    uf_error err = {0};
+    geo_volume sp;
+    geo_volume_init(&sp);
+    CHECK_OK(geo_volume_alloc_c(&sp, D, M, N, 3, GEO_F32, &err), &err);
+    float *t = sp.data;
     for (int d = 0; d < D; d++)
         for (int u = 0; u < M; u++)
             for (int v = 0; v < N; v++)
-                for (int c = 0; c < 3; c++) t[d + D * (u + M * (v + N * c))] = (float)map(c, d, u, v);
-    geo_record *r = geo_record_new();
-    const size_t td[4] = {D, M, N, 3};
-    uf_error err = {0};
-    CHECK_OK(geo_record_add(r, "topographic_map", GEO_CLASS_SINGLE, 4, td, t, &err), &err);
-    CHECK_OK(geo_record_write_mat(g_space, r, &err), &err);
-    geo_record_free(r), free(t);
+                for (int c = 0; c < 3; c++) t[((d * M + u) * N + v) * 3 + c] = (float)map(c, d, u, v);
+    CHECK_OK(geo_volume_write_tiff(g_space, &sp, &err), &err);
+    sp.components = 1, sp.dims[2] = 3 * N; /* the same values as one component: not a space */
+    CHECK_OK(geo_volume_write_tiff(g_flat, &sp, &err), &err);
+    geo_volume_free(&sp);
     geo_mesh m;
     geo_mesh_init(&m);
     CHECK_OK(geo_mesh_alloc(&m, 3, 1, &err), &err);
@@ -67,8 +72,19 @@ static void points_should_map_through_the_space(void) {
     uf_harness_free(&h);
 }
 
+static void a_one_component_volume_should_be_an_error(void) {
+    const char *in[] = {"uv_pts3D", g_mesh, "uv_depth_params", g_flat, NULL};
+    uf_harness h;
+    uf_harness_run(&h, "uv_depth_pts3D_to_xyz_pts3D", "{}", in);
+    CHECK_INT(h.rc, UF_EINVAL);
+    CHECK_STR(h.err.msg, "input 'uv_depth_params' is a 4x5x18 volume of 1 float32 value per voxel; a topography space "
+                         "has 3 (x, y, z) float32 values per voxel");
+    uf_harness_free(&h);
+}
+
 int main(void) {
     setup();
     UF_RUN(points_should_map_through_the_space);
+    UF_RUN(a_one_component_volume_should_be_an_error);
     return uf_test_done();
 }
