@@ -2,7 +2,7 @@
  * clang) — what a user hands a stage as a volume.
  *
  * Any input must give either an error with a message or a volume whose dims are all positive,
- * whose data is there and whose spacing is finite; every voxel is read once, so a buffer
+ * whose data is there (C components per voxel) and whose spacing is finite; every voxel is read once, so a buffer
  * shorter than its dims is a sanitizer report.  Crashes, leaks, hangs are the findings. */
 #include <math.h>
 #include <string.h>
@@ -27,7 +27,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (!v.data || !v.dims[0] || !v.dims[1] || !v.dims[2]) abort();
     for (int k = 0; k < 3; k++)
         if (!isfinite(v.spacing[k])) abort();
-    size_t n = v.dims[0] * v.dims[1] * v.dims[2] * geo_dtype_size(v.dtype);
+    if (geo_volume_count(&v) != v.dims[0] * v.dims[1] * v.dims[2] * geo_volume_components(&v)) abort();
+    size_t n = geo_volume_count(&v) * geo_dtype_size(v.dtype); /* C components per voxel too */
     unsigned sum = 0;
     for (size_t i = 0; i < n; i++) sum += ((const unsigned char *)v.data)[i];
     volatile unsigned sink = sum;
