@@ -13,7 +13,8 @@ void uf_topo_space_free(uf_topo_space *s) {
     memset(s, 0, sizeof *s);
 }
 
-int uf_write_topo_space_output(uf_stage_ctx *sc, const char *port, const double *T, const size_t dims[3], uf_error *err) {
+int uf_write_topo_space_output(uf_stage_ctx *sc, const char *port, const double *T, const size_t dims[3],
+                               uf_error *err) {
     geo_volume v;
     geo_volume_init(&v);
     int rc = geo_volume_alloc_c(&v, dims[0], dims[1], dims[2], 3, GEO_F32, err);
@@ -39,9 +40,10 @@ int uf_write_topo_params_output(uf_stage_ctx *sc, const char *port, int N_in, in
 }
 
 static int not_a_space(const char *port, size_t C, const size_t d[3], int dtype, uf_error *err) {
-    UF_ERR(err, UF_EINVAL, NULL, "input '%s' is a %zux%zux%zu volume of %zu %s value%s per voxel; a topography space has 3 "
-           "(x, y, z) float32 values per voxel", port, d[0], d[1], d[2], C, dtype < 0 ? "unknown" : geo_dtype_name((geo_dtype)dtype),
-           C == 1 ? "" : "s");
+    UF_ERR(err, UF_EINVAL, NULL,
+           "input '%s' is a %zux%zux%zu volume of %zu %s value%s per voxel; a topography space has 3 "
+           "(x, y, z) float32 values per voxel",
+           port, d[0], d[1], d[2], C, dtype < 0 ? "unknown" : geo_dtype_name((geo_dtype)dtype), C == 1 ? "" : "s");
     uf_error_hint(err, "connect build_topography_space_from_Suv's 'space' to '%s'", port);
     return UF_EINVAL;
 }
@@ -60,11 +62,13 @@ int uf_read_topo_space_input(uf_stage_ctx *sc, const char *port, uf_topo_space *
     const size_t n = geo_volume_count(&v);
     s->T = malloc(sizeof *s->T * n);
     if (!s->T) {
-        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu topography space", v.dims[0], v.dims[1], v.dims[2]);
+        rc = UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a %zux%zux%zu topography space", v.dims[0], v.dims[1],
+                    v.dims[2]);
         geo_volume_free(&v);
         return rc;
     }
-    for (size_t i = 0; i < n; i++) s->T[i] = v.dtype == GEO_F32 ? (double)((const float *)v.data)[i] : ((const double *)v.data)[i];
+    for (size_t i = 0; i < n; i++)
+        s->T[i] = v.dtype == GEO_F32 ? (double)((const float *)v.data)[i] : ((const double *)v.data)[i];
     memcpy(s->dims, v.dims, sizeof s->dims);
     geo_volume_free(&v);
     return 0;
@@ -77,7 +81,8 @@ int uf_read_topo_space_dims(uf_stage_ctx *sc, const char *port, size_t dims[3], 
     int rc = geo_tiff_read_info(path, &in, err);
     if (rc) return rc;
     const size_t d[3] = {in.pages / in.components, in.rows, in.columns};
-    if (in.components != 3 || (in.dtype != GEO_F32 && in.dtype != GEO_F64)) return not_a_space(port, in.components, d, in.dtype, err);
+    if (in.components != 3 || (in.dtype != GEO_F32 && in.dtype != GEO_F64))
+        return not_a_space(port, in.components, d, in.dtype, err);
     memcpy(dims, d, sizeof d);
     return 0;
 }

@@ -25,7 +25,8 @@ void uf_topo_space_free(uf_topo_space *s);
 
 /* Writes output `port`: T (D×M×N×3 C-order doubles, dims = D, M, N) rounded to float32, as
  * the seed saves it. */
-int uf_write_topo_space_output(uf_stage_ctx *sc, const char *port, const double *T, const size_t dims[3], uf_error *err);
+int uf_write_topo_space_output(uf_stage_ctx *sc, const char *port, const double *T, const size_t dims[3],
+                               uf_error *err);
 
 /* Writes output `port`, the record N_inside, N_outside (int64 scalars), alpha_step (double):
  * the seed's names and classes in its topographic_volume_space.mat. */

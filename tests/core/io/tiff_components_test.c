@@ -22,7 +22,9 @@
 enum { D = 4, M = 5, N = 6, C = 3 };
 
 /* The value of component c of voxel (d, u, v): distinct and exact in float32. */
-static double value(size_t d, size_t u, size_t v, size_t c) { return 1000.0 * (double)d + 100.0 * (double)u + 10.0 * (double)v + (double)c + 0.25; }
+static double value(size_t d, size_t u, size_t v, size_t c) {
+    return 1000.0 * (double)d + 100.0 * (double)u + 10.0 * (double)v + (double)c + 0.25;
+}
 
 static char g_dir[4096], g_space[4200], g_flat[4200], g_f64[4200], g_pub[4200];
 
@@ -42,7 +44,8 @@ static void write_files(void) {
     for (size_t a = 0; a < D; a++)
         for (size_t u = 0; u < M; u++)
             for (size_t w = 0; w < N; w++)
-                for (size_t c = 0; c < C; c++) ((float *)v.data)[((a * M + u) * N + w) * C + c] = (float)value(a, u, w, c);
+                for (size_t c = 0; c < C; c++)
+                    ((float *)v.data)[((a * M + u) * N + w) * C + c] = (float)value(a, u, w, c);
     CHECK_OK(geo_volume_write_tiff(g_space, &v, &err), &err);
     v.components = 1, v.dims[2] = N * C; /* the same bytes as one component per voxel */
     CHECK_OK(geo_volume_write_tiff(g_flat, &v, &err), &err);
@@ -58,7 +61,8 @@ static void write_files(void) {
 
 /* 1 when v is the (D, M, N, C) volume of value(), as dtype. */
 static int is_the_space(const geo_volume *v, geo_dtype dtype) {
-    if (v->dims[0] != D || v->dims[1] != M || v->dims[2] != N || geo_volume_components(v) != C || v->dtype != dtype || v->channels_last)
+    if (v->dims[0] != D || v->dims[1] != M || v->dims[2] != N || geo_volume_components(v) != C || v->dtype != dtype ||
+        v->channels_last)
         return 0;
     for (size_t a = 0; a < D; a++)
         for (size_t u = 0; u < M; u++)
@@ -78,7 +82,8 @@ static void a_volume_of_components_should_come_back_as_written(void) {
     CHECK_OK(geo_volume_read_tiff(g_space, &v, &err), &err);
     CHECK(is_the_space(&v, GEO_F32) && !v.calibrated);
     CHECK_OK(geo_volume_read_tiff(g_f64, &v, &err), &err);
-    CHECK(is_the_space(&v, GEO_F64) && v.calibrated && v.spacing[0] == 0.5 && v.spacing[1] == 0.16 && v.spacing[2] == 0.2);
+    CHECK(is_the_space(&v, GEO_F64) && v.calibrated && v.spacing[0] == 0.5 && v.spacing[1] == 0.16 &&
+          v.spacing[2] == 0.2);
     CHECK_OK(geo_volume_read_tiff(g_pub, &v, &err), &err); /* published: float32, components and calibration kept */
     CHECK(is_the_space(&v, GEO_F32) && v.calibrated && v.spacing[0] == 0.5);
     CHECK_OK(geo_volume_read_tiff(g_flat, &v, &err), &err);
@@ -116,8 +121,9 @@ static void libtiff_should_see_a_hyperstack_of_channels(void) {
     if (!t) return;
     const char *d = NULL;
     CHECK_INT(TIFFNumberOfDirectories(t), D * C);
-    CHECK(TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &d) && d && strstr(d, "\nimages=12\nchannels=3\nslices=4\nframes=1\n") &&
-          strstr(d, "\nhyperstack=true\n") && strstr(d, "\nuf_layout=components\n"));
+    CHECK(TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &d) && d &&
+          strstr(d, "\nimages=12\nchannels=3\nslices=4\nframes=1\n") && strstr(d, "\nhyperstack=true\n") &&
+          strstr(d, "\nuf_layout=components\n"));
     int bad = 0;
     for (size_t p = 0; p < D * C; p++) {
         uint16_t spp = 0, bps = 0;
@@ -147,7 +153,9 @@ static void a_file_claiming_components_it_lacks_should_be_an_error(void) {
         TIFFSetField(t, TIFFTAG_IMAGEWIDTH, 1u), TIFFSetField(t, TIFFTAG_IMAGELENGTH, 1u);
         TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, 8), TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, 1);
         TIFFSetField(t, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
-        if (!p) TIFFSetField(t, TIFFTAG_IMAGEDESCRIPTION, "ImageJ=1.11a\nimages=3\nchannels=3\nslices=1\nuf_layout=components\n");
+        if (!p)
+            TIFFSetField(t, TIFFTAG_IMAGEDESCRIPTION,
+                         "ImageJ=1.11a\nimages=3\nchannels=3\nslices=1\nuf_layout=components\n");
         TIFFWriteScanline(t, &px, 0, 0);
         TIFFWriteDirectory(t);
     }
@@ -156,7 +164,9 @@ static void a_file_claiming_components_it_lacks_should_be_an_error(void) {
     geo_volume v;
     geo_volume_init(&v);
     CHECK_INT(geo_volume_read_tiff(path, &v, &err), UF_EINVAL);
-    CHECK(strstr(err.msg, "says it holds 3 components per voxel in 1 slices (uf_layout=components), but it has 2 pages") != NULL);
+    CHECK(strstr(err.msg,
+                 "says it holds 3 components per voxel in 1 slices (uf_layout=components), but it has 2 pages") !=
+          NULL);
     geo_volume_free(&v);
 }
 
@@ -169,7 +179,8 @@ static const char kPython[] =
     "d, u, v, c = np.meshgrid(np.arange(4), np.arange(5), np.arange(6), np.arange(3), indexing='ij')\n"
     "want = (1000.0 * d + 100.0 * u + 10.0 * v + c + 0.25).astype(np.float32)  # (D, M, N, 3)\n"
     "s = tifffile.TiffFile(sys.argv[1]).series[0]; a = s.asarray()\n"
-    "if s.axes != 'ZCYX' or a.shape != (4, 3, 5, 6) or a.dtype != np.float32 or not np.array_equal(a.transpose(0, 2, 3, 1), want):\n"
+    "if s.axes != 'ZCYX' or a.shape != (4, 3, 5, 6) or a.dtype != np.float32 or not np.array_equal(a.transpose(0, 2, "
+    "3, 1), want):\n"
     "    print('space', s.axes, a.shape, a.dtype); sys.exit(1)\n"
     "a = tifffile.imread(sys.argv[2])\n"
     "if a.shape != (4, 3, 5, 6) or a.dtype != np.float32 or not np.array_equal(a.transpose(0, 2, 3, 1), want):\n"
@@ -186,7 +197,8 @@ static void tifffile_should_read_z_c_y_x(void) {
     snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s' '%s' '%s'", py, g_space, g_pub);
     int rc = system(cmd);
     rc = WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
-    if (rc == 77 || rc == 127) uf_test_skip("/usr/bin/python3 with tifffile not found (apt-get install python3-tifffile)");
+    if (rc == 77 || rc == 127)
+        uf_test_skip("/usr/bin/python3 with tifffile not found (apt-get install python3-tifffile)");
     else CHECK_INT(rc, 0);
 }
 
@@ -223,8 +235,8 @@ static void imagej_should_open_channels_of_slices(void) {
     if (!f) return;
     fputs(kJava, f);
     fclose(f);
-    snprintf(cmd, sizeof cmd, "cd '%s' && java -Djava.awt.headless=true -cp %s IjChannels.java '%s' '%s' > '%s' 2>&1", g_dir, jar,
-             g_space, g_pub, out);
+    snprintf(cmd, sizeof cmd, "cd '%s' && java -Djava.awt.headless=true -cp %s IjChannels.java '%s' '%s' > '%s' 2>&1",
+             g_dir, jar, g_space, g_pub, out);
     int rc = system(cmd);
     char *text = uf_test_read_file(out, NULL);
     if (rc != 0 && text && strstr(text, "error: ")) {
