@@ -136,6 +136,34 @@ static void copy_should_be_deep(void) {
     geo_volume_free(&b);
 }
 
+/* C values per voxel: count, copy, transpose (numpy's transpose(perm + (3,))) and the 0/255
+ * form keep each voxel's values together; C = 0 and an overflowing C are errors. */
+static void components_should_travel_with_their_voxel(void) {
+    uf_error err = {0};
+    geo_volume v, t, c, b;
+    geo_volume_init(&v), geo_volume_init(&t), geo_volume_init(&c), geo_volume_init(&b);
+    CHECK_INT((long)geo_volume_components(&v), 1);
+    CHECK_OK(geo_volume_alloc_c(&v, 2, 3, 4, 2, GEO_U16, &err), &err);
+    CHECK_INT((long)geo_volume_count(&v), 48);
+    for (size_t i = 0; i < 48; i++) ((uint16_t *)v.data)[i] = (uint16_t)i;
+    CHECK_OK(geo_volume_copy(&c, &v, &err), &err);
+    CHECK(geo_volume_components(&c) == 2 && ((uint16_t *)c.data)[47] == 47);
+    CHECK_OK(geo_volume_transpose(&v, (const int[3]){2, 0, 1}, &t, &err), &err);
+    CHECK(t.dims[0] == 4 && t.dims[1] == 2 && t.dims[2] == 3 && geo_volume_components(&t) == 2);
+    int bad = 0;
+    for (size_t j0 = 0; j0 < 4; j0++) /* t[j0, j1, j2, k] = v[j1, j2, j0, k] */
+        for (size_t j1 = 0; j1 < 2; j1++)
+            for (size_t j2 = 0; j2 < 3; j2++)
+                for (size_t k = 0; k < 2; k++)
+                    bad += ((uint16_t *)t.data)[((j0 * 2 + j1) * 3 + j2) * 2 + k] != ((j1 * 3 + j2) * 4 + j0) * 2 + k;
+    CHECK_INT(bad, 0);
+    CHECK_OK(geo_volume_to_u8_255(&v, &b, &err), &err);
+    CHECK(geo_volume_components(&b) == 2 && ((uint8_t *)b.data)[0] == 0 && ((uint8_t *)b.data)[47] == 255);
+    CHECK_INT(geo_volume_alloc_c(&t, 2, 2, 2, 0, GEO_U8, &err), UF_EINVAL);
+    CHECK_INT(geo_volume_alloc_c(&t, 1u << 20, 1u << 20, 1u << 20, (size_t)1 << 40, GEO_U8, &err), UF_ENOMEM);
+    geo_volume_free(&v), geo_volume_free(&t), geo_volume_free(&c), geo_volume_free(&b);
+}
+
 int main(void) {
     UF_RUN(alloc_should_zero_fill_and_set_unit_spacing);
     UF_RUN(zero_dimension_should_be_a_clear_error);
@@ -144,5 +172,6 @@ int main(void) {
     UF_RUN(transpose_should_match_numpy_axes_semantics_for_every_permutation);
     UF_RUN(to_u8_255_should_map_nonzero_to_255_and_keep_spacing);
     UF_RUN(copy_should_be_deep);
+    UF_RUN(components_should_travel_with_their_voxel);
     return uf_test_done();
 }
