@@ -2,7 +2,8 @@
  *
  * The canonical bytes are already the TIFF users open (pages along the first index, ImageJ
  * calibration when known, channels as an ImageJ hyperstack), so publishing under another
- * TIFF extension is a byte copy — except float64, which ImageJ cannot open: published as
+ * TIFF extension is a byte copy (a volume of C components per voxel too: its TIFF is an ImageJ
+ * hyperstack of C channels, which Fiji opens as such) — except float64, which ImageJ cannot open: published as
  * float32 (7 significant digits: coordinates, curvatures, distances and colours lose
  * nothing a viewer or a measurement needs; the stages keep reading the exact float64).  A stage that wants
  * the seed's published layout (mesh_S_binary.tif: transposed, uint8 0/255) produces that
@@ -50,7 +51,7 @@ static int publish_f32(const char *src, const char *dst, uf_error *err) {
     geo_volume v, f;
     geo_volume_init(&v), geo_volume_init(&f);
     int rc = geo_volume_read_tiff(src, &v, err);
-    if (!rc) rc = geo_volume_alloc(&f, v.dims[0], v.dims[1], v.dims[2], GEO_F32, err);
+    if (!rc) rc = geo_volume_alloc_c(&f, v.dims[0], v.dims[1], v.dims[2], geo_volume_components(&v), GEO_F32, err);
     const size_t n = geo_volume_count(&v);
     for (size_t i = 0; !rc && i < n; i++) {
         const double x = ((const double *)v.data)[i];
@@ -77,6 +78,23 @@ static int first_dtype(const char *path) {
     TIFFGetFieldDefaulted(t, TIFFTAG_SAMPLEFORMAT, &fmt);
     TIFFClose(t);
     return fmt == SAMPLEFORMAT_IEEEFP && bps == 64 ? GEO_F64 : 0;
+}
+
+int uf_describe_volume(const char *path, char *out, size_t n, uf_error *err) {
+    geo_tiff_info in;
+    int rc = geo_tiff_read_info(path, &in, err);
+    if (rc) return rc;
+    const size_t C = in.components ? in.components : 1;
+    const char *dt = in.dtype < 0 ? "unknown" : geo_dtype_name((geo_dtype)in.dtype);
+    const int cal = in.known[0] && in.known[1] && in.known[2];
+    size_t k = 0;
+    k += (size_t)snprintf(out + k, k < n ? n - k : 0, "%s ", dt);
+    if (C > 1) k += (size_t)snprintf(out + k, k < n ? n - k : 0, "%zux%zux%zux%zu", in.pages / C, in.rows, in.columns, C);
+    else if (in.channels > 1 && in.slices == 1 && in.frames == 1 && in.channels == in.pages)
+        k += (size_t)snprintf(out + k, k < n ? n - k : 0, "%zux%zux%zu channels", in.rows, in.columns, in.channels);
+    else k += (size_t)snprintf(out + k, k < n ? n - k : 0, "%zux%zux%zu", in.pages, in.rows, in.columns);
+    if (cal) snprintf(out + k, k < n ? n - k : 0, ", calibrated");
+    return 0;
 }
 
 int uf_convert_volume(const char *src, const char *dst, const char *ext, uf_error *err) {
