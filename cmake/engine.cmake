@@ -33,6 +33,7 @@ uf_add_library(uf_engine
     engine/lexpath.c
     engine/owners.c
     engine/published.c
+    engine/schedule.c
     engine/show.c
     engine/plan.c
     engine/planstate.c

@@ -21,7 +21,9 @@
 #include "engine/fs.h"
 #include "engine/graph.h"
 #include "engine/heap.h"
+#include "engine/resources.h"
 #include "engine/run.h"
+#include "engine/schedule.h"
 #include "engine/spell.h"
 #include "engine/stagectx.h"
 #include "engine/workflow.h"
@@ -36,7 +38,11 @@ static const struct { const char *name, *usage, *help; } kCommands[] = {
      "  --target STAGE           run only STAGE and what it needs (repeatable)\n"
      "  --force STAGE            recompute STAGE even when cached (repeatable)\n"
      "  --force-all              recompute every stage\n"
-     "  -j N, --jobs N           run up to N stages at once (default 1)\n"
+     "  -j N, --jobs N           run up to N stages at once (default: the number of cores); waiting\n"
+     "                           stages start longest remaining chain first (by the last run's times)\n"
+     "  --mem-limit SIZE         stages running at once need at most SIZE together (8G, 512M;\n"
+     "                           default: the machine's memory); a stage's need is its `resources:\n"
+     "                           mem`, else its peak memory when it last ran\n"
      "  --dry-run                print what would run, run nothing\n"
      "  --explain                print why each stage runs\n"
      "  --cache DIR              cache folder (default $UNWRAPFLOW_CACHE or .unwrapflow next to the workflow)\n"
@@ -143,6 +149,7 @@ typedef struct opts {
     int force_all, jobs, dry_run, explain, help, repair, report, publish_all, overwrite;
     const char *cache, *results, *format, *out_dir;
     double keep_days;
+    double mem_limit_mb; /* --mem-limit (0: not given) */
 } opts;
 
 static int push(const char ***list, size_t *n, const char *v) {
@@ -167,7 +174,7 @@ enum { O_WF = 1, O_RUN = 2, O_LOAD = 4, O_CACHE = 8, O_TARGET = 16, O_FORMAT = 3
 /* The long options, each with the commands (O_ flags) that take it; getopt_long sees only
  * those of the command at hand, so another command's option is "unknown" there. */
 enum { OPT_SET = 256, OPT_VAR, OPT_TARGET, OPT_FORCE, OPT_FORCE_ALL, OPT_DRY_RUN, OPT_EXPLAIN, OPT_REPORT, OPT_CACHE,
-       OPT_RESULTS, OPT_FORMAT, OPT_KEEP_DAYS, OPT_REPAIR, OPT_PUBLISH_ALL, OPT_OVERWRITE, OPT_EXECUTOR };
+       OPT_RESULTS, OPT_FORMAT, OPT_KEEP_DAYS, OPT_REPAIR, OPT_PUBLISH_ALL, OPT_OVERWRITE, OPT_EXECUTOR, OPT_MEM_LIMIT };
 static const struct { struct option opt; unsigned want; } kOptions[] = {
     {{"help", no_argument, NULL, 'h'}, ~0u},
     {{"set", required_argument, NULL, OPT_SET}, O_LOAD},
@@ -185,6 +192,7 @@ static const struct { struct option opt; unsigned want; } kOptions[] = {
     {{"overwrite", no_argument, NULL, OPT_OVERWRITE}, O_RUN},
     {{"executor", required_argument, NULL, OPT_EXECUTOR}, O_RUN}, /* engine/cli_batch.c parses run then */
     {{"jobs", required_argument, NULL, 'j'}, O_RUN},
+    {{"mem-limit", required_argument, NULL, OPT_MEM_LIMIT}, O_RUN},
     {{"keep-days", required_argument, NULL, OPT_KEEP_DAYS}, O_GC},
     {{"repair", no_argument, NULL, OPT_REPAIR}, O_FSCK},
 };
@@ -192,7 +200,7 @@ enum { N_OPTIONS = sizeof kOptions / sizeof kOptions[0] };
 
 static int parse(int argc, char **argv, int first, const char *cmd, unsigned allowed, opts *o) {
     memset(o, 0, sizeof *o);
-    o->jobs = 1;
+    o->jobs = 0; /* not given: run takes the number of cores, the other commands 1 */
     o->keep_days = 30;
     struct option longs[N_OPTIONS + 1];
     size_t nl = 0;
@@ -230,6 +238,12 @@ static int parse(int argc, char **argv, int first, const char *cmd, unsigned all
             long j = strtol(val, &end, 10);
             if (!val[0] || *end || j < 1 || j > 1024) return usage_error("-j needs a number of jobs from 1 to 1024, not '%s'", val, cmd);
             o->jobs = (int)j;
+            break;
+        }
+        case OPT_MEM_LIMIT: {
+            double mb = uf_resources_parse_mem(val);
+            if (!(mb > 0)) return usage_error("--mem-limit needs a size such as 8G or 512M, not '%s'", val, cmd);
+            o->mem_limit_mb = mb;
             break;
         }
         case OPT_KEEP_DAYS: {
@@ -278,7 +292,8 @@ static int cmd_run(int argc, char **argv, const uf_registry *reg, const uf_lib_v
     ro.targets = o.targets; ro.n_targets = o.n_targets;
     ro.forces = o.forces; ro.n_forces = o.n_forces;
     ro.force_all = o.force_all;
-    ro.jobs = o.jobs;
+    ro.jobs = o.jobs > 0 ? o.jobs : uf_schedule_cores();
+    ro.mem_budget_mb = o.mem_limit_mb;
     ro.dry_run = o.dry_run;
     ro.status = status;
     ro.explain = o.explain;

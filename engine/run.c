@@ -27,6 +27,7 @@
 #include "engine/publish.h"
 #include "engine/published.h"
 #include "engine/report.h"
+#include "engine/schedule.h"
 #include "engine/show.h"
 #include "engine/workflow.h"
 
@@ -203,7 +204,23 @@ static int execute(run_ctx *R, uf_error *xe) {
                        before_fork, &fp, o->heap_tuned, NULL, NULL, 0};
     uf_error_clear(xe);
     if (o->executor && !eo.dry_run) return o->executor(o->executor_ctx, R->c, R->wf, R->res, &eo, xe);
-    return uf_exec_run(R->c, R->wf, R->res, &eo, xe);
+    /* more than one job: longest remaining chain first, within the memory budget (schedule.h) */
+    double *priority = NULL, *mem = NULL;
+    if (o->jobs > 1 && !eo.dry_run) {
+        priority = calloc(R->wf->n_stages + 1, sizeof *priority);
+        mem = calloc(R->wf->n_stages + 1, sizeof *mem);
+        if (!priority || !mem || uf_schedule_plan(R->wf, R->reg, R->prev, priority, mem, xe) != 0) {
+            free(priority);
+            free(mem);
+            return UF_ERR(xe, UF_ENOMEM, NULL, "out of memory");
+        }
+        eo.priority = priority, eo.mem_mb = mem;
+        eo.mem_budget_mb = o->mem_budget_mb > 0 ? o->mem_budget_mb : uf_schedule_machine_mem_mb();
+    }
+    int rc = uf_exec_run(R->c, R->wf, R->res, &eo, xe);
+    free(priority);
+    free(mem);
+    return rc;
 }
 
 static void print_published(void *ctx, uf_pub_state state, const char *rel) {

@@ -37,6 +37,8 @@ typedef struct uf_run_opts {
     const char *const *forces;  size_t n_forces;        /* stage ids */
     int force_all;
     int jobs;                                           /* ≤ 0: 1 */
+    double mem_budget_mb;      /* > 1 job: the running stages' memory needs stay within it
+                                  (≤ 0: the machine's memory; engine/schedule.h) */
     int dry_run;                                        /* print the plan, run nothing */
     int status;                                         /* `status`: like dry_run, other words */
     int explain;                                        /* print why each stage runs */

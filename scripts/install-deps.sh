@@ -7,7 +7,8 @@ pkgs=(build-essential cmake pkg-config clang git
       python3-numpy python3-scipy python3-skimage
       python3-rdflib python3-pyld chromium   # the crate's JSON-LD check and the report's browser test
       slurmctld slurmd slurm-client munge   # the Slurm executor's test starts a one-node cluster (tests/slurm)
-      python3-tifffile imagej openjdk-17-jdk-headless libtiff-tools) # the TIFF calibration test reads our files back
+      python3-tifffile imagej openjdk-17-jdk-headless libtiff-tools   # the TIFF calibration test reads our files back
+      time)         # bench/workflow.sh: wall, CPU, max RSS and page faults of a run
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -383,6 +383,64 @@ static void j2_gives_byte_identical_results_to_j1_and_runs_independent_stages_at
     cleanup(dir);
 }
 
+/* x is listed first, then long, then head, which heads a chain of three stages.  A cold run
+ * knows no times (1 s each): head's chain is the longest, so with -j 2 head and x (the first
+ * of the equal rest) start at once and long waits for a slot.  Rerun (--force-all) with the
+ * first run's times: long (1.5 s) now outweighs head's chain (well under a second), so long
+ * and head start and x waits.  In each run the stage that waits starts only once a slot is
+ * free, after the first stages' 0.05 s at least. */
+static const char kPriorities[] =
+    "name: prio\nresults: res\nstages:\n"
+    "  x:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: x, seconds: 0.05}\n"
+    "  long:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: long, seconds: 1.5}\n"
+    "  head:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: head, seconds: 0.05}\n"
+    "  c1:\n    run: t_count\n    inputs: {in: head.out}\n    params: {counter: %1$s/count, tag: c1}\n"
+    "  c2:\n    run: t_count\n    inputs: {in: c1.out}\n    params: {counter: %1$s/count, tag: c2}\n";
+
+static void j2_starts_the_longest_remaining_chain_first_by_the_last_runs_times(void) {
+    char wf[4200], res[4300];
+    char *dir = fixture(kPriorities, wf, sizeof wf);
+    th_path(res, sizeof res, dir, "res");
+    double x0 = 0, x1 = 0, l0 = 0, l1 = 0, h0 = 0, h1 = 0;
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "-j", "2", NULL}, NULL, NULL), 0);
+    CHECK(ran_between(res, "x", &x0, &x1) && ran_between(res, "long", &l0, &l1) && ran_between(res, "head", &h0, &h1));
+    CHECK(h0 < l0 && x0 < l0); /* cold: by the chains' lengths in stages */
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "-j", "2", "--force-all", NULL}, NULL, NULL), 0);
+    CHECK(ran_between(res, "x", &x0, &x1) && ran_between(res, "long", &l0, &l1) && ran_between(res, "head", &h0, &h1));
+    CHECK(l0 < x0 && h0 < x0); /* warm: by the last run's times */
+    cleanup(dir);
+}
+
+/* z1 and z2 need 700 MB each: under --mem-limit 1G they run one after the other even with
+ * -j 2; without a limit (the machine's memory) they run at once, also with -j left to its
+ * default (the number of cores) when the machine has two or more. */
+static const char kMemory[] =
+    "name: mem\nresults: res\nresources: {mem: 700M}\nstages:\n"
+    "  z1:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z1, seconds: 0.4}\n"
+    "  z2:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z2, seconds: 0.4}\n";
+
+static void j2_keeps_the_running_stages_memory_needs_within_mem_limit(void) {
+    char wf[4200], res[4300];
+    char *dir = fixture(kMemory, wf, sizeof wf), *err = NULL;
+    th_path(res, sizeof res, dir, "res");
+    double a0 = 0, a1 = 0, b0 = 0, b1 = 0;
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "-j", "2", "--mem-limit", "1G", NULL}, NULL, NULL), 0);
+    CHECK(ran_between(res, "z1", &a0, &a1) && ran_between(res, "z2", &b0, &b1));
+    CHECK(a1 <= b0 + 0.001 || b1 <= a0 + 0.001); /* one after the other */
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "-j", "2", "--force-all", NULL}, NULL, NULL), 0);
+    CHECK(ran_between(res, "z1", &a0, &a1) && ran_between(res, "z2", &b0, &b1));
+    CHECK(b0 < a1 - 0.2 && a0 < b1 - 0.2); /* at once */
+    if (sysconf(_SC_NPROCESSORS_ONLN) >= 2) {
+        CHECK_INT(cli(dir, (const char *[]){"run", wf, "--force-all", NULL}, NULL, NULL), 0);
+        CHECK(ran_between(res, "z1", &a0, &a1) && ran_between(res, "z2", &b0, &b1));
+        CHECK(b0 < a1 - 0.2 && a0 < b1 - 0.2); /* the default -j: the cores */
+    }
+    CHECK_INT(cli(dir, (const char *[]){"run", wf, "--mem-limit", "lots", NULL}, NULL, &err), 2);
+    CHECK(has(err, "--mem-limit needs a size such as 8G or 512M, not 'lots'"));
+    free(err);
+    cleanup(dir);
+}
+
 static const char kLong[] =
     "name: long\nresults: res\nstages:\n"
     "  a:\n    run: t_count\n    params: {counter: %1$s/count, tag: a}\n"
@@ -505,6 +563,8 @@ int main(void) {
     UF_RUN(kill_9_of_the_engine_leaves_a_consistent_cache_and_the_next_run_resumes);
     UF_RUN(two_concurrent_runs_on_one_cache_compute_each_key_once);
     UF_RUN(j2_gives_byte_identical_results_to_j1_and_runs_independent_stages_at_once);
+    UF_RUN(j2_starts_the_longest_remaining_chain_first_by_the_last_runs_times);
+    UF_RUN(j2_keeps_the_running_stages_memory_needs_within_mem_limit);
     UF_RUN(sigint_cancels_the_run_cleanly_and_keeps_what_finished);
     UF_RUN(gc_removes_what_no_recent_run_used_and_keeps_the_newest_run);
     return uf_test_done();
