@@ -532,6 +532,7 @@ static int cmd_version(const uf_lib_versions *libs) {
 }
 
 int uf_main_with_kit(int argc, char **argv, const uf_registry *reg, const uf_lib_versions *libs, const uf_report_kit *kit) {
+    (void)uf_heap_for_stages(); /* the stages' children inherit it (heap.h says why) */
     if (argc < 2) {
         usage(stderr);
         return EXIT_USAGE;
