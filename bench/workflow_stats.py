@@ -19,8 +19,8 @@ def iso(t):
     return datetime.datetime.strptime(t.replace("Z", "+0000"), "%Y-%m-%dT%H:%M:%S.%f%z").timestamp()
 
 
-def critical_path(stages):
-    """Longest path (sum of wall_s) over the edges input.from -> stage; returns (seconds, ids)."""
+def critical_path(stages, field="wall_s"):
+    """Longest path (sum of `field`) over the edges input.from -> stage; returns (seconds, ids)."""
     by_id = {s["id"]: s for s in stages}
     best = {}
 
@@ -35,7 +35,7 @@ def critical_path(stages):
                 cand = finish(src, seen + (sid,))
                 if cand[0] > prev[0]:
                     prev = cand
-        best[sid] = (prev[0] + float(s.get("wall_s") or 0), prev[1] + [sid])
+        best[sid] = (prev[0] + float(s.get(field) or 0), prev[1] + [sid])
         return best[sid]
 
     return max((finish(s["id"]) for s in stages), key=lambda x: x[0], default=(0.0, []))
@@ -81,6 +81,9 @@ def main():
     print("stages run: %d; sum of stage wall %.2f s, of stage CPU %.2f s; largest peak %.1f MB (%s)"
           % (len(ran), total_wall, total_cpu, peak["peak_rss_kb"] / 1024.0, peak["id"]))
     print("critical path: %.2f s over %d stages: %s" % (cp_s, len(cp), " > ".join(cp)))
+    cpu_cp_s, cpu_cp = critical_path(ran, "cpu_s")
+    print("critical path by CPU time: %.2f s of the %.2f s of stage CPU (%s); the rest can overlap it"
+          % (cpu_cp_s, total_cpu, "the same stages" if cpu_cp == cp else " > ".join(cpu_cp)))
     print("run wall %.2f s = %.2f x the critical path; stages running %.2f s, engine alone %.2f s"
           % (wall, wall / cp_s if cp_s > 0 else 0, busy, max(0.0, wall - busy)))
     return 0
