@@ -249,7 +249,7 @@ static void kill_9_of_the_engine_leaves_a_consistent_cache_and_the_next_run_resu
     char *dir = fixture(kSlow, wf, sizeof wf), *err = NULL;
     th_path(counter, sizeof counter, dir, "count");
     proc p;
-    spawn(&p, dir, "killed", (const char *[]){"run", wf, NULL});
+    spawn(&p, dir, "killed", (const char *[]){"run", wf, "-j", "1", NULL}); /* a, then s: killed during s */
     CHECK(wait_for_tag(counter, "s", 10));
     sleep_s(0.05);
     kill(p.pid, SIGKILL);
@@ -310,8 +310,8 @@ static void two_concurrent_runs_on_one_cache_compute_each_key_once(void) {
 
 static const char kDiamond[] =
     "name: diamond\nresults: res\nstages:\n"
-    "  z1:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z1, seconds: 0.4}\n    publish: {out: z1/out.txt}\n"
-    "  z2:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z2, seconds: 0.4}\n    publish: {out: z2/out.txt}\n"
+    "  z1:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z1, seconds: 1.0}\n    publish: {out: z1/out.txt}\n"
+    "  z2:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: z2, seconds: 1.0}\n    publish: {out: z2/out.txt}\n"
     "  src:\n    run: t_count\n    params: {counter: %1$s/count, tag: src}\n    publish: {out: src/out.txt}\n"
     "  l:\n    run: t_count\n    inputs: {in: src.out}\n    params: {counter: %1$s/count, tag: l, value: 2}\n    publish: {out: l/out.txt}\n"
     "  r:\n    run: t_count\n    inputs: {in: src.out}\n    params: {counter: %1$s/count, tag: r, value: 3}\n    publish: {out: r/out.txt}\n"
@@ -351,8 +351,9 @@ static int ran_between(const char *results, const char *id, double *t0, double *
 
 /* Whether the two sleeps overlapped is read from the provenance (when each started, how long
  * it took), not from the runs' wall times, which a loaded machine stretches at random: -j 2
- * starts z1 and z2 (ready first, in file order) together, so they share most of their
- * 0.4 s; -j 1 runs them one after the other (1 ms: the start's rounding). */
+ * starts src (its chain is the longest) and z1, then z2 once src, l and r are done (a few
+ * hundredths of a second each), so z1 and z2 share most of their 1 s; -j 1 runs them one
+ * after the other (1 ms: the start's rounding). */
 static void j2_gives_byte_identical_results_to_j1_and_runs_independent_stages_at_once(void) {
     char wf[4200];
     char *dir = fixture(kDiamond, wf, sizeof wf);
@@ -365,10 +366,10 @@ static void j2_gives_byte_identical_results_to_j1_and_runs_independent_stages_at
     CHECK_INT(cli(dir, (const char *[]){"run", wf, "-j2", "--cache", c2, "--results", r2, NULL}, NULL, NULL), 0);
     double a0 = 0, a1 = 0, b0 = 0, b1 = 0;
     CHECK(ran_between(r1, "z1", &a0, &a1) && ran_between(r1, "z2", &b0, &b1));
-    CHECK(a1 - a0 >= 0.4 && b1 - b0 >= 0.4);
+    CHECK(a1 - a0 >= 1.0 && b1 - b0 >= 1.0);
     CHECK(a1 <= b0 + 0.001 || b1 <= a0 + 0.001); /* -j 1: one after the other */
     CHECK(ran_between(r2, "z1", &a0, &a1) && ran_between(r2, "z2", &b0, &b1));
-    CHECK(a1 - a0 >= 0.4 && b1 - b0 >= 0.4);
+    CHECK(a1 - a0 >= 1.0 && b1 - b0 >= 1.0);
     CHECK(b0 < a1 - 0.2 && a0 < b1 - 0.2); /* -j 2: at once, for 0.2 s at least */
     static const char *const kFiles[] = {"src/out.txt", "l/out.txt", "r/out.txt", "p/out.txt", "z1/out.txt", "z2/out.txt"};
     for (size_t i = 0; i < sizeof kFiles / sizeof kFiles[0]; i++) {
@@ -386,14 +387,14 @@ static void j2_gives_byte_identical_results_to_j1_and_runs_independent_stages_at
 /* x is listed first, then long, then head, which heads a chain of three stages.  A cold run
  * knows no times (1 s each): head's chain is the longest, so with -j 2 head and x (the first
  * of the equal rest) start at once and long waits for a slot.  Rerun (--force-all) with the
- * first run's times: long (1.5 s) now outweighs head's chain (well under a second), so long
- * and head start and x waits.  In each run the stage that waits starts only once a slot is
- * free, after the first stages' 0.05 s at least. */
+ * first run's times: long (1.5 s) outweighs head's chain (0.4 s and more), which outweighs x
+ * (0.05 s and its overheads), so long and head start and x waits.  In each run the stage that
+ * waits starts only once a slot is free, 0.05 s after the others at least. */
 static const char kPriorities[] =
     "name: prio\nresults: res\nstages:\n"
     "  x:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: x, seconds: 0.05}\n"
     "  long:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: long, seconds: 1.5}\n"
-    "  head:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: head, seconds: 0.05}\n"
+    "  head:\n    run: t_sleep\n    params: {counter: %1$s/count, tag: head, seconds: 0.4}\n"
     "  c1:\n    run: t_count\n    inputs: {in: head.out}\n    params: {counter: %1$s/count, tag: c1}\n"
     "  c2:\n    run: t_count\n    inputs: {in: c1.out}\n    params: {counter: %1$s/count, tag: c2}\n";
 
