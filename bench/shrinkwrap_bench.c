@@ -79,6 +79,7 @@ int main(int argc, char **argv) {
     printf("seconds: voxelize %.2f  alpha search %.2f  field %.2f  active contour %.2f  remesh %.2f  chamfer %.2f  "
            "total %.2f  (peak RSS %.0f MB)\n",
            r.t_voxelize, r.t_alpha, r.t_field, r.t_solve, r.t_remesh, r.t_chamfer, total, ru.ru_maxrss / 1024.0);
+    printf("active-contour solves: %d epochs shifted 1-ring, %d direct 2-ring\n", r.n_shifted, r.n_direct);
     geo_shrinkwrap_result_free(&r);
     geo_mesh_free(&in);
     return 0;

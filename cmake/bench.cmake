@@ -26,6 +26,8 @@ function(uf_add_bench name)
 endfunction()
 
 # ---- benchmarks, sorted ----
+uf_add_bench(active_contour_bench SOURCES bench/active_contour_bench.c LIBS uf_shrinkwrap uf_io
+             ARGS ${CMAKE_SOURCE_DIR}/data/bleb_cell.obj 8.2)
 uf_add_bench(cgal_bench SOURCES bench/cgal_bench.c
              LIBS uf_stage_harness uf_testkit ARGS 2)
 uf_add_bench(cmcf_bench SOURCES bench/cmcf_bench.c LIBS uf_curvature uf_io

@@ -9,6 +9,12 @@
  * (i,j) and entry (j,i) add the same products in the same order: S is exactly symmetric.
  * It is analysed and factorised once (CHOLMOD, METIS, supernodal), then each step is
  *     g_i = field(U_i),  g_i ← g_i/(|g_i| + 1e-12),  U ← S⁻¹(U + lr·g)   (3 right-hand sides).
+ * Shifted solve (the default when β > 0 and α² < 4βγ): βx² − αx + γ has the complex roots
+ * σ, σ̄ = (α ± i√(4βγ − α²))/(2β), so S = β(L − σI)(L − σ̄I) and, by partial fractions
+ * (1/((x−σ)(x−σ̄)) = Im(1/(x−σ))/Im σ for real x), S⁻¹b = Im((L − σI)⁻¹b)/(β·Im σ): S is
+ * never assembled; L − σI (the 1-ring pattern) is factorised once by a complex symmetric
+ * LDLᵀ in the METIS order of L (stages/core/sparse/shifted_ldl.h).  It is better conditioned
+ * than S: |λ − σ| ≥ Im σ for every eigenvalue λ of L, while S's condition grows as λ².
  * Conformalize branch: S_t = M(U) − δ·L, M the barycentric lumped mass of the current U; the
  * pattern of L is analysed once, S_t refactorised numerically every step, and
  *     U ← S_t⁻¹ M(U)(U + lr·g).
@@ -23,11 +29,13 @@
 
 #include "stages/core/base/face_measures.h"
 #include "stages/core/shrinkwrap/attract_field.h"
+#include "stages/core/sparse/shifted_ldl.h"
 #include "stages/core/sparse/sparse.h"
 
 geo_active_contour_opts geo_active_contour_opts_default(void) {
     return (geo_active_contour_opts){.niters = 10, .step_size = 1.0, .alpha = 0.1, .beta = 0.5, .gamma = 1.0,
-                                     .conformalize = 0, .deltaL = 5e-4};
+                                     .conformalize = 0, .deltaL = 5e-4,
+                                     .solver = GEO_AC_SHIFTED, .stats = NULL};
 }
 
 static int check_opts(const geo_active_contour_opts *o, uf_error *err) {
@@ -40,6 +48,8 @@ static int check_opts(const geo_active_contour_opts *o, uf_error *err) {
         return UF_ERR(err, UF_EINVAL, NULL, "'gamma' must be finite and > 0, got '%g'", o->gamma);
     if (o->conformalize && !(o->deltaL >= 0 && isfinite(o->deltaL)))
         return UF_ERR(err, UF_EINVAL, NULL, "'deltaL' must be finite and >= 0, got '%g'", o->deltaL);
+    if (o->solver != GEO_AC_DIRECT && o->solver != GEO_AC_SHIFTED)
+        return UF_ERR(err, UF_EINVAL, NULL, "unknown active-contour solver '%d'", (int)o->solver);
     return 0;
 }
 
@@ -158,7 +168,7 @@ static void to_rows(const double *X, int n, double *P) {
         for (int c = 0; c < 3; c++) P[3 * (size_t)i + c] = X[(size_t)c * n + i];
 }
 
-/* The two flows on prepared buffers: X (3n, columns) in/out, P, g, B (3n each), M (n). */
+/* The two direct flows on prepared buffers: X (3n, columns) in/out, P, g, B (3n each), M (n). */
 static int flow(const geo_csc *L, const geo_csc *S, const int32_t *F, int nf, const double *field,
                 const size_t dims[3], const geo_active_contour_opts *o, double *X, double *P, double *g, double *B,
                 double *M, uf_error *err) {
@@ -191,6 +201,33 @@ static int flow(const geo_csc *L, const geo_csc *S, const int32_t *F, int nf, co
     return rc;
 }
 
+/* The shifted branch (α² < 4βγ, β > 0): S = β(L − σI)(L − σ̄I) with σ = (α + i·√(4βγ − α²))/(2β),
+ * so S⁻¹b = Im((L − σI)⁻¹b)/(β·Im σ): one complex 1-ring factor (METIS order of L) instead
+ * of the 2-ring S.  Returns 0 and sets *done when it ran; *done = 0 (not an error) when
+ * the factor met a bad pivot, for the direct branch to take over from the start. */
+static int flow_shifted(const geo_csc *L, const double *field, const size_t dims[3], const geo_active_contour_opts *o,
+                        double *X, double *P, double *g, double *B, int *done, uf_error *err) {
+    int n = L->n, rc = 0;
+    double sr = o->alpha / (2 * o->beta), si = sqrt(4 * o->beta * o->gamma - o->alpha * o->alpha) / (2 * o->beta);
+    *done = 0;
+    geo_spd_opts so = {GEO_ORDER_METIS, 0};
+    geo_spd *order = geo_spd_new(L, &so, err); /* analysis only: the fill-reducing order of L */
+    if (!order) return err && err->code ? err->code : UF_ENUMERIC;
+    uf_error ferr;
+    uf_error_clear(&ferr);
+    geo_shifted_ldl *f = geo_shifted_ldl_new(L, geo_spd_perm(order), sr, si, &ferr);
+    geo_spd_free(order);
+    if (!f) return ferr.code == UF_ENUMERIC ? 0 : (*err = ferr, ferr.code);
+    for (int t = 0; t < o->niters && !rc; t++) {
+        to_rows(X, n, P);
+        forcing(field, dims, P, n, o->step_size, X, g, B);
+        rc = geo_shifted_ldl_solve_im(f, B, 3, 1.0 / (o->beta * si), X, err);
+    }
+    geo_shifted_ldl_free(f);
+    *done = !rc;
+    return rc;
+}
+
 int geo_active_contour(const double *V0, int nv, const int32_t *F, int nf, const double *field,
                        const size_t dims[3], const geo_active_contour_opts *o, double *U, uf_error *err) {
     if (nv < 1 || nf < 1)
@@ -206,12 +243,19 @@ int geo_active_contour(const double *V0, int nv, const int32_t *F, int nf, const
     if (!X) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for an active contour of %d vertices", nv);
     double *P = X + n3, *g = P + n3, *B = g + n3, *M = B + n3;
     rc = finite_laplacian(V0, nv, F, nf, &L, err);
-    if (!rc && !o->conformalize) rc = assemble_system(&L, o->gamma, o->alpha, o->beta, &S, err);
+    int done = 0;
     if (!rc) {
         for (int i = 0; i < nv; i++)
             for (int c = 0; c < 3; c++) X[(size_t)c * nv + i] = V0[3 * (size_t)i + c];
-        rc = flow(&L, o->conformalize ? NULL : &S, F, nf, field, dims, o, X, P, g, B, M, err);
+        if (!o->conformalize && o->solver == GEO_AC_SHIFTED && o->beta > 0 &&
+            o->alpha * o->alpha < 4 * o->beta * o->gamma)
+            rc = flow_shifted(&L, field, dims, o, X, P, g, B, &done, err);
     }
+    if (!rc && !done) {
+        if (!o->conformalize) rc = assemble_system(&L, o->gamma, o->alpha, o->beta, &S, err);
+        if (!rc) rc = flow(&L, o->conformalize ? NULL : &S, F, nf, field, dims, o, X, P, g, B, M, err);
+    }
+    if (o->stats) o->stats->n_shifted += done, o->stats->n_direct += !rc && !done;
     if (!rc) to_rows(X, nv, U);
     geo_csc_free(&L);
     geo_csc_free(&S);

@@ -246,6 +246,8 @@ static int epochs(geo_mesh *w, const double *R, int nR, const double *field, con
     geo_active_contour_opts ao = geo_active_contour_opts_default();
     ao.niters = o->remesh_iters, ao.alpha = o->alpha, ao.beta = o->beta, ao.gamma = 1;
     ao.conformalize = o->conformalize, ao.deltaL = o->deltaL;
+    geo_active_contour_stats st = {0};
+    ao.stats = &st;
     for (int e = 0; !rc && e < E; e++) {
         if (o->cancelled && o->cancelled(o->user)) {
             rc = UF_ERR(err, UF_ECANCEL, NULL, "cancelled");
@@ -274,6 +276,7 @@ static int epochs(geo_mesh *w, const double *R, int nR, const double *field, con
         if ((rc = record(r, e + 1, w, e_p, o->keep_all_meshes, err)) != 0) break;
         report(o, 0.2 + 0.8 * (e + 1) / E);
     }
+    r->n_shifted = st.n_shifted, r->n_direct = st.n_direct;
     if (rc && rc != UF_ECANCEL && E > 0) uf_error_context(err, "while running the shrinkwrap epochs");
     if (!rc) rc = geo_mesh_copy(&r->last, &r->iter[r->n - 1], err);
     geo_kdtree_free(tR);

@@ -103,6 +103,8 @@ typedef struct geo_shrinkwrap_result {
     size_t vol_dims[3];   /* the padded binary / field grid */
     /* wall seconds: voxelize, alpha search, field, active-contour solves, remesh+subdivide, chamfer */
     double t_voxelize, t_alpha, t_field, t_solve, t_remesh, t_chamfer;
+    /* epochs whose active contour took the shifted 1-ring / the direct 2-ring solve (active_contour.h) */
+    int n_shifted, n_direct;
     /* make_manifold: 1 when the input was not watertight and was wrapped, at leaf size h */
     int made_watertight;
     double watertight_leaf;

@@ -88,6 +88,8 @@ geo_spd *geo_spd_new(const geo_csc *L, const geo_spd_opts *opts, uf_error *err) 
     return s;
 }
 
+const int *geo_spd_perm(const geo_spd *s) { return (const int *)s->L->Perm; }
+
 void geo_spd_set(geo_spd *s, const double *d, double alpha, const geo_csc *L) {
     int *Ap = s->A->p;
     double *Ax = s->A->x;

@@ -42,6 +42,9 @@ typedef struct geo_spd_stats {
 /* Analyses the pattern of L (full symmetric CSC, must contain its diagonal).  L is only
  * read; the solver keeps its own lower triangle.  NULL on failure. */
 geo_spd *geo_spd_new(const geo_csc *L, const geo_spd_opts *opts, uf_error *err);
+/* The fill-reducing permutation the analysis settled on (n entries, perm[k] the k-th pivot,
+ * postordered; owned by s): e.g. for a factorisation of the same pattern outside CHOLMOD. */
+const int *geo_spd_perm(const geo_spd *s);
 void geo_spd_free(geo_spd *s);
 /* Sets A = diag(d) + α·L (L of the pattern given to geo_spd_new; values may differ). */
 void geo_spd_set(geo_spd *s, const double *d, double alpha, const geo_csc *L);

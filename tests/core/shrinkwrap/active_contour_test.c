@@ -3,13 +3,17 @@
  * constant field translates exactly; a zero field only smooths a sphere (centroid fixed, the
  * radius shrinks by the predicted l = 1 factor); the spec's shrinkwrap replica (§10.3) on a
  * voxelised R = 40 sphere with the real attraction field; degenerate triangles give
- * UF_ENUMERIC; the conformalize branch keeps a sphere a sphere; bad options are refused. */
+ * UF_ENUMERIC; the conformalize branch keeps a sphere a sphere; bad options are refused; the
+ * shifted complex 1-ring solve (the default) agrees with the direct 2-ring one. */
 #include "stages/core/shrinkwrap/active_contour.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "stages/core/shrinkwrap/attract_field.h"
 #include "stages/core/spatial/kdtree.h"
@@ -373,6 +377,90 @@ static sphere cube_sphere(int k, double R, const double c[3]) {
     return s;
 }
 
+/* ---- the shifted solver path (GEO_AC_SHIFTED) against the direct 2-ring solve ------------ */
+
+/* a smooth field on a 128³ grid pointing at the sphere (c, rs): tanh(rs − r) times the radial unit vector */
+static double *sphere_field(const double c[3], double rs) {
+    size_t N = 128 * 128 * 128;
+    double *field = malloc(sizeof *field * 3 * N);
+    for (size_t q = 0; q < N; q++) {
+        double p[3] = {(double)(q / (128 * 128)) - c[0], (double)(q / 128 % 128) - c[1], (double)(q % 128) - c[2]};
+        double r = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) + 1e-12, sg = tanh(rs - r);
+        for (int d = 0; d < 3; d++) field[3 * q + d] = sg * p[d] / r;
+    }
+    return field;
+}
+
+/* a cube sphere (irregular triangles) with every vertex moved by up to ±0.15 (a fixed LCG) */
+static sphere rough_sphere(int k, double R, const double c[3]) {
+    sphere s = cube_sphere(k, R, c);
+    unsigned long long x = 88172645463325252ULL;
+    for (int i = 0; i < 3 * s.nv; i++) {
+        x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+        s.V[i] += 0.3 * ((double)(x >> 11) / 9007199254740992.0 - 0.5);
+    }
+    return s;
+}
+
+static double max_rel_diff(const double *a, const double *b, size_t n) {
+    double d = 0, m = 0;
+    for (size_t i = 0; i < n; i++) d = fmax(d, fabs(a[i] - b[i])), m = fmax(m, fabs(b[i]));
+    return d / m;
+}
+
+/* 21 602 vertices, 10 steps of the sphere field: the shifted complex 1-ring solve (the
+ * default) within 1e-11 of the direct 2-ring one (both solve the same well-conditioned
+ * system to rounding; the field is continuous, so the steps do not amplify it much),
+ * the same bytes with 1 and 2 threads; parameters with real roots (α² ≥ 4βγ) or β = 0 take
+ * the direct solve, bytes and all; a bad solver value is refused. */
+static void shifted_solve_agrees_with_direct_and_is_thread_invariant(void) {
+    const double c[3] = {64, 64, 64};
+    sphere s = rough_sphere(60, 40, c);
+    int n = s.nv;
+    CHECK_INT(n, 21602);
+    size_t n3 = 3 * (size_t)n, dims[3] = {128, 128, 128};
+    double *field = sphere_field(c, 41.75);
+    double *Ud = malloc(sizeof *Ud * 4 * n3), *Us = Ud + n3, *U1 = Us + n3, *Ur = U1 + n3;
+    uf_error err;
+    uf_error_clear(&err);
+    geo_active_contour_opts o = geo_active_contour_opts_default();
+    CHECK_INT(o.solver, GEO_AC_SHIFTED);
+    geo_active_contour_stats st = {0};
+    o.stats = &st;
+    o.solver = GEO_AC_DIRECT;
+    CHECK_OK(geo_active_contour(s.V, n, s.F, s.nf, field, dims, &o, Ud, &err), &err);
+    CHECK_INT(st.n_direct, 1);
+    o.solver = GEO_AC_SHIFTED;
+    CHECK_OK(geo_active_contour(s.V, n, s.F, s.nf, field, dims, &o, Us, &err), &err);
+    CHECK_INT(st.n_shifted, 1);
+    double e = max_rel_diff(Us, Ud, n3);
+    printf("  shifted 1-ring vs direct 2-ring, 10 steps: %.2e of max |U|\n", e);
+    CHECK(e < 1e-11);
+    CHECK(e > 0); /* two different computations (a zero would mean the direct one ran twice) */
+#ifdef _OPENMP
+    int saved = omp_get_max_threads();
+    omp_set_num_threads(saved == 1 ? 2 : 1);
+    CHECK_OK(geo_active_contour(s.V, n, s.F, s.nf, field, dims, &o, U1, &err), &err);
+    omp_set_num_threads(saved);
+    CHECK(memcmp(U1, Us, sizeof *U1 * n3) == 0);
+#endif
+    /* real roots: α² = 1 ≥ 4βγ = 0.8, and β = 0: the direct solve, identical bytes */
+    geo_active_contour_opts q[2] = {o, o};
+    q[0].alpha = 1.0, q[0].beta = 0.2, q[1].beta = 0;
+    for (int k = 0; k < 2; k++) {
+        st = (geo_active_contour_stats){0};
+        CHECK_OK(geo_active_contour(s.V, n, s.F, s.nf, field, dims, &q[k], Ur, &err), &err);
+        CHECK_INT(st.n_direct, 1);
+        q[k].solver = GEO_AC_DIRECT;
+        CHECK_OK(geo_active_contour(s.V, n, s.F, s.nf, field, dims, &q[k], U1, &err), &err);
+        CHECK(memcmp(U1, Ur, sizeof *U1 * n3) == 0);
+    }
+    o.solver = (geo_ac_solver)7;
+    CHECK_INT(geo_active_contour(s.V, n, s.F, s.nf, field, dims, &o, Ur, &err), UF_EINVAL);
+    free(field), free(Ud);
+    free_sphere(&s);
+}
+
 static void benchmark_a_90k_vertex_flow_when_asked(void) {
     if (!getenv("UF_BENCH")) {
         uf_test_skip("set UF_BENCH=1 to time a 90k-vertex flow and chamfer");
@@ -447,6 +535,7 @@ int main(void) {
     UF_RUN(conformalized_flow_keeps_a_sphere_a_sphere);
     UF_RUN(output_may_alias_input_and_runs_repeat_exactly);
     UF_RUN(bad_options_and_faces_are_refused);
+    UF_RUN(shifted_solve_agrees_with_direct_and_is_thread_invariant);
     UF_RUN(benchmark_a_90k_vertex_flow_when_asked);
     return uf_test_done();
 }
