@@ -2,12 +2,13 @@
  * parameters (spec step1b §3.1, 'seed' column), split into voxelisation, alpha search,
  * attraction field, active-contour solves, remeshing (+ subdivision) and chamfer.
  *
- *   shrinkwrap_bench MESH [--epochs N] [--min-size N]
+ *   shrinkwrap_bench MESH [--epochs N] [--min-size N] [--direct]
  * `run_shrinkwrap_bench` passes the bundled cell (data/bleb_cell.obj, genus 2); the seed runs it on the
  * cell's cMCF reference (Step 1), which the lead passes here.  --epochs N sets
  * total_shrinkwrap_iters = 10·N (seed: 10 epochs), --min-size the subdivision target (seed:
- * 40000).  Prints the alpha interval, the per-epoch chamfer / Euler / lr, the split and the
- * peak resident memory.  Figures, not pass/fail. */
+ * 40000), --direct the active contour's direct 2-ring solver (the default: the shifted 1-ring
+ * one, active_contour.h).  Prints the alpha interval, the per-epoch chamfer / Euler / lr, the split (wall and
+ * process CPU seconds) and the peak resident memory.  Figures, not pass/fail. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,14 +27,15 @@ static double now(void) {
 
 int main(int argc, char **argv) {
     const char *path = NULL;
-    int epochs = 10, min_size = 40000;
+    int epochs = 10, min_size = 40000, direct = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--epochs") && i + 1 < argc) epochs = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--min-size") && i + 1 < argc) min_size = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--direct")) direct = 1;
         else path = argv[i];
     }
     if (!path) {
-        fprintf(stderr, "usage: shrinkwrap_bench MESH [--epochs N] [--min-size N]\n");
+        fprintf(stderr, "usage: shrinkwrap_bench MESH [--epochs N] [--min-size N] [--direct]\n");
         return 2;
     }
     uf_error err = {0};
@@ -54,6 +56,7 @@ int main(int argc, char **argv) {
     o.total_shrinkwrap_iters = 10 * epochs, o.decay_rate = 0.75, o.remesh_iters = 10;
     o.min_size = min_size, o.min_lr = 0.24, o.alpha = 0.1, o.beta = 0.5;
     o.keep_all_meshes = 0;
+    o.direct_solve = direct;
 
     geo_shrinkwrap_result r;
     geo_shrinkwrap_result_init(&r);
@@ -79,6 +82,11 @@ int main(int argc, char **argv) {
     printf("seconds: voxelize %.2f  alpha search %.2f  field %.2f  active contour %.2f  remesh %.2f  chamfer %.2f  "
            "total %.2f  (peak RSS %.0f MB)\n",
            r.t_voxelize, r.t_alpha, r.t_field, r.t_solve, r.t_remesh, r.t_chamfer, total, ru.ru_maxrss / 1024.0);
+    printf("cpu seconds: voxelize %.2f  alpha search %.2f  field %.2f  active contour %.2f  remesh %.2f  chamfer %.2f  "
+           "process total %.2f\n",
+           r.c_voxelize, r.c_alpha, r.c_field, r.c_solve, r.c_remesh, r.c_chamfer,
+           (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+               1e-6 * (double)ru.ru_stime.tv_usec);
     printf("active-contour solves: %d epochs shifted 1-ring, %d direct 2-ring\n", r.n_shifted, r.n_direct);
     geo_shrinkwrap_result_free(&r);
     geo_mesh_free(&in);

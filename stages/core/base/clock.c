@@ -12,3 +12,5 @@ static double seconds(clockid_t id) {
 double geo_wall_seconds(void) { return seconds(CLOCK_MONOTONIC); }
 
 double geo_thread_cpu_seconds(void) { return seconds(CLOCK_THREAD_CPUTIME_ID); }
+
+double geo_process_cpu_seconds(void) { return seconds(CLOCK_PROCESS_CPUTIME_ID); }

@@ -158,7 +158,7 @@ static void report(const geo_shrinkwrap_opts *o, double f) {
  * *field (3·N doubles, malloc'ed). */
 static int make_field(const geo_mesh *src, const geo_shrinkwrap_opts *o, int renormalize, double **field,
                       geo_shrinkwrap_result *r, uf_error *err) {
-    double t0 = geo_wall_seconds();
+    double t0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
     geo_voxelize_opts vo = geo_voxelize_opts_default();
     vo.pad = o->voxelize_padsize, vo.dilate_ksize = o->voxelize_dilate_ksize, vo.erode_ksize = o->voxelize_erode_ksize;
     uint8_t *bin = NULL, *padded = NULL;
@@ -175,11 +175,11 @@ static int make_field(const geo_mesh *src, const geo_shrinkwrap_opts *o, int ren
         for (size_t j = 0; j < d[1]; j++)
             memcpy(padded + ((i + e) * D[1] + j + e) * D[2] + e, bin + (i * d[1] + j) * d[2], d[2]);
     free(bin);
-    r->t_voxelize += geo_wall_seconds() - t0;
+    r->t_voxelize += geo_wall_seconds() - t0, r->c_voxelize += geo_process_cpu_seconds() - c0;
     if (rc) return rc;
     report(o, 0.02);
 
-    t0 = geo_wall_seconds();
+    t0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
     geo_attract_field_opts fo = geo_attract_field_opts_default();
     fo.use_GVF = o->use_GVF, fo.GVF_mu = o->GVF_mu, fo.GVF_iterations = o->GVF_iterations;
     fo.renormalize = renormalize;
@@ -197,7 +197,7 @@ static int make_field(const geo_mesh *src, const geo_shrinkwrap_opts *o, int ren
     free(sdf);
     free(padded);
     if (rc) free(*field), *field = NULL;
-    r->t_field += geo_wall_seconds() - t0;
+    r->t_field += geo_wall_seconds() - t0, r->c_field += geo_process_cpu_seconds() - c0;
     return rc;
 }
 
@@ -236,16 +236,17 @@ static int has_nonfinite(const double *V, int nv) {
 static int epochs(geo_mesh *w, const double *R, int nR, const double *field, const geo_shrinkwrap_opts *o,
                   geo_shrinkwrap_result *r, uf_error *err) {
     int E = o->total_shrinkwrap_iters / o->remesh_iters, rc;
-    double e_p = o->extra_pad, lr = 1, t0 = geo_wall_seconds();
+    double e_p = o->extra_pad, lr = 1, t0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
     if ((rc = result_alloc(r, E + 1, err)) != 0) return rc;
     geo_kdtree *tR = geo_kdtree_new(R, (size_t)nR, err);
     if (!tR) return err->code ? (int)err->code : UF_ENOMEM;
     rc = geo_chamfer_distance(w->V, (size_t)w->nv, NULL, R, (size_t)nR, tR, &r->chamfer[0], err);
-    r->t_chamfer += geo_wall_seconds() - t0;
+    r->t_chamfer += geo_wall_seconds() - t0, r->c_chamfer += geo_process_cpu_seconds() - c0;
     if (!rc) rc = record(r, 0, w, e_p, o->keep_all_meshes, err);
     geo_active_contour_opts ao = geo_active_contour_opts_default();
     ao.niters = o->remesh_iters, ao.alpha = o->alpha, ao.beta = o->beta, ao.gamma = 1;
     ao.conformalize = o->conformalize, ao.deltaL = o->deltaL;
+    if (o->direct_solve) ao.solver = GEO_AC_DIRECT;
     geo_active_contour_stats st = {0};
     ao.stats = &st;
     for (int e = 0; !rc && e < E; e++) {
@@ -254,22 +255,22 @@ static int epochs(geo_mesh *w, const double *R, int nR, const double *field, con
             break;
         }
         if (e > 0) {
-            t0 = geo_wall_seconds();
+            t0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
             rc = geo_mesh_remesh_pyacvd(w, 0.5, 1, 100, err);
             if (!rc) rc = subdivide_to(w, o->min_size, err);
-            r->t_remesh += geo_wall_seconds() - t0;
+            r->t_remesh += geo_wall_seconds() - t0, r->c_remesh += geo_process_cpu_seconds() - c0;
             if (rc) break;
         }
-        t0 = geo_wall_seconds();
+        t0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
         ao.step_size = lr;
         rc = geo_active_contour(w->V, w->nv, w->F, w->nf, field, r->vol_dims, &ao, w->V, err);
         if (!rc && has_nonfinite(w->V, w->nv))
             rc = UF_ERR(err, UF_ENUMERIC, NULL, "the active contour gave non-finite vertex positions");
-        r->t_solve += geo_wall_seconds() - t0;
+        r->t_solve += geo_wall_seconds() - t0, r->c_solve += geo_process_cpu_seconds() - c0;
         if (rc) break;
-        t0 = geo_wall_seconds();
+        t0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
         rc = geo_chamfer_distance(w->V, (size_t)w->nv, NULL, R, (size_t)nR, tR, &r->chamfer[e + 1], err);
-        r->t_chamfer += geo_wall_seconds() - t0;
+        r->t_chamfer += geo_wall_seconds() - t0, r->c_chamfer += geo_process_cpu_seconds() - c0;
         if (rc) break;
         r->lr[e + 1] = lr;
         lr = geo_shrinkwrap_next_lr(lr, r->chamfer[e], r->chamfer[e + 1], o->decay_rate, o->min_lr);
@@ -307,7 +308,7 @@ static double mean_extent(const double *P, const int32_t *F, int nf) {
 
 static int genus0_start(const geo_mesh *in, const double *P, const geo_shrinkwrap_opts *o, geo_mesh *wrap,
                         geo_shrinkwrap_result *r, uf_error *err) {
-    double t0 = geo_wall_seconds();
+    double t0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
     geo_alphawrap_info info;
     r->mean_extent = mean_extent(P, in->F, in->nf);
     r->avg_edge = geo_avg_edge_length(P, in->F, in->nf);
@@ -322,7 +323,7 @@ static int genus0_start(const geo_mesh *in, const double *P, const geo_shrinkwra
         r->alpha_min = r->alpha_max = o->genus0_alpha_frac * r->mean_extent;
         rc = geo_alphawrap_once(P, in->nv, r->alpha_min, o->genus0_tol, wrap, &info, err);
     }
-    r->t_alpha += geo_wall_seconds() - t0;
+    r->t_alpha += geo_wall_seconds() - t0, r->c_alpha += geo_process_cpu_seconds() - c0;
     if (rc) return rc;
     r->alpha_lo = info.search.lo, r->alpha_hi = info.search.hi, r->alpha_used = info.search.alpha_used;
     r->n_wraps = info.search.n_wraps, r->n_tests = info.search.n_tests, r->n_failures = info.search.n_failures;
@@ -345,9 +346,9 @@ static int basic(const geo_mesh *in, const geo_mesh *bin_src, const geo_shrinkwr
     if (!rc) rc = genus0_start(in, P, o, &wrap, r, err);
     if (!rc) rc = shifted(&r->genus0, &wrap, -e_p, err);
     if (!rc) rc = geo_mesh_copy(&r->watertight, bin_src, err);
-    double t0 = geo_wall_seconds();
+    double t0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
     if (!rc) rc = subdivide_to(&wrap, o->min_size, err);
-    r->t_remesh += geo_wall_seconds() - t0;
+    r->t_remesh += geo_wall_seconds() - t0, r->c_remesh += geo_process_cpu_seconds() - c0;
     if (!rc) rc = epochs(&wrap, P, in->nv, field, o, r, err);
     geo_mesh_free(&wrap);
     free(field), free(P);
@@ -374,9 +375,9 @@ int geo_shrinkwrap_genus0_basic(const geo_mesh *in, const geo_shrinkwrap_opts *o
          * c_W − c_in for the wrap and the flow, every result moved back */
         geo_mesh W, moved;
         geo_mesh_init(&W), geo_mesh_init(&moved);
-        double t0 = geo_wall_seconds(), cw[3], ci[3], off[3], back[3];
+        double t0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds(), cw[3], ci[3], off[3], back[3];
         rc = geo_alphawrap_watertight(in, o->watertight_fraction, &W, &r->watertight_leaf, err);
-        r->t_alpha += geo_wall_seconds() - t0;
+        r->t_alpha += geo_wall_seconds() - t0, r->c_alpha += geo_process_cpu_seconds() - c0;
         if (!rc) rc = geo_mesh_copy(&moved, in, err);
         if (!rc) {
             geo_surface_centroid(W.V, W.F, W.nf, cw), geo_surface_centroid(in->V, in->F, in->nf, ci);
@@ -432,9 +433,9 @@ int geo_attract_surface_mesh(const geo_mesh *in, const geo_mesh *ref, const geo_
          * centroids, which an open surface and its closed version do not share) */
         geo_mesh W;
         geo_mesh_init(&W);
-        double t0 = geo_wall_seconds();
+        double t0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
         rc = geo_alphawrap_watertight(ref, o->watertight_fraction, &W, &r->watertight_leaf, err);
-        r->t_alpha += geo_wall_seconds() - t0;
+        r->t_alpha += geo_wall_seconds() - t0, r->c_alpha += geo_process_cpu_seconds() - c0;
         if (!rc) rc = attract(in, ref, &W, o, r, err);
         if (!rc) r->made_watertight = 1;
         geo_mesh_free(&W);

@@ -65,6 +65,8 @@ typedef struct geo_shrinkwrap_opts {
                                   centroids aligned */
     double watertight_fraction;/* 0.1: the resolution of that version (alphawrap_genus0.h) */
     double alpha, beta;        /* 0.2, 0.5 */
+    int direct_solve;          /* 0: the active contour's default solver (active_contour.h: the shifted
+                                  1-ring factor); 1: the direct 2-ring one (benchmarks, tests) */
     int curvature_weighting;   /* 0 */
     int keep_all_meshes;       /* 1: every iterate in iter[]; 0: only entries 0, best, last
                                   (the others are freed as the run goes: memory of 3 meshes) */
@@ -103,6 +105,7 @@ typedef struct geo_shrinkwrap_result {
     size_t vol_dims[3];   /* the padded binary / field grid */
     /* wall seconds: voxelize, alpha search, field, active-contour solves, remesh+subdivide, chamfer */
     double t_voxelize, t_alpha, t_field, t_solve, t_remesh, t_chamfer;
+    double c_voxelize, c_alpha, c_field, c_solve, c_remesh, c_chamfer; /* the same, process CPU seconds */
     /* epochs whose active contour took the shifted 1-ring / the direct 2-ring solve (active_contour.h) */
     int n_shifted, n_direct;
     /* make_manifold: 1 when the input was not watertight and was wrapped, at leaf size h */

@@ -418,6 +418,23 @@ static void shrinkwrap_should_return_genus0_iterates_for_a_ball_with_one_tunnel(
      * about the dilated binary's boundary */
     CHECK(r.chamfer[0] < 1.5);
     CHECK_INT(r.best, 0);
+    /* the active contour's shifted 1-ring solve ran every epoch; the direct 2-ring one gives
+     * the same pick, Euler numbers and (two epochs: little room for round-off to grow)
+     * chamfers to 1e-9 */
+    CHECK_INT(r.n_shifted, 2);
+    CHECK_INT(r.n_direct, 0);
+    geo_shrinkwrap_result d;
+    geo_shrinkwrap_result_init(&d);
+    o.direct_solve = 1;
+    CHECK_OK(geo_shrinkwrap_genus0_basic(&in, &o, &d, &err), &err);
+    CHECK_INT(d.n_direct, 2);
+    CHECK_INT(d.n, r.n);
+    CHECK_INT(d.best, r.best);
+    for (int k = 0; k < r.n && k < d.n; k++) {
+        CHECK_INT(d.euler[k], r.euler[k]);
+        CHECK_NEAR(d.chamfer[k], r.chamfer[k], 1e-9 * r.chamfer[k]);
+    }
+    geo_shrinkwrap_result_free(&d);
     geo_shrinkwrap_result_free(&r);
     geo_mesh_free(&in);
 }
