@@ -93,7 +93,8 @@ int main(int argc, char **argv) {
     double *X0 = malloc(sizeof *X0 * 3 * (size_t)n), *zero = calloc((size_t)n, sizeof *zero);
     for (int i = 0; i < n; i++)
         for (int c = 0; c < 3; c++) B[(size_t)c * n + i] = w.V[3 * (size_t)i + c] + 0.5;
-    const variant vs[] = {{"metis supernodal", GEO_ORDER_METIS, 1}, {"metis simplicial", GEO_ORDER_METIS, 0},
+    const variant vs[] = {{"metis supernodal", GEO_ORDER_METIS, 1},
+                          {"metis simplicial", GEO_ORDER_METIS, 0},
                           {"amd supernodal", GEO_ORDER_AMD, 1}};
     int nvar = getenv("AC_BENCH_ALL") ? 3 : 2; /* AMD loses on fill: only on request */
     for (int v = 0; v < nvar; v++) {

@@ -21,9 +21,9 @@
 struct geo_shifted_ldl {
     int n;
     int *perm, *pinv;
-    int *Lp, *Li;     /* strict lower factor, by columns */
-    double *Lr, *Lm;  /* its real and imaginary parts */
-    double *Dr, *Dm;  /* the diagonal */
+    int *Lp, *Li;    /* strict lower factor, by columns */
+    double *Lr, *Lm; /* its real and imaginary parts */
+    double *Dr, *Dm; /* the diagonal */
 };
 
 void geo_shifted_ldl_free(geo_shifted_ldl *f) {
