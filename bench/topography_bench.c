@@ -5,7 +5,9 @@
  * (an analytic sphere of radius 150 in 412³, pad 50, a 256 × 512 uv grid); and the topographic
  * cMCF of Step 7 (the tutorial's 10 iterations, delta 1e4, robust_L) on a topographic mesh.
  *
- *   topography_bench SHARED_DIR [--results DIR [--topo-mesh MESH]] [--big] [--repeat K]
+ *   topography_bench SHARED_DIR [--results DIR [--topo-mesh MESH]] [--big] [--repeat K] [--direct]
+ * --direct: the inward flow's direct 2-ring solve instead of the shifted 1-ring one;
+ * --compare: after the runs, one with each and the largest difference of their spaces.
  * DIR is a results folder of workflows/bleb_cell.yaml (uv/uv_map.tif, sref_binary/binary.tif,
  * surface/mesh.ply); MESH its Step6_topography_mesh/curvature_topographic_mesh_<name>.obj.  Wall and CPU seconds per phase, the peak resident
  * memory of the process so far.  Figures, not pass/fail. */
@@ -25,6 +27,7 @@
 #undef to_path
 
 static const char *g_shared = "../shared"; /* bench-only: set once from argv */
+static int g_direct, g_compare;             /* bench-only: --direct, --compare */
 
 static double now(void) {
     struct timespec t;
@@ -53,6 +56,7 @@ static void seed_options(geo_topo_space_opts *o) {
 static void build(const char *what, const geo_topo_space_inputs *in, int repeat) {
     geo_topo_space_opts o;
     seed_options(&o);
+    o.inner_direct_solve = g_direct;
     for (int k = 0; k < repeat; k++) {
         geo_topo_space_result r = {0};
         uf_error err = {0};
@@ -62,13 +66,34 @@ static void build(const char *what, const geo_topo_space_inputs *in, int repeat)
             return;
         }
         printf("%s: %d x %d x %d, N_in %d, N_out %d, alpha %.6f: %.2f s wall, %.2f s CPU; outer field %.2f, outer %.2f, "
-               "Poisson %.3f (%ld unknowns), inner field %.2f, inner L %.2f + factor %.2f (beside), inner steps %.2f; "
-               "peak %.0f MiB\n",
+               "Poisson %.3f (%ld unknowns), inner field %.2f, inner L %.2f + factor %.2f (beside, %s, %.2fM entries), "
+               "inner steps %.2f; peak %.0f MiB\n",
                what, r.D, r.M, r.N, r.N_in, r.N_out, r.alpha_step, now() - w0, cpu() - c0, r.t_outer_field, r.t_outer,
-               r.t_poisson, r.poisson.unknowns, r.t_inner_field, r.t_inner_laplacian, r.t_inner_factor, r.t_inner_steps,
+               r.t_poisson, r.poisson.unknowns, r.t_inner_field, r.t_inner_laplacian, r.t_inner_factor, r.inner_shifted ? "shifted" : "direct",
+               r.inner_nnz_factor / 1e6, r.t_inner_steps,
                peak_mib());
         geo_topo_space_result_free(&r);
     }
+    if (!g_compare) return;
+    geo_topo_space_result r[2] = {{0}, {0}};
+    uf_error err = {0};
+    int rc = 0;
+    for (int d = 0; d < 2 && !rc; d++) o.inner_direct_solve = d, rc = geo_topo_build_space(in, &o, &r[d], &err);
+    if (!rc && r[0].D == r[1].D && r[0].M == r[1].M && r[0].N == r[1].N) {
+        const size_t m = 3 * (size_t)r[0].D * r[0].M * r[0].N;
+        double dmax = 0, vmax = 0;
+        size_t ndiff = 0, nfloat = 0; /* the published map is single precision */
+        for (size_t e = 0; e < m; e++) {
+            const double d = fabs(r[0].T[e] - r[1].T[e]);
+            dmax = fmax(dmax, d), vmax = fmax(vmax, fabs(r[1].T[e])), ndiff += d > 0;
+            nfloat += (float)r[0].T[e] != (float)r[1].T[e];
+        }
+        printf("%s: shifted vs direct space: max |dT| %.3e (%.2e of max |T| %.1f), %zu of %zu entries differ, "
+               "%zu as floats\n",
+               what, dmax, dmax / vmax, vmax, ndiff, m, nfloat);
+    } else
+        printf("%s: compare: %s\n", what, rc ? err.msg : "the two spaces differ in shape");
+    geo_topo_space_result_free(&r[0]), geo_topo_space_result_free(&r[1]);
 }
 
 static void blobby(int repeat) {
@@ -162,6 +187,8 @@ int main(int argc, char **argv) {
     for (int i = 2; i < argc; i++) {
         if (!strcmp(argv[i], "--results") && i + 1 < argc) results = argv[++i];
         else if (!strcmp(argv[i], "--big")) do_big = 1;
+        else if (!strcmp(argv[i], "--direct")) g_direct = 1;
+        else if (!strcmp(argv[i], "--compare")) g_compare = 1;
         else if (!strcmp(argv[i], "--topo-mesh") && i + 1 < argc) topo_mesh = argv[++i];
         else if (!strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = atoi(argv[++i]);
     }

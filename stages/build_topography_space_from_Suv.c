@@ -9,7 +9,8 @@
  *
  * Output `space`: the seed's topographic_volume_space.mat record (stages/glue/topography_space_io.h).
  * Metrics: N_in, N_out, alpha_step, D, M, N, hausdorff (when computed), harmonic (whether the
- * inward field was the Poisson one), poisson_unknowns, poisson_u_max, inner_flips and the
+ * inward field was the Poisson one), poisson_unknowns, poisson_u_max, inner_flips,
+ * inner_shifted (whether the inward flow solved by the shifted 1-ring factor), inner_nnz_factor and the
  * phases' wall seconds (t_outer_field, t_outer, t_poisson, t_inner_field, t_inner_laplacian,
  * t_inner_factor, t_inner_steps; the Laplacian and factor run beside the fields).
  */
@@ -100,6 +101,8 @@ static void metrics(uf_stage_ctx *sc, const geo_topo_space_result *r) {
         uf_metric_number(sc, "poisson_u_max", r->poisson.u_max);
     }
     uf_metric_number(sc, "inner_flips", (double)r->inner_flips);
+    uf_metric_bool(sc, "inner_shifted", r->inner_shifted);
+    uf_metric_number(sc, "inner_nnz_factor", r->inner_nnz_factor);
     uf_metric_number(sc, "t_outer_field", r->t_outer_field);
     uf_metric_number(sc, "t_outer", r->t_outer);
     uf_metric_number(sc, "t_poisson", r->t_poisson);

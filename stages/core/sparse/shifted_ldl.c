@@ -10,7 +10,10 @@
  * all in complex arithmetic (no conjugation: A is complex symmetric, not Hermitian).
  * Complex numbers are kept as separate real and imaginary arrays and multiplied out by hand
  * (no C99 complex: its multiplication calls a NaN-aware helper that is several times slower).
- * Solve: z = P·b, L·w = z, D·v = w, Lᵀ·u = v, x = Pᵀ·u.
+ * Solve: z = P·b, L·w = z, D·v = w, Lᵀ·u = v, x = Pᵀ·u.  The fused solve does the same per
+ * column, the block's columns interleaved (entry k of column c at k·nb + c), each factor
+ * entry applied to all of them in turn: every column sees the same operations in the same
+ * order as alone.
  */
 #include "stages/core/sparse/shifted_ldl.h"
 
@@ -175,6 +178,73 @@ int geo_shifted_ldl_solve_im(const geo_shifted_ldl *f, const double *B, int nrhs
 #endif
     for (int c = 0; c < nrhs; c++)
         solve_column(f, B + (size_t)c * n, scale, X + (size_t)c * n, w + 2 * n * (size_t)c, w + 2 * n * (size_t)c + n);
+    free(w);
+    return 0;
+}
+
+/* Columns c0 .. c0+nb−1 (nb ≤ 4) as solve_column, interleaved in xr, xm (nb·n each).  Inlined
+ * once per block size (below), so that the loops over the columns are unrolled. */
+static inline void solve_block(const geo_shifted_ldl *f, const double *B, int nb, double scale, double *X, double *xr,
+                               double *xm) {
+    const int n = f->n;
+    const size_t ns = (size_t)n;
+    const int *Lp = f->Lp, *Li = f->Li;
+    const double *Lr = f->Lr, *Lm = f->Lm;
+    for (int k = 0; k < n; k++)
+        for (int c = 0; c < nb; c++)
+            xr[(size_t)k * nb + c] = B[c * ns + (size_t)f->perm[k]], xm[(size_t)k * nb + c] = 0;
+    for (int j = 0; j < n; j++) { /* L w = z */
+        double ar[4], am[4];
+        for (int c = 0; c < nb; c++) ar[c] = xr[(size_t)j * nb + c], am[c] = xm[(size_t)j * nb + c];
+        for (int p = Lp[j]; p < Lp[j + 1]; p++) {
+            const double lr = Lr[p], lm = Lm[p];
+            double *yr = xr + (size_t)Li[p] * nb, *ym = xm + (size_t)Li[p] * nb;
+            for (int c = 0; c < nb; c++) {
+                yr[c] -= lr * ar[c] - lm * am[c];
+                ym[c] -= lr * am[c] + lm * ar[c];
+            }
+        }
+    }
+    for (int j = 0; j < n; j++) { /* D v = w */
+        const double er = f->Dr[j], em = f->Dm[j], den = er * er + em * em;
+        for (int c = 0; c < nb; c++) {
+            const double ar = xr[(size_t)j * nb + c], am = xm[(size_t)j * nb + c];
+            xr[(size_t)j * nb + c] = (ar * er + am * em) / den, xm[(size_t)j * nb + c] = (am * er - ar * em) / den;
+        }
+    }
+    for (int j = n - 1; j >= 0; j--) { /* Lᵀ u = v */
+        double sr[4], sm[4];
+        for (int c = 0; c < nb; c++) sr[c] = xr[(size_t)j * nb + c], sm[c] = xm[(size_t)j * nb + c];
+        for (int p = Lp[j]; p < Lp[j + 1]; p++) {
+            const double lr = Lr[p], lm = Lm[p], *yr = xr + (size_t)Li[p] * nb, *ym = xm + (size_t)Li[p] * nb;
+            for (int c = 0; c < nb; c++) {
+                sr[c] -= lr * yr[c] - lm * ym[c];
+                sm[c] -= lr * ym[c] + lm * yr[c];
+            }
+        }
+        for (int c = 0; c < nb; c++) xr[(size_t)j * nb + c] = sr[c], xm[(size_t)j * nb + c] = sm[c];
+    }
+    for (int k = 0; k < n; k++)
+        for (int c = 0; c < nb; c++) X[c * ns + (size_t)f->perm[k]] = scale * xm[(size_t)k * nb + c];
+}
+
+int geo_shifted_ldl_solve_im_fused(const geo_shifted_ldl *f, const double *B, int nrhs, double scale, double *X,
+                                   uf_error *err) {
+    const size_t n = (size_t)f->n;
+    const int nb = nrhs < 4 ? (nrhs > 0 ? nrhs : 1) : 4;
+    double *w = malloc(sizeof *w * (2 * n * (size_t)nb + 1));
+    if (!w) return UF_ERR(err, UF_ENOMEM, NULL, "out of memory for a solve of %d unknowns", f->n);
+    for (int c = 0; c < nrhs; c += nb) {
+        const int m = nrhs - c < nb ? nrhs - c : nb;
+        const double *b = B + (size_t)c * n;
+        double *x = X + (size_t)c * n, *wr = w, *wm = w + n * (size_t)m;
+        switch (m) { /* constant block sizes */
+            case 1: solve_block(f, b, 1, scale, x, wr, wm); break;
+            case 2: solve_block(f, b, 2, scale, x, wr, wm); break;
+            case 3: solve_block(f, b, 3, scale, x, wr, wm); break;
+            default: solve_block(f, b, 4, scale, x, wr, wm); break;
+        }
+    }
     free(w);
     return 0;
 }

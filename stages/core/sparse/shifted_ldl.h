@@ -34,6 +34,12 @@ void geo_shifted_ldl_free(geo_shifted_ldl *f);
 /* X(:,c) = scale·Im((L − σI)⁻¹ B(:,c)) for real B (n×nrhs column-major); X may alias B. */
 int geo_shifted_ldl_solve_im(const geo_shifted_ldl *f, const double *B, int nrhs, double scale, double *X,
                              uf_error *err);
+/* The same X as geo_shifted_ldl_solve_im, bytes and all, on the calling thread only, the
+ * columns in blocks of up to four solved in one pass over the factor (the solves read the
+ * factor once per block instead of once per column: for a few right-hand sides, faster
+ * than one thread per column, and no idle threads).  X may alias B. */
+int geo_shifted_ldl_solve_im_fused(const geo_shifted_ldl *f, const double *B, int nrhs, double scale, double *X,
+                                   uf_error *err);
 /* Entries of the strict lower factor (for benchmarks). */
 double geo_shifted_ldl_nnz(const geo_shifted_ldl *f);
 

@@ -1,6 +1,9 @@
 /* stages/core/topography/mesh_flow.c: the active-contour flow with one factorisation (see
  * mesh_flow.h).
  *
+ * Shifted: S⁻¹b = Im((L − σI)⁻¹b)/(β·Im σ), σ = (α + i√(4βγ − α²))/(2β); the factor of L − σI
+ * is shifted_ldl's in the METIS order CHOLMOD's analysis of L gives (as the shrinkwrap's
+ * active contour).  Direct:
  * S = γI − αL + βL² is assembled column by column: column j of L² = Σ_k L_kj · column k of L
  * over the rows k of column j in ascending order, so entries (i,j) and (j,i) add the same
  * products in the same order and S is exactly symmetric.  Positions are kept column-major
@@ -16,9 +19,13 @@
 
 #include "stages/core/sparse/laplacian.h"
 #include "stages/core/sparse/robust_laplacian.h"
+#include "stages/core/sparse/shifted_ldl.h"
+#include "stages/core/sparse/sparse.h"
 
 geo_topo_flow_opts geo_topo_flow_opts_default(void) {
-    return (geo_topo_flow_opts){10, 1.0, 1.0, 0.1, 0.5, 1e-20, 1, 1e-5, NULL, NULL, NULL};
+    return (geo_topo_flow_opts){.niters = 10, .step_size = 1.0, .gamma = 1.0, .alpha = 0.1, .beta = 0.5,
+                                .eps = 1e-20, .robust_L = 1, .mollify_factor = 1e-5, .direct = 0,
+                                .progress = NULL, .cancelled = NULL, .user = NULL};
 }
 
 /* S = γI − αL + βL² (full symmetric CSC, rows ascending) into *S. */
@@ -89,15 +96,19 @@ static int check(const double *V0, int nv, const int32_t *F, int nf, const geo_t
     return 0;
 }
 
-/* The prepared system: CHOLMOD's lower triangle of S and its factor. */
+/* The prepared system: the shifted factor of L − σI and its scale 1/(β·Im σ), or CHOLMOD's
+ * factor of S. */
 struct geo_topo_flow {
     cholmod_common c;
     cholmod_factor *L;
+    geo_shifted_ldl *shifted;
+    double scale;
     int n;
 };
 
 void geo_topo_flow_free(geo_topo_flow *fl) {
     if (!fl) return;
+    geo_shifted_ldl_free(fl->shifted);
     cholmod_free_factor(&fl->L, &fl->c);
     cholmod_finish(&fl->c);
     free(fl);
@@ -133,6 +144,27 @@ static int factorise(geo_topo_flow *fl, const geo_csc *S, uf_error *err) {
     return rc;
 }
 
+/* The shifted factor of L − σI when the roots of βx² − αx + γ are complex.  0 with
+ * fl->shifted unset (not an error) when they are real or the factor met a zero pivot: the
+ * direct solve then takes over. */
+static int factorise_shifted(geo_topo_flow *fl, const geo_csc *L, const geo_topo_flow_opts *o, uf_error *err) {
+    if (!(o->beta > 0) || !(o->alpha * o->alpha < 4 * o->beta * o->gamma)) return 0;
+    const double sr = o->alpha / (2 * o->beta), si = sqrt(4 * o->beta * o->gamma - o->alpha * o->alpha) / (2 * o->beta);
+    const geo_spd_opts so = {GEO_ORDER_METIS, 0};
+    geo_spd *order = geo_spd_new(L, &so, err); /* analysis only: the fill-reducing order of L */
+    if (!order) return err && err->code ? err->code : UF_ENOMEM;
+    uf_error ferr;
+    uf_error_clear(&ferr);
+    fl->shifted = geo_shifted_ldl_new(L, geo_spd_perm(order), sr, si, &ferr);
+    geo_spd_free(order);
+    if (!fl->shifted && ferr.code != UF_ENUMERIC) {
+        if (err) *err = ferr;
+        return ferr.code;
+    }
+    fl->scale = 1.0 / (o->beta * si);
+    return 0;
+}
+
 geo_topo_flow *geo_topo_flow_new(const double *V0, int nv, const int32_t *F, int nf, const geo_topo_flow_opts *o,
                                  geo_topo_flow_stats *st, uf_error *err) {
     geo_topo_flow_stats local;
@@ -159,10 +191,15 @@ geo_topo_flow *geo_topo_flow_new(const double *V0, int nv, const int32_t *F, int
         rc = geo_cotmatrix(V0, nv, F, nf, &L, err);
     if (!rc && !geo_csc_finite(&L))
         rc = UF_ERR(err, UF_ENUMERIC, NULL, "the Laplacian has non-finite entries (degenerate triangles); use robust_L");
-    if (!rc) rc = assemble(&L, o->gamma, o->alpha, o->beta, &S, err);
     st->t_laplacian = geo_wall_seconds() - t0, t0 = geo_wall_seconds();
-    if (!rc) rc = factorise(fl, &S, err);
-    if (!rc) st->nnz_factor = fl->c.lnz;
+    if (!rc && !o->direct) rc = factorise_shifted(fl, &L, o, err);
+    if (!rc && fl->shifted)
+        st->shifted = 1, st->nnz_factor = geo_shifted_ldl_nnz(fl->shifted) + nv;
+    else if (!rc) {
+        rc = assemble(&L, o->gamma, o->alpha, o->beta, &S, err);
+        if (!rc) rc = factorise(fl, &S, err);
+        if (!rc) st->nnz_factor = fl->c.lnz;
+    }
     st->t_factor = geo_wall_seconds() - t0;
     geo_csc_free(&L), geo_csc_free(&S);
     free(M);
@@ -201,12 +238,14 @@ int geo_topo_flow_run(geo_topo_flow *fl, const double *V0, const geo_topo_field 
             const double *gi = g + 3 * (size_t)i, s = sqrt((gi[0] * gi[0] + gi[1] * gi[1]) + gi[2] * gi[2]) + o->eps;
             for (int d = 0; d < 3; d++) b[(size_t)d * nv + i] = U[3 * (size_t)i + d] + (gi[d] / s) * o->step_size;
         }
-        X = cholmod_solve(CHOLMOD_A, fl->L, B, c);
-        if (!X) {
+        const double *x = b; /* shifted: solved in place */
+        if (fl->shifted)
+            rc = geo_shifted_ldl_solve_im_fused(fl->shifted, b, 3, fl->scale, b, err);
+        else if (!(X = cholmod_solve(CHOLMOD_A, fl->L, B, c)))
             rc = UF_ERR(err, UF_ENOMEM, NULL, "the active-contour solve failed (CHOLMOD status %d)", c->status);
-            break;
-        }
-        const double *x = X->x;
+        else
+            x = X->x;
+        if (rc) break;
         double *next = Usteps + (size_t)(k + 1) * n3;
         for (int i = 0; i < nv; i++)
             for (int d = 0; d < 3; d++) next[3 * (size_t)i + d] = x[(size_t)d * nv + i];

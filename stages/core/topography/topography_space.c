@@ -244,7 +244,7 @@ static int inner_field(build *b, double margin, int whole, uf_error *err) {
 
 static void flow_options(const build *b, geo_topo_flow_opts *fo) {
     *fo = geo_topo_flow_opts_default();
-    (void)b;
+    fo->direct = b->o->inner_direct_solve;
 }
 
 static void *system_thread(void *p) {
@@ -286,6 +286,7 @@ static int join_system(build *b, uf_error *err) {
     }
     if (b->flow_rc && err && !err->code) *err = b->flow_err;
     b->r->inner_flips = b->flow_st.flips;
+    b->r->inner_shifted = b->flow_st.shifted, b->r->inner_nnz_factor = b->flow_st.nnz_factor;
     b->r->t_inner_laplacian = b->flow_st.t_laplacian, b->r->t_inner_factor = b->flow_st.t_factor;
     return b->flow_rc;
 }

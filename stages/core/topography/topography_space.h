@@ -78,6 +78,8 @@ typedef struct geo_topo_space_opts {
     int fix_inner_forward_euler_sign;
     int fix_source_offset;
     geo_topo_poisson_solver poisson_solver;
+    int inner_direct_solve;          /* 0: the inward flow's shifted 1-ring solve; 1: its direct
+                                      * 2-ring one (mesh_flow.h; tests, benchmarks) */
     /* optional hooks: progress in [0,1] over the whole call; cancelled → UF_ECANCEL */
     void (*progress)(void *user, double fraction);
     int (*cancelled)(void *user);
@@ -113,6 +115,8 @@ typedef struct geo_topo_space_result {
     size_t poisson_dims[3];
     double *poisson_u;    /* the Poisson distance on the down-sampled grid (owned), or NULL */
     long inner_flips;     /* intrinsic Delaunay flips of the inward Laplacian */
+    int inner_shifted;    /* 1 when the inward flow used the shifted 1-ring factor */
+    double inner_nnz_factor; /* entries of the inward flow's factor */
     /* wall seconds per phase */
     double t_outer_field, t_outer, t_poisson, t_inner_field, t_inner_laplacian, t_inner_factor, t_inner_steps, t_total;
 } geo_topo_space_result;

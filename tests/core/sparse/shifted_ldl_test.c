@@ -1,7 +1,8 @@
 /* tests/core/sparse/shifted_ldl_test.c: the complex symmetric LDLᵀ of L − σI — on a cotangent
  * Laplacian, scale·Im((L − σI)⁻¹b) solves the real S = β(L − σI)(L − σ̄I) = γI − αL + βL² to
  * rounding, whatever the permutation (natural, METIS, reversed); X may alias B; a repeated
- * permutation entry and a zero pivot are refused. */
+ * permutation entry and a zero pivot are refused; the fused solve gives the per-column solve's
+ * bytes for 1 to 9 right-hand sides (blocks of 4, 4 and 1), in place too. */
 #include "stages/core/sparse/shifted_ldl.h"
 
 #include <math.h>
@@ -96,8 +97,41 @@ static void bad_permutations_and_zero_pivots_are_refused(void) {
     geo_shifted_ldl_free(f);
 }
 
+static void the_fused_solve_gives_the_same_bytes_as_the_per_column_one(void) {
+    const double c[3] = {0, 0, 0};
+    fx_mesh m = fx_icosphere(3, 2, c);
+    uf_error err;
+    uf_error_clear(&err);
+    geo_csc L = {0};
+    CHECK_OK(geo_cotmatrix(m.V, m.nv, m.F, m.nf, &L, &err), &err);
+    const int n = L.n, R = 9;
+    const double si = sqrt(1.99);
+    geo_spd_opts so = {GEO_ORDER_METIS, 0};
+    geo_spd *ord = geo_spd_new(&L, &so, &err);
+    geo_shifted_ldl *f = ord ? geo_shifted_ldl_new(&L, geo_spd_perm(ord), 0.1, si, &err) : NULL;
+    CHECK(f != NULL);
+    double *B = malloc(sizeof *B * (size_t)n * R), *X = malloc(sizeof *X * (size_t)n * R),
+           *Y = malloc(sizeof *Y * (size_t)n * R);
+    for (int i = 0; i < n * R; i++) B[i] = cos(0.37 * i) - 0.002 * i;
+    for (int r = 1; f && r <= R; r++) {
+        CHECK_OK(geo_shifted_ldl_solve_im(f, B, r, 2.0 / si, X, &err), &err);
+        CHECK_OK(geo_shifted_ldl_solve_im_fused(f, B, r, 2.0 / si, Y, &err), &err);
+        CHECK(memcmp(X, Y, sizeof *X * (size_t)n * r) == 0);
+        memcpy(Y, B, sizeof *Y * (size_t)n * r);
+        CHECK_OK(geo_shifted_ldl_solve_im_fused(f, Y, r, 2.0 / si, Y, &err), &err);
+        CHECK(memcmp(X, Y, sizeof *X * (size_t)n * r) == 0);
+    }
+    CHECK(rel_residual(&L, 1.0, 0.1, 0.5, Y + (size_t)n * (R - 1), B + (size_t)n * (R - 1)) < 1e-13);
+    free(B), free(X), free(Y);
+    geo_shifted_ldl_free(f);
+    geo_spd_free(ord);
+    geo_csc_free(&L);
+    fx_free(&m);
+}
+
 int main(void) {
     UF_RUN(solves_the_real_product_system_under_any_permutation);
     UF_RUN(bad_permutations_and_zero_pivots_are_refused);
+    UF_RUN(the_fused_solve_gives_the_same_bytes_as_the_per_column_one);
     return uf_test_done();
 }

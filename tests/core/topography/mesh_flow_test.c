@@ -1,8 +1,13 @@
 /* tests/core/topography/mesh_flow_test.c: the inward active-contour flow — the operator
  * S = I + 0.1·L_p + 0.5·L_p² (symmetric, S·1 = 1, ≥ I), a uniform field translating the mesh
- * exactly, the solve, the robust Laplacian's non-negative weights on a perturbed uv mesh. */
+ * exactly, the solve, the robust Laplacian's non-negative weights on a perturbed uv mesh, the
+ * shifted 1-ring solve against the direct 2-ring one and its thread invariance. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "stages/core/sparse/laplacian.h"
 #include "stages/core/sparse/robust_laplacian.h"
@@ -130,9 +135,98 @@ static void the_flow_should_stop_when_cancelled(void) {
     free(X), free(V), free(U), free(F);
 }
 
+/* The unit field −(x − c)/|x − c| on the n³ grid (planar storage, C order), 0 at c. */
+static double *radial_field(int n, const double c[3]) {
+    const size_t m = (size_t)n * n * n;
+    double *g = malloc(sizeof *g * 3 * m);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            for (int k = 0; k < n; k++) {
+                const size_t e = ((size_t)i * n + j) * n + k;
+                const double d[3] = {i - c[0], j - c[1], k - c[2]}, r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                for (int a = 0; a < 3; a++) g[a * m + e] = r > 0 ? -d[a] / r : 0;
+            }
+    return g;
+}
+
+static double max_rel_diff(const double *a, const double *b, size_t n) {
+    double d = 0, m = 0;
+    for (size_t i = 0; i < n; i++) d = fmax(d, fabs(a[i] - b[i])), m = fmax(m, fabs(b[i]));
+    return d / m;
+}
+
+/* Step 5's parameters (γ, α, β = 1, 0.1, 0.5, robust L) on a jittered uv sphere of 22 082
+ * vertices shrinking 10 steps along a radial field: every iterate of the shifted complex
+ * 1-ring solve (the default) within 1e-10 of max |U| of the direct 2-ring one (the same
+ * SPD system solved to rounding twice; S's condition ≲ 1 + 0.1·ρ + 0.5·ρ² with ρ the spectral
+ * radius of L), and not identical to it (two computations); the same bytes with 1 and 2
+ * threads (above 20 000 vertices the three axes are solved on threads); real roots
+ * (α² ≥ 4βγ) and β = 0 take the direct solve, bytes and all. */
+static void the_shifted_solve_should_agree_with_the_direct_one_whatever_the_threads(void) {
+    const int M = 140, N = 161, K = 10, G = 41;
+    const double c[3] = {20, 20, 20};
+    pyc_rng rng = {17};
+    double *X = uv_sphere(M, N, 12, c, 0.02, &rng);
+    int32_t *F;
+    int nf, nv;
+    uf_error err = {0};
+    CHECK_OK(geo_topo_uv_mesh_faces(M, N, &F, &nf, &nv, &err), &err);
+    CHECK(nv > 20000);
+    const size_t n3 = 3 * (size_t)nv * (K + 1), m = (size_t)G * G * G;
+    double *V = malloc(sizeof *V * 3 * nv), *Ud = malloc(sizeof *Ud * 4 * n3), *Us = Ud + n3, *U1 = Us + n3,
+           *Ur = U1 + n3;
+    geo_topo_uv_mesh_vertices(X, M, N, V);
+    double *g = radial_field(G, c);
+    const geo_topo_field f = geo_topo_field_of((const size_t[3]){G, G, G}, g, g + m, g + 2 * m, 1);
+    geo_topo_flow_opts o = geo_topo_flow_opts_default();
+    CHECK_INT(o.direct, 0);
+    geo_topo_flow_stats st;
+    o.direct = 1;
+    CHECK_OK(geo_topo_mesh_flow(V, nv, F, nf, &f, &o, Ud, &st, &err), &err);
+    CHECK_INT(st.shifted, 0);
+    const double nnz_direct = st.nnz_factor;
+    o.direct = 0;
+    CHECK_OK(geo_topo_mesh_flow(V, nv, F, nf, &f, &o, Us, &st, &err), &err);
+    CHECK_INT(st.shifted, 1);
+    printf("  factor entries: direct 2-ring %.0f, shifted 1-ring %.0f (complex)\n", nnz_direct, st.nnz_factor);
+    CHECK(st.nnz_factor < nnz_direct);
+    double worst = 0, shrink = 0;
+    for (int k = 1; k <= K; k++) {
+        const size_t off = 3 * (size_t)nv * k;
+        worst = fmax(worst, max_rel_diff(Us + off, Ud + off, 3 * (size_t)nv));
+    }
+    for (int i = 0; i < nv; i++) { /* the flow did move: the mean radius drops by several voxels */
+        const double *p = Us + 3 * ((size_t)nv * K + i);
+        shrink += (12 - sqrt((p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]) + (p[2] - c[2]) * (p[2] - c[2]))) / nv;
+    }
+    printf("  shifted vs direct, %d steps: %.2e of max |U| (worst iterate); mean radius down %.2f\n", K, worst, shrink);
+    CHECK(worst < 1e-10);
+    CHECK(worst > 0);
+    CHECK(shrink > 3);
+#ifdef _OPENMP
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(saved == 1 ? 2 : 1);
+    CHECK_OK(geo_topo_mesh_flow(V, nv, F, nf, &f, &o, U1, &st, &err), &err);
+    omp_set_num_threads(saved);
+    CHECK(memcmp(U1, Us, sizeof *U1 * n3) == 0);
+#endif
+    /* real roots: α² = 1 ≥ 4βγ = 0.8, and β = 0: the direct solve */
+    geo_topo_flow_opts q[2] = {o, o};
+    q[0].alpha = 1.0, q[0].beta = 0.2, q[1].beta = 0;
+    for (int k = 0; k < 2; k++) {
+        CHECK_OK(geo_topo_mesh_flow(V, nv, F, nf, &f, &q[k], Ur, &st, &err), &err);
+        CHECK_INT(st.shifted, 0);
+        q[k].direct = 1;
+        CHECK_OK(geo_topo_mesh_flow(V, nv, F, nf, &f, &q[k], U1, &st, &err), &err);
+        CHECK(memcmp(U1, Ur, sizeof *U1 * n3) == 0);
+    }
+    free(X), free(F), free(V), free(Ud), free(g);
+}
+
 int main(void) {
     UF_RUN(the_robust_laplacian_should_have_non_negative_weights_where_cotan_has_not);
     UF_RUN(a_uniform_field_should_translate_the_mesh_and_the_solve_should_hold);
     UF_RUN(the_flow_should_stop_when_cancelled);
+    UF_RUN(the_shifted_solve_should_agree_with_the_direct_one_whatever_the_threads);
     return uf_test_done();
 }
