@@ -155,15 +155,14 @@ static double max_rel_diff(const double *a, const double *b, size_t n) {
     return d / m;
 }
 
-/* Step 5's parameters (γ, α, β = 1, 0.1, 0.5, robust L) on a jittered uv sphere of 22 082
+/* Step 5's parameters (γ, α, β = 1, 0.1, 0.5, robust L) on a jittered uv sphere of 7 802
  * vertices shrinking 10 steps along a radial field: every iterate of the shifted complex
  * 1-ring solve (the default) within 1e-10 of max |U| of the direct 2-ring one (the same
  * SPD system solved to rounding twice; S's condition ≲ 1 + 0.1·ρ + 0.5·ρ² with ρ the spectral
  * radius of L), and not identical to it (two computations); the same bytes with 1 and 2
- * threads (above 20 000 vertices the three axes are solved on threads); real roots
- * (α² ≥ 4βγ) and β = 0 take the direct solve, bytes and all. */
+ * threads (the field look-ups run on threads; the solve is serial). */
 static void the_shifted_solve_should_agree_with_the_direct_one_whatever_the_threads(void) {
-    const int M = 140, N = 161, K = 10, G = 41;
+    const int M = 80, N = 101, K = 10, G = 41;
     const double c[3] = {20, 20, 20};
     pyc_rng rng = {17};
     double *X = uv_sphere(M, N, 12, c, 0.02, &rng);
@@ -171,10 +170,9 @@ static void the_shifted_solve_should_agree_with_the_direct_one_whatever_the_thre
     int nf, nv;
     uf_error err = {0};
     CHECK_OK(geo_topo_uv_mesh_faces(M, N, &F, &nf, &nv, &err), &err);
-    CHECK(nv > 20000);
+    CHECK_INT(nv, 7802);
     const size_t n3 = 3 * (size_t)nv * (K + 1), m = (size_t)G * G * G;
-    double *V = malloc(sizeof *V * 3 * nv), *Ud = malloc(sizeof *Ud * 4 * n3), *Us = Ud + n3, *U1 = Us + n3,
-           *Ur = U1 + n3;
+    double *V = malloc(sizeof *V * 3 * nv), *Ud = malloc(sizeof *Ud * 3 * n3), *Us = Ud + n3, *U1 = Us + n3;
     geo_topo_uv_mesh_vertices(X, M, N, V);
     double *g = radial_field(G, c);
     const geo_topo_field f = geo_topo_field_of((const size_t[3]){G, G, G}, g, g + m, g + 2 * m, 1);
@@ -210,6 +208,29 @@ static void the_shifted_solve_should_agree_with_the_direct_one_whatever_the_thre
     omp_set_num_threads(saved);
     CHECK(memcmp(U1, Us, sizeof *U1 * n3) == 0);
 #endif
+    free(X), free(F), free(V), free(Ud), free(g);
+}
+
+/* Real roots (α² = 1 ≥ 4βγ = 0.8) and β = 0 take the direct solve, bytes and all. */
+static void parameters_with_real_roots_should_take_the_direct_solve(void) {
+    const int M = 30, N = 41, K = 4, G = 41;
+    const double c[3] = {20, 20, 20};
+    pyc_rng rng = {5};
+    double *X = uv_sphere(M, N, 12, c, 0.02, &rng);
+    int32_t *F;
+    int nf, nv;
+    uf_error err = {0};
+    CHECK_OK(geo_topo_uv_mesh_faces(M, N, &F, &nf, &nv, &err), &err);
+    const size_t n3 = 3 * (size_t)nv * (K + 1), m = (size_t)G * G * G;
+    double *V = malloc(sizeof *V * 3 * nv), *Ur = malloc(sizeof *Ur * 2 * n3), *U1 = Ur + n3;
+    geo_topo_uv_mesh_vertices(X, M, N, V);
+    double *g = radial_field(G, c);
+    const geo_topo_field f = geo_topo_field_of((const size_t[3]){G, G, G}, g, g + m, g + 2 * m, 1);
+    geo_topo_flow_opts o = geo_topo_flow_opts_default();
+    o.niters = K;
+    geo_topo_flow_stats st;
+    CHECK_OK(geo_topo_mesh_flow(V, nv, F, nf, &f, &o, Ur, &st, &err), &err);
+    CHECK_INT(st.shifted, 1); /* the default parameters have complex roots */
     /* real roots: α² = 1 ≥ 4βγ = 0.8, and β = 0: the direct solve */
     geo_topo_flow_opts q[2] = {o, o};
     q[0].alpha = 1.0, q[0].beta = 0.2, q[1].beta = 0;
@@ -220,7 +241,7 @@ static void the_shifted_solve_should_agree_with_the_direct_one_whatever_the_thre
         CHECK_OK(geo_topo_mesh_flow(V, nv, F, nf, &f, &q[k], U1, &st, &err), &err);
         CHECK(memcmp(U1, Ur, sizeof *U1 * n3) == 0);
     }
-    free(X), free(F), free(V), free(Ud), free(g);
+    free(X), free(F), free(V), free(Ur), free(g);
 }
 
 int main(void) {
@@ -228,5 +249,6 @@ int main(void) {
     UF_RUN(a_uniform_field_should_translate_the_mesh_and_the_solve_should_hold);
     UF_RUN(the_flow_should_stop_when_cancelled);
     UF_RUN(the_shifted_solve_should_agree_with_the_direct_one_whatever_the_threads);
+    UF_RUN(parameters_with_real_roots_should_take_the_direct_solve);
     return uf_test_done();
 }
