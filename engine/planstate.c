@@ -48,6 +48,13 @@ static uint64_t line_hash(const char *p, size_t n) {
     return h ^ (h >> 32);
 }
 
+void uf_pstate_line_check(const char *line, size_t n, char out[17]) {
+    static const char kHex[] = "0123456789abcdef";
+    uint64_t h = line_hash(line, n);
+    for (int i = 15; i >= 0; i--, h >>= 4) out[i] = kHex[h & 15];
+    out[16] = '\0';
+}
+
 /* 1 when the last field `check` is line_hash of the line [start, check.p - 1). */
 static int check_ok(const char *start, uf_span check) {
     static const char kHex[] = "0123456789abcdef";

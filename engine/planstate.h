@@ -65,6 +65,9 @@ typedef struct uf_pstate uf_pstate;
  * has its own record of what was published there; and the name needs no parse, so the
  * state can be read while the workflow is still being parsed (prefetch.h). */
 void uf_pstate_name(const char *workflow_path, const char *results_abs, char *out, size_t n);
+/* The <check> field of a line whose text before its last tab is line[0, n) (16 hex digits
+ * and a NUL into out): for tests that write a state by hand. */
+void uf_pstate_line_check(const char *line, size_t n, char out[17]);
 /* Reads cache_dir/state/<name> (caller frees with uf_pstate_free).  An absent, unreadable
  * or foreign file is an empty state (loaded() then says 0), so this fails only when out of
  * memory.  Reading needs no lock: the file is only ever replaced by rename. */

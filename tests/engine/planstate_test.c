@@ -7,6 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "engine/planstate.h"
 #include "tests/engine/run_helpers.h"
 #include "tests/test.h"
 
@@ -162,7 +163,48 @@ static void the_json_state_of_the_previous_version_is_ignored_and_removed(void) 
     fx_free(&f);
 }
 
+/* A plan state written before agents were kept (S lines of 12 fields, no agent before the
+ * check) still reads: with the action files gone, every stage is still a hit (a hit without
+ * the plan state would need its action). */
+static void a_plan_state_without_agents_still_reads(void) {
+    fx f;
+    fx_init(&f);
+    CHECK_INT(run(&f, 0, NULL, 0), 0);
+    char plan_dir[4200], plan[4400], cmd[8600];
+    snprintf(plan_dir, sizeof plan_dir, "%s/.unwrapflow/state/plan", f.dir);
+    CHECK_INT(find_file(plan_dir, ".tsv", plan, sizeof plan), 0);
+    char *text = th_read(plan), *old = text ? calloc(strlen(text) + 1, 1) : NULL;
+    size_t k = 0, lines = 0;
+    for (char *line = text; old && line && *line;) {
+        char *nl = strchr(line, '\n');
+        size_t n = nl ? (size_t)(nl - line) : strlen(line);
+        char *agent = n > 19 ? line + n - 19 : NULL; /* "\t-\t<16 hex>": an S line's empty agent */
+        if (!strncmp(line, "S\t", 2) && agent && !strncmp(agent, "\t-\t", 3)) {
+            char check[17];
+            memcpy(old + k, line, (size_t)(agent - line)), k += (size_t)(agent - line);
+            uf_pstate_line_check(line, (size_t)(agent - line), check);
+            k += (size_t)sprintf(old + k, "\t%s\n", check);
+            lines++;
+        } else {
+            memcpy(old + k, line, n), k += n;
+            old[k++] = '\n';
+        }
+        line = nl ? nl + 1 : NULL;
+    }
+    CHECK_INT((int)lines, 3);
+    if (old) th_write(plan, old);
+    free(text), free(old);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s/.unwrapflow/actions'", f.dir);
+    CHECK_INT(system(cmd), 0);
+    char log[8192];
+    CHECK_INT(run(&f, 1, log, sizeof log), 0);
+    CHECK(strstr(log, "  cached  a (t_count)\n") && strstr(log, "  cached  c (t_count)\n"));
+    CHECK_INT(runs(&f), 3);
+    fx_free(&f);
+}
+
 int main(void) {
+    UF_RUN(a_plan_state_without_agents_still_reads);
     UF_RUN(a_noop_rerun_writes_only_the_provenance);
     UF_RUN(a_damaged_or_foreign_plan_state_costs_look_ups_not_recomputation);
     UF_RUN(a_param_change_is_explained_from_the_plan_state);
