@@ -22,6 +22,7 @@
 #include "engine/clock.h"
 #include "engine/planstate.h"
 #include "engine/resources.h"
+#include "engine/schedule.h"
 
 static int oom(uf_error *err) { return UF_ERR(err, UF_ENOMEM, NULL, "out of memory"); }
 
@@ -88,11 +89,6 @@ static void times_name(const uf_batch_run *b, char *out, size_t n) {
 }
 
 /* The machine's memory in MB (the default budget). */
-static double machine_mem_mb(void) {
-    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
-    return pages > 0 && size > 0 ? (double)pages * (double)size / 1048576.0 : 0;
-}
-
 int uf_batch_schedule(uf_batch_run *b, uf_error *err) {
     const uf_workflow *m = &b->merged;
     size_t n = m->n_stages;
@@ -100,9 +96,8 @@ int uf_batch_schedule(uf_batch_run *b, uf_error *err) {
     b->priority = calloc(n + 1, sizeof *b->priority);
     b->mem_mb = calloc(n + 1, sizeof *b->mem_mb);
     if (!b->expect_s || !b->priority || !b->mem_mb) return oom(err);
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    b->jobs = b->o->jobs > 0 ? b->o->jobs : cores > 0 ? (int)cores : 1;
-    b->mem_budget_mb = b->o->mem_budget_mb > 0 ? b->o->mem_budget_mb : machine_mem_mb();
+    b->jobs = b->o->jobs > 0 ? b->o->jobs : uf_schedule_cores();
+    b->mem_budget_mb = b->o->mem_budget_mb > 0 ? b->o->mem_budget_mb : uf_schedule_machine_mem_mb();
     char name[300];
     times_name(b, name, sizeof name);
     uf_error ignored;
@@ -120,32 +115,13 @@ int uf_batch_schedule(uf_batch_run *b, uf_error *err) {
         const cJSON *t = cJSON_GetObjectItemCaseSensitive(times, own_id);
         const uf_pstate_entry *pe = uf_pstate_find(ps, own_id);
         b->expect_s[i] = cJSON_IsNumber(t) ? t->valuedouble : pe && pe->wall_s > 0 ? pe->wall_s : 1.0;
-        size_t si = (size_t)(st->def - b->reg->stages);
-        double smem = 0;
-        if (schema_mem && si < b->reg->n_stages) {
-            if (!schema_done[si]) {
-                schema_mem[si] = uf_resources_schema_mem(uf_registry_schema(b->reg, st->def->name));
-                schema_done[si] = 1;
-            }
-            smem = schema_mem[si];
-        }
-        uf_resources r;
-        uf_resources_merge(&st->resources, &d->wf->resources, smem, &r);
-        b->mem_mb[i] = r.mem_mb;
+        b->mem_mb[i] = uf_schedule_declared_mem(st, &d->wf->resources, b->reg, schema_mem, schema_done);
     }
     free(schema_mem);
     free(schema_done);
     uf_pstate_free(ps);
     cJSON_Delete(times);
-    /* bottom levels: reverse topological order sees every consumer first */
-    for (size_t k = n; k-- > 0;) {
-        size_t i = m->order[k];
-        b->priority[i] += b->expect_s[i];
-        for (size_t q = 0; q < m->stages[i].n_inputs; q++) {
-            size_t u = (size_t)m->stages[i].inputs[q].from_index;
-            b->priority[u] = fmax(b->priority[u], b->priority[i]);
-        }
-    }
+    uf_schedule_bottom_levels(m, b->expect_s, b->priority);
     return 0;
 }
 
