@@ -12,8 +12,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "stages/core/base/clock.h"
 #include "stages/core/io/mesh_io.h"
 #include "stages/core/remesh/surface_remesh.h"
 #include "stages/core/remesh/upsample.h"
@@ -22,18 +22,6 @@
 #include "stages/core/sparse/laplacian.h"
 #include "stages/core/sparse/shifted_ldl.h"
 #include "stages/core/sparse/sparse.h"
-
-static double wall(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double cpu(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int subdivide_to(geo_mesh *m, int min_size, uf_error *err) {
     while (m->nv < min_size) {
@@ -82,13 +70,13 @@ int main(int argc, char **argv) {
     geo_active_contour_opts o = geo_active_contour_opts_default();
     o.alpha = 0.1, o.beta = 0.5;
     geo_csc S = {0}, L = {0};
-    double c0 = cpu(), t0 = wall();
+    double c0 = geo_process_cpu_seconds(), t0 = geo_wall_seconds();
     if (geo_active_contour_system(w.V, n, w.F, w.nf, &o, &S, &err) || geo_cotmatrix(w.V, n, w.F, w.nf, &L, &err)) {
         fprintf(stderr, "active_contour_bench: %s\n", err.msg);
         return 1;
     }
     printf("%s wrapped at alpha %g: %d vertices%s; S nnz %d (assembly %.3f s cpu, %.3f s wall)\n", path, alpha, n,
-           remesh ? " (remeshed)" : "", S.p[n], cpu() - c0, wall() - t0);
+           remesh ? " (remeshed)" : "", S.p[n], geo_process_cpu_seconds() - c0, geo_wall_seconds() - t0);
     double *B = malloc(sizeof *B * 3 * (size_t)n), *X = malloc(sizeof *X * 3 * (size_t)n);
     double *X0 = malloc(sizeof *X0 * 3 * (size_t)n), *zero = calloc((size_t)n, sizeof *zero);
     for (int i = 0; i < n; i++)
@@ -99,9 +87,9 @@ int main(int argc, char **argv) {
     int nvar = getenv("AC_BENCH_ALL") ? 3 : 2; /* AMD loses on fill: only on request */
     for (int v = 0; v < nvar; v++) {
         geo_spd_opts so = {vs[v].ordering, vs[v].supernodal};
-        double a0 = cpu(), w0 = wall();
+        double a0 = geo_process_cpu_seconds(), w0 = geo_wall_seconds();
         geo_spd *sp = geo_spd_new(&S, &so, &err);
-        double a1 = cpu(), w1 = wall();
+        double a1 = geo_process_cpu_seconds(), w1 = geo_wall_seconds();
         if (!sp) {
             fprintf(stderr, "active_contour_bench: %s\n", err.msg);
             return 1;
@@ -111,9 +99,9 @@ int main(int argc, char **argv) {
             fprintf(stderr, "active_contour_bench: %s\n", err.msg);
             return 1;
         }
-        double a2 = cpu(), w2 = wall();
+        double a2 = geo_process_cpu_seconds(), w2 = geo_wall_seconds();
         for (int k = 0; k < 10; k++) geo_spd_solve(sp, B, 3, X, &err);
-        double a3 = cpu(), w3 = wall();
+        double a3 = geo_process_cpu_seconds(), w3 = geo_wall_seconds();
         double d = 0, m = 0;
         if (v == 0) memcpy(X0, X, sizeof *X * 3 * (size_t)n);
         for (size_t k = 0; k < 3 * (size_t)n; k++) d = fmax(d, fabs(X[k] - X0[k])), m = fmax(m, fabs(X0[k]));
@@ -126,19 +114,19 @@ int main(int argc, char **argv) {
     /* the shifted complex 1-ring solve of active_contour.h (METIS order of L) */
     {
         double sr = o.alpha / (2 * o.beta), si = sqrt(4 * o.beta * o.gamma - o.alpha * o.alpha) / (2 * o.beta);
-        double a0 = cpu(), w0 = wall();
+        double a0 = geo_process_cpu_seconds(), w0 = geo_wall_seconds();
         geo_spd_opts so = {GEO_ORDER_METIS, 0};
         geo_spd *ord = geo_spd_new(&L, &so, &err);
-        double a1 = cpu(), w1 = wall();
+        double a1 = geo_process_cpu_seconds(), w1 = geo_wall_seconds();
         geo_shifted_ldl *f = ord ? geo_shifted_ldl_new(&L, geo_spd_perm(ord), sr, si, &err) : NULL;
         geo_spd_free(ord);
-        double a2 = cpu(), w2 = wall();
+        double a2 = geo_process_cpu_seconds(), w2 = geo_wall_seconds();
         if (!f) {
             fprintf(stderr, "active_contour_bench: %s\n", err.msg);
             return 1;
         }
         for (int k = 0; k < 10; k++) geo_shifted_ldl_solve_im(f, B, 3, 1.0 / (o.beta * si), X, &err);
-        double a3 = cpu(), w3 = wall();
+        double a3 = geo_process_cpu_seconds(), w3 = geo_wall_seconds();
         double d = 0, m = 0;
         for (size_t k = 0; k < 3 * (size_t)n; k++) d = fmax(d, fabs(X[k] - X0[k])), m = fmax(m, fabs(X0[k]));
         printf("  %-26s analyse %.3f/%.3f  factor %.3f/%.3f (nnz %.4g cplx)  10 solves %.3f/%.3f  total %.3f/%.3f s "
@@ -152,14 +140,14 @@ int main(int argc, char **argv) {
         geo_spd_opts so = {v ? GEO_ORDER_AMD : GEO_ORDER_METIS, 0};
         double *one = malloc(sizeof *one * (size_t)n);
         for (int i = 0; i < n; i++) one[i] = 1;
-        double a0 = cpu(), w0 = wall();
+        double a0 = geo_process_cpu_seconds(), w0 = geo_wall_seconds();
         geo_spd *sp = geo_spd_new(&L, &so, &err);
-        double a1 = cpu(), w1 = wall();
+        double a1 = geo_process_cpu_seconds(), w1 = geo_wall_seconds();
         geo_spd_set(sp, one, -1.0, &L);
         geo_spd_factor(sp, &err);
-        double a2 = cpu(), w2 = wall();
+        double a2 = geo_process_cpu_seconds(), w2 = geo_wall_seconds();
         for (int k = 0; k < 10; k++) geo_spd_solve(sp, B, 3, X, &err);
-        double a3 = cpu(), w3 = wall();
+        double a3 = geo_process_cpu_seconds(), w3 = geo_wall_seconds();
         printf("  1-ring I - L, %-6s simpl. analyse %.3f/%.3f  factor %.3f/%.3f (nnz %.4g)  10 solves %.3f/%.3f\n",
                geo_ordering_name(so.ordering), a1 - a0, w1 - w0, a2 - a1, w2 - w1, geo_spd_get_stats(sp).nnz_factor,
                a3 - a2, w3 - w2);

@@ -13,17 +13,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
 
+#include "stages/core/base/clock.h"
 #include "stages/core/io/mesh_io.h"
 #include "stages/core/mesh/mesh_topology.h"
 #include "stages/core/shrinkwrap/shrinkwrap.h"
-
-static double now(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 int main(int argc, char **argv) {
     const char *path = NULL;
@@ -60,9 +54,9 @@ int main(int argc, char **argv) {
 
     geo_shrinkwrap_result r;
     geo_shrinkwrap_result_init(&r);
-    double t0 = now();
+    double t0 = geo_wall_seconds();
     int rc = geo_shrinkwrap_genus0_basic(&in, &o, &r, &err);
-    double total = now() - t0;
+    double total = geo_wall_seconds() - t0;
     if (rc) {
         fprintf(stderr, "shrinkwrap_bench: %s\n", err.msg);
         geo_mesh_free(&in);

@@ -16,8 +16,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
 
+#include "stages/core/base/clock.h"
 #include "stages/core/io/mesh_io.h"
 #include "stages/core/io/tiff_io.h"
 #include "stages/core/topography/topo_cmcf.h"
@@ -28,18 +28,6 @@
 
 static const char *g_shared = "../shared"; /* bench-only: set once from argv */
 static int g_direct, g_compare;             /* bench-only: --direct, --compare */
-
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double cpu(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static double peak_mib(void) {
     struct rusage ru;
@@ -68,7 +56,7 @@ static void build(const char *what, const geo_topo_space_inputs *in, int repeat)
     for (int k = 0; k < repeat; k++) {
         geo_topo_space_result r = {0};
         uf_error err = {0};
-        const double w0 = now(), c0 = cpu();
+        const double w0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
         if (geo_topo_build_space(in, &o, &r, &err)) {
             printf("%s: %s\n", what, err.msg);
             return;
@@ -76,7 +64,7 @@ static void build(const char *what, const geo_topo_space_inputs *in, int repeat)
         printf("%s: %d x %d x %d, N_in %d, N_out %d, alpha %.6f: %.2f s wall, %.2f s CPU; outer field %.2f, outer %.2f, "
                "Poisson %.3f (%ld unknowns), inner field %.2f, inner L %.2f + factor %.2f (beside, %s, %.2fM entries), "
                "inner steps %.2f; peak %.0f MiB; digest %016llx\n",
-               what, r.D, r.M, r.N, r.N_in, r.N_out, r.alpha_step, now() - w0, cpu() - c0, r.t_outer_field, r.t_outer,
+               what, r.D, r.M, r.N, r.N_in, r.N_out, r.alpha_step, geo_wall_seconds() - w0, geo_process_cpu_seconds() - c0, r.t_outer_field, r.t_outer,
                r.t_poisson, r.poisson.unknowns, r.t_inner_field, r.t_inner_laplacian, r.t_inner_factor,
                r.inner_shifted ? "shifted" : "direct", r.inner_nnz_factor / 1e6, r.t_inner_steps, peak_mib(),
                digest(r.T, 3 * (size_t)r.D * r.M * r.N));
@@ -152,11 +140,11 @@ static void workflow(const char *dir, const char *topo_mesh, int repeat) {
         for (int m = 1; m >= 0; m--) {
             o.measures = m;
             geo_topo_cmcf_result r = {0};
-            const double w0 = now(), c0 = cpu();
+            const double w0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
             if (geo_topo_cmcf(t.V, t.nv, t.F, t.nf, &o, &r, &err) == 0)
                 printf("topographic cMCF, %d vertices, %d iterations%s: %.3f s per iteration wall (%.3f CPU), setup %.2f s\n",
-                       t.nv, r.n_iter, m ? " with the curvature measures" : "", (now() - w0 - r.t_setup) / r.n_iter,
-                       (cpu() - c0) / r.n_iter, r.t_setup);
+                       t.nv, r.n_iter, m ? " with the curvature measures" : "", (geo_wall_seconds() - w0 - r.t_setup) / r.n_iter,
+                       (geo_process_cpu_seconds() - c0) / r.n_iter, r.t_setup);
             geo_topo_cmcf_result_free(&r);
         }
     }

@@ -10,11 +10,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
+#include "stages/core/base/clock.h"
 #include "stages/core/shrinkwrap/attract_field.h"
 #include "stages/core/spatial/kdtree.h"
 #include "stages/core/sparse/sparse.h"
@@ -327,20 +327,6 @@ static void bad_options_and_faces_are_refused(void) {
 
 /* ---- benchmark (UF_BENCH=1): a 90 776-vertex cube sphere, the phases of one call ---------- */
 
-/* wall-clock seconds; cpu() the process's CPU seconds (all threads), less sensitive to a
- * shared machine's load */
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double cpu(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 /* the surface points of the lattice [0,k]³ (6k² + 2), two outward triangles per unit square,
  * projected onto the sphere (c, R) */
 static sphere cube_sphere(int k, double R, const double c[3]) {
@@ -480,9 +466,9 @@ static void benchmark_a_90k_vertex_flow_when_asked(void) {
     uf_error_clear(&err);
     geo_active_contour_opts o = geo_active_contour_opts_default();
     geo_csc S = {0};
-    double t0 = now(), u0 = cpu();
+    double t0 = geo_wall_seconds(), u0 = geo_process_cpu_seconds();
     CHECK_OK(geo_active_contour_system(s.V, n, s.F, s.nf, &o, &S, &err), &err);
-    double t1 = now(), u1 = cpu();
+    double t1 = geo_wall_seconds(), u1 = geo_process_cpu_seconds();
     printf("  %d vertices, %d faces (wall / cpu seconds)\n", n, s.nf);
     printf("  assembly of S (cotmatrix, L², nnz %d): %.3f / %.3f\n", S.p[n], t1 - t0, u1 - u0);
     double *zero = calloc((size_t)n, sizeof *zero), *B = malloc(sizeof *B * 3 * (size_t)n), *X = malloc(sizeof *X * 3 * (size_t)n);
@@ -492,32 +478,32 @@ static void benchmark_a_90k_vertex_flow_when_asked(void) {
     const geo_spd_opts variants[] = {{GEO_ORDER_AMD, 1}, {GEO_ORDER_AMD, 0}, {GEO_ORDER_METIS, 1}};
     for (int v = 0; v < 3; v++) {
         geo_spd_opts so = variants[v];
-        double a0 = now(), c0 = cpu();
+        double a0 = geo_wall_seconds(), c0 = geo_process_cpu_seconds();
         geo_spd *sp = geo_spd_new(&S, &so, &err);
-        double a1 = now(), c1 = cpu();
+        double a1 = geo_wall_seconds(), c1 = geo_process_cpu_seconds();
         geo_spd_set(sp, zero, 1.0, &S);
         CHECK_OK(geo_spd_factor(sp, &err), &err);
-        double a2 = now(), c2 = cpu();
+        double a2 = geo_wall_seconds(), c2 = geo_process_cpu_seconds();
         for (int it = 0; it < 10; it++) CHECK_OK(geo_spd_solve(sp, B, 3, X, &err), &err);
-        double a3 = now(), c3 = cpu();
+        double a3 = geo_wall_seconds(), c3 = geo_process_cpu_seconds();
         printf("  %-6s %-10s analyse %.3f / %.3f, factorise %.3f / %.3f (nnz %.3g), 10 solves %.3f / %.3f\n",
                geo_ordering_name(so.ordering), so.supernodal ? "supernodal" : "simplicial", a1 - a0, c1 - c0, a2 - a1,
                c2 - c1, geo_spd_get_stats(sp).nnz_factor, a3 - a2, c3 - c2);
         geo_spd_free(sp);
     }
-    double b0 = now(), d0 = cpu();
+    double b0 = geo_wall_seconds(), d0 = geo_process_cpu_seconds();
     for (int it = 0; it < 10; it++) geo_field_sample(field, dims, s.V, (size_t)n, g);
-    double b1 = now(), d1 = cpu();
+    double b1 = geo_wall_seconds(), d1 = geo_process_cpu_seconds();
     double *U = malloc(sizeof *U * 3 * (size_t)n);
     CHECK_OK(geo_active_contour(s.V, n, s.F, s.nf, field, dims, &o, U, &err), &err);
-    double b2 = now(), d2 = cpu();
+    double b2 = geo_wall_seconds(), d2 = geo_process_cpu_seconds();
     printf("  10 field samplings %.3f / %.3f; geo_active_contour (niters 10) %.3f / %.3f\n", b1 - b0, d1 - d0,
            b2 - b1, d2 - d1);
     double cd;
     geo_kdtree *tree = geo_kdtree_new(t.V, (size_t)t.nv, &err);
-    double b3 = now(), d3 = cpu();
+    double b3 = geo_wall_seconds(), d3 = geo_process_cpu_seconds();
     CHECK_OK(geo_chamfer_distance(s.V, (size_t)n, NULL, t.V, (size_t)t.nv, NULL, &cd, &err), &err);
-    double b4 = now(), d4 = cpu();
+    double b4 = geo_wall_seconds(), d4 = geo_process_cpu_seconds();
     printf("  kd-tree build (%d points) %.3f / %.3f; chamfer %d vs %d (both trees built inside) %.3f / %.3f\n",
            t.nv, b3 - b2, d3 - d2, n, t.nv, b4 - b3, d4 - d3);
     CHECK_NEAR(cd, 2 * 1.9, 0.1); /* two concentric spheres 1.9 apart, same sampling */
